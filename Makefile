@@ -1,0 +1,34 @@
+# The two commands of the README, for a fresh Debian 12 machine as root:
+#   make demo   installs what is missing, builds in Release, runs the reference study
+#   make test   installs what is missing, builds, runs the whole test suite (ctest)
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+OUT ?= out/study
+
+.PHONY: all deps configure build demo test bench format clean
+
+all: build
+
+deps:
+	./scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	./scripts/demo.sh $(BUILD_DIR) $(OUT)
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+bench: build
+	./scripts/run-benchmarks.sh $(BUILD_DIR)
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD_DIR)

@@ -1,0 +1,9 @@
+#pragma once
+/// Each subcommand of `semiactive` registers itself on the top-level app.
+#include <CLI/CLI.hpp>
+
+namespace semiactive::apps {
+
+void register_model_command(CLI::App& app);
+
+}  // namespace semiactive::apps

@@ -1,0 +1,22 @@
+/// `semiactive`: the command line of the library. Errors go to stderr with a non-zero exit code.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"semiactive: real-time LPV MPC of the semi-active dampers of a full car"};
+  app.require_subcommand(1);
+  semiactive::apps::register_model_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "semiactive: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

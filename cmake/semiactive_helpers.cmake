@@ -1,0 +1,23 @@
+# semiactive_add_component(NAME DEPENDS dep...)  builds src/<NAME>/*.cpp into semiactive_<NAME>.
+function(semiactive_add_component name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(semiactive_${name} STATIC ${sources})
+  target_link_libraries(semiactive_${name} PUBLIC semiactive_options Eigen3::Eigen ${ARG_DEPENDS})
+endfunction()
+
+# semiactive_add_test(NAME SOURCES src... LIBS lib...)  one GoogleTest executable, its tests in ctest.
+function(semiactive_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE semiactive_options ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES ENVIRONMENT "SEMIACTIVE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endfunction()
+
+# semiactive_add_benchmark(NAME SOURCES src... LIBS lib...)
+function(semiactive_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE semiactive_options ${ARG_LIBS} benchmark::benchmark benchmark::benchmark_main)
+endfunction()

@@ -1,0 +1,56 @@
+#pragma once
+/// Strict reading of TOML configuration: every key is required unless read with a default, every key
+/// present must be read (an unknown key is an error), and every error names the file, the key and the
+/// reason: "data/vehicles/sedan.toml: body.sprung_mass: must be a number, got a string".
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace semiactive::io {
+
+/// Parses a TOML file; throws std::runtime_error with the file, line and reason on a missing file or a
+/// syntax error.
+toml::table parse_toml_file(const std::filesystem::path& file);
+
+/// A view of one table of a parsed file that remembers which keys were read.
+class TomlTable {
+ public:
+  /// `path` is the dotted name of the table in the file ("" for the root).
+  TomlTable(const toml::table& table, std::string file, std::string path);
+
+  bool has(std::string_view key) const;
+  double number(std::string_view key);  ///< integer or float
+  double number_or(std::string_view key, double fallback);
+  std::int64_t integer(std::string_view key);
+  std::int64_t integer_or(std::string_view key, std::int64_t fallback);
+  std::string string(std::string_view key);
+  std::string string_or(std::string_view key, std::string fallback);
+  bool boolean_or(std::string_view key, bool fallback);
+  std::vector<double> numbers(std::string_view key);  ///< array of numbers
+  TomlTable table(std::string_view key);
+  std::optional<TomlTable> optional_table(std::string_view key);
+  std::vector<TomlTable> tables(std::string_view key);  ///< array of tables ([[key]])
+
+  /// Throws when the table holds a key that was never read.
+  void finish() const;
+  /// Throws std::invalid_argument "file: path.key: reason".
+  [[noreturn]] void fail(std::string_view key, std::string_view reason) const;
+
+  const std::string& file() const { return file_; }
+  std::string key_path(std::string_view key) const;
+
+ private:
+  const toml::node& require(std::string_view key);
+  const toml::table* table_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string, std::less<>> read_;
+};
+
+}  // namespace semiactive::io

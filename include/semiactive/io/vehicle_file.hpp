@@ -1,0 +1,22 @@
+#pragma once
+/// Vehicle parameter files (TOML, data/vehicles/*.toml). Layout, SI units:
+///   [vehicle] name, source
+///   [body]    sprung_mass, roll_inertia, pitch_inertia, cog_to_front_axle, cog_to_rear_axle,
+///             front_half_track, rear_half_track
+///   [front], [rear]  unsprung_mass, spring_stiffness, nominal_damping, tyre_stiffness
+///   [damper]  c_min, c_max, time_constant, travel_limit
+/// Every key is required; unknown keys, wrong types and non-physical values are errors naming the
+/// file, the key and the reason.
+#include <filesystem>
+
+#include "semiactive/model/vehicle_parameters.hpp"
+
+namespace semiactive::io {
+
+/// Throws std::invalid_argument / std::runtime_error with "file: key: reason".
+model::VehicleParameters load_vehicle(const std::filesystem::path& file);
+
+/// The project's data folder (SEMIACTIVE_DATA_DIR in the environment, else the source tree's data/).
+std::filesystem::path data_directory();
+
+}  // namespace semiactive::io

@@ -1,0 +1,1 @@
+semiactive_add_component(io DEPENDS semiactive_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

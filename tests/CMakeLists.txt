@@ -1,0 +1,9 @@
+# Test support: a global allocation counter for the real-time tests.
+add_library(semiactive_test_support STATIC support/allocation_counter.cpp)
+target_link_libraries(semiactive_test_support PUBLIC semiactive_options)
+
+foreach(component IN LISTS SEMIACTIVE_COMPONENTS ITEMS apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
