@@ -1,0 +1,31 @@
+#pragma once
+/// Road height profiles along the path, one per track (left and right wheels).
+#include <memory>
+
+namespace semiactive::road {
+
+/// The two wheel tracks of the car. The left wheels (fl, rl) run on the left track.
+enum class Track { left = 0, right = 1 };
+
+/// A road height profile z_r(track, x): height [m] (positive up) against the distance x [m]
+/// travelled along the path. Heights are zero outside the range a profile defines.
+///
+/// Implementations are immutable after construction and `height` is O(1) and allocation-free,
+/// so the plant can call it at every RK4 stage (4 wheels x 4 stages x 1 kHz).
+class RoadProfile {
+ public:
+  virtual ~RoadProfile() = default;
+
+  /// Height of `track` at `distance_m` along the path [m]; 0 outside the defined range.
+  virtual double height(Track track, double distance_m) const = 0;
+
+  /// First distance where the profile may be non-zero [m].
+  virtual double start_m() const = 0;
+  /// Last distance where the profile may be non-zero [m] (>= start_m()).
+  virtual double end_m() const = 0;
+};
+
+/// Shared, immutable road profile (one road can feed several simulations at once).
+using RoadProfilePtr = std::shared_ptr<const RoadProfile>;
+
+}  // namespace semiactive::road

@@ -1,0 +1,43 @@
+#pragma once
+/// Road heights under the four wheels against time, for a car at constant speed.
+#include "semiactive/model/corner.hpp"
+#include "semiactive/road/road_profile.hpp"
+
+namespace semiactive::road {
+
+/// Straight-line drive at constant speed over a profile.
+///
+/// With x_f(t) = x0 + v t the front-axle distance along the path and L = l_f + l_r:
+///     fl = z(left, x_f),  fr = z(right, x_f),  rl = z(left, x_f - L),  rr = z(right, x_f - L)
+/// so the rear wheels see the front tracks exactly L / v later.
+class WheelRoad {
+ public:
+  /// @param profile           the road (not null)
+  /// @param speed_mps         v [m/s], finite, >= 0
+  /// @param wheelbase_m       L = l_f + l_r [m], > 0
+  /// @param front_axle_start_m x0, front-axle distance at t = 0 [m]
+  /// @throws std::invalid_argument naming the offending argument.
+  WheelRoad(RoadProfilePtr profile, double speed_mps, double wheelbase_m, double front_axle_start_m = 0.0);
+
+  /// Heights under fl, fr, rl, rr at time t [s] -> [m]. O(1), no allocation, never throws.
+  model::CornerValues heights(double time_s) const;
+  /// Time derivative of the heights [m/s] (central difference over +-0.1 mm of travel); zero when v = 0.
+  model::CornerValues rates(double time_s) const;
+
+  /// Front-axle distance x_f(t) [m].
+  double front_axle_distance(double time_s) const { return front_axle_start_m_ + speed_mps_ * time_s; }
+  /// Delay of the rear wheels behind the front ones, L / v [s] (infinite when v = 0).
+  double rear_delay_s() const;
+
+  double speed_mps() const { return speed_mps_; }
+  double wheelbase_m() const { return wheelbase_m_; }
+  const RoadProfile& profile() const { return *profile_; }
+
+ private:
+  RoadProfilePtr profile_;
+  double speed_mps_;
+  double wheelbase_m_;
+  double front_axle_start_m_;
+};
+
+}  // namespace semiactive::road
