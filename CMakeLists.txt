@@ -11,6 +11,7 @@ endif()
 
 option(SEMIACTIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

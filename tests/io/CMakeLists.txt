@@ -1,0 +1,1 @@
+semiactive_add_test(vehicle_file_test SOURCES vehicle_file_test.cpp LIBS semiactive_io)
