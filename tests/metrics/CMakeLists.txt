@@ -1,0 +1,3 @@
+semiactive_add_test(signal_statistics_test SOURCES signal_statistics_test.cpp LIBS semiactive_metrics)
+semiactive_add_test(iso2631_weighting_test SOURCES iso2631_weighting_test.cpp LIBS semiactive_metrics)
+semiactive_add_test(welch_psd_test SOURCES welch_psd_test.cpp LIBS semiactive_metrics)

@@ -1,0 +1,4 @@
+semiactive_add_test(road_profile_test SOURCES road_profile_test.cpp LIBS semiactive_road)
+semiactive_add_test(iso8608_road_test SOURCES iso8608_road_test.cpp LIBS semiactive_road semiactive_metrics)
+semiactive_add_test(csv_road_test SOURCES csv_road_test.cpp LIBS semiactive_road)
+semiactive_add_test(wheel_road_test SOURCES wheel_road_test.cpp LIBS semiactive_road)
