@@ -21,13 +21,23 @@ struct ModelOptions {
 };
 
 nlohmann::json parameters_json(const model::VehicleParameters& p) {
-  return {{"ms", p.sprung_mass},       {"Ix", p.roll_inertia},           {"Iy", p.pitch_inertia},
-          {"lf", p.lf},                {"lr", p.lr},                     {"tf", p.tf},
-          {"tr", p.tr},                {"mus_f", p.front.unsprung_mass}, {"mus_r", p.rear.unsprung_mass},
-          {"k_f", p.front.spring_stiffness}, {"k_r", p.rear.spring_stiffness},
-          {"c_f", p.front.nominal_damping},  {"c_r", p.rear.nominal_damping},
-          {"kt_f", p.front.tyre_stiffness},  {"kt_r", p.rear.tyre_stiffness},
-          {"c_min", p.damper.c_min},         {"c_max", p.damper.c_max}};
+  return {{"ms", p.sprung_mass},
+          {"Ix", p.roll_inertia},
+          {"Iy", p.pitch_inertia},
+          {"lf", p.lf},
+          {"lr", p.lr},
+          {"tf", p.tf},
+          {"tr", p.tr},
+          {"mus_f", p.front.unsprung_mass},
+          {"mus_r", p.rear.unsprung_mass},
+          {"k_f", p.front.spring_stiffness},
+          {"k_r", p.rear.spring_stiffness},
+          {"c_f", p.front.nominal_damping},
+          {"c_r", p.rear.nominal_damping},
+          {"kt_f", p.front.tyre_stiffness},
+          {"kt_r", p.rear.tyre_stiffness},
+          {"c_min", p.damper.c_min},
+          {"c_max", p.damper.c_max}};
 }
 
 void run_model(const ModelOptions& options) {
@@ -66,8 +76,9 @@ void run_model(const ModelOptions& options) {
             << " m, tr " << p.tr << " m\n"
             << "  damping bounds [" << p.damper.c_min << ", " << p.damper.c_max << "] N s/m, nominal "
             << p.front.nominal_damping << " (front) / " << p.rear.nominal_damping << " (rear) N s/m\n"
-            << "  discretised by zero-order hold at Ts = " << options.ts * 1e3 << " ms, spectral radius of Ad "
-            << std::fixed << std::setprecision(6) << discrete.Ad.eigenvalues().cwiseAbs().maxCoeff() << "\n"
+            << "  discretised by zero-order hold at Ts = " << options.ts * 1e3
+            << " ms, spectral radius of Ad " << std::fixed << std::setprecision(6)
+            << discrete.Ad.eigenvalues().cwiseAbs().maxCoeff() << "\n"
             << "  measurements '" << model::to_string(set) << "':";
   for (const auto& n : discrete.measurements.names) std::cout << ' ' << n;
   std::cout << "\n\nPassive modes (nominal damping):\n"
@@ -84,7 +95,8 @@ void run_model(const ModelOptions& options) {
 void register_model_command(CLI::App& app) {
   auto options = std::make_shared<ModelOptions>();
   options->vehicle = (io::data_directory() / "vehicles" / "sedan.toml").string();
-  CLI::App* cmd = app.add_subcommand("model", "Print the linear full-car model of a vehicle (summary or JSON)");
+  CLI::App* cmd =
+      app.add_subcommand("model", "Print the linear full-car model of a vehicle (summary or JSON)");
   cmd->add_option("--vehicle", options->vehicle, "Vehicle parameter file (TOML)")->capture_default_str();
   cmd->add_option("--ts", options->ts, "Sampling period of the discrete model [s]")->capture_default_str();
   cmd->add_option("--measurements", options->measurements, "Measurement set: slides or production")

@@ -9,13 +9,20 @@ namespace semiactive::io {
 namespace {
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    default:
+      return "a date or time";
   }
 }
 }  // namespace
@@ -43,7 +50,9 @@ void TomlTable::fail(std::string_view key, std::string_view reason) const {
   throw std::invalid_argument(file_ + ": " + key_path(key) + ": " + std::string(reason));
 }
 
-bool TomlTable::has(std::string_view key) const { return table_->contains(key); }
+bool TomlTable::has(std::string_view key) const {
+  return table_->contains(key);
+}
 
 const toml::node& TomlTable::require(std::string_view key) {
   const toml::node* node = table_->get(key);
@@ -134,7 +143,8 @@ std::optional<TomlTable> TomlTable::optional_table(std::string_view key) {
 std::vector<TomlTable> TomlTable::tables(std::string_view key) {
   const toml::node& node = require(key);
   const auto* array = node.as_array();
-  if (array == nullptr || !array->is_array_of_tables()) fail(key, "must be an array of tables ([[" + std::string(key) + "]])");
+  if (array == nullptr || !array->is_array_of_tables())
+    fail(key, "must be an array of tables ([[" + std::string(key) + "]])");
   std::vector<TomlTable> result;
   for (std::size_t i = 0; i < array->size(); ++i) {
     result.emplace_back(*array->get(i)->as_table(), file_, key_path(key) + "[" + std::to_string(i) + "]");

@@ -83,7 +83,8 @@ MeasurementMap FullCarModel::measurements(MeasurementSet set) const {
   for (int c = 0; c < kCorners; ++c) m.names.push_back("body_acceleration_" + std::string(kCornerNames[c]));
   if (set == MeasurementSet::slides) {
     m.C.block<4, 4>(4, state::wheel_fl).setIdentity();
-    for (int c = 0; c < kCorners; ++c) m.names.push_back("wheel_displacement_" + std::string(kCornerNames[c]));
+    for (int c = 0; c < kCorners; ++c)
+      m.names.push_back("wheel_displacement_" + std::string(kCornerNames[c]));
   } else {
     m.C.block<4, kPositions>(4, 0) = deflection_map_;
     for (int c = 0; c < kCorners; ++c) m.names.push_back("deflection_" + std::string(kCornerNames[c]));
@@ -133,8 +134,12 @@ std::vector<std::string> FullCarModel::state_names() {
   return names;
 }
 
-std::vector<std::string> FullCarModel::road_names() { return {"z_r_fl", "z_r_fr", "z_r_rl", "z_r_rr"}; }
+std::vector<std::string> FullCarModel::road_names() {
+  return {"z_r_fl", "z_r_fr", "z_r_rl", "z_r_rr"};
+}
 
-std::vector<std::string> FullCarModel::input_names() { return {"u_fl", "u_fr", "u_rl", "u_rr"}; }
+std::vector<std::string> FullCarModel::input_names() {
+  return {"u_fl", "u_fr", "u_rl", "u_rr"};
+}
 
 }  // namespace semiactive::model

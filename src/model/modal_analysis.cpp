@@ -23,7 +23,8 @@ std::string mode_name(const Eigen::Matrix<std::complex<double>, kPositions, 1>& 
   const int left = front ? state::wheel_fl : state::wheel_fl + 2;
   // Left and right wheels moving together (bounce) or against each other (tramp).
   const bool in_phase = std::real(shape(left) * std::conj(shape(left + 1))) >= 0.0;
-  return std::string("wheel hop (") + (front ? "front" : "rear") + ", " + (in_phase ? "bounce" : "tramp") + ")";
+  return std::string("wheel hop (") + (front ? "front" : "rear") + ", " + (in_phase ? "bounce" : "tramp") +
+         ")";
 }
 
 }  // namespace
@@ -54,7 +55,8 @@ std::vector<Mode> passive_modes(const FullCarModel& model) {
     m.energy_share = share;
     modes.push_back(std::move(m));
   }
-  std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
+  std::sort(modes.begin(), modes.end(),
+            [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
   return modes;
 }
 

@@ -39,8 +39,8 @@ void validate_axle(const AxleParameters& a, const DamperParameters& d, const std
   require_positive(a.tyre_stiffness, origin, axle + ".tyre_stiffness");
   require(std::isfinite(a.nominal_damping) && a.nominal_damping >= d.c_min && a.nominal_damping <= d.c_max,
           origin, axle + ".nominal_damping",
-          "must lie inside the damping bounds [" + number(d.c_min) + ", " + number(d.c_max) + "] N s/m, got " +
-              number(a.nominal_damping));
+          "must lie inside the damping bounds [" + number(d.c_min) + ", " + number(d.c_max) +
+              "] N s/m, got " + number(a.nominal_damping));
 }
 
 }  // namespace

@@ -21,11 +21,12 @@ double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 }
 
 TEST(ModelCommand, JsonHoldsParametersNamesAndMatrices) {
-  const auto result = testing::run_cli("model --vehicle data/vehicles/sedan.toml --json --measurements production");
+  const auto result =
+      testing::run_cli("model --vehicle data/vehicles/sedan.toml --json --measurements production");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json j = nlohmann::json::parse(result.output);
-  for (const char* key : {"ms", "Ix", "Iy", "lf", "lr", "tf", "tr", "mus_f", "mus_r", "k_f", "k_r", "c_f", "c_r",
-                          "kt_f", "kt_r", "c_min", "c_max"}) {
+  for (const char* key : {"ms", "Ix", "Iy", "lf", "lr", "tf", "tr", "mus_f", "mus_r", "k_f", "k_r", "c_f",
+                          "c_r", "kt_f", "kt_r", "c_min", "c_max"}) {
     EXPECT_TRUE(j["parameters"].contains(key)) << key;
   }
   EXPECT_DOUBLE_EQ(j["parameters"]["Iy"].get<double>(), 2440.0);
@@ -59,7 +60,8 @@ TEST(ModelCommand, SummaryNamesThePassiveModes) {
 TEST(ModelCommand, BadVehicleFileIsAClearError) {
   const auto result = testing::run_cli("model --vehicle data/vehicles/missing.toml");
   EXPECT_NE(result.exit_code, 0);
-  EXPECT_NE(result.output.find("data/vehicles/missing.toml: file not found"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("data/vehicles/missing.toml: file not found"), std::string::npos)
+      << result.output;
 }
 
 }  // namespace

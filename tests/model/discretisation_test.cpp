@@ -41,7 +41,8 @@ TEST(Discretisation, ZohMatchesFineRk4ForAStepInput) {
   StateVector x = StateVector::Zero(), reference = StateVector::Zero();
   for (int k = 0; k < 200; ++k) {  // one second
     x = zoh_step(d, x, step);
-    reference = rk4(car, reference, [&](double) { return step; }, 0.005, 50);
+    reference = rk4(
+        car, reference, [&](double) { return step; }, 0.005, 50);
   }
   EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-9 * reference.cwiseAbs().maxCoeff());
 }
@@ -61,9 +62,11 @@ TEST(Discretisation, ZohMatchesFineRk4ForASampledSineInput) {
     const Input vk = sine(k * ts);
     x = zoh_step(d, x, vk);
     // The zero-order hold is exact for the held input ...
-    held = rk4(car, held, [&](double) { return vk; }, ts, 50);
+    held = rk4(
+        car, held, [&](double) { return vk; }, ts, 50);
     // ... and within the hold error of the smooth one.
-    smooth = rk4(car, smooth, [&](double t) { return sine(k * ts + t); }, ts, 50);
+    smooth = rk4(
+        car, smooth, [&](double t) { return sine(k * ts + t); }, ts, 50);
   }
   EXPECT_LT((x - held).cwiseAbs().maxCoeff(), 1e-9 * held.cwiseAbs().maxCoeff());
   EXPECT_LT((x - smooth).cwiseAbs().maxCoeff(), 0.1 * smooth.cwiseAbs().maxCoeff());

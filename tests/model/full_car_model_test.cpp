@@ -42,7 +42,8 @@ std::array<double, 4> deflections(const Scalars& s, const Eigen::VectorXd& q) {
 double potential(const Scalars& s, const Eigen::VectorXd& qw) {
   const auto d = deflections(s, qw.head(7));
   double v = 0.0;
-  for (int i = 0; i < 4; ++i) v += 0.5 * s.k[i] * d[i] * d[i] + 0.5 * s.kt[i] * std::pow(qw(3 + i) - qw(7 + i), 2);
+  for (int i = 0; i < 4; ++i)
+    v += 0.5 * s.k[i] * d[i] * d[i] + 0.5 * s.kt[i] * std::pow(qw(3 + i) - qw(7 + i), 2);
   return v;
 }
 
@@ -142,10 +143,9 @@ TEST(FullCarModel, StaticDeflectionsUnderGravityMatchTheHandComputation) {
   // Lever rule: each front spring carries ms g lr / (2 L), each rear one ms g lf / (2 L).
   const double front_spring_load = p.sprung_mass * g * p.lr / p.wheelbase() / 2.0;
   const double rear_spring_load = p.sprung_mass * g * p.lf / p.wheelbase() / 2.0;
-  const double expected_spring[4] = {front_spring_load / p.front.spring_stiffness,
-                                     front_spring_load / p.front.spring_stiffness,
-                                     rear_spring_load / p.rear.spring_stiffness,
-                                     rear_spring_load / p.rear.spring_stiffness};
+  const double expected_spring[4] = {
+      front_spring_load / p.front.spring_stiffness, front_spring_load / p.front.spring_stiffness,
+      rear_spring_load / p.rear.spring_stiffness, rear_spring_load / p.rear.spring_stiffness};
   const CornerValues tyre_load = p.static_tyre_load(g);
   for (int c = 0; c < 4; ++c) {
     EXPECT_NEAR(-deflection(c), expected_spring[c], 1e-9) << kCornerNames[c];
@@ -194,7 +194,8 @@ TEST(FullCarModel, MeasurementMapsAreConsistentWithTheStateDerivative) {
     const MeasurementMap m = car.measurements(set);
     const MeasurementVector y = m.C * x + m.D1 * w + m.D2 * u;
     EXPECT_LT((y.head<4>() - corner_acceleration).cwiseAbs().maxCoeff(), 1e-9);
-    const CornerVector second = set == MeasurementSet::slides ? CornerVector(x.segment<4>(3)) : car.deflection(x);
+    const CornerVector second =
+        set == MeasurementSet::slides ? CornerVector(x.segment<4>(3)) : car.deflection(x);
     EXPECT_LT((y.tail<4>() - second).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_EQ(m.names.size(), 8u);
   }

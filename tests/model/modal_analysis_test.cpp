@@ -11,7 +11,9 @@
 namespace semiactive::model {
 namespace {
 
-double hz(double stiffness, double inertia) { return std::sqrt(stiffness / inertia) / (2 * std::numbers::pi); }
+double hz(double stiffness, double inertia) {
+  return std::sqrt(stiffness / inertia) / (2 * std::numbers::pi);
+}
 
 TEST(ModalAnalysis, ModesAreNamedAndCloseToTheDecoupledApproximations) {
   const VehicleParameters p = testing::sedan_parameters();

@@ -38,7 +38,7 @@ using MeasurementVector = Eigen::Matrix<double, kMeasurements, 1>;     ///< 8
 /// Index of each state in x.
 namespace state {
 inline constexpr int heave = 0, roll = 1, pitch = 2, wheel_fl = 3;  ///< wheel c at wheel_fl + c
-inline constexpr int velocity = 7;  ///< q_dot_i at velocity + i
+inline constexpr int velocity = 7;                                  ///< q_dot_i at velocity + i
 }  // namespace state
 
 /// What the car measures: the slides' (4 corner body accelerations + 4 unsprung displacements) or a
@@ -51,10 +51,10 @@ MeasurementSet parse_measurement_set(std::string_view name);
 /// y = C x + D1 w + D2 u for the 8 measurements of a set.
 struct MeasurementMap {
   MeasurementSet set = MeasurementSet::slides;
-  std::vector<std::string> names;                           ///< 8
-  Eigen::Matrix<double, kMeasurements, kStates> C;          ///< 8 x 14
-  Eigen::Matrix<double, kMeasurements, kRoadInputs> D1;     ///< 8 x 4
-  Eigen::Matrix<double, kMeasurements, kDamperInputs> D2;   ///< 8 x 4
+  std::vector<std::string> names;                          ///< 8
+  Eigen::Matrix<double, kMeasurements, kStates> C;         ///< 8 x 14
+  Eigen::Matrix<double, kMeasurements, kRoadInputs> D1;    ///< 8 x 4
+  Eigen::Matrix<double, kMeasurements, kDamperInputs> D2;  ///< 8 x 4
 };
 
 /// Named performance outputs z = C x + D1 w + D2 u (rows in the order of `names`).
@@ -72,10 +72,10 @@ class FullCarModel {
 
   const VehicleParameters& parameters() const { return parameters_; }
 
-  const PositionMatrix& mass_matrix() const { return mass_; }            ///< M [kg, kg m^2]
-  const PositionMatrix& stiffness_matrix() const { return stiffness_; }  ///< K [N/m ...]
-  const PositionMatrix& damping_matrix() const { return damping_; }      ///< C, nominal damping
-  const CornerMap& corner_map() const { return corner_map_; }            ///< T
+  const PositionMatrix& mass_matrix() const { return mass_; }              ///< M [kg, kg m^2]
+  const PositionMatrix& stiffness_matrix() const { return stiffness_; }    ///< K [N/m ...]
+  const PositionMatrix& damping_matrix() const { return damping_; }        ///< C, nominal damping
+  const CornerMap& corner_map() const { return corner_map_; }              ///< T
   const DeflectionMap& deflection_map() const { return deflection_map_; }  ///< E, z_def = E q
 
   /// Continuous state matrix with the nominal damping in it.
@@ -92,9 +92,7 @@ class FullCarModel {
   OutputMap performance_outputs() const;
 
   CornerVector deflection(const StateVector& x) const { return deflection_map_ * x.head<kPositions>(); }
-  CornerVector deflection_rate(const StateVector& x) const {
-    return deflection_map_ * x.tail<kPositions>();
-  }
+  CornerVector deflection_rate(const StateVector& x) const { return deflection_map_ * x.tail<kPositions>(); }
 
   static std::vector<std::string> state_names();
   static std::vector<std::string> road_names();

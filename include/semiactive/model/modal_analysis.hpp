@@ -9,10 +9,10 @@
 namespace semiactive::model {
 
 struct Mode {
-  std::string name;              ///< "heave", "roll", "pitch", "wheel hop (front, in phase)", ...
-  double frequency_hz = 0.0;     ///< undamped natural frequency |lambda| / 2 pi [Hz]
+  std::string name;                  ///< "heave", "roll", "pitch", "wheel hop (front, in phase)", ...
+  double frequency_hz = 0.0;         ///< undamped natural frequency |lambda| / 2 pi [Hz]
   double damped_frequency_hz = 0.0;  ///< Im(lambda) / 2 pi [Hz]
-  double damping_ratio = 0.0;    ///< -Re(lambda) / |lambda|
+  double damping_ratio = 0.0;        ///< -Re(lambda) / |lambda|
   std::vector<double> energy_share;  ///< 7, kinetic-energy share of each coordinate
 };
 

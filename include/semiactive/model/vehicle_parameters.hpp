@@ -16,22 +16,22 @@ struct AxleParameters {
 
 /// Semi-active damper range and dynamics (the same for the four dampers).
 struct DamperParameters {
-  double c_min = 0.0;              ///< smallest damping [N s/m]
-  double c_max = 0.0;              ///< largest damping [N s/m]
-  double time_constant = 0.0;      ///< first-order lag of the damping on the command [s] (0: none)
-  double travel_limit = 0.0;       ///< admissible suspension deflection, +/- [m]
+  double c_min = 0.0;          ///< smallest damping [N s/m]
+  double c_max = 0.0;          ///< largest damping [N s/m]
+  double time_constant = 0.0;  ///< first-order lag of the damping on the command [s] (0: none)
+  double travel_limit = 0.0;   ///< admissible suspension deflection, +/- [m]
 };
 
 struct VehicleParameters {
-  std::string name;              ///< short name, e.g. "sedan"
-  std::string source;            ///< where the numbers come from
-  double sprung_mass = 0.0;      ///< ms [kg]
-  double roll_inertia = 0.0;     ///< Ix [kg m^2], about the longitudinal axis through the CoG
-  double pitch_inertia = 0.0;    ///< Iy [kg m^2], about the lateral axis through the CoG
-  double lf = 0.0;               ///< CoG to front axle [m]
-  double lr = 0.0;               ///< CoG to rear axle [m]
-  double tf = 0.0;               ///< front half track [m]
-  double tr = 0.0;               ///< rear half track [m]
+  std::string name;            ///< short name, e.g. "sedan"
+  std::string source;          ///< where the numbers come from
+  double sprung_mass = 0.0;    ///< ms [kg]
+  double roll_inertia = 0.0;   ///< Ix [kg m^2], about the longitudinal axis through the CoG
+  double pitch_inertia = 0.0;  ///< Iy [kg m^2], about the lateral axis through the CoG
+  double lf = 0.0;             ///< CoG to front axle [m]
+  double lr = 0.0;             ///< CoG to rear axle [m]
+  double tf = 0.0;             ///< front half track [m]
+  double tr = 0.0;             ///< rear half track [m]
   AxleParameters front;
   AxleParameters rear;
   DamperParameters damper;

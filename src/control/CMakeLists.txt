@@ -1,0 +1,1 @@
+semiactive_add_component(control DEPENDS semiactive_model semiactive_io)

@@ -1,0 +1,109 @@
+#include "semiactive/control/controller_factory.hpp"
+
+#include <functional>
+#include <stdexcept>
+
+#include "semiactive/control/classic_laws.hpp"
+
+namespace semiactive::control {
+
+namespace {
+
+using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
+
+struct Entry {
+  ControllerInfo info;
+  Factory make;
+};
+
+double setting(io::TomlTable* t, std::string_view key, double fallback) {
+  return t != nullptr ? t->number_or(key, fallback) : fallback;
+}
+
+void require_range(io::TomlTable* t, std::string_view key, double value, double lo, double hi) {
+  if (value < lo || value > hi) {
+    const std::string reason = "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (t != nullptr) t->fail(key, reason);
+    throw std::invalid_argument(std::string(key) + ": " + reason);
+  }
+}
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries = [] {
+    std::vector<Entry> e;
+    auto passive = [](PassiveSettings::Level level) {
+      return [level](const ControllerContext& c, io::TomlTable*) { return make_passive(*c.car, {level}); };
+    };
+    e.push_back({{"passive", "constant nominal damping (the passive car)"},
+                 passive(PassiveSettings::Level::nominal)});
+    e.push_back({{"soft", "constant c_min"}, passive(PassiveSettings::Level::soft)});
+    e.push_back({{"hard", "constant c_max"}, passive(PassiveSettings::Level::hard)});
+    auto skyhook = [](bool continuous) {
+      return [continuous](const ControllerContext& c, io::TomlTable* t) {
+        SkyhookSettings s;
+        s.continuous = continuous;
+        s.sky_damping = setting(t, "sky_damping", s.sky_damping);
+        s.epsilon = setting(t, "epsilon", s.epsilon);
+        require_range(t, "sky_damping", s.sky_damping, 0.0, 1e6);
+        return make_skyhook(*c.car, s);
+      };
+    };
+    e.push_back({{"skyhook", "two-state Skyhook (Karnopp 1974)"}, skyhook(false)});
+    e.push_back(
+        {{"skyhook-continuous", "continuous Skyhook, c = c_sky z_s_dot / z_def_dot clamped"}, skyhook(true)});
+    auto groundhook = [](bool continuous) {
+      return [continuous](const ControllerContext& c, io::TomlTable* t) {
+        GroundhookSettings s;
+        s.continuous = continuous;
+        s.ground_damping = setting(t, "ground_damping", s.ground_damping);
+        s.epsilon = setting(t, "epsilon", s.epsilon);
+        require_range(t, "ground_damping", s.ground_damping, 0.0, 1e6);
+        return make_groundhook(*c.car, s);
+      };
+    };
+    e.push_back({{"groundhook", "two-state Groundhook"}, groundhook(false)});
+    e.push_back({{"groundhook-continuous", "continuous Groundhook"}, groundhook(true)});
+    e.push_back({{"hybrid", "hybrid Skyhook-Groundhook, weight alpha on Skyhook"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   HybridSettings s;
+                   s.alpha = setting(t, "alpha", s.alpha);
+                   require_range(t, "alpha", s.alpha, 0.0, 1.0);
+                   return make_hybrid(*c.car, s);
+                 }});
+    e.push_back({{"add", "acceleration-driven damper (Savaresi 2005)"},
+                 [](const ControllerContext& c, io::TomlTable*) { return make_add(*c.car); }});
+    e.push_back({{"sh-add", "mixed Skyhook-ADD (Savaresi 2007), crossover alpha [rad/s]"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   ShAddSettings s;
+                   s.alpha = setting(t, "alpha", s.alpha);
+                   require_range(t, "alpha", s.alpha, 0.0, 1e4);
+                   return make_sh_add(*c.car, s);
+                 }});
+    return e;
+  }();
+  return entries;
+}
+
+}  // namespace
+
+std::unique_ptr<Controller> make_controller(std::string_view name, const ControllerContext& context,
+                                            io::TomlTable* settings) {
+  for (const Entry& e : registry()) {
+    if (e.info.name == name) {
+      auto controller = e.make(context, settings);
+      if (settings != nullptr) settings->finish();
+      return controller;
+    }
+  }
+  std::string known;
+  for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + e.info.name;
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::vector<ControllerInfo> controller_catalogue() {
+  std::vector<ControllerInfo> list;
+  for (const Entry& e : registry()) list.push_back(e.info);
+  return list;
+}
+
+}  // namespace semiactive::control
