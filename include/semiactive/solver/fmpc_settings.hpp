@@ -1,0 +1,54 @@
+#pragma once
+/// Settings of the FMPC solver. All quantities marked "scaled" refer to the internally scaled
+/// problem (inputs and states of order 1, objective Hessian diagonal of order 1), so that the
+/// defaults fit any problem whatever its units.
+#include <string_view>
+
+namespace semiactive::solver {
+
+enum class FmpcMode {
+  RealTime,  ///< Wang & Boyd: fixed barrier weight kappa, at most max_newton_steps Newton steps
+  Accurate,  ///< primal-dual (Mehrotra) interior point to tolerance, same Riccati Newton step
+};
+
+std::string_view to_string(FmpcMode mode) noexcept;
+
+struct FmpcSettings {
+  FmpcMode mode = FmpcMode::RealTime;
+
+  // Real-time mode (primal barrier, infeasible-start Newton).
+  double kappa = 1e-2;                 ///< barrier weight (scaled objective units); > 0
+  int max_newton_steps = 5;            ///< K: Newton steps per solve; >= 1
+  double realtime_tolerance = 1e-8;    ///< stop early when ||barrier KKT residual||_2 (scaled) < this
+  double line_search_alpha = 0.01;     ///< sufficient-decrease fraction of the residual norm
+  double line_search_beta = 0.5;       ///< backtracking factor
+  int max_line_search_steps = 30;      ///< backtracking steps per Newton step
+
+  // Accurate mode (primal-dual interior point).
+  double tolerance = 1e-8;             ///< on scaled stationarity, dynamics residual and mean complementarity
+  int max_iterations = 100;            ///< interior-point iterations; >= 1
+  double fraction_to_boundary = 0.995;  ///< step kept this fraction inside the bounds
+
+  // Both modes.
+  double interior_margin = 1e-3;       ///< a (warm) start is pushed this far (scaled) inside the bounds
+  bool check_convexity = true;         ///< verify each stage Hessian is PSD (LDLT) before solving;
+                                       ///< R_k > 0 is always checked
+  bool scale = true;                   ///< scale inputs, states and objective internally
+
+  /// Presets (HPIPM style).
+  static FmpcSettings real_time(double kappa = 1e-2, int newton_steps = 5) noexcept {
+    FmpcSettings s;
+    s.mode = FmpcMode::RealTime;
+    s.kappa = kappa;
+    s.max_newton_steps = newton_steps;
+    return s;
+  }
+  static FmpcSettings accurate(double tolerance = 1e-8) noexcept {
+    FmpcSettings s;
+    s.mode = FmpcMode::Accurate;
+    s.tolerance = tolerance;
+    return s;
+  }
+};
+
+}  // namespace semiactive::solver

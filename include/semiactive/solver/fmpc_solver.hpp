@@ -1,0 +1,74 @@
+#pragma once
+/// FMPC: a structure-exploiting interior-point solver for OcpQp (Wang & Boyd, "Fast model predictive
+/// control using online optimization", 2010), with a primal-dual accurate mode.
+///
+///   QpDimensions dims{.N = 10, .nx = 14, .nu = 4};
+///   OcpQp qp(dims);                       // fill once; later overwrite in place (see ocp_qp.hpp)
+///   FmpcSolver solver(dims, FmpcSettings::real_time());
+///   FmpcInfo info = solver.solve(qp);     // cold start
+///   OcpQpSolution warm = solver.solution();   // copy once at set-up (allocates)
+///   // each period:  qp.x0 = ...; qp.B[k] = ...;  warm = solver.solution(); warm.shift();
+///   info = solver.solve(qp, warm);        // warm start: last solution shifted by one stage
+///
+/// Method. Inequalities (box bounds on u_k and x_k) are handled by a log barrier. The Newton step of
+/// the equality-constrained barrier problem (infeasible start: the dynamics need not hold at the
+/// start) is an LQ problem solved by a Riccati recursion, O(N (nx + nu)^3) per step. Real-time mode
+/// keeps kappa fixed and takes at most K steps (bounded, deterministic work); accurate mode drives
+/// the barrier to zero by Mehrotra predictor-corrector steps (one factorisation, two solves each).
+/// Iterates always stay strictly inside the bounds; the dynamics hold at convergence.
+///
+/// Scaling. At each solve the data are scaled (inputs by their bounds or R, states by the reach of
+/// the dynamics or their bounds, objective by its Hessian diagonal), so kappa and the tolerances
+/// are in units of order one whatever the caller's units; results are returned unscaled.
+///
+/// Real-time discipline. All memory is allocated by the constructor; solve() does not allocate,
+/// does not throw, and never returns NaN or Inf: bad data are reported by a status before any work
+/// (the solution then keeps its previous content), and on failure the best iterate is returned.
+#include <memory>
+
+#include "semiactive/solver/fmpc_info.hpp"
+#include "semiactive/solver/fmpc_settings.hpp"
+#include "semiactive/solver/ocp_qp.hpp"
+#include "semiactive/solver/ocp_qp_solution.hpp"
+#include "semiactive/solver/qp_dimensions.hpp"
+
+namespace semiactive::solver {
+
+class FmpcSolver {
+ public:
+  /// Allocates everything for dims. Throws std::invalid_argument if dims or settings are invalid.
+  explicit FmpcSolver(const QpDimensions& dims, const FmpcSettings& settings = {});
+  ~FmpcSolver();
+  FmpcSolver(FmpcSolver&&) noexcept;
+  FmpcSolver& operator=(FmpcSolver&&) noexcept;
+  FmpcSolver(const FmpcSolver&) = delete;
+  FmpcSolver& operator=(const FmpcSolver&) = delete;
+
+  /// Solve from a cold start (inputs at the middle of their bounds or 0, states simulated).
+  FmpcInfo solve(const OcpQp& problem) noexcept;
+  /// Solve from a warm start (primal, and duals if warm_start.has_duals), projected strictly
+  /// inside the bounds. warm_start may alias solution().
+  FmpcInfo solve(const OcpQp& problem, const OcpQpSolution& warm_start) noexcept;
+
+  /// Only the checks solve() makes before any work (status Solved if the data are fine). No allocation.
+  FmpcInfo check(const OcpQp& problem) noexcept;
+
+  /// The last returned iterate (caller's units), with duals; valid when has_solution(status).
+  const OcpQpSolution& solution() const noexcept;
+  const QpDimensions& dimensions() const noexcept;
+  const FmpcSettings& settings() const noexcept;
+  /// Change settings between solves (no allocation). Throws std::invalid_argument if invalid.
+  void set_settings(const FmpcSettings& settings);
+
+ private:
+  FmpcInfo solve_impl(const OcpQp& problem, const OcpQpSolution* warm_start) noexcept;
+  struct Workspace;
+  std::unique_ptr<Workspace> w_;
+};
+
+/// Checks the problem before any work: sizes, finiteness, lb < ub, R_k > 0, and (optionally)
+/// PSD stage Hessians. Returns Solved when the data are fine; fills info.detail / info.stage.
+/// Allocates a solver for the problem's sizes; use FmpcSolver::check in real time.
+FmpcInfo validate(const OcpQp& problem, bool check_convexity = true);
+
+}  // namespace semiactive::solver

@@ -1,0 +1,46 @@
+#pragma once
+/// The exchange format "ocp-qp/1" (JSON) of OcpQp, for replay and for cross-checking solvers:
+///
+///   { "format": "ocp-qp/1", "N": 10, "nx": 14, "nu": 4, "x0": [nx],
+///     "stages": [ N objects: "A" (nx x nx, list of rows), "B" (nx x nu), "b" (nx),
+///                 "Q" (nx x nx), "S" (nu x nx), "R" (nu x nu), "q" (nx), "r" (nu),
+///                 "lbu", "ubu" (nu), "lbx", "ubx" (nx) ],
+///     "terminal": { "Q" (nx x nx), "q" (nx), "lbx", "ubx" (nx) } }
+///
+/// A missing bound list, or a null entry in one, means unbounded; a missing matrix or vector is zero;
+/// bounds on x_0 (stages[0].lbx/ubx) are ignored. Written files use null for infinite bounds.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "semiactive/solver/fmpc_info.hpp"
+#include "semiactive/solver/ocp_qp.hpp"
+#include "semiactive/solver/ocp_qp_solution.hpp"
+
+namespace semiactive::solver {
+
+inline constexpr const char* kOcpQpFormat = "ocp-qp/1";
+
+/// Thrown for malformed ocp-qp/1 documents; what() names the file, the field, the stage and the fault,
+/// e.g. "qp.json: stages[3].B: row 2 has 3 entries, expected nu = 4".
+class OcpQpFormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parse a document. `source` prefixes error messages (a file name, say).
+OcpQp ocp_qp_from_json(const nlohmann::json& document, const std::string& source = "ocp-qp");
+/// Read a file (throws OcpQpFormatError also for unreadable files and invalid JSON).
+OcpQp read_ocp_qp(const std::filesystem::path& file);
+
+/// Serialise (infinite bounds as null, omitted when a whole list is infinite).
+nlohmann::json to_json(const OcpQp& problem);
+void write_ocp_qp(const OcpQp& problem, const std::filesystem::path& file);
+
+/// A solve result as JSON: status, iterations, objective, u (N x nu), x ((N+1) x nx),
+/// max_bound_violation, primal_residual, duality_gap.
+nlohmann::json solution_to_json(const OcpQp& problem, const OcpQpSolution& solution, const FmpcInfo& info);
+
+}  // namespace semiactive::solver

@@ -1,0 +1,898 @@
+#include "semiactive/solver/fmpc_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include <Eigen/Cholesky>
+
+#include "riccati_recursion.hpp"
+
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+#define SEMIACTIVE_NO_MALLOC_SCOPE ::semiactive::solver::detail::NoMallocScope no_malloc_scope
+namespace semiactive::solver::detail {
+struct NoMallocScope {
+  NoMallocScope() { Eigen::internal::set_is_malloc_allowed(false); }
+  ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(true); }
+};
+}  // namespace semiactive::solver::detail
+#else
+#define SEMIACTIVE_NO_MALLOC_SCOPE
+#endif
+
+namespace semiactive::solver {
+namespace {
+
+using detail::Matrices;
+using detail::Vectors;
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+Matrices matrices(std::size_t count, Index rows, Index cols) { return Matrices(count, MatrixXd::Zero(rows, cols)); }
+Vectors vectors(std::size_t count, Index size) { return Vectors(count, VectorXd::Zero(size)); }
+
+void symmetrise(MatrixXd& m) {
+  for (Index j = 0; j < m.cols(); ++j)
+    for (Index i = j + 1; i < m.rows(); ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
+}
+
+bool finite(const MatrixXd& m) { return m.allFinite(); }
+bool finite_or_inf_bounds(const VectorXd& v) {
+  for (Index i = 0; i < v.size(); ++i)
+    if (std::isnan(v[i])) return false;
+  return true;
+}
+
+void validate_settings(const FmpcSettings& s) {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("FmpcSettings: ") + what);
+  };
+  require(std::isfinite(s.kappa) && s.kappa > 0, "kappa must be finite and > 0");
+  require(s.max_newton_steps >= 1, "max_newton_steps must be >= 1");
+  require(s.max_iterations >= 1, "max_iterations must be >= 1");
+  require(std::isfinite(s.tolerance) && s.tolerance > 0, "tolerance must be finite and > 0");
+  require(std::isfinite(s.realtime_tolerance) && s.realtime_tolerance >= 0, "realtime_tolerance must be >= 0");
+  require(s.line_search_alpha > 0 && s.line_search_alpha < 0.5, "line_search_alpha must be in (0, 0.5)");
+  require(s.line_search_beta > 0 && s.line_search_beta < 1, "line_search_beta must be in (0, 1)");
+  require(s.max_line_search_steps >= 1, "max_line_search_steps must be >= 1");
+  require(s.fraction_to_boundary > 0 && s.fraction_to_boundary < 1, "fraction_to_boundary must be in (0, 1)");
+  require(std::isfinite(s.interior_margin) && s.interior_margin > 0, "interior_margin must be finite and > 0");
+}
+
+/// A primal-dual point of the scaled problem and what is evaluated at it.
+struct Iterate {
+  Iterate(std::size_t N, Index nx, Index nu)
+      : x(vectors(N + 1, nx)),
+        u(vectors(N, nu)),
+        pi(vectors(N, nx)),
+        llx(vectors(N + 1, nx)),
+        lux(vectors(N + 1, nx)),
+        llu(vectors(N, nu)),
+        luu(vectors(N, nu)),
+        gx(vectors(N + 1, nx)),
+        gu(vectors(N, nu)),
+        rx(vectors(N + 1, nx)),
+        ru(vectors(N, nu)),
+        e(vectors(N, nx)) {}
+  Vectors x, u, pi;            // primal and dynamics multipliers
+  Vectors llx, lux, llu, luu;  // bound multipliers (accurate mode)
+  Vectors gx, gu;              // gradient of the objective (+ barrier in real-time mode)
+  Vectors rx, ru;              // stationarity residual
+  Vectors e;                   // dynamics defects A x + B u + b - x+
+  double norm2 = 0.0;          // real time: ||(r, e)||_2
+  double rd_inf = 0.0, rp_inf = 0.0, mu = 0.0;
+};
+
+void copy_point(const Iterate& from, Iterate& to) {
+  for (std::size_t k = 0; k < from.x.size(); ++k) {
+    to.x[k] = from.x[k];
+    to.llx[k] = from.llx[k];
+    to.lux[k] = from.lux[k];
+  }
+  for (std::size_t k = 0; k < from.u.size(); ++k) {
+    to.u[k] = from.u[k];
+    to.pi[k] = from.pi[k];
+    to.llu[k] = from.llu[k];
+    to.luu[k] = from.luu[k];
+  }
+  to.norm2 = from.norm2;
+  to.rd_inf = from.rd_inf;
+  to.rp_inf = from.rp_inf;
+  to.mu = from.mu;
+}
+
+/// Largest t in (0, 1] with lb < z + t dz < ub (for finite bounds), times `fraction`.
+double max_step(const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub, double t) {
+  for (Index i = 0; i < z.size(); ++i) {
+    if (dz[i] < 0 && std::isfinite(lb[i])) t = std::min(t, (lb[i] - z[i]) / dz[i]);
+    if (dz[i] > 0 && std::isfinite(ub[i])) t = std::min(t, (ub[i] - z[i]) / dz[i]);
+  }
+  return t;
+}
+
+/// Largest t with lam + t dlam >= 0.
+double max_dual_step(const VectorXd& lam, const VectorXd& dlam, double t) {
+  for (Index i = 0; i < lam.size(); ++i)
+    if (dlam[i] < 0) t = std::min(t, -lam[i] / dlam[i]);
+  return t;
+}
+
+/// Push z inside [lb, ub] by margin (at most a quarter of the interval).
+void project_inside(VectorXd& z, const VectorXd& lb, const VectorXd& ub, double margin) {
+  for (Index i = 0; i < z.size(); ++i) {
+    const bool hl = std::isfinite(lb[i]), hu = std::isfinite(ub[i]);
+    if (hl && hu) {
+      const double m = std::min(margin, 0.25 * (ub[i] - lb[i]));
+      z[i] = std::clamp(z[i], lb[i] + m, ub[i] - m);
+    } else if (hl) {
+      z[i] = std::max(z[i], lb[i] + margin);
+    } else if (hu) {
+      z[i] = std::min(z[i], ub[i] - margin);
+    }
+  }
+}
+
+}  // namespace
+
+struct FmpcSolver::Workspace {
+  Workspace(const QpDimensions& d, const FmpcSettings& s)
+      : dims(d),
+        settings(s),
+        N(static_cast<std::size_t>(d.N)),
+        A(matrices(N, d.nx, d.nx)),
+        B(matrices(N, d.nx, d.nu)),
+        Q(matrices(N + 1, d.nx, d.nx)),
+        S(matrices(N, d.nu, d.nx)),
+        R(matrices(N, d.nu, d.nu)),
+        b(vectors(N, d.nx)),
+        q(vectors(N + 1, d.nx)),
+        r(vectors(N, d.nu)),
+        lbx(vectors(N + 1, d.nx)),
+        ubx(vectors(N + 1, d.nx)),
+        lbu(vectors(N, d.nu)),
+        ubu(vectors(N, d.nu)),
+        x0(d.nx),
+        dxs(VectorXd::Ones(d.nx)),
+        dus(VectorXd::Ones(d.nu)),
+        reach(d.nx),
+        reach_next(d.nx),
+        cur(N, d.nx, d.nu),
+        trial(N, d.nx, d.nu),
+        best(N, d.nx, d.nu),
+        sx(vectors(N + 1, d.nx)),
+        su(vectors(N, d.nu)),
+        dx(vectors(N + 1, d.nx)),
+        du(vectors(N, d.nu)),
+        dxa(vectors(N + 1, d.nx)),
+        dua(vectors(N, d.nu)),
+        pin(vectors(N, d.nx)),
+        gx(vectors(N + 1, d.nx)),
+        gu(vectors(N, d.nu)),
+        dl(d.nx > d.nu ? d.nx : d.nu),
+        du2(d.nx > d.nu ? d.nx : d.nu),
+        riccati(d.N, d.nx, d.nu),
+        llt_r(d.nu),
+        ldlt_stage(d.nx + d.nu),
+        ldlt_terminal(d.nx),
+        H(d.nx + d.nu, d.nx + d.nu),
+        solution(d) {
+    llt_r.compute(MatrixXd::Identity(d.nu, d.nu));
+    ldlt_stage.compute(MatrixXd::Identity(d.nx + d.nu, d.nx + d.nu));
+    ldlt_terminal.compute(MatrixXd::Identity(d.nx, d.nx));
+  }
+
+  QpDimensions dims;
+  FmpcSettings settings;
+  std::size_t N;
+  // Scaled data: x = dxs .* xs, u = dus .* us, objective multiplied by cost.
+  Matrices A, B, Q, S, R;
+  Vectors b, q, r, lbx, ubx, lbu, ubu;
+  VectorXd x0;
+  VectorXd dxs, dus;
+  double cost = 1.0;
+  VectorXd reach, reach_next;
+  Index n_bounds = 0;
+  // Iterates.
+  Iterate cur, trial, best;
+  Vectors sx, su;             // barrier / complementarity Hessian diagonal
+  Vectors dx, du, dxa, dua;   // step, affine step
+  Vectors pin;                // new dynamics multipliers from the LQ solve
+  Vectors gx, gu;             // LQ gradient (accurate mode)
+  VectorXd dl, du2;           // per-stage scratch for bound multiplier steps
+  detail::RiccatiRecursion riccati;
+  Eigen::LLT<MatrixXd> llt_r;
+  Eigen::LDLT<MatrixXd> ldlt_stage, ldlt_terminal;
+  MatrixXd H;
+  OcpQpSolution solution;
+
+  // ---------------------------------------------------------------- validation and scaling
+  bool check_data(const OcpQp& p, FmpcInfo& info);
+  bool check_convexity(FmpcInfo& info);
+  void scale_data(const OcpQp& p);
+  void initial_point(const OcpQpSolution* warm);
+  // ---------------------------------------------------------------- iterations
+  void evaluate(Iterate& it, double kappa);
+  void add_bound_multipliers(Iterate& it);
+  double complementarity(const Iterate& it) const;
+  FmpcInfo solve_realtime();
+  FmpcInfo solve_accurate();
+  void write_solution(const Iterate& it, bool barrier_duals);
+  bool step_finite() const;
+};
+
+// ------------------------------------------------------------------------------------------------
+bool FmpcSolver::Workspace::check_data(const OcpQp& p, FmpcInfo& info) {
+  auto fail = [&info](SolverStatus s, const char* what, std::size_t k) {
+    info.status = s;
+    info.detail = what;
+    info.stage = static_cast<Index>(k);
+    return false;
+  };
+  if (!(p.dims == dims) || !p.has_consistent_sizes())
+    return fail(SolverStatus::InvalidDimensions, "problem sizes differ from the solver's dimensions", 0) ||
+           (info.stage = -1, false);
+  if (!p.x0.allFinite()) return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
+  for (std::size_t k = 0; k <= N; ++k) {
+    if (!finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
+    if (!p.q[k].allFinite()) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
+    if (k < N) {
+      if (!finite(p.A[k])) return fail(SolverStatus::InvalidData, "A: NaN or Inf", k);
+      if (!finite(p.B[k])) return fail(SolverStatus::InvalidData, "B: NaN or Inf", k);
+      if (!p.b[k].allFinite()) return fail(SolverStatus::InvalidData, "b: NaN or Inf", k);
+      if (!finite(p.S[k])) return fail(SolverStatus::InvalidData, "S: NaN or Inf", k);
+      if (!finite(p.R[k])) return fail(SolverStatus::InvalidData, "R: NaN or Inf", k);
+      if (!p.r[k].allFinite()) return fail(SolverStatus::InvalidData, "r: NaN or Inf", k);
+      if (!finite_or_inf_bounds(p.lbu[k]) || !finite_or_inf_bounds(p.ubu[k]))
+        return fail(SolverStatus::InvalidData, "lbu/ubu: NaN", k);
+      for (Index i = 0; i < dims.nu; ++i) {
+        if (p.lbu[k][i] == kInfinity || p.ubu[k][i] == -kInfinity)
+          return fail(SolverStatus::EmptyBoundInterval, "lbu = +inf or ubu = -inf", k);
+        if (!(p.lbu[k][i] < p.ubu[k][i])) return fail(SolverStatus::EmptyBoundInterval, "lbu >= ubu", k);
+      }
+    }
+    if (k >= 1) {
+      if (!finite_or_inf_bounds(p.lbx[k]) || !finite_or_inf_bounds(p.ubx[k]))
+        return fail(SolverStatus::InvalidData, "lbx/ubx: NaN", k);
+      for (Index i = 0; i < dims.nx; ++i) {
+        if (p.lbx[k][i] == kInfinity || p.ubx[k][i] == -kInfinity)
+          return fail(SolverStatus::EmptyBoundInterval, "lbx = +inf or ubx = -inf", k);
+        if (!(p.lbx[k][i] < p.ubx[k][i])) return fail(SolverStatus::EmptyBoundInterval, "lbx >= ubx", k);
+      }
+    }
+  }
+  return true;
+}
+
+bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
+  const Index nx = dims.nx, nu = dims.nu;
+  for (std::size_t k = 0; k < N; ++k) {
+    llt_r.compute(R[k]);
+    if (llt_r.info() != Eigen::Success) {
+      info.status = SolverStatus::NonConvex;
+      info.detail = "R is not positive definite";
+      info.stage = static_cast<Index>(k);
+      return false;
+    }
+  }
+  if (!settings.check_convexity) return true;
+  auto psd = [](const Eigen::LDLT<MatrixXd>& ldlt) {
+    if (ldlt.info() != Eigen::Success) return false;
+    const double scale = std::max(1.0, ldlt.vectorD().cwiseAbs().maxCoeff());
+    return ldlt.vectorD().minCoeff() >= -1e-9 * scale;
+  };
+  for (std::size_t k = 1; k < N; ++k) {
+    H.topLeftCorner(nu, nu) = R[k];
+    H.topRightCorner(nu, nx) = S[k];
+    H.bottomLeftCorner(nx, nu) = S[k].transpose();
+    H.bottomRightCorner(nx, nx) = Q[k];
+    ldlt_stage.compute(H);
+    if (!psd(ldlt_stage)) {
+      info.status = SolverStatus::NonConvex;
+      info.detail = "stage Hessian [R S; S' Q] is not positive semidefinite";
+      info.stage = static_cast<Index>(k);
+      return false;
+    }
+  }
+  ldlt_terminal.compute(Q[N]);
+  if (!psd(ldlt_terminal)) {
+    info.status = SolverStatus::NonConvex;
+    info.detail = "terminal Q is not positive semidefinite";
+    info.stage = static_cast<Index>(N);
+    return false;
+  }
+  return true;
+}
+
+void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
+  const Index nx = dims.nx, nu = dims.nu;
+  dxs.setOnes();
+  dus.setOnes();
+  cost = 1.0;
+  if (settings.scale) {
+    // Inputs: by the largest finite bound magnitude, else by 1/sqrt(R_ii).
+    for (Index j = 0; j < nu; ++j) {
+      double m = 0.0, rmax = 0.0;
+      for (std::size_t k = 0; k < N; ++k) {
+        if (std::isfinite(p.lbu[k][j])) m = std::max(m, std::abs(p.lbu[k][j]));
+        if (std::isfinite(p.ubu[k][j])) m = std::max(m, std::abs(p.ubu[k][j]));
+        rmax = std::max(rmax, p.R[k](j, j));
+      }
+      dus[j] = m > 0 ? m : (rmax > 0 ? 1.0 / std::sqrt(rmax) : 1.0);
+    }
+    // States: by their bounds, else by the reach of the dynamics from x0 under inputs of size dus.
+    reach = p.x0.cwiseAbs();
+    VectorXd& xmag = dxs;
+    xmag = reach;
+    for (std::size_t k = 0; k < N; ++k) {
+      reach_next = p.b[k].cwiseAbs();
+      for (Index j = 0; j < nx; ++j) reach_next += p.A[k].col(j).cwiseAbs() * reach[j];
+      for (Index j = 0; j < nu; ++j) reach_next += p.B[k].col(j).cwiseAbs() * dus[j];
+      reach.swap(reach_next);
+      xmag = xmag.cwiseMax(reach);
+    }
+    for (Index i = 0; i < nx; ++i) {
+      double m = 0.0;
+      for (std::size_t k = 1; k <= N; ++k) {
+        if (std::isfinite(p.lbx[k][i])) m = std::max(m, std::abs(p.lbx[k][i]));
+        if (std::isfinite(p.ubx[k][i])) m = std::max(m, std::abs(p.ubx[k][i]));
+      }
+      if (m > 0) xmag[i] = m;
+    }
+    const double big = xmag.maxCoeff();
+    for (Index i = 0; i < nx; ++i) {
+      if (!std::isfinite(xmag[i]) || xmag[i] > 1e150) xmag[i] = 1e150;
+      if (!(xmag[i] > 1e-8 * big) || xmag[i] < 1e-150) xmag[i] = big > 1e-150 && std::isfinite(big) ? 1e-8 * big : 1.0;
+      if (xmag[i] < 1e-150) xmag[i] = 1.0;
+    }
+  }
+  // Scaled data (symmetrised Hessian blocks).
+  for (std::size_t k = 0; k <= N; ++k) {
+    Q[k] = dxs.asDiagonal() * p.Q[k] * dxs.asDiagonal();
+    symmetrise(Q[k]);
+    q[k] = dxs.cwiseProduct(p.q[k]);
+    lbx[k] = p.lbx[k].cwiseQuotient(dxs);
+    ubx[k] = p.ubx[k].cwiseQuotient(dxs);
+    if (k < N) {
+      A[k] = dxs.cwiseInverse().asDiagonal() * p.A[k] * dxs.asDiagonal();
+      B[k] = dxs.cwiseInverse().asDiagonal() * p.B[k] * dus.asDiagonal();
+      b[k] = p.b[k].cwiseQuotient(dxs);
+      S[k] = dus.asDiagonal() * p.S[k] * dxs.asDiagonal();
+      R[k] = dus.asDiagonal() * p.R[k] * dus.asDiagonal();
+      symmetrise(R[k]);
+      r[k] = dus.cwiseProduct(p.r[k]);
+      lbu[k] = p.lbu[k].cwiseQuotient(dus);
+      ubu[k] = p.ubu[k].cwiseQuotient(dus);
+    }
+  }
+  x0 = p.x0.cwiseQuotient(dxs);
+  if (settings.scale) {
+    double h = 0.0;
+    for (std::size_t k = 0; k <= N; ++k) {
+      if (k >= 1) h = std::max(h, Q[k].diagonal().cwiseAbs().maxCoeff());
+      if (k < N) h = std::max(h, R[k].diagonal().cwiseAbs().maxCoeff());
+    }
+    cost = h > 0 ? 1.0 / h : 1.0;
+    if (cost != 1.0) {
+      for (std::size_t k = 0; k <= N; ++k) {
+        Q[k] *= cost;
+        q[k] *= cost;
+        if (k < N) {
+          S[k] *= cost;
+          R[k] *= cost;
+          r[k] *= cost;
+        }
+      }
+    }
+  }
+  n_bounds = 0;
+  for (std::size_t k = 0; k <= N; ++k) {
+    if (k >= 1)
+      for (Index i = 0; i < dims.nx; ++i) n_bounds += std::isfinite(lbx[k][i]) + std::isfinite(ubx[k][i]);
+    if (k < N)
+      for (Index i = 0; i < dims.nu; ++i) n_bounds += std::isfinite(lbu[k][i]) + std::isfinite(ubu[k][i]);
+  }
+}
+
+void FmpcSolver::Workspace::initial_point(const OcpQpSolution* warm) {
+  Iterate& it = cur;
+  const bool accurate = settings.mode == FmpcMode::Accurate;
+  const double margin = warm ? settings.interior_margin : std::max(settings.interior_margin, 0.1);
+  it.x[0] = x0;
+  if (warm) {
+    for (std::size_t k = 0; k < N; ++k) {
+      it.u[k] = warm->u[k].cwiseQuotient(dus);
+      it.x[k + 1] = warm->x[k + 1].cwiseQuotient(dxs);
+    }
+  } else {
+    for (std::size_t k = 0; k < N; ++k) {
+      it.u[k].setZero();
+      project_inside(it.u[k], lbu[k], ubu[k], margin);
+      it.x[k + 1] = b[k];
+      it.x[k + 1].noalias() += A[k] * it.x[k];
+      it.x[k + 1].noalias() += B[k] * it.u[k];
+    }
+  }
+  for (std::size_t k = 0; k < N; ++k) project_inside(it.u[k], lbu[k], ubu[k], margin);
+  for (std::size_t k = 1; k <= N; ++k) project_inside(it.x[k], lbx[k], ubx[k], margin);
+  const bool duals = warm && warm->has_duals;
+  for (std::size_t k = 0; k < N; ++k) {
+    if (duals) {
+      it.pi[k] = cost * dxs.cwiseProduct(warm->pi[k]);
+    } else {
+      it.pi[k].setZero();
+    }
+  }
+  // Bound multipliers (used by accurate mode): warm duals floored, else centred at mu0.
+  auto init_lam = [&](VectorXd& lam, const VectorXd& z, const VectorXd& bound, bool lower, const VectorXd* wl,
+                      const VectorXd& d) {
+    for (Index i = 0; i < z.size(); ++i) {
+      if (!std::isfinite(bound[i])) {
+        lam[i] = 0.0;
+        continue;
+      }
+      const double s = lower ? z[i] - bound[i] : bound[i] - z[i];
+      const double centred = (accurate ? 0.1 : settings.kappa) / s;
+      lam[i] = wl ? std::max(cost * d[i] * (*wl)[i], std::min(centred, settings.interior_margin)) : centred;
+      if (!(lam[i] > 0) || !std::isfinite(lam[i])) lam[i] = centred;
+    }
+  };
+  for (std::size_t k = 0; k <= N; ++k) {
+    if (k >= 1) {
+      init_lam(it.llx[k], it.x[k], lbx[k], true, duals ? &warm->lam_lbx[k] : nullptr, dxs);
+      init_lam(it.lux[k], it.x[k], ubx[k], false, duals ? &warm->lam_ubx[k] : nullptr, dxs);
+    } else {
+      it.llx[0].setZero();
+      it.lux[0].setZero();
+    }
+    if (k < N) {
+      init_lam(it.llu[k], it.u[k], lbu[k], true, duals ? &warm->lam_lbu[k] : nullptr, dus);
+      init_lam(it.luu[k], it.u[k], ubu[k], false, duals ? &warm->lam_ubu[k] : nullptr, dus);
+    }
+  }
+}
+
+// Objective gradient (plus kappa * barrier gradient if kappa > 0), defects and stationarity residual
+// r = g + C'pi. In real-time mode also its 2-norm; in accurate mode the caller adds the bound multipliers.
+void FmpcSolver::Workspace::evaluate(Iterate& it, double kappa) {
+  for (std::size_t k = 0; k < N; ++k) {
+    it.e[k] = b[k];
+    it.e[k].noalias() += A[k] * it.x[k];
+    it.e[k].noalias() += B[k] * it.u[k];
+    it.e[k] -= it.x[k + 1];
+    it.gu[k] = r[k];
+    it.gu[k].noalias() += R[k] * it.u[k];
+    it.gu[k].noalias() += S[k] * it.x[k];
+  }
+  for (std::size_t k = 1; k <= N; ++k) {
+    it.gx[k] = q[k];
+    it.gx[k].noalias() += Q[k] * it.x[k];
+    if (k < N) it.gx[k].noalias() += S[k].transpose() * it.u[k];
+  }
+  if (kappa > 0) {
+    auto barrier = [kappa](VectorXd& g, VectorXd& h, const VectorXd& z, const VectorXd& lb, const VectorXd& ub) {
+      for (Index i = 0; i < z.size(); ++i) {
+        double hi = 0.0;
+        if (std::isfinite(lb[i])) {
+          const double s = 1.0 / (z[i] - lb[i]);
+          g[i] -= kappa * s;
+          hi += kappa * s * s;
+        }
+        if (std::isfinite(ub[i])) {
+          const double s = 1.0 / (ub[i] - z[i]);
+          g[i] += kappa * s;
+          hi += kappa * s * s;
+        }
+        h[i] = hi;
+      }
+    };
+    for (std::size_t k = 0; k < N; ++k) barrier(it.gu[k], su[k], it.u[k], lbu[k], ubu[k]);
+    for (std::size_t k = 1; k <= N; ++k) barrier(it.gx[k], sx[k], it.x[k], lbx[k], ubx[k]);
+  }
+  double n2 = 0.0, rp = 0.0;
+  for (std::size_t k = 0; k < N; ++k) {
+    it.ru[k] = it.gu[k];
+    it.ru[k].noalias() += B[k].transpose() * it.pi[k];
+    n2 += it.ru[k].squaredNorm() + it.e[k].squaredNorm();
+    rp = std::max(rp, it.e[k].lpNorm<Eigen::Infinity>());
+  }
+  for (std::size_t k = 1; k <= N; ++k) {
+    it.rx[k] = it.gx[k] - it.pi[k - 1];
+    if (k < N) it.rx[k].noalias() += A[k].transpose() * it.pi[k];
+    n2 += it.rx[k].squaredNorm();
+  }
+  it.norm2 = std::sqrt(n2);
+  it.rp_inf = rp;
+  double rd = 0.0;
+  for (std::size_t k = 0; k < N; ++k) rd = std::max(rd, it.ru[k].lpNorm<Eigen::Infinity>());
+  for (std::size_t k = 1; k <= N; ++k) rd = std::max(rd, it.rx[k].lpNorm<Eigen::Infinity>());
+  it.rd_inf = rd;
+}
+
+void FmpcSolver::Workspace::add_bound_multipliers(Iterate& it) {
+  double rd = 0.0;
+  for (std::size_t k = 0; k < N; ++k) {
+    it.ru[k] += it.luu[k] - it.llu[k];
+    rd = std::max(rd, it.ru[k].lpNorm<Eigen::Infinity>());
+  }
+  for (std::size_t k = 1; k <= N; ++k) {
+    it.rx[k] += it.lux[k] - it.llx[k];
+    rd = std::max(rd, it.rx[k].lpNorm<Eigen::Infinity>());
+  }
+  it.rd_inf = rd;
+  it.mu = complementarity(it);
+}
+
+double FmpcSolver::Workspace::complementarity(const Iterate& it) const {
+  if (n_bounds == 0) return 0.0;
+  double sum = 0.0;
+  auto add = [&sum](const VectorXd& z, const VectorXd& lb, const VectorXd& ub, const VectorXd& ll,
+                    const VectorXd& lu) {
+    for (Index i = 0; i < z.size(); ++i) {
+      if (std::isfinite(lb[i])) sum += (z[i] - lb[i]) * ll[i];
+      if (std::isfinite(ub[i])) sum += (ub[i] - z[i]) * lu[i];
+    }
+  };
+  for (std::size_t k = 0; k < N; ++k) add(it.u[k], lbu[k], ubu[k], it.llu[k], it.luu[k]);
+  for (std::size_t k = 1; k <= N; ++k) add(it.x[k], lbx[k], ubx[k], it.llx[k], it.lux[k]);
+  return sum / static_cast<double>(n_bounds);
+}
+
+bool FmpcSolver::Workspace::step_finite() const {
+  for (std::size_t k = 0; k < N; ++k)
+    if (!du[k].allFinite() || !dx[k + 1].allFinite() || !pin[k].allFinite()) return false;
+  return true;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Real-time mode: infeasible-start Newton on the barrier problem with fixed kappa (Wang & Boyd).
+FmpcInfo FmpcSolver::Workspace::solve_realtime() {
+  FmpcInfo info;
+  const double kappa = settings.kappa;
+  evaluate(cur, kappa);
+  copy_point(cur, best);
+  info.status = SolverStatus::IterationLimit;
+  int it = 0;
+  for (; it < settings.max_newton_steps; ++it) {
+    if (cur.norm2 <= settings.realtime_tolerance) {
+      info.status = SolverStatus::Solved;
+      break;
+    }
+    ++info.factorizations;
+    if (!riccati.factor(A, B, Q, S, R, sx, su)) {
+      info.status = SolverStatus::NumericalFailure;
+      info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
+      break;
+    }
+    riccati.solve(A, B, cur.gx, cur.gu, cur.e, dx, du, pin);
+    if (!step_finite()) {
+      info.status = SolverStatus::NumericalFailure;
+      info.detail = "Newton step not finite";
+      break;
+    }
+    // Largest step keeping the iterate strictly inside the bounds, then backtrack on ||r||.
+    double t = 1.0;
+    for (std::size_t k = 0; k < N; ++k) {
+      t = max_step(cur.u[k], du[k], lbu[k], ubu[k], t);
+      t = max_step(cur.x[k + 1], dx[k + 1], lbx[k + 1], ubx[k + 1], t);
+    }
+    if (t < 1.0) t *= 0.99;
+    for (int ls = 0; ls < settings.max_line_search_steps; ++ls) {
+      trial.x[0] = cur.x[0];
+      for (std::size_t k = 0; k < N; ++k) {
+        trial.u[k] = cur.u[k] + t * du[k];
+        trial.x[k + 1] = cur.x[k + 1] + t * dx[k + 1];
+        trial.pi[k] = cur.pi[k] + t * (pin[k] - cur.pi[k]);
+      }
+      evaluate(trial, kappa);
+      if (trial.norm2 <= (1.0 - settings.line_search_alpha * t) * cur.norm2) break;
+      t *= settings.line_search_beta;
+    }
+    std::swap(cur, trial);
+    if (cur.norm2 < best.norm2) copy_point(cur, best);
+  }
+  if (info.status == SolverStatus::Solved) copy_point(cur, best);
+  info.iterations = it;
+  // Barrier estimates of the bound multipliers: lam = kappa / slack.
+  auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb, const VectorXd& ub) {
+    for (Index i = 0; i < z.size(); ++i) {
+      ll[i] = std::isfinite(lb[i]) ? kappa / (z[i] - lb[i]) : 0.0;
+      lu[i] = std::isfinite(ub[i]) ? kappa / (ub[i] - z[i]) : 0.0;
+    }
+  };
+  for (std::size_t k = 0; k < N; ++k) barrier_lam(best.llu[k], best.luu[k], best.u[k], lbu[k], ubu[k]);
+  for (std::size_t k = 1; k <= N; ++k) barrier_lam(best.llx[k], best.lux[k], best.x[k], lbx[k], ubx[k]);
+  evaluate(best, kappa);
+  info.dual_residual = best.rd_inf;
+  info.duality_gap = static_cast<double>(n_bounds) * kappa / cost;
+  info.best_iterate_returned = info.status == SolverStatus::NumericalFailure;
+  return info;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Accurate mode: Mehrotra predictor-corrector primal-dual interior point, iterates inside the box.
+FmpcInfo FmpcSolver::Workspace::solve_accurate() {
+  FmpcInfo info;
+  const double tol = settings.tolerance;
+  const double tau = settings.fraction_to_boundary;
+  info.status = SolverStatus::IterationLimit;
+  auto merit = [](const Iterate& it) { return std::max({it.rd_inf, it.rp_inf, it.mu}); };
+  evaluate(cur, 0.0);
+  add_bound_multipliers(cur);
+  copy_point(cur, best);
+  int it = 0;
+  for (; it <= settings.max_iterations; ++it) {
+    if (cur.rd_inf <= tol && cur.rp_inf <= tol && cur.mu <= tol) {
+      info.status = SolverStatus::Solved;
+      break;
+    }
+    if (it == settings.max_iterations) break;
+    // Complementarity Hessian: lam / slack.
+    auto sigma = [](VectorXd& h, const VectorXd& z, const VectorXd& lb, const VectorXd& ub, const VectorXd& ll,
+                    const VectorXd& lu) {
+      for (Index i = 0; i < z.size(); ++i) {
+        double hi = 0.0;
+        if (std::isfinite(lb[i])) hi += ll[i] / (z[i] - lb[i]);
+        if (std::isfinite(ub[i])) hi += lu[i] / (ub[i] - z[i]);
+        h[i] = hi;
+      }
+    };
+    for (std::size_t k = 0; k < N; ++k) sigma(su[k], cur.u[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+    for (std::size_t k = 1; k <= N; ++k) sigma(sx[k], cur.x[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+    ++info.factorizations;
+    if (!riccati.factor(A, B, Q, S, R, sx, su)) {
+      info.status = SolverStatus::NumericalFailure;
+      info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
+      break;
+    }
+    // Predictor (affine scaling): LQ gradient = objective gradient.
+    riccati.solve(A, B, cur.gx, cur.gu, cur.e, dxa, dua, pin);
+    // Step lengths of the affine direction; dlam_l = -lam_l - lam_l/s_l dz, dlam_u = -lam_u + lam_u/s_u dz.
+    double alpha = 1.0;
+    auto affine_steps = [&](const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub,
+                            const VectorXd& ll, const VectorXd& lu) {
+      alpha = max_step(z, dz, lb, ub, alpha);
+      for (Index i = 0; i < z.size(); ++i) {
+        if (std::isfinite(lb[i])) {
+          const double d = -ll[i] - ll[i] / (z[i] - lb[i]) * dz[i];
+          if (d < 0) alpha = std::min(alpha, -ll[i] / d);
+        }
+        if (std::isfinite(ub[i])) {
+          const double d = -lu[i] + lu[i] / (ub[i] - z[i]) * dz[i];
+          if (d < 0) alpha = std::min(alpha, -lu[i] / d);
+        }
+      }
+    };
+    for (std::size_t k = 0; k < N; ++k) affine_steps(cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+    for (std::size_t k = 1; k <= N; ++k)
+      affine_steps(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+    double mu_aff = 0.0;
+    auto affine_mu = [&](const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub,
+                         const VectorXd& ll, const VectorXd& lu) {
+      for (Index i = 0; i < z.size(); ++i) {
+        if (std::isfinite(lb[i])) {
+          const double s = z[i] - lb[i];
+          const double d = -ll[i] - ll[i] / s * dz[i];
+          mu_aff += (s + alpha * dz[i]) * (ll[i] + alpha * d);
+        }
+        if (std::isfinite(ub[i])) {
+          const double s = ub[i] - z[i];
+          const double d = -lu[i] + lu[i] / s * dz[i];
+          mu_aff += (s - alpha * dz[i]) * (lu[i] + alpha * d);
+        }
+      }
+    };
+    for (std::size_t k = 0; k < N; ++k) affine_mu(cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+    for (std::size_t k = 1; k <= N; ++k) affine_mu(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+    const double mu = cur.mu;
+    double target = 0.0;
+    if (n_bounds > 0 && mu > 0) {
+      mu_aff /= static_cast<double>(n_bounds);
+      const double ratio = std::clamp(mu_aff / mu, 0.0, 1.0);
+      target = ratio * ratio * ratio * mu;
+    }
+    // Corrector: complementarity targets c = target - ds_aff dlam_aff; LQ gradient g - c_l/s_l + c_u/s_u.
+    auto corrector_gradient = [&](VectorXd& g, const VectorXd& g0, const VectorXd& z, const VectorXd& dz,
+                                  const VectorXd& lb, const VectorXd& ub, const VectorXd& ll, const VectorXd& lu) {
+      g = g0;
+      for (Index i = 0; i < z.size(); ++i) {
+        if (std::isfinite(lb[i])) {
+          const double s = z[i] - lb[i];
+          const double d = -ll[i] - ll[i] / s * dz[i];
+          g[i] -= (target - dz[i] * d) / s;
+        }
+        if (std::isfinite(ub[i])) {
+          const double s = ub[i] - z[i];
+          const double d = -lu[i] + lu[i] / s * dz[i];
+          g[i] += (target + dz[i] * d) / s;
+        }
+      }
+    };
+    for (std::size_t k = 0; k < N; ++k)
+      corrector_gradient(gu[k], cur.gu[k], cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+    for (std::size_t k = 1; k <= N; ++k)
+      corrector_gradient(gx[k], cur.gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+    riccati.solve(A, B, gx, gu, cur.e, dx, du, pin);
+    if (!step_finite()) {
+      info.status = SolverStatus::NumericalFailure;
+      info.detail = "Newton step not finite";
+      break;
+    }
+    // Full step: dlam_l = c_l/s_l - lam_l - lam_l/s_l dz, dlam_u = c_u/s_u - lam_u + lam_u/s_u dz.
+    // The multiplier steps are formed in trial.ll*/lu* (as directions), then the step length is found.
+    auto dual_direction = [&](VectorXd& dll, VectorXd& dlu, const VectorXd& z, const VectorXd& dz,
+                              const VectorXd& dza, const VectorXd& lb, const VectorXd& ub, const VectorXd& ll,
+                              const VectorXd& lu) {
+      for (Index i = 0; i < z.size(); ++i) {
+        dll[i] = 0.0;
+        dlu[i] = 0.0;
+        if (std::isfinite(lb[i])) {
+          const double s = z[i] - lb[i];
+          const double da = -ll[i] - ll[i] / s * dza[i];
+          const double c = target - dza[i] * da;
+          dll[i] = c / s - ll[i] - ll[i] / s * dz[i];
+        }
+        if (std::isfinite(ub[i])) {
+          const double s = ub[i] - z[i];
+          const double da = -lu[i] + lu[i] / s * dza[i];
+          const double c = target + dza[i] * da;
+          dlu[i] = c / s - lu[i] + lu[i] / s * dz[i];
+        }
+      }
+    };
+    double amax = 1.0;
+    for (std::size_t k = 0; k < N; ++k) {
+      dual_direction(trial.llu[k], trial.luu[k], cur.u[k], du[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+      amax = max_step(cur.u[k], du[k], lbu[k], ubu[k], amax);
+      amax = max_dual_step(cur.llu[k], trial.llu[k], amax);
+      amax = max_dual_step(cur.luu[k], trial.luu[k], amax);
+    }
+    for (std::size_t k = 1; k <= N; ++k) {
+      dual_direction(trial.llx[k], trial.lux[k], cur.x[k], dx[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+      amax = max_step(cur.x[k], dx[k], lbx[k], ubx[k], amax);
+      amax = max_dual_step(cur.llx[k], trial.llx[k], amax);
+      amax = max_dual_step(cur.lux[k], trial.lux[k], amax);
+    }
+    const double a = std::min(1.0, tau * amax);
+    trial.x[0] = cur.x[0];
+    for (std::size_t k = 0; k < N; ++k) {
+      trial.u[k] = cur.u[k] + a * du[k];
+      trial.pi[k] = cur.pi[k] + a * (pin[k] - cur.pi[k]);
+      trial.llu[k] = cur.llu[k] + a * trial.llu[k];
+      trial.luu[k] = cur.luu[k] + a * trial.luu[k];
+    }
+    for (std::size_t k = 1; k <= N; ++k) {
+      trial.x[k] = cur.x[k] + a * dx[k];
+      trial.llx[k] = cur.llx[k] + a * trial.llx[k];
+      trial.lux[k] = cur.lux[k] + a * trial.lux[k];
+    }
+    evaluate(trial, 0.0);
+    add_bound_multipliers(trial);
+    std::swap(cur, trial);
+    if (merit(cur) < merit(best)) copy_point(cur, best);
+  }
+  if (info.status == SolverStatus::Solved) copy_point(cur, best);
+  info.iterations = it;
+  evaluate(best, 0.0);
+  add_bound_multipliers(best);
+  info.dual_residual = best.rd_inf;
+  info.duality_gap = static_cast<double>(n_bounds) * best.mu / cost;
+  info.best_iterate_returned = info.status != SolverStatus::Solved;
+  return info;
+}
+
+void FmpcSolver::Workspace::write_solution(const Iterate& it, bool /*barrier_duals*/) {
+  const double inv_cost = 1.0 / cost;
+  for (std::size_t k = 0; k <= N; ++k) {
+    solution.x[k] = dxs.cwiseProduct(it.x[k]);
+    if (k >= 1) {
+      solution.lam_lbx[k] = inv_cost * it.llx[k].cwiseQuotient(dxs);
+      solution.lam_ubx[k] = inv_cost * it.lux[k].cwiseQuotient(dxs);
+    } else {
+      solution.lam_lbx[0].setZero();
+      solution.lam_ubx[0].setZero();
+    }
+    if (k < N) {
+      solution.u[k] = dus.cwiseProduct(it.u[k]);
+      solution.pi[k] = inv_cost * it.pi[k].cwiseQuotient(dxs);
+      solution.lam_lbu[k] = inv_cost * it.llu[k].cwiseQuotient(dus);
+      solution.lam_ubu[k] = inv_cost * it.luu[k].cwiseQuotient(dus);
+    }
+  }
+  solution.has_duals = true;
+}
+
+// ------------------------------------------------------------------------------------------------
+FmpcSolver::FmpcSolver(const QpDimensions& dims, const FmpcSettings& settings) {
+  if (!dims.valid()) throw std::invalid_argument("FmpcSolver: dimensions must satisfy N, nx, nu >= 1");
+  validate_settings(settings);
+  w_ = std::make_unique<Workspace>(dims, settings);
+}
+
+FmpcSolver::~FmpcSolver() = default;
+FmpcSolver::FmpcSolver(FmpcSolver&&) noexcept = default;
+FmpcSolver& FmpcSolver::operator=(FmpcSolver&&) noexcept = default;
+
+const OcpQpSolution& FmpcSolver::solution() const noexcept { return w_->solution; }
+const QpDimensions& FmpcSolver::dimensions() const noexcept { return w_->dims; }
+const FmpcSettings& FmpcSolver::settings() const noexcept { return w_->settings; }
+void FmpcSolver::set_settings(const FmpcSettings& settings) {
+  validate_settings(settings);
+  w_->settings = settings;
+}
+
+FmpcInfo FmpcSolver::check(const OcpQp& problem) noexcept {
+  FmpcInfo info;
+  info.status = SolverStatus::Solved;
+  if (!w_->check_data(problem, info)) return info;
+  w_->scale_data(problem);
+  w_->check_convexity(info);
+  return info;
+}
+
+FmpcInfo validate(const OcpQp& problem, bool check_convexity) {
+  FmpcInfo info;
+  if (!problem.dims.valid()) {
+    info.status = SolverStatus::InvalidDimensions;
+    info.detail = "N, nx, nu must be >= 1";
+    return info;
+  }
+  FmpcSettings settings;
+  settings.check_convexity = check_convexity;
+  FmpcSolver solver(problem.dims, settings);
+  return solver.check(problem);
+}
+
+FmpcInfo FmpcSolver::solve(const OcpQp& problem) noexcept { return solve_impl(problem, nullptr); }
+
+FmpcInfo FmpcSolver::solve(const OcpQp& problem, const OcpQpSolution& warm_start) noexcept {
+  return solve_impl(problem, &warm_start);
+}
+
+FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm) noexcept {
+  SEMIACTIVE_NO_MALLOC_SCOPE;
+  const auto start = std::chrono::steady_clock::now();
+  Workspace& w = *w_;
+  FmpcInfo info;
+  auto finish = [&start](FmpcInfo& i) {
+    i.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    return i;
+  };
+  if (!w.check_data(problem, info)) return finish(info);
+  if (warm) {
+    if (!warm->has_sizes(w.dims)) {
+      info.status = SolverStatus::InvalidDimensions;
+      info.detail = "warm start sizes differ from the solver's dimensions";
+      return finish(info);
+    }
+    bool ok = true;
+    for (std::size_t k = 0; k < w.N && ok; ++k) {
+      ok = warm->u[k].allFinite() && warm->x[k + 1].allFinite();
+      if (warm->has_duals)
+        ok = ok && warm->pi[k].allFinite() && warm->lam_lbu[k].allFinite() && warm->lam_ubu[k].allFinite() &&
+             warm->lam_lbx[k + 1].allFinite() && warm->lam_ubx[k + 1].allFinite();
+    }
+    if (!ok) {
+      info.status = SolverStatus::InvalidData;
+      info.detail = "warm start: NaN or Inf";
+      return finish(info);
+    }
+  }
+  w.scale_data(problem);
+  if (!w.check_convexity(info)) return finish(info);
+  w.initial_point(warm);
+  FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
+  w.write_solution(w.best, w.settings.mode == FmpcMode::RealTime);
+  result.objective = objective(problem, w.solution);
+  result.primal_residual = max_dynamics_residual(problem, w.solution);
+  result.max_bound_violation = max_bound_violation(problem, w.solution);
+  if (!std::isfinite(result.objective)) {
+    result.status = SolverStatus::NumericalFailure;
+    result.objective = 0.0;
+  }
+  return finish(result);
+}
+
+}  // namespace semiactive::solver

@@ -1,0 +1,265 @@
+#include "semiactive/solver/ocp_qp_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace semiactive::solver {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) { throw OcpQpFormatError(where + ": " + what); }
+
+std::string type_name(const json& j) { return j.type_name(); }
+
+double number(const json& j, const std::string& where) {
+  if (!j.is_number()) fail(where, "expected a number, found " + type_name(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(where, "not a finite number");
+  return v;
+}
+
+Eigen::Index dimension(const json& doc, const char* key, const std::string& source) {
+  if (!doc.contains(key)) fail(source, std::string("missing field \"") + key + "\"");
+  const json& j = doc.at(key);
+  if (!j.is_number_integer() || j.get<long long>() < 1)
+    fail(source + ": " + key, "expected an integer >= 1, found " + j.dump());
+  return static_cast<Eigen::Index>(j.get<long long>());
+}
+
+/// Reads an optional vector of length n into v (left unchanged when absent). Null entries -> null_value,
+/// which is NaN (not allowed) for data vectors.
+void read_vector(const json& obj, const char* key, Eigen::Index n, const char* size_name, Eigen::VectorXd& v,
+                 const std::string& where, double null_value) {
+  if (!obj.contains(key)) return;
+  const json& j = obj.at(key);
+  const std::string field = where + "." + key;
+  if (j.is_null() && !std::isnan(null_value)) return;  // a null list: unbounded
+  if (!j.is_array()) fail(field, "expected a list of " + std::to_string(n) + " numbers, found " + type_name(j));
+  if (static_cast<Eigen::Index>(j.size()) != n)
+    fail(field, "has " + std::to_string(j.size()) + " entries, expected " + size_name + " = " + std::to_string(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const json& e = j[static_cast<std::size_t>(i)];
+    const std::string ew = field + "[" + std::to_string(i) + "]";
+    if (e.is_null()) {
+      if (std::isnan(null_value)) fail(ew, "null is only allowed in bound lists");
+      v[i] = null_value;
+    } else if (e.is_number()) {
+      v[i] = e.get<double>();
+      if (std::isnan(v[i])) fail(ew, "NaN");
+      if (std::isinf(v[i]) && std::isnan(null_value)) fail(ew, "not a finite number");
+    } else if (e.is_string() && !std::isnan(null_value) &&
+               (e.get<std::string>() == "inf" || e.get<std::string>() == "-inf" ||
+                e.get<std::string>() == "Infinity" || e.get<std::string>() == "-Infinity")) {
+      v[i] = e.get<std::string>()[0] == '-' ? -kInfinity : kInfinity;
+    } else {
+      fail(ew, "expected a number" + std::string(std::isnan(null_value) ? "" : " or null") + ", found " +
+                   type_name(e));
+    }
+  }
+}
+
+void read_matrix(const json& obj, const char* key, Eigen::Index rows, Eigen::Index cols, const char* rows_name,
+                 const char* cols_name, Eigen::MatrixXd& m, const std::string& where) {
+  if (!obj.contains(key)) return;
+  const json& j = obj.at(key);
+  const std::string field = where + "." + key;
+  if (!j.is_array())
+    fail(field, "expected a list of " + std::to_string(rows) + " rows (" + rows_name + " x " + cols_name +
+                    "), found " + type_name(j));
+  if (static_cast<Eigen::Index>(j.size()) != rows)
+    fail(field, "has " + std::to_string(j.size()) + " rows, expected " + rows_name + " = " + std::to_string(rows));
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const json& row = j[static_cast<std::size_t>(i)];
+    const std::string rw = field + " row " + std::to_string(i);
+    if (!row.is_array()) fail(rw, "expected a list of numbers, found " + type_name(row));
+    if (static_cast<Eigen::Index>(row.size()) != cols)
+      fail(rw, "has " + std::to_string(row.size()) + " entries, expected " + cols_name + " = " + std::to_string(cols));
+    for (Eigen::Index c = 0; c < cols; ++c)
+      m(i, c) = number(row[static_cast<std::size_t>(c)], rw + "[" + std::to_string(c) + "]");
+  }
+}
+
+void check_keys(const json& obj, std::initializer_list<const char*> allowed, const std::string& where) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || it.key() == a;
+    if (!ok) fail(where, "unknown field \"" + it.key() + "\"");
+  }
+}
+
+json vector_json(const Eigen::VectorXd& v) {
+  json j = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  return j;
+}
+
+json bound_json(const Eigen::VectorXd& v) {
+  json j = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (std::isfinite(v[i]))
+      j.push_back(v[i]);
+    else
+      j.push_back(nullptr);
+  }
+  return j;
+}
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json j = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(i, c));
+    j.push_back(std::move(row));
+  }
+  return j;
+}
+
+}  // namespace
+
+OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
+  if (!doc.is_object()) fail(source, "expected a JSON object, found " + type_name(doc));
+  if (!doc.contains("format")) fail(source, "missing field \"format\" (expected \"ocp-qp/1\")");
+  if (!doc.at("format").is_string() || doc.at("format").get<std::string>() != kOcpQpFormat)
+    fail(source + ": format", "expected \"ocp-qp/1\", found " + doc.at("format").dump());
+  check_keys(doc, {"format", "N", "nx", "nu", "x0", "stages", "terminal", "comment", "name"}, source);
+  const QpDimensions dims{dimension(doc, "N", source), dimension(doc, "nx", source), dimension(doc, "nu", source)};
+  OcpQp qp(dims);
+  if (!doc.contains("x0")) fail(source, "missing field \"x0\"");
+  read_vector(doc, "x0", dims.nx, "nx", qp.x0, source, std::nan(""));
+  if (!doc.contains("stages")) fail(source, "missing field \"stages\"");
+  const json& stages = doc.at("stages");
+  if (!stages.is_array()) fail(source + ": stages", "expected a list of N objects, found " + type_name(stages));
+  if (static_cast<Eigen::Index>(stages.size()) != dims.N)
+    fail(source + ": stages", "has " + std::to_string(stages.size()) + " entries, expected N = " + std::to_string(dims.N));
+  const double nan = std::nan("");
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const std::string where = source + ": stages[" + std::to_string(k) + "]";
+    const json& st = stages[k];
+    if (!st.is_object()) fail(where, "expected an object, found " + type_name(st));
+    check_keys(st, {"A", "B", "b", "Q", "S", "R", "q", "r", "lbu", "ubu", "lbx", "ubx"}, where);
+    read_matrix(st, "A", dims.nx, dims.nx, "nx", "nx", qp.A[k], where);
+    read_matrix(st, "B", dims.nx, dims.nu, "nx", "nu", qp.B[k], where);
+    read_vector(st, "b", dims.nx, "nx", qp.b[k], where, nan);
+    read_matrix(st, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[k], where);
+    read_matrix(st, "S", dims.nu, dims.nx, "nu", "nx", qp.S[k], where);
+    read_matrix(st, "R", dims.nu, dims.nu, "nu", "nu", qp.R[k], where);
+    read_vector(st, "q", dims.nx, "nx", qp.q[k], where, nan);
+    read_vector(st, "r", dims.nu, "nu", qp.r[k], where, nan);
+    read_vector(st, "lbu", dims.nu, "nu", qp.lbu[k], where, -kInfinity);
+    read_vector(st, "ubu", dims.nu, "nu", qp.ubu[k], where, kInfinity);
+    if (k > 0) {  // bounds on x_0 are ignored (but still checked for shape)
+      read_vector(st, "lbx", dims.nx, "nx", qp.lbx[k], where, -kInfinity);
+      read_vector(st, "ubx", dims.nx, "nx", qp.ubx[k], where, kInfinity);
+    } else {
+      Eigen::VectorXd ignored = Eigen::VectorXd::Zero(dims.nx);
+      read_vector(st, "lbx", dims.nx, "nx", ignored, where, -kInfinity);
+      read_vector(st, "ubx", dims.nx, "nx", ignored, where, kInfinity);
+    }
+    for (Eigen::Index i = 0; i < dims.nu; ++i)
+      if (!(qp.lbu[k][i] < qp.ubu[k][i]))
+        fail(where + ".lbu/ubu[" + std::to_string(i) + "]", "empty or degenerate interval: lbu = " +
+                                                                 std::to_string(qp.lbu[k][i]) + " >= ubu = " +
+                                                                 std::to_string(qp.ubu[k][i]));
+    if (k > 0)
+      for (Eigen::Index i = 0; i < dims.nx; ++i)
+        if (!(qp.lbx[k][i] < qp.ubx[k][i]))
+          fail(where + ".lbx/ubx[" + std::to_string(i) + "]", "empty or degenerate interval: lbx = " +
+                                                                   std::to_string(qp.lbx[k][i]) + " >= ubx = " +
+                                                                   std::to_string(qp.ubx[k][i]));
+  }
+  if (doc.contains("terminal")) {
+    const std::string where = source + ": terminal";
+    const json& t = doc.at("terminal");
+    if (!t.is_object()) fail(where, "expected an object, found " + type_name(t));
+    check_keys(t, {"Q", "q", "lbx", "ubx"}, where);
+    const auto N = static_cast<std::size_t>(dims.N);
+    read_matrix(t, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[N], where);
+    read_vector(t, "q", dims.nx, "nx", qp.q[N], where, nan);
+    read_vector(t, "lbx", dims.nx, "nx", qp.lbx[N], where, -kInfinity);
+    read_vector(t, "ubx", dims.nx, "nx", qp.ubx[N], where, kInfinity);
+    for (Eigen::Index i = 0; i < dims.nx; ++i)
+      if (!(qp.lbx[N][i] < qp.ubx[N][i]))
+        fail(where + ".lbx/ubx[" + std::to_string(i) + "]", "empty or degenerate interval");
+  }
+  return qp;
+}
+
+OcpQp read_ocp_qp(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw OcpQpFormatError(file.string() + ": cannot open file");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw OcpQpFormatError(file.string() + ": invalid JSON: " + e.what());
+  }
+  return ocp_qp_from_json(doc, file.string());
+}
+
+json to_json(const OcpQp& p) {
+  json doc;
+  doc["format"] = kOcpQpFormat;
+  doc["N"] = p.dims.N;
+  doc["nx"] = p.dims.nx;
+  doc["nu"] = p.dims.nu;
+  doc["x0"] = vector_json(p.x0);
+  json stages = json::array();
+  auto any_finite = [](const Eigen::VectorXd& v) { return v.array().isFinite().any(); };
+  for (std::size_t k = 0; k < static_cast<std::size_t>(p.dims.N); ++k) {
+    json st;
+    st["A"] = matrix_json(p.A[k]);
+    st["B"] = matrix_json(p.B[k]);
+    st["b"] = vector_json(p.b[k]);
+    st["Q"] = matrix_json(p.Q[k]);
+    st["S"] = matrix_json(p.S[k]);
+    st["R"] = matrix_json(p.R[k]);
+    st["q"] = vector_json(p.q[k]);
+    st["r"] = vector_json(p.r[k]);
+    if (any_finite(p.lbu[k])) st["lbu"] = bound_json(p.lbu[k]);
+    if (any_finite(p.ubu[k])) st["ubu"] = bound_json(p.ubu[k]);
+    if (k > 0 && any_finite(p.lbx[k])) st["lbx"] = bound_json(p.lbx[k]);
+    if (k > 0 && any_finite(p.ubx[k])) st["ubx"] = bound_json(p.ubx[k]);
+    stages.push_back(std::move(st));
+  }
+  doc["stages"] = std::move(stages);
+  const auto N = static_cast<std::size_t>(p.dims.N);
+  json t;
+  t["Q"] = matrix_json(p.Q[N]);
+  t["q"] = vector_json(p.q[N]);
+  if (any_finite(p.lbx[N])) t["lbx"] = bound_json(p.lbx[N]);
+  if (any_finite(p.ubx[N])) t["ubx"] = bound_json(p.ubx[N]);
+  doc["terminal"] = std::move(t);
+  return doc;
+}
+
+void write_ocp_qp(const OcpQp& problem, const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw OcpQpFormatError(file.string() + ": cannot write file");
+  out << to_json(problem).dump(1) << '\n';
+  if (!out) throw OcpQpFormatError(file.string() + ": write failed");
+}
+
+json solution_to_json(const OcpQp& problem, const OcpQpSolution& s, const FmpcInfo& info) {
+  json j;
+  j["status"] = std::string(to_string(info.status));
+  if (!info.detail.empty()) j["detail"] = std::string(info.detail);
+  j["iterations"] = info.iterations;
+  const bool ok = has_solution(info.status);
+  j["objective"] = ok ? json(info.objective) : json(nullptr);
+  json u = json::array(), x = json::array();
+  if (ok) {
+    for (const auto& v : s.u) u.push_back(vector_json(v));
+    for (const auto& v : s.x) x.push_back(vector_json(v));
+  }
+  j["u"] = std::move(u);
+  j["x"] = std::move(x);
+  j["max_bound_violation"] = ok ? json(max_bound_violation(problem, s)) : json(nullptr);
+  j["primal_residual"] = ok ? json(info.primal_residual) : json(nullptr);
+  j["dual_residual"] = ok ? json(info.dual_residual) : json(nullptr);
+  j["duality_gap"] = ok ? json(info.duality_gap) : json(nullptr);
+  return j;
+}
+
+}  // namespace semiactive::solver

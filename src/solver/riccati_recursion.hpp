@@ -1,0 +1,44 @@
+#pragma once
+/// Internal: the Newton step of a stage-wise barrier problem as an LQ problem, by a Riccati recursion.
+///
+///   minimise  sum_k 1/2 [dx;du]'[Q_k+diag(sx_k) S_k'; S_k R_k+diag(su_k)][dx;du] + gx_k'dx_k + gu_k'du_k
+///   subject to dx_{k+1} = A_k dx_k + B_k du_k + e_k,  dx_0 = 0.
+///
+/// factor() costs O(N (nx^3 + nx^2 nu + nu^3)), solve() O(N (nx^2 + nx nu)); all storage is made by the
+/// constructor, neither allocates. The multipliers returned are those of the LQ problem:
+/// pi_k = P_{k+1} dx_{k+1} + p_{k+1}, the full (not incremental) multipliers of the dynamics.
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace semiactive::solver::detail {
+
+using Vectors = std::vector<Eigen::VectorXd>;
+using Matrices = std::vector<Eigen::MatrixXd>;
+
+class RiccatiRecursion {
+ public:
+  RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index nu);
+
+  /// Factorise for the Hessian blocks (sx indexed 0..N, entry 0 unused; su 0..N-1).
+  /// Returns false if some reduced input Hessian is not positive definite.
+  bool factor(const Matrices& A, const Matrices& B, const Matrices& Q, const Matrices& S, const Matrices& R,
+              const Vectors& sx, const Vectors& su);
+
+  /// Solve for the gradients gx (0..N, entry 0 unused), gu, defects e; writes dx (0..N, dx_0 = 0), du, pi.
+  void solve(const Matrices& A, const Matrices& B, const Vectors& gx, const Vectors& gu, const Vectors& e,
+             Vectors& dx, Vectors& du, Vectors& pi);
+
+ private:
+  Eigen::Index N_, nx_, nu_;
+  Matrices P_;   // N+1 of nx x nx (P_0 unused)
+  Matrices K_;   // N of nu x nx (K_0 unused: dx_0 = 0)
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // N, of R + su + B'PB (nu x nu)
+  Vectors p_;    // N+1 of nx
+  Vectors kff_;  // N of nu
+  Eigen::MatrixXd PA_, PB_, Y_, Ruu_;
+  Eigen::VectorXd w_, ru_;
+};
+
+}  // namespace semiactive::solver::detail
