@@ -322,7 +322,8 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       }
       dus[j] = m > 0 ? m : (rmax > 0 ? 1.0 / std::sqrt(rmax) : 1.0);
     }
-    // States: by their bounds, else by the reach of the dynamics from x0 under inputs of size dus.
+    // States: by their bounds, else by 1/sqrt(Q_ii) (the size at which a state costs as much as an input
+    // at its scale), else by the reach of the dynamics from x0 under inputs of size dus.
     reach = p.x0.cwiseAbs();
     VectorXd& xmag = dxs;
     xmag = reach;
@@ -333,20 +334,27 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       reach.swap(reach_next);
       xmag = xmag.cwiseMax(reach);
     }
+    // Input cost at scale: max_j R_jj dus_j^2; a state of size 1/sqrt(Q_ii / that) costs the same.
+    double input_cost = 0.0;
+    for (std::size_t k = 0; k < N; ++k)
+      for (Index j = 0; j < nu; ++j) input_cost = std::max(input_cost, p.R[k](j, j) * dus[j] * dus[j]);
     for (Index i = 0; i < nx; ++i) {
-      double m = 0.0;
+      double m = 0.0, qmax = 0.0;
       for (std::size_t k = 1; k <= N; ++k) {
         if (std::isfinite(p.lbx[k][i])) m = std::max(m, std::abs(p.lbx[k][i]));
         if (std::isfinite(p.ubx[k][i])) m = std::max(m, std::abs(p.ubx[k][i]));
+        qmax = std::max(qmax, p.Q[k](i, i));
       }
-      if (m > 0) xmag[i] = m;
+      if (m > 0)
+        xmag[i] = m;
+      else if (qmax > 0 && input_cost > 0)
+        xmag[i] = std::sqrt(input_cost / qmax);
     }
-    const double big = xmag.maxCoeff();
-    for (Index i = 0; i < nx; ++i) {
-      if (!std::isfinite(xmag[i]) || xmag[i] > 1e150) xmag[i] = 1e150;
-      if (!(xmag[i] > 1e-8 * big) || xmag[i] < 1e-150) xmag[i] = big > 1e-150 && std::isfinite(big) ? 1e-8 * big : 1.0;
-      if (xmag[i] < 1e-150) xmag[i] = 1.0;
-    }
+    double big = 0.0;
+    for (Index i = 0; i < nx; ++i)
+      if (std::isfinite(xmag[i])) big = std::max(big, xmag[i]);
+    if (!(big > 0) || big > 1e100) big = 1.0;
+    for (Index i = 0; i < nx; ++i) xmag[i] = std::clamp(std::isfinite(xmag[i]) ? xmag[i] : big, 1e-8 * big, big);
   }
   // Scaled data (symmetrised Hessian blocks).
   for (std::size_t k = 0; k <= N; ++k) {
@@ -742,7 +750,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
         }
       }
     };
-    double amax = 1.0;
+    double amax = 1e30;  // the step may be a full Newton step when the bounds allow it
     for (std::size_t k = 0; k < N; ++k) {
       dual_direction(trial.llu[k], trial.luu[k], cur.u[k], du[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
       amax = max_step(cur.u[k], du[k], lbu[k], ubu[k], amax);

@@ -1,0 +1,266 @@
+#include "semiactive/solver/fmpc_solver.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "ipopt_reference.hpp"
+#include "kkt_check.hpp"
+#include "random_ocp_qp.hpp"
+
+namespace semiactive::solver {
+namespace {
+
+using testing::kkt_residuals;
+using testing::random_ocp_qp;
+using testing::solve_with_ipopt;
+
+double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
+
+double max_relative_difference(const OcpQpSolution& a, const OcpQpSolution& b) {
+  double scale = 1.0, diff = 0.0;
+  for (std::size_t k = 0; k < a.u.size(); ++k) {
+    scale = std::max({scale, b.u[k].lpNorm<Eigen::Infinity>(), b.x[k + 1].lpNorm<Eigen::Infinity>()});
+    diff = std::max({diff, (a.u[k] - b.u[k]).lpNorm<Eigen::Infinity>(), (a.x[k + 1] - b.x[k + 1]).lpNorm<Eigen::Infinity>()});
+  }
+  return diff / scale;
+}
+
+struct Case {
+  Eigen::Index N, nx, nu;
+  bool ubounds, xbounds;
+};
+
+const Case kCases[] = {{1, 1, 1, true, true},   {1, 3, 2, true, false}, {2, 4, 1, false, true},
+                       {5, 6, 2, true, true},   {10, 14, 4, true, false}, {10, 18, 4, true, true},
+                       {20, 8, 3, true, true},  {30, 20, 6, true, true},  {50, 5, 2, true, true},
+                       {50, 12, 6, false, false}, {7, 2, 6, true, true},  {15, 10, 1, true, true}};
+
+TEST(FmpcSolver, AccurateModeMatchesIpoptOnRandomProblems) {
+  unsigned seed = 1;
+  for (const Case& c : kCases) {
+    const QpDimensions d{c.N, c.nx, c.nu};
+    testing::RandomQpOptions o;
+    o.input_bounds = c.ubounds;
+    o.state_bounds = c.xbounds;
+    const OcpQp qp = random_ocp_qp(d, seed++, o);
+    const auto ref = solve_with_ipopt(qp);
+    ASSERT_TRUE(ref.success) << "IPOPT failed, N=" << c.N << " nx=" << c.nx;
+    FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
+    const FmpcInfo info = solver.solve(qp);
+    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx << " nu=" << c.nu;
+    EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
+    EXPECT_LT(max_relative_difference(solver.solution(), ref.solution), 1e-6) << "N=" << c.N << " nx=" << c.nx;
+    EXPECT_LT(info.iterations, 40);
+  }
+}
+
+TEST(FmpcSolver, AccurateModeSatisfiesKktConditions) {
+  unsigned seed = 100;
+  for (const Case& c : kCases) {
+    const QpDimensions d{c.N, c.nx, c.nu};
+    testing::RandomQpOptions o;
+    o.input_bounds = c.ubounds;
+    o.state_bounds = c.xbounds;
+    const OcpQp qp = random_ocp_qp(d, seed++, o);
+    FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
+    const FmpcInfo info = solver.solve(qp);
+    ASSERT_EQ(info.status, SolverStatus::Solved);
+    const auto kkt = kkt_residuals(qp, solver.solution());
+    EXPECT_LT(kkt.stationarity, 1e-7);
+    EXPECT_LT(kkt.primal, 1e-7);
+    EXPECT_LT(kkt.complementarity, 1e-7);
+    EXPECT_LT(kkt.dual_sign, 1e-12);
+    EXPECT_EQ(info.max_bound_violation, 0.0);
+  }
+}
+
+TEST(FmpcSolver, BadlyScaledProblemMatchesIpopt) {
+  for (Eigen::Index nx : {14, 18}) {
+    const QpDimensions d{10, nx, 4};
+    const OcpQp qp = testing::suspension_like_qp(d, 7);
+    const auto ref = solve_with_ipopt(qp);
+    ASSERT_TRUE(ref.success);
+    FmpcSolver solver(d, FmpcSettings::accurate());
+    const FmpcInfo info = solver.solve(qp);
+    ASSERT_EQ(info.status, SolverStatus::Solved);
+    EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
+    EXPECT_LT(max_relative_difference(solver.solution(), ref.solution), 1e-6);
+  }
+}
+
+TEST(FmpcSolver, UnconstrainedProblemTakesOneNewtonStep) {
+  const QpDimensions d{12, 6, 2};
+  testing::RandomQpOptions o;
+  o.input_bounds = o.state_bounds = false;
+  const OcpQp qp = random_ocp_qp(d, 5, o);
+  FmpcSolver solver(d, FmpcSettings::real_time());
+  const FmpcInfo info = solver.solve(qp);
+  EXPECT_EQ(info.status, SolverStatus::Solved);
+  EXPECT_LE(info.iterations, 2);
+  const auto ref = solve_with_ipopt(qp);
+  EXPECT_LT(relative(info.objective, ref.objective), 1e-9);
+  const auto kkt = kkt_residuals(qp, solver.solution());
+  EXPECT_LT(kkt.stationarity, 1e-9);
+  EXPECT_LT(kkt.primal, 1e-9);
+}
+
+TEST(FmpcSolver, RealTimeObjectiveWithinBarrierGap) {
+  // Converged barrier solution: 0 <= f - f* <= m kappa (in the caller's units, info.duality_gap).
+  unsigned seed = 200;
+  for (const Case& c : kCases) {
+    const QpDimensions d{c.N, c.nx, c.nu};
+    const OcpQp qp = random_ocp_qp(d, seed++);
+    FmpcSolver accurate(d, FmpcSettings::accurate());
+    ASSERT_EQ(accurate.solve(qp).status, SolverStatus::Solved);
+    const double fstar = objective(qp, accurate.solution());
+    FmpcSolver rt(d, FmpcSettings::real_time(1e-2, 100));
+    const FmpcInfo info = rt.solve(qp);
+    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx;
+    EXPECT_EQ(info.max_bound_violation, 0.0);
+    EXPECT_LT(info.primal_residual, 1e-7);
+    EXPECT_GE(info.objective - fstar, -1e-9 * std::max(1.0, std::abs(fstar)));
+    EXPECT_LE(info.objective - fstar, info.duality_gap * (1 + 1e-6));
+  }
+}
+
+TEST(FmpcSolver, RealTimeModeWithFiveStepsIsCloseOnBadlyScaledProblem) {
+  const QpDimensions d{10, 14, 4};
+  const OcpQp qp = testing::suspension_like_qp(d, 3);
+  FmpcSolver accurate(d, FmpcSettings::accurate());
+  ASSERT_EQ(accurate.solve(qp).status, SolverStatus::Solved);
+  const double fstar = objective(qp, accurate.solution());
+  FmpcSolver rt(d, FmpcSettings::real_time());
+  rt.solve(qp, accurate.solution());  // warm start as in closed loop
+  OcpQpSolution warm = rt.solution();
+  const FmpcInfo info = rt.solve(qp, warm);
+  EXPECT_TRUE(has_solution(info.status));
+  EXPECT_LE(info.iterations, 5);
+  EXPECT_EQ(info.max_bound_violation, 0.0);
+  EXPECT_LE(info.objective - fstar, 2.0 * info.duality_gap + 1e-6 * std::abs(fstar));
+}
+
+TEST(FmpcSolver, WarmStartFromExactSolutionConvergesInOneOrTwoSteps) {
+  const QpDimensions d{10, 8, 3};
+  const OcpQp qp = random_ocp_qp(d, 42);
+  FmpcSettings rts = FmpcSettings::real_time(1e-2, 100);
+  FmpcSolver rt(d, rts);
+  ASSERT_EQ(rt.solve(qp).status, SolverStatus::Solved);
+  const OcpQpSolution exact_rt = rt.solution();
+  const FmpcInfo again = rt.solve(qp, exact_rt);
+  EXPECT_EQ(again.status, SolverStatus::Solved);
+  EXPECT_LE(again.iterations, 2);
+
+  FmpcSettings as = FmpcSettings::accurate();
+  as.interior_margin = 1e-9;
+  FmpcSolver acc(d, as);
+  ASSERT_EQ(acc.solve(qp).status, SolverStatus::Solved);
+  const OcpQpSolution exact = acc.solution();
+  const FmpcInfo warm = acc.solve(qp, exact);
+  EXPECT_EQ(warm.status, SolverStatus::Solved);
+  EXPECT_LE(warm.iterations, 2);
+}
+
+TEST(FmpcSolver, ShiftedWarmStartNeedsFewerIterations) {
+  const QpDimensions d{10, 14, 4};
+  OcpQp qp = testing::suspension_like_qp(d, 11);
+  FmpcSolver solver(d, FmpcSettings::accurate());
+  const FmpcInfo cold = solver.solve(qp);
+  ASSERT_EQ(cold.status, SolverStatus::Solved);
+  OcpQpSolution warm = solver.solution();
+  qp.x0 = warm.x[1];
+  warm.shift();
+  const FmpcInfo next = solver.solve(qp, warm);
+  EXPECT_EQ(next.status, SolverStatus::Solved);
+  EXPECT_LT(next.iterations, cold.iterations);
+}
+
+TEST(FmpcSolver, BadDataIsReportedBeforeAnyWork) {
+  const QpDimensions d{4, 3, 2};
+  const OcpQp good = random_ocp_qp(d, 9);
+  FmpcSolver solver(d);
+  {
+    OcpQp qp = good;
+    qp.A[2](1, 1) = std::numeric_limits<double>::quiet_NaN();
+    const FmpcInfo info = solver.solve(qp);
+    EXPECT_EQ(info.status, SolverStatus::InvalidData);
+    EXPECT_EQ(info.stage, 2);
+    EXPECT_EQ(info.iterations, 0);
+  }
+  {
+    OcpQp qp = good;
+    qp.q[4][0] = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(solver.solve(qp).status, SolverStatus::InvalidData);
+  }
+  {
+    OcpQp qp = good;
+    qp.R[1] = -Eigen::MatrixXd::Identity(2, 2);
+    const FmpcInfo info = solver.solve(qp);
+    EXPECT_EQ(info.status, SolverStatus::NonConvex);
+    EXPECT_EQ(info.stage, 1);
+  }
+  {
+    OcpQp qp = good;
+    qp.Q[2] = -Eigen::MatrixXd::Identity(3, 3);
+    EXPECT_EQ(solver.solve(qp).status, SolverStatus::NonConvex);
+  }
+  {
+    OcpQp qp = good;
+    qp.lbu[3][1] = 1.0;
+    qp.ubu[3][1] = 0.5;
+    const FmpcInfo info = solver.solve(qp);
+    EXPECT_EQ(info.status, SolverStatus::EmptyBoundInterval);
+    EXPECT_EQ(info.stage, 3);
+  }
+  {
+    OcpQp qp = good;
+    qp.B[0].resize(3, 3);
+    EXPECT_EQ(solver.solve(qp).status, SolverStatus::InvalidDimensions);
+  }
+  {
+    OcpQpSolution warm(d);
+    warm.u[1][0] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(solver.solve(good, warm).status, SolverStatus::InvalidData);
+  }
+  EXPECT_EQ(validate(good).status, SolverStatus::Solved);
+  EXPECT_EQ(to_string(SolverStatus::NonConvex), "non_convex");
+}
+
+TEST(FmpcSolver, IterationLimitReturnsBestInteriorIterate) {
+  const QpDimensions d{20, 8, 3};
+  const OcpQp qp = random_ocp_qp(d, 77);
+  FmpcSettings s = FmpcSettings::accurate();
+  s.max_iterations = 2;
+  FmpcSolver solver(d, s);
+  const FmpcInfo info = solver.solve(qp);
+  EXPECT_EQ(info.status, SolverStatus::IterationLimit);
+  EXPECT_TRUE(info.best_iterate_returned);
+  EXPECT_EQ(info.max_bound_violation, 0.0);
+  for (const auto& u : solver.solution().u) EXPECT_TRUE(u.allFinite());
+  for (const auto& x : solver.solution().x) EXPECT_TRUE(x.allFinite());
+  EXPECT_TRUE(std::isfinite(info.objective));
+}
+
+TEST(FmpcSolver, InvalidSettingsThrow) {
+  FmpcSettings s;
+  s.kappa = -1.0;
+  EXPECT_THROW(FmpcSolver(QpDimensions{2, 2, 1}, s), std::invalid_argument);
+  EXPECT_THROW(FmpcSolver(QpDimensions{0, 2, 1}), std::invalid_argument);
+}
+
+TEST(OcpQpSolution, ShiftMovesStagesByOne) {
+  const QpDimensions d{3, 2, 1};
+  OcpQpSolution s(d);
+  for (int k = 0; k <= 3; ++k) s.x[k].setConstant(k);
+  for (int k = 0; k < 3; ++k) s.u[k].setConstant(10 + k);
+  s.shift();
+  EXPECT_EQ(s.x[0][0], 1);
+  EXPECT_EQ(s.x[2][0], 3);
+  EXPECT_EQ(s.x[3][0], 3);
+  EXPECT_EQ(s.u[0][0], 11);
+  EXPECT_EQ(s.u[2][0], 12);
+}
+
+}  // namespace
+}  // namespace semiactive::solver
