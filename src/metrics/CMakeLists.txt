@@ -1,1 +1,1 @@
-semiactive_add_component(metrics)
+semiactive_add_component(metrics DEPENDS semiactive_sim nlohmann_json::nlohmann_json)

@@ -1,34 +1,7 @@
 #pragma once
-/// The admissible damping of the four dampers and the projection of any command onto it.
-#include <cmath>
-
-#include "semiactive/model/full_car_model.hpp"
+/// Controllers use the vehicle's damping bounds (model/damping_bounds.hpp) under their own name.
+#include "semiactive/model/damping_bounds.hpp"
 
 namespace semiactive::control {
-
-struct DampingBounds {
-  double c_min = 0.0;                                         ///< [N s/m]
-  double c_max = 0.0;                                         ///< [N s/m]
-  model::CornerVector nominal = model::CornerVector::Zero();  ///< passive damping per corner [N s/m]
-
-  static DampingBounds of(const model::VehicleParameters& p) {
-    const model::CornerValues c = p.nominal_damping();
-    return {p.damper.c_min, p.damper.c_max, model::CornerVector(c[0], c[1], c[2], c[3])};
-  }
-
-  /// Clamps each corner to [c_min, c_max]; a non-finite value becomes the nominal damping.
-  /// Returns true when every value was finite.
-  bool clamp(model::CornerVector& c) const noexcept {
-    bool finite = true;
-    for (int i = 0; i < 4; ++i) {
-      if (!std::isfinite(c(i))) {
-        c(i) = nominal(i);
-        finite = false;
-      }
-      c(i) = std::fmin(std::fmax(c(i), c_min), c_max);
-    }
-    return finite;
-  }
-};
-
+using model::DampingBounds;
 }  // namespace semiactive::control

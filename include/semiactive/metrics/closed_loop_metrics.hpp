@@ -1,0 +1,55 @@
+#pragma once
+/// The indices the suspension field judges a run by, read from a simulation log:
+/// comfort (heave acceleration, ISO 2631-1 W_k weighted), attitude (roll, pitch), suspension travel,
+/// road holding (dynamic tyre load over static load), energy, admissibility of the commands, the
+/// controller's computation time against the sampling period, and the estimation errors.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "semiactive/model/vehicle_parameters.hpp"
+#include "semiactive/sim/simulation_log.hpp"
+
+namespace semiactive::metrics {
+
+struct ClosedLoopMetrics {
+  double heave_acceleration_rms = 0.0;       ///< [m/s^2]
+  double heave_acceleration_peak = 0.0;      ///< [m/s^2]
+  double heave_acceleration_wk_rms = 0.0;    ///< ISO 2631-1 W_k weighted RMS [m/s^2]
+  double roll_rms = 0.0, roll_peak = 0.0;    ///< [rad]
+  double pitch_rms = 0.0, pitch_peak = 0.0;  ///< [rad]
+  double deflection_rms = 0.0;               ///< largest over the corners [m]
+  double deflection_peak = 0.0;              ///< largest over the corners [m]
+  bool travel_limit_exceeded = false;        ///< |deflection| > the vehicle's travel limit somewhere
+  double tyre_load_rms_ratio = 0.0;          ///< largest over corners of RMS(dynamic load) / static load
+  double dissipated_energy = 0.0;            ///< by the dampers over the run [J]
+  long commands_outside_bounds = 0;          ///< corner-steps the plant had to clamp
+  long fallback_steps = 0;                   ///< steps where the controller fell back
+  double controller_time_mean_us = 0.0, controller_time_p50_us = 0.0, controller_time_p99_us = 0.0,
+         controller_time_max_us = 0.0;
+  double sampling_period_us = 0.0;  ///< the budget
+  long steps = 0;
+  // Estimation errors (zero with the true state).
+  double road_error_rms = 0.0;                         ///< over the four wheels [m]
+  double roll_error_rms = 0.0, pitch_error_rms = 0.0;  ///< [rad]
+  double deflection_rate_error_rms = 0.0;              ///< over the four corners [m/s]
+
+  nlohmann::json to_json() const;
+};
+
+/// Computes the indices of a log written by sim::run_closed_loop.
+ClosedLoopMetrics closed_loop_metrics(const sim::SimulationLog& log, const model::VehicleParameters& vehicle,
+                                      double ts);
+
+/// One row of a comparison table: a metric's label, unit, and accessor.
+struct MetricColumn {
+  std::string key;    ///< JSON key
+  std::string label;  ///< table heading
+  double scale;       ///< multiply the SI value by this for the table
+  std::string unit;   ///< of the scaled value
+};
+/// The columns of the comparison table, in order.
+const std::vector<MetricColumn>& comparison_columns();
+
+}  // namespace semiactive::metrics

@@ -1,0 +1,64 @@
+#pragma once
+/// A simulation scenario (TOML, data/scenarios/*.toml): the car, the speed and duration, the road,
+/// the plant, the sensors, the estimation and the controllers' settings. Layout:
+///
+///   [scenario]  name, description, vehicle (path, relative to the scenario file), speed_kmh, duration (s),
+///               start_distance (m, default 0)
+///   [control]   ts (s, 0.005), measurements ("slides" | "production"), estimation ("true-state" |
+///   "observer"),
+///               observer_gain (path, optional: designed at start-up when absent)
+///   [plant]     step (s, 0.001), damper ("ideal" | "er"), [plant.er_damper] c0, k0, fc, c1, k1,
+///   reference_rate [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias,
+///   position_bias, seed
+///   [[road]]    type = "bump" (start, length, height, tracks = "both" | "left" | "right"),
+///               "iso" (class, start, length, seed, spacing, min_frequency, max_frequency, fade_in,
+///               fade_out), "csv" (file, start)
+///   [controllers.<name>]  that law's settings (see each law)
+/// Unknown keys, wrong types and bad values are errors naming the file, the key and the reason.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "semiactive/damper/er_damper.hpp"
+#include "semiactive/io/toml_table.hpp"
+#include "semiactive/model/vehicle_parameters.hpp"
+#include "semiactive/plant/full_car_plant.hpp"
+#include "semiactive/plant/sensors.hpp"
+#include "semiactive/road/road_segment.hpp"
+
+namespace semiactive::sim {
+
+enum class DamperKind { ideal, er };
+enum class Estimation { true_state, observer };
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;  ///< where it was read from (empty if built in code)
+  std::filesystem::path vehicle_file;
+  model::VehicleParameters vehicle;
+  double speed_mps = 20.0;        ///< constant speed [m/s]
+  double duration_s = 5.0;        ///< [s]
+  double start_distance_m = 0.0;  ///< front-axle distance at t = 0 [m]
+  double ts = 0.005;              ///< control period [s]
+  Estimation estimation = Estimation::true_state;
+  std::filesystem::path observer_gain;  ///< empty: design at start-up
+  plant::PlantSettings plant;
+  DamperKind damper = DamperKind::ideal;
+  damper::ErDamperSettings er_damper;
+  plant::SensorSettings sensors;
+  std::vector<road::RoadSegment> road;
+  /// The parsed file, for the controllers' own settings tables.
+  std::shared_ptr<const toml::table> document;
+
+  /// The [controllers.<name>] table if the scenario has one (strict reader), else nullopt.
+  std::optional<io::TomlTable> controller_settings(std::string_view controller) const;
+  /// Number of control steps.
+  long steps() const;
+};
+
+/// Reads and checks a scenario file. Throws with "file: key: reason".
+Scenario load_scenario(const std::filesystem::path& file);
+
+}  // namespace semiactive::sim

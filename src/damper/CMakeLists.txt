@@ -1,0 +1,1 @@
+semiactive_add_component(damper DEPENDS semiactive_model)

@@ -1,0 +1,1 @@
+semiactive_add_component(plant DEPENDS semiactive_model semiactive_damper semiactive_road)

@@ -1,0 +1,2 @@
+semiactive_add_component(sim DEPENDS semiactive_model semiactive_io semiactive_road semiactive_damper semiactive_plant
+                         semiactive_control)

@@ -1,0 +1,142 @@
+#include "semiactive/sim/closed_loop.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/damper/er_damper.hpp"
+#include "semiactive/damper/ideal_damper.hpp"
+#include "semiactive/model/damping_bounds.hpp"
+#include "semiactive/model/discretisation.hpp"
+#include "semiactive/plant/sensors.hpp"
+#include "semiactive/road/wheel_road.hpp"
+
+namespace semiactive::sim {
+
+namespace {
+const std::vector<std::string> kPerCorner = {
+    "z_r",     "z_r_hat", "deflection",  "deflection_rate", "deflection_rate_hat", "dynamic_tyre_load",
+    "command", "damping", "damper_force"};
+}  // namespace
+
+std::vector<std::string> log_columns() {
+  std::vector<std::string> c = {"time"};
+  for (const std::string& s : model::FullCarModel::state_names()) c.push_back(s);
+  for (const std::string& s : model::FullCarModel::state_names()) c.push_back(s + "_hat");
+  c.push_back("heave_acceleration");
+  for (const std::string& base : kPerCorner) {
+    for (auto corner : model::kCornerNames) c.push_back(base + "_" + std::string(corner));
+  }
+  for (const char* s : {"controller_time_us", "fallback", "solver_iterations", "commands_outside",
+                        "dissipated_energy", "road_work", "energy", "estimate_ok"}) {
+    c.push_back(s);
+  }
+  return c;
+}
+
+SimulationLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
+                              const RunOptions& options) {
+  const model::FullCarModel car(scenario.vehicle);
+  const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
+  const model::DampingBounds bounds = model::DampingBounds::of(scenario.vehicle);
+
+  const road::WheelRoad road(road::make_road_profile(scenario.road), scenario.speed_mps,
+                             scenario.vehicle.wheelbase(), scenario.start_distance_m);
+  std::unique_ptr<damper::DamperModel> damper_model;
+  if (scenario.damper == DamperKind::ideal) {
+    damper_model = std::make_unique<damper::IdealDamper>(bounds, scenario.vehicle.damper.time_constant);
+  } else {
+    damper_model =
+        std::make_unique<damper::ErDamper>(bounds, scenario.vehicle.damper.time_constant, scenario.er_damper);
+  }
+  plant::FullCarPlant plant(car, std::move(damper_model), road, scenario.plant);
+  plant::Sensors sensors(scenario.sensors);
+
+  control::ControllerContext context{&car, &discrete};
+  std::optional<io::TomlTable> settings = scenario.controller_settings(controller_name);
+  std::unique_ptr<control::Controller> controller =
+      control::make_controller(controller_name, context, settings ? &*settings : nullptr);
+
+  std::unique_ptr<StateEstimator> estimator;
+  if (options.estimator) {
+    estimator = options.estimator(scenario, car);
+  } else if (scenario.estimation == Estimation::true_state) {
+    estimator = std::make_unique<TrueStateEstimator>();
+  } else {
+    throw std::invalid_argument(scenario.file.string() + ": control.estimation: no observer available");
+  }
+
+  plant.reset(0.0);
+  estimator->reset(plant.state(), plant.road());
+  controller->reset();
+
+  const long steps = scenario.steps();
+  const std::vector<std::string> columns = log_columns();
+  SimulationLog log(columns, static_cast<std::size_t>(steps));
+  std::vector<double> row(columns.size());
+  model::CornerVector applied = plant.damping();
+  long next_report = steps / 10;
+
+  for (long k = 0; k < steps; ++k) {
+    const model::MeasurementVector y = sensors.measure(plant);
+    estimator->update(y, applied, plant);
+    control::ControllerInput input;
+    input.time = plant.time();
+    input.measurement = &y;
+    input.state = &estimator->state();
+    input.road = &estimator->road();
+
+    const auto start = std::chrono::steady_clock::now();
+    const control::DampingCommand command = controller->compute(input);
+    const auto stop = std::chrono::steady_clock::now();
+    const double elapsed_us = std::chrono::duration<double, std::micro>(stop - start).count();
+
+    // Log the state at t_k with the forces in effect before the new command.
+    const model::StateVector& x = plant.state();
+    const model::StateVector xdot = plant.derivative();
+    const model::CornerVector w = plant.road();
+    const model::CornerVector force = plant.damper_force();
+    std::size_t j = 0;
+    row[j++] = plant.time();
+    for (int i = 0; i < model::kStates; ++i) row[j++] = x(i);
+    for (int i = 0; i < model::kStates; ++i) row[j++] = estimator->state()(i);
+    row[j++] = xdot(model::state::velocity + model::state::heave);
+    const model::CornerVector per_corner[] = {w,
+                                              estimator->road(),
+                                              car.deflection(x),
+                                              car.deflection_rate(x),
+                                              car.deflection_rate(estimator->state()),
+                                              [&] {
+                                                model::CornerVector load;
+                                                for (int c = 0; c < 4; ++c)
+                                                  load(c) = car.parameters().axle(c).tyre_stiffness *
+                                                            (w(c) - x(model::state::wheel_fl + c));
+                                                return load;
+                                              }(),
+                                              command.damping,
+                                              plant.damping(),
+                                              force};
+    for (const model::CornerVector& v : per_corner) {
+      for (int c = 0; c < model::kCorners; ++c) row[j++] = v(c);
+    }
+    row[j++] = elapsed_us;
+    row[j++] = command.fallback ? 1.0 : 0.0;
+    row[j++] = command.solver_iterations;
+    const std::size_t outside_column = j++;
+    row[j++] = plant.dissipated_energy();
+    row[j++] = plant.road_work();
+    row[j++] = plant.energy();
+    row[j++] = estimator->last_update_ok() ? 1.0 : 0.0;
+
+    row[outside_column] = plant.advance(scenario.ts, command.damping);
+    applied = plant.damping();
+    log.append(row);
+    if (options.progress && k + 1 >= next_report) {
+      options.progress(static_cast<double>(k + 1) / static_cast<double>(steps));
+      next_report += std::max(1L, steps / 10);
+    }
+  }
+  return log;
+}
+
+}  // namespace semiactive::sim

@@ -1,0 +1,182 @@
+#include "semiactive/sim/scenario.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "semiactive/io/vehicle_file.hpp"
+
+namespace semiactive::sim {
+
+namespace {
+
+road::TrackSelection parse_tracks(io::TomlTable& t) {
+  const std::string tracks = t.string_or("tracks", "both");
+  if (tracks == "both") return road::TrackSelection::both;
+  if (tracks == "left") return road::TrackSelection::left;
+  if (tracks == "right") return road::TrackSelection::right;
+  t.fail("tracks", "must be \"both\", \"left\" or \"right\", got \"" + tracks + "\"");
+}
+
+road::RoadSegment parse_segment(io::TomlTable t, const std::filesystem::path& base) {
+  const std::string type = t.string("type");
+  road::RoadSegment segment;
+  if (type == "bump") {
+    road::BumpSegment b;
+    b.start_m = t.number("start");
+    b.length_m = t.number("length");
+    b.height_m = t.number("height");
+    b.tracks = parse_tracks(t);
+    segment = b;
+  } else if (type == "iso") {
+    road::IsoSegment s;
+    const std::string road_class = t.string("class");
+    try {
+      s.road_class = road::road_class_from_string(road_class);
+    } catch (const std::exception&) {
+      t.fail("class", "must be an ISO 8608 class A to H, got \"" + road_class + "\"");
+    }
+    s.start_m = t.number_or("start", s.start_m);
+    s.length_m = t.number("length");
+    const std::int64_t seed = t.integer_or("seed", 1);
+    if (seed < 0) t.fail("seed", "must be >= 0");
+    s.seed = static_cast<std::uint64_t>(seed);
+    s.spacing_m = t.number_or("spacing", s.spacing_m);
+    s.min_frequency = t.number_or("min_frequency", s.min_frequency);
+    s.max_frequency = t.number_or("max_frequency", s.max_frequency);
+    s.fade_in_m = t.number_or("fade_in", s.fade_in_m);
+    s.fade_out_m = t.number_or("fade_out", s.fade_out_m);
+    segment = s;
+  } else if (type == "csv") {
+    road::CsvSegment c;
+    const std::filesystem::path file = t.string("file");
+    c.path = (file.is_relative() ? base / file : file).string();
+    c.start_m = t.number_or("start", 0.0);
+    segment = c;
+  } else {
+    t.fail("type", "must be \"bump\", \"iso\" or \"csv\", got \"" + type + "\"");
+  }
+  t.finish();
+  try {
+    road::validate(segment);
+  } catch (const std::exception& e) {
+    t.fail("type", e.what());
+  }
+  return segment;
+}
+
+double positive(io::TomlTable& t, std::string_view key, double value) {
+  if (!(value > 0.0)) t.fail(key, "must be > 0, got " + std::to_string(value));
+  return value;
+}
+
+}  // namespace
+
+long Scenario::steps() const {
+  return std::lround(duration_s / ts);
+}
+
+std::optional<io::TomlTable> Scenario::controller_settings(std::string_view controller) const {
+  if (!document) return std::nullopt;
+  const toml::table* controllers = (*document)["controllers"].as_table();
+  if (controllers == nullptr) return std::nullopt;
+  const toml::table* own = (*controllers)[controller].as_table();
+  if (own == nullptr) return std::nullopt;
+  return io::TomlTable(*own, file.string(), "controllers." + std::string(controller));
+}
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  Scenario s;
+  s.file = file;
+  s.document = std::make_shared<const toml::table>(io::parse_toml_file(file));
+  io::TomlTable root(*s.document, file.string(), "");
+  const std::filesystem::path base = file.parent_path();
+
+  io::TomlTable head = root.table("scenario");
+  s.name = head.string("name");
+  s.description = head.string_or("description", "");
+  const std::filesystem::path vehicle = head.string("vehicle");
+  s.vehicle_file = vehicle.is_relative() ? base / vehicle : vehicle;
+  s.speed_mps = positive(head, "speed_kmh", head.number("speed_kmh")) / 3.6;
+  s.duration_s = positive(head, "duration", head.number("duration"));
+  s.start_distance_m = head.number_or("start_distance", 0.0);
+  head.finish();
+  try {
+    s.vehicle = io::load_vehicle(s.vehicle_file);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(file.string() + ": scenario.vehicle: " + e.what());
+  }
+
+  if (auto control = root.optional_table("control")) {
+    s.ts = positive(*control, "ts", control->number_or("ts", s.ts));
+    const std::string set = control->string_or("measurements", "slides");
+    try {
+      s.sensors.set = model::parse_measurement_set(set);
+    } catch (const std::exception& e) {
+      control->fail("measurements", e.what());
+    }
+    const std::string estimation = control->string_or("estimation", "true-state");
+    if (estimation == "true-state") {
+      s.estimation = Estimation::true_state;
+    } else if (estimation == "observer") {
+      s.estimation = Estimation::observer;
+    } else {
+      control->fail("estimation", "must be \"true-state\" or \"observer\", got \"" + estimation + "\"");
+    }
+    if (control->has("observer_gain")) {
+      const std::filesystem::path gain = control->string("observer_gain");
+      s.observer_gain = gain.is_relative() ? base / gain : gain;
+    }
+    control->finish();
+  }
+
+  if (auto plant = root.optional_table("plant")) {
+    s.plant.step = positive(*plant, "step", plant->number_or("step", s.plant.step));
+    const std::string damper = plant->string_or("damper", "ideal");
+    if (damper == "ideal") {
+      s.damper = DamperKind::ideal;
+    } else if (damper == "er") {
+      s.damper = DamperKind::er;
+    } else {
+      plant->fail("damper", "must be \"ideal\" or \"er\", got \"" + damper + "\"");
+    }
+    if (auto er = plant->optional_table("er_damper")) {
+      damper::ErDamperSettings& e = s.er_damper;
+      e.c0 = er->number_or("c0", e.c0);
+      e.k0 = er->number_or("k0", e.k0);
+      e.fc = er->number_or("fc", e.fc);
+      e.c1 = er->number_or("c1", e.c1);
+      e.k1 = er->number_or("k1", e.k1);
+      e.reference_rate = er->number_or("reference_rate", e.reference_rate);
+      er->finish();
+    }
+    plant->finish();
+  }
+  const double ratio = s.ts / s.plant.step;
+  if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1.0) {
+    throw std::invalid_argument(file.string() + ": control.ts: must be a whole multiple of plant.step");
+  }
+
+  if (auto sensors = root.optional_table("sensors")) {
+    plant::SensorSettings& n = s.sensors;
+    n.acceleration_noise = sensors->number_or("acceleration_noise", n.acceleration_noise);
+    n.position_noise = sensors->number_or("position_noise", n.position_noise);
+    n.acceleration_bias = sensors->number_or("acceleration_bias", n.acceleration_bias);
+    n.position_bias = sensors->number_or("position_bias", n.position_bias);
+    const std::int64_t seed = sensors->integer_or("seed", 1);
+    if (seed < 0) sensors->fail("seed", "must be >= 0");
+    n.seed = static_cast<std::uint64_t>(seed);
+    if (n.acceleration_noise < 0.0) sensors->fail("acceleration_noise", "must be >= 0");
+    if (n.position_noise < 0.0) sensors->fail("position_noise", "must be >= 0");
+    sensors->finish();
+  }
+
+  if (root.has("road")) {
+    for (io::TomlTable& segment : root.tables("road")) s.road.push_back(parse_segment(segment, base));
+  }
+  // Controllers' tables are read by the laws themselves (make_controller finishes them).
+  if (root.has("controllers")) root.table("controllers");
+  root.finish();
+  return s;
+}
+
+}  // namespace semiactive::sim

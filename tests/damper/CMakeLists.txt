@@ -1,0 +1,1 @@
+semiactive_add_test(damper_test SOURCES damper_test.cpp LIBS semiactive_damper semiactive_io)
