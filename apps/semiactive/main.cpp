@@ -10,6 +10,9 @@ int main(int argc, char** argv) {
   CLI::App app{"semiactive: real-time LPV MPC of the semi-active dampers of a full car"};
   app.require_subcommand(1);
   semiactive::apps::register_model_command(app);
+  semiactive::apps::register_simulation_commands(app);
+  semiactive::apps::register_observer_command(app);
+  semiactive::apps::register_qp_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
