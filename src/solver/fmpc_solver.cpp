@@ -31,15 +31,21 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-Matrices matrices(std::size_t count, Index rows, Index cols) { return Matrices(count, MatrixXd::Zero(rows, cols)); }
-Vectors vectors(std::size_t count, Index size) { return Vectors(count, VectorXd::Zero(size)); }
+Matrices matrices(std::size_t count, Index rows, Index cols) {
+  return Matrices(count, MatrixXd::Zero(rows, cols));
+}
+Vectors vectors(std::size_t count, Index size) {
+  return Vectors(count, VectorXd::Zero(size));
+}
 
 void symmetrise(MatrixXd& m) {
   for (Index j = 0; j < m.cols(); ++j)
     for (Index i = j + 1; i < m.rows(); ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
 }
 
-bool finite(const MatrixXd& m) { return m.allFinite(); }
+bool finite(const MatrixXd& m) {
+  return m.allFinite();
+}
 bool finite_or_inf_bounds(const VectorXd& v) {
   for (Index i = 0; i < v.size(); ++i)
     if (std::isnan(v[i])) return false;
@@ -54,12 +60,14 @@ void validate_settings(const FmpcSettings& s) {
   require(s.max_newton_steps >= 1, "max_newton_steps must be >= 1");
   require(s.max_iterations >= 1, "max_iterations must be >= 1");
   require(std::isfinite(s.tolerance) && s.tolerance > 0, "tolerance must be finite and > 0");
-  require(std::isfinite(s.realtime_tolerance) && s.realtime_tolerance >= 0, "realtime_tolerance must be >= 0");
+  require(std::isfinite(s.realtime_tolerance) && s.realtime_tolerance >= 0,
+          "realtime_tolerance must be >= 0");
   require(s.line_search_alpha > 0 && s.line_search_alpha < 0.5, "line_search_alpha must be in (0, 0.5)");
   require(s.line_search_beta > 0 && s.line_search_beta < 1, "line_search_beta must be in (0, 1)");
   require(s.max_line_search_steps >= 1, "max_line_search_steps must be >= 1");
   require(s.fraction_to_boundary > 0 && s.fraction_to_boundary < 1, "fraction_to_boundary must be in (0, 1)");
-  require(std::isfinite(s.interior_margin) && s.interior_margin > 0, "interior_margin must be finite and > 0");
+  require(std::isfinite(s.interior_margin) && s.interior_margin > 0,
+          "interior_margin must be finite and > 0");
 }
 
 /// A primal-dual point of the scaled problem and what is evaluated at it.
@@ -197,11 +205,11 @@ struct FmpcSolver::Workspace {
   Index n_bounds = 0;
   // Iterates.
   Iterate cur, trial, best;
-  Vectors sx, su;             // barrier / complementarity Hessian diagonal
-  Vectors dx, du, dxa, dua;   // step, affine step
-  Vectors pin;                // new dynamics multipliers from the LQ solve
-  Vectors gx, gu;             // LQ gradient (accurate mode)
-  VectorXd dl, du2;           // per-stage scratch for bound multiplier steps
+  Vectors sx, su;            // barrier / complementarity Hessian diagonal
+  Vectors dx, du, dxa, dua;  // step, affine step
+  Vectors pin;               // new dynamics multipliers from the LQ solve
+  Vectors gx, gu;            // LQ gradient (accurate mode)
+  VectorXd dl, du2;          // per-stage scratch for bound multiplier steps
   detail::RiccatiRecursion riccati;
   Eigen::LLT<MatrixXd> llt_r;
   Eigen::LDLT<MatrixXd> ldlt_stage, ldlt_terminal;
@@ -234,7 +242,8 @@ bool FmpcSolver::Workspace::check_data(const OcpQp& p, FmpcInfo& info) {
   if (!(p.dims == dims) || !p.has_consistent_sizes())
     return fail(SolverStatus::InvalidDimensions, "problem sizes differ from the solver's dimensions", 0) ||
            (info.stage = -1, false);
-  if (!p.x0.allFinite()) return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
+  if (!p.x0.allFinite())
+    return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
   for (std::size_t k = 0; k <= N; ++k) {
     if (!finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
     if (!p.q[k].allFinite()) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
@@ -354,7 +363,8 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
     for (Index i = 0; i < nx; ++i)
       if (std::isfinite(xmag[i])) big = std::max(big, xmag[i]);
     if (!(big > 0) || big > 1e100) big = 1.0;
-    for (Index i = 0; i < nx; ++i) xmag[i] = std::clamp(std::isfinite(xmag[i]) ? xmag[i] : big, 1e-8 * big, big);
+    for (Index i = 0; i < nx; ++i)
+      xmag[i] = std::clamp(std::isfinite(xmag[i]) ? xmag[i] : big, 1e-8 * big, big);
   }
   // Scaled data (symmetrised Hessian blocks).
   for (std::size_t k = 0; k <= N; ++k) {
@@ -480,7 +490,8 @@ void FmpcSolver::Workspace::evaluate(Iterate& it, double kappa) {
     if (k < N) it.gx[k].noalias() += S[k].transpose() * it.u[k];
   }
   if (kappa > 0) {
-    auto barrier = [kappa](VectorXd& g, VectorXd& h, const VectorXd& z, const VectorXd& lb, const VectorXd& ub) {
+    auto barrier = [kappa](VectorXd& g, VectorXd& h, const VectorXd& z, const VectorXd& lb,
+                           const VectorXd& ub) {
       for (Index i = 0; i < z.size(); ++i) {
         double hi = 0.0;
         if (std::isfinite(lb[i])) {
@@ -569,7 +580,8 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       break;
     }
     ++info.factorizations;
-    if (!riccati.factor(A, B, Q, S, R, sx, su)) {
+    if (!riccati.factor(A, B, Q, S, R, sx, su) && !riccati.factor(A, B, Q, S, R, sx, su, 1e-12) &&
+        !riccati.factor(A, B, Q, S, R, sx, su, 1e-8)) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
@@ -604,7 +616,8 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   if (info.status == SolverStatus::Solved) copy_point(cur, best);
   info.iterations = it;
   // Barrier estimates of the bound multipliers: lam = kappa / slack.
-  auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb, const VectorXd& ub) {
+  auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb,
+                             const VectorXd& ub) {
     for (Index i = 0; i < z.size(); ++i) {
       ll[i] = std::isfinite(lb[i]) ? kappa / (z[i] - lb[i]) : 0.0;
       lu[i] = std::isfinite(ub[i]) ? kappa / (ub[i] - z[i]) : 0.0;
@@ -638,8 +651,8 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     }
     if (it == settings.max_iterations) break;
     // Complementarity Hessian: lam / slack.
-    auto sigma = [](VectorXd& h, const VectorXd& z, const VectorXd& lb, const VectorXd& ub, const VectorXd& ll,
-                    const VectorXd& lu) {
+    auto sigma = [](VectorXd& h, const VectorXd& z, const VectorXd& lb, const VectorXd& ub,
+                    const VectorXd& ll, const VectorXd& lu) {
       for (Index i = 0; i < z.size(); ++i) {
         double hi = 0.0;
         if (std::isfinite(lb[i])) hi += ll[i] / (z[i] - lb[i]);
@@ -650,7 +663,8 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     for (std::size_t k = 0; k < N; ++k) sigma(su[k], cur.u[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k) sigma(sx[k], cur.x[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     ++info.factorizations;
-    if (!riccati.factor(A, B, Q, S, R, sx, su)) {
+    if (!riccati.factor(A, B, Q, S, R, sx, su) && !riccati.factor(A, B, Q, S, R, sx, su, 1e-12) &&
+        !riccati.factor(A, B, Q, S, R, sx, su, 1e-8)) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
@@ -673,7 +687,8 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
         }
       }
     };
-    for (std::size_t k = 0; k < N; ++k) affine_steps(cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+    for (std::size_t k = 0; k < N; ++k)
+      affine_steps(cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k)
       affine_steps(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     double mu_aff = 0.0;
@@ -703,7 +718,8 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     }
     // Corrector: complementarity targets c = target - ds_aff dlam_aff; LQ gradient g - c_l/s_l + c_u/s_u.
     auto corrector_gradient = [&](VectorXd& g, const VectorXd& g0, const VectorXd& z, const VectorXd& dz,
-                                  const VectorXd& lb, const VectorXd& ub, const VectorXd& ll, const VectorXd& lu) {
+                                  const VectorXd& lb, const VectorXd& ub, const VectorXd& ll,
+                                  const VectorXd& lu) {
       g = g0;
       for (Index i = 0; i < z.size(); ++i) {
         if (std::isfinite(lb[i])) {
@@ -752,13 +768,15 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     };
     double amax = 1e30;  // the step may be a full Newton step when the bounds allow it
     for (std::size_t k = 0; k < N; ++k) {
-      dual_direction(trial.llu[k], trial.luu[k], cur.u[k], du[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+      dual_direction(trial.llu[k], trial.luu[k], cur.u[k], du[k], dua[k], lbu[k], ubu[k], cur.llu[k],
+                     cur.luu[k]);
       amax = max_step(cur.u[k], du[k], lbu[k], ubu[k], amax);
       amax = max_dual_step(cur.llu[k], trial.llu[k], amax);
       amax = max_dual_step(cur.luu[k], trial.luu[k], amax);
     }
     for (std::size_t k = 1; k <= N; ++k) {
-      dual_direction(trial.llx[k], trial.lux[k], cur.x[k], dx[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+      dual_direction(trial.llx[k], trial.lux[k], cur.x[k], dx[k], dxa[k], lbx[k], ubx[k], cur.llx[k],
+                     cur.lux[k]);
       amax = max_step(cur.x[k], dx[k], lbx[k], ubx[k], amax);
       amax = max_dual_step(cur.llx[k], trial.llx[k], amax);
       amax = max_dual_step(cur.lux[k], trial.lux[k], amax);
@@ -823,9 +841,15 @@ FmpcSolver::~FmpcSolver() = default;
 FmpcSolver::FmpcSolver(FmpcSolver&&) noexcept = default;
 FmpcSolver& FmpcSolver::operator=(FmpcSolver&&) noexcept = default;
 
-const OcpQpSolution& FmpcSolver::solution() const noexcept { return w_->solution; }
-const QpDimensions& FmpcSolver::dimensions() const noexcept { return w_->dims; }
-const FmpcSettings& FmpcSolver::settings() const noexcept { return w_->settings; }
+const OcpQpSolution& FmpcSolver::solution() const noexcept {
+  return w_->solution;
+}
+const QpDimensions& FmpcSolver::dimensions() const noexcept {
+  return w_->dims;
+}
+const FmpcSettings& FmpcSolver::settings() const noexcept {
+  return w_->settings;
+}
 void FmpcSolver::set_settings(const FmpcSettings& settings) {
   validate_settings(settings);
   w_->settings = settings;
@@ -853,7 +877,9 @@ FmpcInfo validate(const OcpQp& problem, bool check_convexity) {
   return solver.check(problem);
 }
 
-FmpcInfo FmpcSolver::solve(const OcpQp& problem) noexcept { return solve_impl(problem, nullptr); }
+FmpcInfo FmpcSolver::solve(const OcpQp& problem) noexcept {
+  return solve_impl(problem, nullptr);
+}
 
 FmpcInfo FmpcSolver::solve(const OcpQp& problem, const OcpQpSolution& warm_start) noexcept {
   return solve_impl(problem, &warm_start);
@@ -865,7 +891,8 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
   Workspace& w = *w_;
   FmpcInfo info;
   auto finish = [&start](FmpcInfo& i) {
-    i.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    i.solve_time_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     return i;
   };
   if (!w.check_data(problem, info)) return finish(info);

@@ -57,8 +57,8 @@ double objective(const OcpQp& p, const OcpQpSolution& s) noexcept {
   for (std::size_t k = 0; k < N; ++k) {
     const auto& x = s.x[k];
     const auto& u = s.u[k];
-    f += 0.5 * bilinear(x, p.Q[k], x) + bilinear(u, p.S[k], x) + 0.5 * bilinear(u, p.R[k], u) + p.q[k].dot(x) +
-         p.r[k].dot(u);
+    f += 0.5 * bilinear(x, p.Q[k], x) + bilinear(u, p.S[k], x) + 0.5 * bilinear(u, p.R[k], u) +
+         p.q[k].dot(x) + p.r[k].dot(u);
   }
   f += 0.5 * bilinear(s.x[N], p.Q[N], s.x[N]) + p.q[N].dot(s.x[N]);
   return f;
@@ -116,19 +116,26 @@ void OcpQpSolution::shift() noexcept {
 bool OcpQpSolution::has_sizes(const QpDimensions& d) const noexcept {
   const auto n = static_cast<std::size_t>(d.N);
   return all_sized(x, n + 1, d.nx, 1) && all_sized(u, n, d.nu, 1) && all_sized(pi, n, d.nx, 1) &&
-         all_sized(lam_lbu, n, d.nu, 1) && all_sized(lam_ubu, n, d.nu, 1) && all_sized(lam_lbx, n + 1, d.nx, 1) &&
-         all_sized(lam_ubx, n + 1, d.nx, 1);
+         all_sized(lam_lbu, n, d.nu, 1) && all_sized(lam_ubu, n, d.nu, 1) &&
+         all_sized(lam_lbx, n + 1, d.nx, 1) && all_sized(lam_ubx, n + 1, d.nx, 1);
 }
 
 std::string_view to_string(SolverStatus status) noexcept {
   switch (status) {
-    case SolverStatus::Solved: return "solved";
-    case SolverStatus::IterationLimit: return "iteration_limit";
-    case SolverStatus::NumericalFailure: return "numerical_failure";
-    case SolverStatus::InvalidDimensions: return "invalid_dimensions";
-    case SolverStatus::InvalidData: return "invalid_data";
-    case SolverStatus::NonConvex: return "non_convex";
-    case SolverStatus::EmptyBoundInterval: return "empty_bound_interval";
+    case SolverStatus::Solved:
+      return "solved";
+    case SolverStatus::IterationLimit:
+      return "iteration_limit";
+    case SolverStatus::NumericalFailure:
+      return "numerical_failure";
+    case SolverStatus::InvalidDimensions:
+      return "invalid_dimensions";
+    case SolverStatus::InvalidData:
+      return "invalid_data";
+    case SolverStatus::NonConvex:
+      return "non_convex";
+    case SolverStatus::EmptyBoundInterval:
+      return "empty_bound_interval";
   }
   return "unknown";
 }

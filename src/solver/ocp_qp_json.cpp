@@ -9,9 +9,13 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) { throw OcpQpFormatError(where + ": " + what); }
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw OcpQpFormatError(where + ": " + what);
+}
 
-std::string type_name(const json& j) { return j.type_name(); }
+std::string type_name(const json& j) {
+  return j.type_name();
+}
 
 double number(const json& j, const std::string& where) {
   if (!j.is_number()) fail(where, "expected a number, found " + type_name(j));
@@ -36,9 +40,11 @@ void read_vector(const json& obj, const char* key, Eigen::Index n, const char* s
   const json& j = obj.at(key);
   const std::string field = where + "." + key;
   if (j.is_null() && !std::isnan(null_value)) return;  // a null list: unbounded
-  if (!j.is_array()) fail(field, "expected a list of " + std::to_string(n) + " numbers, found " + type_name(j));
+  if (!j.is_array())
+    fail(field, "expected a list of " + std::to_string(n) + " numbers, found " + type_name(j));
   if (static_cast<Eigen::Index>(j.size()) != n)
-    fail(field, "has " + std::to_string(j.size()) + " entries, expected " + size_name + " = " + std::to_string(n));
+    fail(field,
+         "has " + std::to_string(j.size()) + " entries, expected " + size_name + " = " + std::to_string(n));
   for (Eigen::Index i = 0; i < n; ++i) {
     const json& e = j[static_cast<std::size_t>(i)];
     const std::string ew = field + "[" + std::to_string(i) + "]";
@@ -60,8 +66,8 @@ void read_vector(const json& obj, const char* key, Eigen::Index n, const char* s
   }
 }
 
-void read_matrix(const json& obj, const char* key, Eigen::Index rows, Eigen::Index cols, const char* rows_name,
-                 const char* cols_name, Eigen::MatrixXd& m, const std::string& where) {
+void read_matrix(const json& obj, const char* key, Eigen::Index rows, Eigen::Index cols,
+                 const char* rows_name, const char* cols_name, Eigen::MatrixXd& m, const std::string& where) {
   if (!obj.contains(key)) return;
   const json& j = obj.at(key);
   const std::string field = where + "." + key;
@@ -69,13 +75,15 @@ void read_matrix(const json& obj, const char* key, Eigen::Index rows, Eigen::Ind
     fail(field, "expected a list of " + std::to_string(rows) + " rows (" + rows_name + " x " + cols_name +
                     "), found " + type_name(j));
   if (static_cast<Eigen::Index>(j.size()) != rows)
-    fail(field, "has " + std::to_string(j.size()) + " rows, expected " + rows_name + " = " + std::to_string(rows));
+    fail(field,
+         "has " + std::to_string(j.size()) + " rows, expected " + rows_name + " = " + std::to_string(rows));
   for (Eigen::Index i = 0; i < rows; ++i) {
     const json& row = j[static_cast<std::size_t>(i)];
     const std::string rw = field + " row " + std::to_string(i);
     if (!row.is_array()) fail(rw, "expected a list of numbers, found " + type_name(row));
     if (static_cast<Eigen::Index>(row.size()) != cols)
-      fail(rw, "has " + std::to_string(row.size()) + " entries, expected " + cols_name + " = " + std::to_string(cols));
+      fail(rw, "has " + std::to_string(row.size()) + " entries, expected " + cols_name + " = " +
+                   std::to_string(cols));
     for (Eigen::Index c = 0; c < cols; ++c)
       m(i, c) = number(row[static_cast<std::size_t>(c)], rw + "[" + std::to_string(c) + "]");
   }
@@ -124,15 +132,18 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
   if (!doc.at("format").is_string() || doc.at("format").get<std::string>() != kOcpQpFormat)
     fail(source + ": format", "expected \"ocp-qp/1\", found " + doc.at("format").dump());
   check_keys(doc, {"format", "N", "nx", "nu", "x0", "stages", "terminal", "comment", "name"}, source);
-  const QpDimensions dims{dimension(doc, "N", source), dimension(doc, "nx", source), dimension(doc, "nu", source)};
+  const QpDimensions dims{dimension(doc, "N", source), dimension(doc, "nx", source),
+                          dimension(doc, "nu", source)};
   OcpQp qp(dims);
   if (!doc.contains("x0")) fail(source, "missing field \"x0\"");
   read_vector(doc, "x0", dims.nx, "nx", qp.x0, source, std::nan(""));
   if (!doc.contains("stages")) fail(source, "missing field \"stages\"");
   const json& stages = doc.at("stages");
-  if (!stages.is_array()) fail(source + ": stages", "expected a list of N objects, found " + type_name(stages));
+  if (!stages.is_array())
+    fail(source + ": stages", "expected a list of N objects, found " + type_name(stages));
   if (static_cast<Eigen::Index>(stages.size()) != dims.N)
-    fail(source + ": stages", "has " + std::to_string(stages.size()) + " entries, expected N = " + std::to_string(dims.N));
+    fail(source + ": stages",
+         "has " + std::to_string(stages.size()) + " entries, expected N = " + std::to_string(dims.N));
   const double nan = std::nan("");
   for (std::size_t k = 0; k < stages.size(); ++k) {
     const std::string where = source + ": stages[" + std::to_string(k) + "]";
@@ -159,15 +170,15 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
     }
     for (Eigen::Index i = 0; i < dims.nu; ++i)
       if (!(qp.lbu[k][i] < qp.ubu[k][i]))
-        fail(where + ".lbu/ubu[" + std::to_string(i) + "]", "empty or degenerate interval: lbu = " +
-                                                                 std::to_string(qp.lbu[k][i]) + " >= ubu = " +
-                                                                 std::to_string(qp.ubu[k][i]));
+        fail(where + ".lbu/ubu[" + std::to_string(i) + "]",
+             "empty or degenerate interval: lbu = " + std::to_string(qp.lbu[k][i]) +
+                 " >= ubu = " + std::to_string(qp.ubu[k][i]));
     if (k > 0)
       for (Eigen::Index i = 0; i < dims.nx; ++i)
         if (!(qp.lbx[k][i] < qp.ubx[k][i]))
-          fail(where + ".lbx/ubx[" + std::to_string(i) + "]", "empty or degenerate interval: lbx = " +
-                                                                   std::to_string(qp.lbx[k][i]) + " >= ubx = " +
-                                                                   std::to_string(qp.ubx[k][i]));
+          fail(where + ".lbx/ubx[" + std::to_string(i) + "]",
+               "empty or degenerate interval: lbx = " + std::to_string(qp.lbx[k][i]) +
+                   " >= ubx = " + std::to_string(qp.ubx[k][i]));
   }
   if (doc.contains("terminal")) {
     const std::string where = source + ": terminal";

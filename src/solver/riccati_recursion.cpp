@@ -24,7 +24,8 @@ RiccatiRecursion::RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index
 }
 
 bool RiccatiRecursion::factor(const Matrices& A, const Matrices& B, const Matrices& Q, const Matrices& S,
-                              const Matrices& R, const Vectors& sx, const Vectors& su) {
+                              const Matrices& R, const Vectors& sx, const Vectors& su,
+                              double regularisation) {
   const auto N = static_cast<std::size_t>(N_);
   P_[N] = Q[N];
   P_[N].diagonal() += sx[N];
@@ -34,6 +35,8 @@ bool RiccatiRecursion::factor(const Matrices& A, const Matrices& B, const Matric
     Ruu_ = R[k];
     Ruu_.diagonal() += su[k];
     Ruu_.noalias() += B[k].transpose() * PB_;
+    if (regularisation > 0)
+      Ruu_.diagonal().array() += regularisation * (1.0 + Ruu_.diagonal().cwiseAbs().maxCoeff());
     llt_[k].compute(Ruu_);
     if (llt_[k].info() != Eigen::Success) return false;
     if (k == 0) break;  // x_0 is fixed: neither K_0 nor P_0 is needed

@@ -23,8 +23,9 @@ class RiccatiRecursion {
 
   /// Factorise for the Hessian blocks (sx indexed 0..N, entry 0 unused; su 0..N-1).
   /// Returns false if some reduced input Hessian is not positive definite.
+  /// regularisation is added to the diagonal of every reduced input Hessian (0: exact Newton step).
   bool factor(const Matrices& A, const Matrices& B, const Matrices& Q, const Matrices& S, const Matrices& R,
-              const Vectors& sx, const Vectors& su);
+              const Vectors& sx, const Vectors& su, double regularisation = 0.0);
 
   /// Solve for the gradients gx (0..N, entry 0 unused), gu, defects e; writes dx (0..N, dx_0 = 0), du, pi.
   void solve(const Matrices& A, const Matrices& B, const Vectors& gx, const Vectors& gu, const Vectors& e,
@@ -32,11 +33,11 @@ class RiccatiRecursion {
 
  private:
   Eigen::Index N_, nx_, nu_;
-  Matrices P_;   // N+1 of nx x nx (P_0 unused)
-  Matrices K_;   // N of nu x nx (K_0 unused: dx_0 = 0)
+  Matrices P_;                                    // N+1 of nx x nx (P_0 unused)
+  Matrices K_;                                    // N of nu x nx (K_0 unused: dx_0 = 0)
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // N, of R + su + B'PB (nu x nu)
-  Vectors p_;    // N+1 of nx
-  Vectors kff_;  // N of nu
+  Vectors p_;                                     // N+1 of nx
+  Vectors kff_;                                   // N of nu
   Eigen::MatrixXd PA_, PB_, Y_, Ruu_;
   Eigen::VectorXd w_, ru_;
 };

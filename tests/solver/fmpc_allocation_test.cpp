@@ -18,13 +18,13 @@ TEST(FmpcSolver, SolveDoesNotAllocate) {
       settings.mode = mode;
       FmpcSolver solver(d, settings);
       OcpQpSolution warm(d);
-      solver.solve(qp);       // first solve outside the counter: nothing is lazily allocated anyway
+      solver.solve(qp);          // first solve outside the counter: nothing is lazily allocated anyway
       warm = solver.solution();  // sized copy made at set-up
       semiactive::testing::AllocationCounter counter;
       for (int step = 0; step < 5; ++step) {
-        qp.x0 = warm.x[1];           // in-place data update as in closed loop
+        qp.x0 = warm.x[1];  // in-place data update as in closed loop
         qp.B[0].col(1) *= 1.01;
-        warm = solver.solution();    // same sizes: no allocation
+        warm = solver.solution();  // same sizes: no allocation
         warm.shift();
         const FmpcInfo info = solver.solve(qp, warm);
         EXPECT_TRUE(has_solution(info.status));

@@ -16,13 +16,16 @@ using testing::kkt_residuals;
 using testing::random_ocp_qp;
 using testing::solve_with_ipopt;
 
-double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
+double relative(double a, double b) {
+  return std::abs(a - b) / std::max(1.0, std::abs(b));
+}
 
 double max_relative_difference(const OcpQpSolution& a, const OcpQpSolution& b) {
   double scale = 1.0, diff = 0.0;
   for (std::size_t k = 0; k < a.u.size(); ++k) {
     scale = std::max({scale, b.u[k].lpNorm<Eigen::Infinity>(), b.x[k + 1].lpNorm<Eigen::Infinity>()});
-    diff = std::max({diff, (a.u[k] - b.u[k]).lpNorm<Eigen::Infinity>(), (a.x[k + 1] - b.x[k + 1]).lpNorm<Eigen::Infinity>()});
+    diff = std::max({diff, (a.u[k] - b.u[k]).lpNorm<Eigen::Infinity>(),
+                     (a.x[k + 1] - b.x[k + 1]).lpNorm<Eigen::Infinity>()});
   }
   return diff / scale;
 }
@@ -32,10 +35,10 @@ struct Case {
   bool ubounds, xbounds;
 };
 
-const Case kCases[] = {{1, 1, 1, true, true},   {1, 3, 2, true, false}, {2, 4, 1, false, true},
-                       {5, 6, 2, true, true},   {10, 14, 4, true, false}, {10, 18, 4, true, true},
-                       {20, 8, 3, true, true},  {30, 20, 6, true, true},  {50, 5, 2, true, true},
-                       {50, 12, 6, false, false}, {7, 2, 6, true, true},  {15, 10, 1, true, true}};
+const Case kCases[] = {{1, 1, 1, true, true},     {1, 3, 2, true, false},   {2, 4, 1, false, true},
+                       {5, 6, 2, true, true},     {10, 14, 4, true, false}, {10, 18, 4, true, true},
+                       {20, 8, 3, true, true},    {30, 20, 6, true, true},  {50, 5, 2, true, true},
+                       {50, 12, 6, false, false}, {7, 2, 6, true, true},    {15, 10, 1, true, true}};
 
 TEST(FmpcSolver, AccurateModeMatchesIpoptOnRandomProblems) {
   unsigned seed = 1;
@@ -49,9 +52,11 @@ TEST(FmpcSolver, AccurateModeMatchesIpoptOnRandomProblems) {
     ASSERT_TRUE(ref.success) << "IPOPT failed, N=" << c.N << " nx=" << c.nx;
     FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
     const FmpcInfo info = solver.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx << " nu=" << c.nu;
+    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx << " nu=" << c.nu << " "
+                                                 << to_string(info.status) << " " << info.detail;
     EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
-    EXPECT_LT(max_relative_difference(solver.solution(), ref.solution), 1e-6) << "N=" << c.N << " nx=" << c.nx;
+    EXPECT_LT(max_relative_difference(solver.solution(), ref.solution), 1e-6)
+        << "N=" << c.N << " nx=" << c.nx;
     EXPECT_LT(info.iterations, 40);
   }
 }
@@ -70,7 +75,7 @@ TEST(FmpcSolver, AccurateModeSatisfiesKktConditions) {
     const auto kkt = kkt_residuals(qp, solver.solution());
     EXPECT_LT(kkt.stationarity, 1e-7);
     EXPECT_LT(kkt.primal, 1e-7);
-    EXPECT_LT(kkt.complementarity, 1e-7);
+    EXPECT_LT(kkt.complementarity / (1.0 + std::abs(info.objective)), 1e-8);
     EXPECT_LT(kkt.dual_sign, 1e-12);
     EXPECT_EQ(info.max_bound_violation, 0.0);
   }
@@ -82,7 +87,7 @@ TEST(FmpcSolver, BadlyScaledProblemMatchesIpopt) {
     const OcpQp qp = testing::suspension_like_qp(d, 7);
     const auto ref = solve_with_ipopt(qp);
     ASSERT_TRUE(ref.success);
-    FmpcSolver solver(d, FmpcSettings::accurate());
+    FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
     const FmpcInfo info = solver.solve(qp);
     ASSERT_EQ(info.status, SolverStatus::Solved);
     EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;

@@ -20,7 +20,8 @@ class OcpNlp : public Ipopt::TNLP {
     n = static_cast<Index>((N() + 1) * nx() + N() * nu());
     m = static_cast<Index>(N() * nx());
     nnz_jac = static_cast<Index>(N() * nx() * (nx() + nu() + 1));
-    nnz_h = static_cast<Index>((N() + 1) * nx() * (nx() + 1) / 2 + N() * (nu() * (nu() + 1) / 2 + nu() * nx()));
+    nnz_h =
+        static_cast<Index>((N() + 1) * nx() * (nx() + 1) / 2 + N() * (nu() * (nu() + 1) / 2 + nu() * nx()));
     style = C_STYLE;
     return true;
   }
@@ -96,45 +97,57 @@ class OcpNlp : public Ipopt::TNLP {
       for (long i = 0; i < nx(); ++i) {
         const auto r = static_cast<Index>(k * nx() + i);
         for (long j = 0; j < nx(); ++j, ++e) {
-          if (val) val[e] = qp_.A[k](i, j);
-          else row[e] = r, col[e] = X(k, j);
+          if (val)
+            val[e] = qp_.A[k](i, j);
+          else
+            row[e] = r, col[e] = X(k, j);
         }
         for (long j = 0; j < nu(); ++j, ++e) {
-          if (val) val[e] = qp_.B[k](i, j);
-          else row[e] = r, col[e] = U(k, j);
+          if (val)
+            val[e] = qp_.B[k](i, j);
+          else
+            row[e] = r, col[e] = U(k, j);
         }
-        if (val) val[e] = -1.0;
-        else row[e] = r, col[e] = X(k + 1, i);
+        if (val)
+          val[e] = -1.0;
+        else
+          row[e] = r, col[e] = X(k + 1, i);
         ++e;
       }
     return true;
   }
-  bool eval_h(Index, const Number*, bool, Number sigma, Index, const Number*, bool, Index, Index* row, Index* col,
-              Number* val) override {
+  bool eval_h(Index, const Number*, bool, Number sigma, Index, const Number*, bool, Index, Index* row,
+              Index* col, Number* val) override {
     Index e = 0;
     for (long k = 0; k <= N(); ++k) {
       for (long i = 0; i < nx(); ++i)
         for (long j = 0; j <= i; ++j, ++e) {
-          if (val) val[e] = sigma * 0.5 * (qp_.Q[k](i, j) + qp_.Q[k](j, i));
-          else row[e] = X(k, i), col[e] = X(k, j);
+          if (val)
+            val[e] = sigma * 0.5 * (qp_.Q[k](i, j) + qp_.Q[k](j, i));
+          else
+            row[e] = X(k, i), col[e] = X(k, j);
         }
       if (k == N()) break;
       for (long i = 0; i < nu(); ++i) {
         for (long j = 0; j <= i; ++j, ++e) {
-          if (val) val[e] = sigma * 0.5 * (qp_.R[k](i, j) + qp_.R[k](j, i));
-          else row[e] = U(k, i), col[e] = U(k, j);
+          if (val)
+            val[e] = sigma * 0.5 * (qp_.R[k](i, j) + qp_.R[k](j, i));
+          else
+            row[e] = U(k, i), col[e] = U(k, j);
         }
         for (long j = 0; j < nx(); ++j, ++e) {
-          if (val) val[e] = sigma * qp_.S[k](i, j);
-          else row[e] = U(k, i), col[e] = X(k, j);
+          if (val)
+            val[e] = sigma * qp_.S[k](i, j);
+          else
+            row[e] = U(k, i), col[e] = X(k, j);
         }
       }
     }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index, const Number* z, const Number* zl, const Number* zu,
-                         Index, const Number*, const Number* lambda, Number f, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn status, Index, const Number* z, const Number* zl,
+                         const Number* zu, Index, const Number*, const Number* lambda, Number f,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     res_.success = status == Ipopt::SUCCESS;
     res_.objective = f;
     auto& s = res_.solution;

@@ -22,10 +22,14 @@ inline KktResiduals kkt_residuals(const OcpQp& p, const OcpQpSolution& s) {
   auto comp = [&res](const Eigen::VectorXd& z, const Eigen::VectorXd& lb, const Eigen::VectorXd& ub,
                      const Eigen::VectorXd& ll, const Eigen::VectorXd& lu) {
     for (Eigen::Index i = 0; i < z.size(); ++i) {
-      if (std::isfinite(lb[i])) res.complementarity = std::max(res.complementarity, std::abs(ll[i] * (z[i] - lb[i])));
-      else res.dual_sign = std::max(res.dual_sign, std::abs(ll[i]));
-      if (std::isfinite(ub[i])) res.complementarity = std::max(res.complementarity, std::abs(lu[i] * (ub[i] - z[i])));
-      else res.dual_sign = std::max(res.dual_sign, std::abs(lu[i]));
+      if (std::isfinite(lb[i]))
+        res.complementarity = std::max(res.complementarity, std::abs(ll[i] * (z[i] - lb[i])));
+      else
+        res.dual_sign = std::max(res.dual_sign, std::abs(ll[i]));
+      if (std::isfinite(ub[i]))
+        res.complementarity = std::max(res.complementarity, std::abs(lu[i] * (ub[i] - z[i])));
+      else
+        res.dual_sign = std::max(res.dual_sign, std::abs(lu[i]));
       res.dual_sign = std::max({res.dual_sign, -ll[i], -lu[i]});
     }
   };

@@ -68,7 +68,8 @@ TEST(OcpQpJson, RoundTripPreservesProblem) {
 TEST(OcpQpJson, ErrorsNameFieldStageAndFault) {
   json d = minimal();
   d["stages"][1]["B"] = json::parse("[[0, 1], [0.1, 2]]");
-  EXPECT_NE(error_of(d).find("stages[1].B row 0 has 2 entries, expected nu = 1"), std::string::npos) << error_of(d);
+  EXPECT_NE(error_of(d).find("stages[1].B row 0: has 2 entries, expected nu = 1"), std::string::npos)
+      << error_of(d);
   d = minimal();
   d["format"] = "ocp-qp/2";
   EXPECT_NE(error_of(d).find("format"), std::string::npos);

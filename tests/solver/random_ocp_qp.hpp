@@ -97,7 +97,7 @@ inline OcpQp suspension_like_qp(const QpDimensions& d, unsigned seed) {
   }
   const Eigen::MatrixXd C = random_matrix(g, d.nx, d.nx);
   Eigen::MatrixXd Q = 1e4 * (C.transpose() * C) / static_cast<double>(d.nx);  // states 1e-2 -> cost order 1
-  const Eigen::MatrixXd R = 1e-6 * Eigen::MatrixXd::Identity(d.nu, d.nu);   // forces 1e3 -> cost order 1
+  const Eigen::MatrixXd R = 1e-6 * Eigen::MatrixXd::Identity(d.nu, d.nu);     // forces 1e3 -> cost order 1
   for (Eigen::Index k = 0; k < d.N; ++k) {
     qp.A[k] = A;
     qp.B[k] = Bd;
@@ -105,7 +105,8 @@ inline OcpQp suspension_like_qp(const QpDimensions& d, unsigned seed) {
     qp.R[k] = R;
     qp.lbu[k].setConstant(-1500.0);
     qp.ubu[k].setConstant(1500.0);
-    for (Eigen::Index j = 0; j < d.nu; j += 2) qp.lbu[k][j] = 200.0;  // some semi-active-like one-sided ranges
+    for (Eigen::Index j = 0; j < d.nu; j += 2)
+      qp.lbu[k][j] = 200.0;  // some semi-active-like one-sided ranges
   }
   qp.Q[d.N] = 10.0 * Q;
   qp.x0 = 0.02 * random_matrix(g, d.nx, 1);

@@ -17,23 +17,23 @@ struct FmpcSettings {
   FmpcMode mode = FmpcMode::RealTime;
 
   // Real-time mode (primal barrier, infeasible-start Newton).
-  double kappa = 1e-2;                 ///< barrier weight (scaled objective units); > 0
-  int max_newton_steps = 5;            ///< K: Newton steps per solve; >= 1
-  double realtime_tolerance = 1e-8;    ///< stop early when ||barrier KKT residual||_2 (scaled) < this
-  double line_search_alpha = 0.01;     ///< sufficient-decrease fraction of the residual norm
-  double line_search_beta = 0.5;       ///< backtracking factor
-  int max_line_search_steps = 30;      ///< backtracking steps per Newton step
+  double kappa = 1e-2;               ///< barrier weight (scaled objective units); > 0
+  int max_newton_steps = 5;          ///< K: Newton steps per solve; >= 1
+  double realtime_tolerance = 1e-8;  ///< stop early when ||barrier KKT residual||_2 (scaled) < this
+  double line_search_alpha = 0.01;   ///< sufficient-decrease fraction of the residual norm
+  double line_search_beta = 0.5;     ///< backtracking factor
+  int max_line_search_steps = 30;    ///< backtracking steps per Newton step
 
   // Accurate mode (primal-dual interior point).
-  double tolerance = 1e-8;             ///< on scaled stationarity, dynamics residual and mean complementarity
-  int max_iterations = 100;            ///< interior-point iterations; >= 1
+  double tolerance = 1e-8;   ///< on scaled stationarity, dynamics residual and mean complementarity
+  int max_iterations = 100;  ///< interior-point iterations; >= 1
   double fraction_to_boundary = 0.995;  ///< step kept this fraction inside the bounds
 
   // Both modes.
-  double interior_margin = 1e-3;       ///< a (warm) start is pushed this far (scaled) inside the bounds
-  bool check_convexity = true;         ///< verify each stage Hessian is PSD (LDLT) before solving;
-                                       ///< R_k > 0 is always checked
-  bool scale = true;                   ///< scale inputs, states and objective internally
+  double interior_margin = 1e-3;  ///< a (warm) start is pushed this far (scaled) inside the bounds
+  bool check_convexity = true;    ///< verify each stage Hessian is PSD (LDLT) before solving;
+                                  ///< R_k > 0 is always checked
+  bool scale = true;              ///< scale inputs, states and objective internally
 
   /// Presets (HPIPM style).
   static FmpcSettings real_time(double kappa = 1e-2, int newton_steps = 5) noexcept {

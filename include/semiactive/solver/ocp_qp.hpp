@@ -32,17 +32,17 @@ struct OcpQp {
   explicit OcpQp(const QpDimensions& dims);
 
   QpDimensions dims;
-  Eigen::VectorXd x0;                      ///< nx, initial state (fixed)
-  std::vector<Eigen::MatrixXd> A;          ///< N of nx x nx
-  std::vector<Eigen::MatrixXd> B;          ///< N of nx x nu
-  std::vector<Eigen::VectorXd> b;          ///< N of nx
-  std::vector<Eigen::MatrixXd> Q;          ///< N+1 of nx x nx (Q[N] terminal), symmetric PSD
-  std::vector<Eigen::MatrixXd> S;          ///< N of nu x nx (cross term u'Sx)
-  std::vector<Eigen::MatrixXd> R;          ///< N of nu x nu, symmetric positive definite
-  std::vector<Eigen::VectorXd> q;          ///< N+1 of nx (q[N] terminal)
-  std::vector<Eigen::VectorXd> r;          ///< N of nu
-  std::vector<Eigen::VectorXd> lbu, ubu;   ///< N of nu, -inf / +inf when unbounded
-  std::vector<Eigen::VectorXd> lbx, ubx;   ///< N+1 of nx; entry 0 (bounds on x_0) is ignored
+  Eigen::VectorXd x0;                     ///< nx, initial state (fixed)
+  std::vector<Eigen::MatrixXd> A;         ///< N of nx x nx
+  std::vector<Eigen::MatrixXd> B;         ///< N of nx x nu
+  std::vector<Eigen::VectorXd> b;         ///< N of nx
+  std::vector<Eigen::MatrixXd> Q;         ///< N+1 of nx x nx (Q[N] terminal), symmetric PSD
+  std::vector<Eigen::MatrixXd> S;         ///< N of nu x nx (cross term u'Sx)
+  std::vector<Eigen::MatrixXd> R;         ///< N of nu x nu, symmetric positive definite
+  std::vector<Eigen::VectorXd> q;         ///< N+1 of nx (q[N] terminal)
+  std::vector<Eigen::VectorXd> r;         ///< N of nu
+  std::vector<Eigen::VectorXd> lbu, ubu;  ///< N of nu, -inf / +inf when unbounded
+  std::vector<Eigen::VectorXd> lbx, ubx;  ///< N+1 of nx; entry 0 (bounds on x_0) is ignored
 
   /// True when every member has the sizes implied by dims.
   bool has_consistent_sizes() const noexcept;

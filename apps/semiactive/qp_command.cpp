@@ -1,0 +1,84 @@
+/// `semiactive qp solve FILE.json [--mode realtime|accurate] [--kappa K] [--iterations N] [--repeat R]`:
+/// solves an ocp-qp/1 problem with the FMPC solver and prints one JSON object (status, iterations,
+/// objective, u, x, max_bound_violation, solve_time_us = median over R solves from the same start).
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "semiactive/solver/fmpc_solver.hpp"
+#include "semiactive/solver/ocp_qp_json.hpp"
+
+namespace semiactive::apps {
+namespace {
+
+struct QpSolveOptions {
+  std::string file;
+  std::string mode = "realtime";
+  double kappa = 1e-2;
+  int iterations = 0;  // 0: the mode's default (5 Newton steps, or 100 interior-point iterations)
+  int repeat = 1;
+  double tolerance = 1e-8;
+};
+
+void run_qp_solve(const QpSolveOptions& o) {
+  using namespace semiactive::solver;
+  const OcpQp qp = read_ocp_qp(o.file);
+  FmpcSettings settings =
+      o.mode == "accurate" ? FmpcSettings::accurate(o.tolerance) : FmpcSettings::real_time(o.kappa);
+  settings.kappa = o.kappa;
+  if (o.iterations > 0) {
+    settings.max_newton_steps = o.iterations;
+    settings.max_iterations = o.iterations;
+  }
+  FmpcSolver solver(qp.dims, settings);
+  std::vector<double> times;
+  FmpcInfo info;
+  for (int i = 0; i < std::max(1, o.repeat); ++i) {
+    info = solver.solve(qp);
+    times.push_back(info.solve_time_us);
+  }
+  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
+  nlohmann::json out = solution_to_json(qp, solver.solution(), info);
+  out["mode"] = std::string(to_string(settings.mode));
+  out["solve_time_us"] = times[times.size() / 2];
+  std::cout << out.dump() << '\n';
+  if (!has_solution(info.status))
+    throw std::runtime_error("qp solve: " + std::string(to_string(info.status)) + ": " +
+                             std::string(info.detail));
+}
+
+}  // namespace
+
+void register_qp_command(CLI::App& app) {
+  auto* qp = app.add_subcommand("qp", "Linear MPC QPs in the ocp-qp/1 format");
+  qp->require_subcommand(1);
+  auto options = std::make_shared<QpSolveOptions>();
+  auto* solve =
+      qp->add_subcommand("solve", "Solve an ocp-qp/1 file with the FMPC solver, print one JSON object");
+  solve->add_option("file", options->file, "ocp-qp/1 JSON file")->required()->check(CLI::ExistingFile);
+  solve->add_option("--mode", options->mode, "realtime (fixed kappa, K Newton steps) or accurate")
+      ->check(CLI::IsMember({"realtime", "accurate"}))
+      ->capture_default_str();
+  solve->add_option("--kappa", options->kappa, "barrier weight of the real-time mode (scaled units)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  solve
+      ->add_option("--iterations", options->iterations,
+                   "Newton steps (realtime, default 5) or iteration limit (accurate, default 100)")
+      ->check(CLI::PositiveNumber);
+  solve->add_option("--tolerance", options->tolerance, "accurate mode tolerance (scaled)")
+      ->check(CLI::PositiveNumber);
+  solve->add_option("--repeat", options->repeat, "solves to time (median reported), set-up excluded")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  solve->callback([options] { run_qp_solve(*options); });
+}
+
+}  // namespace semiactive::apps
