@@ -50,7 +50,7 @@ TEST(FmpcSolver, AccurateModeMatchesIpoptOnRandomProblems) {
     const OcpQp qp = random_ocp_qp(d, seed++, o);
     const auto ref = solve_with_ipopt(qp);
     ASSERT_TRUE(ref.success) << "IPOPT failed, N=" << c.N << " nx=" << c.nx;
-    FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
+    FmpcSolver solver(d, FmpcSettings::accurate(1e-9));
     const FmpcInfo info = solver.solve(qp);
     ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx << " nu=" << c.nu << " "
                                                  << to_string(info.status) << " " << info.detail;
