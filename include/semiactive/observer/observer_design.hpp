@@ -1,0 +1,70 @@
+#pragma once
+/// Offline design of the extended observer gain, by LMIs (CSDP) or by a Riccati equation.
+///
+/// Both work in scaled coordinates: x_s = T^-1 xa (T = diag(state_scale)), y_s = F^-1 y
+/// (F = diag(noise levels)), so A_s = T^-1 A_obs T, C_s = F^-1 C_obs T, the noise is unit variance
+/// and L = T L_s F^-1.
+///
+/// LMI (after the slides' "Problem Solution", with Y = P L_s and one Lyapunov matrix P for both aims):
+///   [[P, N_d'], [N_d, P]] > 0,  N_d = (P A_s - Y C_s - mu P)/varrho   (poles of A_s - L_s C_s in the disk)
+///   [[P - I, N'], [N, P]] > 0,  N = P A_s - Y C_s                      (P >= observability Gramian)
+///   [[R, Y'], [Y, P]] > 0                                              (R >= L_s' P L_s)
+///   minimise trace(R):  ||T_{e nu}||_2^2 <= trace(L_s' X L_s) <= trace(R) = gamma^2.
+#include <Eigen/Dense>
+#include <string>
+
+#include "semiactive/model/full_car_model.hpp"
+#include "semiactive/observer/augmented_model.hpp"
+#include "semiactive/observer/design_settings.hpp"
+#include "semiactive/observer/detectability.hpp"
+#include "semiactive/observer/observer_gain.hpp"
+
+namespace semiactive::observer {
+
+/// The augmented model in the design's scaled coordinates.
+struct ScaledModel {
+  AugmentedMatrix A;        ///< T^-1 A_obs T
+  AugmentedOutputMatrix C;  ///< F^-1 C_obs T
+  AugmentedVector T;        ///< state scale (18)
+  OutputVector F;           ///< noise levels (8)
+};
+ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings);
+
+/// The SDP's solution in scaled coordinates, and the smallest eigenvalue of each LMI block.
+struct LmiSolution {
+  int csdp_code = -1;  ///< easy_sdp's return code (0 success, 3 partial success, ...)
+  std::string status;  ///< readable
+  double primal_objective = 0.0, dual_objective = 0.0;
+  AugmentedMatrix P;                                          ///< 18 x 18
+  GainMatrix Y;                                               ///< 18 x 8
+  Eigen::Matrix<double, kOutputs, kOutputs> R;                ///< 8 x 8
+  GainMatrix L_scaled;                                        ///< P^-1 Y
+  double gamma = 0.0;                                         ///< sqrt(trace R)
+  Eigen::Vector3d min_eigenvalues = Eigen::Vector3d::Zero();  ///< disk, H2 and R blocks
+};
+
+/// Solves the LMIs with CSDP (no detectability check: design_observer does that). Throws
+/// std::runtime_error when CSDP cannot be run; a failed solve is reported in csdp_code/status.
+LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings);
+
+/// Smallest eigenvalues of the three LMI blocks at (P, Y, R) (positive when the LMIs hold).
+Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
+                                    const AugmentedMatrix& P, const GainMatrix& Y,
+                                    const Eigen::Matrix<double, kOutputs, kOutputs>& R);
+
+/// The stabilising solution of the filter Riccati equation on the scaled pair
+/// (A_d, C_d) = ((A_s - mu I)/varrho, C_s/varrho) with process noise q I and unit measurement noise,
+/// by the structure-preserving doubling algorithm; returns L_s = A_d X C_d' (C_d X C_d' + I)^-1.
+/// Throws std::runtime_error when the iteration does not converge.
+GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radius, double q);
+
+/// Builds the augmented model, checks detectability (throws std::invalid_argument with the report's
+/// message when the disk cannot be reached), designs by the chosen method (LMI falls back to Riccati
+/// when CSDP fails and settings.fallback), then checks the gain independently: every pole strictly in
+/// the disk and, for LMI, the Lyapunov H2 norm <= gamma. Throws std::runtime_error when a check fails.
+ObserverGain design_observer(const model::FullCarModel& car, double ts, model::MeasurementSet set,
+                             const DesignSettings& settings);
+ObserverGain design_observer(const model::DiscreteModel& discrete, const std::string& vehicle,
+                             const DesignSettings& settings);
+
+}  // namespace semiactive::observer

@@ -1,0 +1,170 @@
+#include "semiactive/observer/gain_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+#include <string>
+
+#include "semiactive/io/json_matrix.hpp"
+
+namespace semiactive::observer {
+
+namespace {
+
+constexpr const char* kFormat = "semiactive-observer-gain/1";
+
+[[noreturn]] void fail(const std::string& origin, const std::string& key, const std::string& reason) {
+  throw std::invalid_argument(origin + ": " + key + ": " + reason);
+}
+
+const nlohmann::json& field(const nlohmann::json& j, const std::string& origin, const std::string& key) {
+  if (!j.is_object()) fail(origin, "(root)", "must be a JSON object");
+  if (!j.contains(key)) fail(origin, key, "missing");
+  return j.at(key);
+}
+
+double number(const nlohmann::json& j, const std::string& origin, const std::string& key) {
+  const nlohmann::json& v = field(j, origin, key);
+  if (!v.is_number()) fail(origin, key, std::string("must be a number, got ") + v.type_name());
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) fail(origin, key, "must be finite");
+  return x;
+}
+
+std::string text(const nlohmann::json& j, const std::string& origin, const std::string& key) {
+  const nlohmann::json& v = field(j, origin, key);
+  if (!v.is_string()) fail(origin, key, std::string("must be a string, got ") + v.type_name());
+  return v.get<std::string>();
+}
+
+double number_value(const nlohmann::json& v, const std::string& origin, const std::string& key) {
+  // JSON has no NaN: nlohmann writes it as null, so null is "not finite" here.
+  if (v.is_null()) fail(origin, key, "not finite (null, NaN or Inf when written)");
+  if (!v.is_number()) fail(origin, key, std::string("must be a number, got ") + v.type_name());
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) fail(origin, key, "not finite");
+  return x;
+}
+
+Eigen::MatrixXd matrix(const nlohmann::json& j, const std::string& origin, const std::string& key, int rows,
+                       int cols) {
+  const nlohmann::json& v = field(j, origin, key);
+  if (!v.is_array()) fail(origin, key, "must be a list of rows");
+  if (static_cast<int>(v.size()) != rows) {
+    fail(origin, key, "must have " + std::to_string(rows) + " rows, got " + std::to_string(v.size()));
+  }
+  Eigen::MatrixXd m(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const nlohmann::json& row = v[static_cast<std::size_t>(i)];
+    const std::string where = key + "[" + std::to_string(i) + "]";
+    if (cols == 1 && !row.is_array()) {
+      m(i, 0) = number_value(row, origin, where);
+      continue;
+    }
+    if (!row.is_array() || static_cast<int>(row.size()) != cols) {
+      fail(origin, where, "must be a list of " + std::to_string(cols) + " numbers");
+    }
+    for (int c = 0; c < cols; ++c) {
+      m(i, c) = number_value(row[static_cast<std::size_t>(c)], origin, where + "[" + std::to_string(c) + "]");
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+nlohmann::json gain_to_json(const ObserverGain& g) {
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["vehicle"] = g.vehicle;
+  j["ts"] = g.ts;
+  j["measurements"] = std::string(model::to_string(g.set));
+  j["lambda"] = g.lambda;
+  j["mu"] = g.mu;
+  j["radius"] = g.radius;
+  j["noise"] = {{"accel", g.noise_accel}, {"position", g.noise_position}};
+  j["method"] = std::string(to_string(g.method));
+  j["solver_status"] = g.solver_status;
+  j["gamma"] = g.gamma;
+  j["h2_norm"] = g.h2_norm;
+  j["pole_radius"] = g.pole_radius;
+  j["disk_distance"] = g.disk_distance;
+  nlohmann::json poles = nlohmann::json::array();
+  for (const auto& z : g.poles) poles.push_back({z.real(), z.imag()});
+  j["poles"] = poles;
+  std::vector<std::string> states = model::FullCarModel::state_names();
+  for (const std::string& r : model::FullCarModel::road_names()) states.push_back(r);
+  j["state_names"] = states;
+  std::vector<std::string> measurements;
+  for (int c = 0; c < model::kCorners; ++c)
+    measurements.push_back("body_acceleration_" + std::string(model::kCornerNames[c]));
+  const std::string position = g.set == model::MeasurementSet::slides ? "wheel_displacement_" : "deflection_";
+  for (int c = 0; c < model::kCorners; ++c)
+    measurements.push_back(position + std::string(model::kCornerNames[c]));
+  j["measurement_names"] = measurements;
+  j["state_scale"] = io::matrix_to_json(g.state_scale);
+  j["L"] = io::matrix_to_json(g.L);
+  return j;
+}
+
+ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) {
+  ObserverGain g;
+  const std::string format = text(j, origin, "format");
+  if (format != kFormat)
+    fail(origin, "format", "expected '" + std::string(kFormat) + "', got '" + format + "'");
+  g.vehicle = text(j, origin, "vehicle");
+  g.ts = number(j, origin, "ts");
+  if (g.ts <= 0.0) fail(origin, "ts", "must be > 0 [s]");
+  try {
+    g.set = model::parse_measurement_set(text(j, origin, "measurements"));
+  } catch (const std::invalid_argument&) {
+    fail(origin, "measurements", "must be 'slides' or 'production'");
+  }
+  g.lambda = number(j, origin, "lambda");
+  if (g.lambda <= 0.0 || g.lambda > 1.0) fail(origin, "lambda", "must be in (0, 1]");
+  g.mu = number(j, origin, "mu");
+  g.radius = number(j, origin, "radius");
+  if (g.radius <= 0.0) fail(origin, "radius", "must be > 0");
+  const nlohmann::json& noise = field(j, origin, "noise");
+  g.noise_accel = number(noise, origin, "noise.accel");
+  g.noise_position = number(noise, origin, "noise.position");
+  try {
+    g.method = parse_design_method(text(j, origin, "method"));
+  } catch (const std::invalid_argument&) {
+    fail(origin, "method", "must be 'lmi' or 'riccati'");
+  }
+  g.solver_status = text(j, origin, "solver_status");
+  g.gamma = number(j, origin, "gamma");
+  g.h2_norm = number(j, origin, "h2_norm");
+  g.pole_radius = number(j, origin, "pole_radius");
+  g.disk_distance = number(j, origin, "disk_distance");
+  const Eigen::MatrixXd poles = matrix(j, origin, "poles", kAugmentedStates, 2);
+  for (int i = 0; i < kAugmentedStates; ++i) g.poles.emplace_back(poles(i, 0), poles(i, 1));
+  g.state_scale = matrix(j, origin, "state_scale", kAugmentedStates, 1);
+  if (!(g.state_scale.array() > 0.0).all()) fail(origin, "state_scale", "every entry must be > 0");
+  g.L = matrix(j, origin, "L", kAugmentedStates, kOutputs);
+  return g;
+}
+
+void save_gain(const ObserverGain& gain, const std::filesystem::path& file) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+  out << std::setprecision(17) << gain_to_json(gain).dump(2) << '\n';
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
+
+ObserverGain load_gain(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": file not found");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(file.string() + ": not valid JSON: " + e.what());
+  }
+  return gain_from_json(j, file.string());
+}
+
+}  // namespace semiactive::observer
