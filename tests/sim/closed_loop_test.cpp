@@ -1,0 +1,128 @@
+#include "semiactive/sim/closed_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/metrics/closed_loop_metrics.hpp"
+#include "semiactive/metrics/iso2631_weighting.hpp"
+#include "semiactive/model/discretisation.hpp"
+
+namespace semiactive::sim {
+namespace {
+
+Scenario slides() {
+  return load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
+}
+
+TEST(ClosedLoop, LogHoldsOneRowPerStepAndTheRoadReachesTheRearAfterTheWheelbase) {
+  Scenario s = slides();
+  s.duration_s = 2.0;
+  const SimulationLog log = run_closed_loop(s, "passive");
+  ASSERT_EQ(log.rows(), 400u);
+  EXPECT_EQ(log.columns(), log_columns());
+  const std::vector<double> t = log.column("time"), front = log.column("z_r_fl"), rear = log.column("z_r_rl");
+  // First step where each wheel leaves the ground level.
+  auto first = [&](const std::vector<double>& z) {
+    for (std::size_t i = 0; i < z.size(); ++i)
+      if (z[i] > 1e-6) return t[i];
+    return -1.0;
+  };
+  EXPECT_NEAR(first(rear) - first(front), s.vehicle.wheelbase() / s.speed_mps, s.ts);
+}
+
+TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
+  for (const char* controller : {"skyhook", "groundhook", "add", "sh-add", "hybrid", "skyhook-continuous"}) {
+    const SimulationLog log = run_closed_loop(slides(), controller);
+    const model::VehicleParameters& p = slides().vehicle;
+    for (int c = 0; c < 4; ++c) {
+      const std::string corner(model::kCornerNames[c]);
+      const auto command = log.column("command_" + corner), force = log.column("damper_force_" + corner),
+                 rate = log.column("deflection_rate_" + corner);
+      for (std::size_t i = 0; i < command.size(); ++i) {
+        ASSERT_GE(command[i], p.damper.c_min) << controller;
+        ASSERT_LE(command[i], p.damper.c_max) << controller;
+        ASSERT_GE(force[i] * rate[i], 0.0) << controller;
+      }
+    }
+    const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, p, 0.005);
+    EXPECT_EQ(m.commands_outside_bounds, 0) << controller;
+    EXPECT_EQ(m.fallback_steps, 0) << controller;
+  }
+}
+
+TEST(ClosedLoop, EnergyBalanceHoldsOverTheRun) {
+  const SimulationLog log = run_closed_loop(slides(), "skyhook");
+  const std::size_t last = log.rows() - 1;
+  const double work = log.at(last, log.index("road_work"));
+  const double stored = log.at(last, log.index("energy")) - log.at(0, log.index("energy"));
+  const double dissipated = log.at(last, log.index("dissipated_energy"));
+  EXPECT_GT(work, 10.0);
+  EXPECT_NEAR(work, stored + dissipated, 1e-6 * work);
+}
+
+TEST(ClosedLoop, SkyhookReducesRollAndSoftDampingRaisesIt) {
+  // The field's expectations on the lateral bump: the sky-hook law damps the body's roll better than
+  // the passive car, soft damping worse.
+  auto roll = [](const char* controller) {
+    const SimulationLog log = run_closed_loop(slides(), controller);
+    return metrics::closed_loop_metrics(log, slides().vehicle, 0.005).roll_rms;
+  };
+  const double passive = roll("passive");
+  EXPECT_LT(roll("skyhook"), passive);
+  EXPECT_GT(roll("soft"), passive);
+}
+
+TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
+  // A synthetic log: heave acceleration a sine of amplitude 2 m/s^2 at 5 Hz (sampled on its crests), roll 1
+  // mrad constant.
+  std::vector<std::string> columns = log_columns();
+  SimulationLog log(columns, 2000);
+  std::vector<double> row(columns.size(), 0.0);
+  const std::size_t time = log.index("time"), heave = log.index("heave_acceleration"),
+                    roll = log.index("theta"), step_time = log.index("controller_time_us");
+  for (int k = 0; k < 2000; ++k) {
+    row[time] = k * 0.005;
+    row[heave] = 2.0 * std::sin(2 * M_PI * 5.0 * k * 0.005);
+    row[roll] = 1e-3;
+    row[step_time] = k % 100 == 0 ? 50.0 : 5.0;
+    log.append(row);
+  }
+  const model::VehicleParameters p = io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml");
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, p, 0.005);
+  EXPECT_NEAR(m.heave_acceleration_rms, 2.0 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(m.heave_acceleration_peak, 2.0, 1e-9);
+  // The weighted RMS is the weighting's gain at 5 Hz times the RMS (the filter settles in the first second).
+  EXPECT_NEAR(m.heave_acceleration_wk_rms, metrics::wk_magnitude(5.0) * std::sqrt(2.0), 0.05);
+  EXPECT_NEAR(m.roll_rms, 1e-3, 1e-15);
+  EXPECT_NEAR(m.controller_time_max_us, 50.0, 1e-12);
+  EXPECT_NEAR(m.controller_time_p50_us, 5.0, 1e-12);
+  EXPECT_FALSE(m.travel_limit_exceeded);
+}
+
+TEST(SimulationLog, CsvIsWrittenWholeOrNotAtAll) {
+  SimulationLog log({"a", "b"}, 2);
+  const double r1[] = {1.0, 2.5}, r2[] = {-3.0, 1e-300};
+  log.append(r1);
+  log.append(r2);
+  const auto file = std::filesystem::temp_directory_path() / "semiactive_log_test" / "log.csv";
+  log.write_csv(file);
+  std::ifstream in(file);
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ(header, "a,b");
+  EXPECT_EQ(first, "1,2.5");
+  EXPECT_EQ(second, "-3,1e-300");
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".partial"));
+  const double bad[] = {1.0};
+  EXPECT_THROW(log.append(bad), std::invalid_argument);
+  EXPECT_THROW(log.column("c"), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace semiactive::sim
