@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# The main job of `make demo`: runs the reference study with the defaults and says where the report went.
-# Until the study exists it prints the model summary of the default car.
+# The main job of `make demo`: runs the reference study (data/study/study.toml) with the defaults.
+# `semiactive study` shows its progress on stderr, then prints the summary table and the path of
+# report.html. Usage: scripts/demo.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 build_dir=${1:-build}
 out_dir=${2:-out/study}
 bin="$build_dir/bin/semiactive"
-if "$bin" --help 2>/dev/null | grep -qE '^\s+study\b'; then
-  "$bin" study --out "$out_dir"
-else
-  "$bin" model --vehicle data/vehicles/sedan.toml
-fi
+start=$(date +%s)
+"$bin" study --out "$out_dir"
+echo "demo: done in $(( $(date +%s) - start )) s; figures in $out_dir/figures/, report $out_dir/report.html"

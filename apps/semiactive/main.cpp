@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   semiactive::apps::register_simulation_commands(app);
   semiactive::apps::register_observer_command(app);
   semiactive::apps::register_qp_command(app);
+  semiactive::apps::register_study_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
