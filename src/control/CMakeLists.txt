@@ -1,1 +1,1 @@
-semiactive_add_component(control DEPENDS semiactive_model semiactive_io)
+semiactive_add_component(control DEPENDS semiactive_model semiactive_io semiactive_solver PkgConfig::IPOPT)

@@ -4,6 +4,9 @@
 #include <stdexcept>
 
 #include "semiactive/control/classic_laws.hpp"
+#include "semiactive/control/clipped_mpc.hpp"
+#include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/control/optimal_mpc.hpp"
 
 namespace semiactive::control {
 
@@ -78,6 +81,36 @@ const std::vector<Entry>& registry() {
                    s.alpha = setting(t, "alpha", s.alpha);
                    require_range(t, "alpha", s.alpha, 0.0, 1e4);
                    return make_sh_add(*c.car, s);
+                 }});
+    // The MPC laws (issue 5); keys and defaults in mpc_settings.hpp, lpv_mpc.hpp, optimal_mpc.hpp.
+    auto lpv_mpc = [](bool accurate) {
+      return [accurate](const ControllerContext& c, io::TomlTable* t) {
+        LpvMpcSettings s;
+        s.accurate = accurate;
+        s.cost = read_mpc_cost_settings(t, c.car->parameters());
+        s.solver = read_mpc_solver_settings(t);
+        s.dump = read_mpc_dump_settings(t);
+        if (t != nullptr && !accurate) {
+          const std::string f = t->string_or("formulation", "condensed");
+          if (f != "condensed" && f != "stagewise") t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
+          s.condensed = f == "condensed";
+        }
+        return make_lpv_mpc(*c.car, *c.discrete, s);
+      };
+    };
+    e.push_back({{"lpv-mpc", "LPV MPC, FMPC real-time mode (the product's controller)"}, lpv_mpc(false)});
+    e.push_back({{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"},
+                 lpv_mpc(true)});
+    e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   return make_clipped_mpc(*c.car, *c.discrete, read_mpc_cost_settings(t, c.car->parameters()));
+                 }});
+    e.push_back({{"optimal-mpc", "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   OptimalMpcSettings s;
+                   s.cost = read_mpc_cost_settings(t, c.car->parameters());
+                   read_optimal_mpc_settings(t, s);
+                   return make_optimal_mpc(*c.car, *c.discrete, s);
                  }});
     return e;
   }();

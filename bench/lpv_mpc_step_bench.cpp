@@ -1,0 +1,104 @@
+/// One whole control step of the MPC laws (scheduling, QP build, solve, command) over the states of a
+/// realistic trajectory: the slides' scenario (frontal then lateral bump, 20 m/s, 7 s) driven through
+/// the discrete linear model in closed loop with lpv-mpc itself (the true force c z_def_dot applied),
+/// so the warm starts see what they see in a simulation. Each step is timed with steady_clock;
+/// counters: median_us, p99_us, p999_us, max_us, newton (mean iterations), fallbacks.
+///
+///   build-mpc/bench/lpv_mpc_step_bench --benchmark_repetitions=1
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/road/slides_scenario.hpp"
+#include "semiactive/road/wheel_road.hpp"
+
+namespace {
+
+using namespace semiactive;
+
+struct Trajectory {
+  std::vector<model::StateVector> x;
+  std::vector<model::CornerVector> w;
+};
+
+struct Setup {
+  model::FullCarModel car{io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml")};
+  model::DiscreteModel discrete = model::discretise(car, model::kDefaultSamplingPeriod);
+  control::ControllerContext context{&car, &discrete};
+  Trajectory trajectory;
+
+  Setup() {
+    const road::SlidesScenarioRoad scenario = road::slides_scenario_road();
+    const road::WheelRoad wheels(road::make_road_profile(scenario.segments), scenario.speed_mps,
+                                 car.parameters().wheelbase(), scenario.front_axle_start_m);
+    auto law = control::make_controller("lpv-mpc", context);
+    const int steps = static_cast<int>(scenario.duration_s / discrete.ts);
+    model::StateVector x = model::StateVector::Zero();
+    const model::CornerValues cn = car.parameters().nominal_damping();
+    const model::CornerVector nominal(cn[0], cn[1], cn[2], cn[3]);
+    for (int k = 0; k < steps; ++k) {
+      const model::CornerValues h = wheels.heights(k * discrete.ts);
+      const model::CornerVector w(h[0], h[1], h[2], h[3]);
+      trajectory.x.push_back(x);
+      trajectory.w.push_back(w);
+      const model::MeasurementVector y = model::MeasurementVector::Zero();
+      const control::ControllerInput in{k * discrete.ts, &y, &x, &w};
+      const control::DampingCommand c = law->compute(in);
+      const model::CornerVector u = (c.damping - nominal).cwiseProduct(car.deflection_rate(x));
+      x = discrete.Ad * x + discrete.B1d * w + discrete.B2d * u;
+    }
+  }
+};
+
+const Setup& setup() {
+  static const Setup s;
+  return s;
+}
+
+void step_bench(benchmark::State& state, const char* name) {
+  const Setup& s = setup();
+  auto law = control::make_controller(name, s.context);
+  const model::MeasurementVector y = model::MeasurementVector::Zero();
+  std::vector<double> times;
+  times.reserve(1 << 20);
+  std::size_t k = 0, newton = 0, fallbacks = 0;
+  for (auto _ : state) {
+    if (k == s.trajectory.x.size()) {
+      k = 0;
+      law->reset();
+    }
+    const control::ControllerInput in{0.0, &y, &s.trajectory.x[k], &s.trajectory.w[k]};
+    const auto t0 = std::chrono::steady_clock::now();
+    const control::DampingCommand c = law->compute(in);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(c);
+    if (times.size() < times.capacity())
+      times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    newton += static_cast<std::size_t>(c.solver_iterations);
+    fallbacks += c.fallback ? 1 : 0;
+    ++k;
+  }
+  std::sort(times.begin(), times.end());
+  auto pct = [&](double p) {
+    return times[std::min(times.size() - 1, static_cast<std::size_t>(p * times.size()))];
+  };
+  state.counters["median_us"] = pct(0.5);
+  state.counters["p99_us"] = pct(0.99);
+  state.counters["p999_us"] = pct(0.999);
+  state.counters["max_us"] = times.back();
+  state.counters["newton"] = static_cast<double>(newton) / static_cast<double>(state.iterations());
+  state.counters["fallbacks"] = static_cast<double>(fallbacks);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(step_bench, lpv_mpc, "lpv-mpc")->Iterations(14000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_exact, "lpv-mpc-exact")
+    ->Iterations(1400)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(step_bench, clipped_mpc, "clipped-mpc")->Iterations(14000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(step_bench, optimal_mpc, "optimal-mpc")->Iterations(1400)->Unit(benchmark::kMicrosecond);

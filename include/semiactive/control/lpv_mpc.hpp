@@ -1,0 +1,103 @@
+#pragma once
+/// The LPV MPC of the four dampers (the product's controller, issue 5): the QP of
+/// mpc_prediction_model.hpp,
+///   - `lpv-mpc`:       real-time barrier Newton method of Wang and Boyd (fixed barrier weight kappa, at
+///                      most `newton_steps` Newton steps, warm start). `formulation = "condensed"`
+///                      (default): on the condensed QP (40 variables, CondensedBarrierSolver, the faster
+///                      one, docs/mpc.md); `formulation = "stagewise"`: the OcpQp in FMPC real-time mode;
+///   - `lpv-mpc-exact`: the same QP, stage-wise, FMPC accurate mode (primal-dual interior point to
+///                      `tolerance`).
+/// Command c = c_nom + delta_c[0]; the next period is warm started with the solution shifted by one stage.
+///
+/// Fallback (nominal damping, fallback = true, next solve cold): no state, NaN/Inf in the state or road
+/// estimate, a solver error (bad data, numerical failure), or a non-finite first move.
+///
+/// QP dump (issue 5 point 5): with `dump_steps = [10, 200]` and `dump_dir = "out"` in the settings, the QP
+/// solved at those control steps (0 = first compute() after construction or reset()) is copied into
+/// buffers preallocated at set-up (no allocation in compute()) and written as ocp-qp/1 files
+/// `<dir>/<name>-step-<k>.json`, with the solver's result in `<dir>/<name>-step-<k>.solution.json`,
+/// by write_dumps(), which reset() and the destructor call. Writing allocates and does file I/O: it
+/// never happens inside compute().
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "semiactive/control/controller.hpp"
+#include "semiactive/control/mpc_condensed_solver.hpp"
+#include "semiactive/control/mpc_prediction_model.hpp"
+#include "semiactive/solver/fmpc_solver.hpp"
+
+namespace semiactive::control {
+
+struct LpvMpcSettings {
+  MpcCostSettings cost;
+  MpcSolverSettings solver;
+  MpcDumpSettings dump;
+  bool accurate = false;  ///< false: lpv-mpc (real time); true: lpv-mpc-exact
+  bool condensed = true;  ///< real-time mode only: key `formulation`, "condensed" (true) or "stagewise"
+};
+
+class LpvMpc final : public Controller {
+ public:
+  /// Allocates everything (QP, solver, warm start, dump buffers). Throws std::invalid_argument on bad
+  /// settings.
+  LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete, LpvMpcSettings settings);
+  ~LpvMpc() override;
+  LpvMpc(const LpvMpc&) = delete;
+  LpvMpc& operator=(const LpvMpc&) = delete;
+
+  std::string_view name() const override { return settings_.accurate ? "lpv-mpc-exact" : "lpv-mpc"; }
+  /// Writes pending dumps, forgets the warm start and restarts the step count.
+  void reset() override;
+  /// Real-time path: no allocation, no exception.
+  DampingCommand compute(const ControllerInput& input) noexcept override;
+
+  /// Writes the QPs captured so far and not yet written (allocates; throws std::runtime_error on I/O errors).
+  void write_dumps();
+
+  const MpcPredictionModel& prediction() const noexcept { return prediction_; }
+  /// The stage-wise QP of the last compute() (in condensed mode: of the last dump step only).
+  const solver::OcpQp& qp() const noexcept { return qp_; }
+  /// The first move's plan U (4N, delta_c [N s/m]) of the last compute(), whichever the formulation.
+  const Eigen::VectorXd& plan() const noexcept { return u_; }
+  bool condensed() const noexcept { return !settings_.accurate && settings_.condensed; }
+  const solver::FmpcInfo& info() const noexcept { return info_; }  ///< stage-wise solves
+  const CondensedBarrierInfo& condensed_info() const noexcept { return condensed_info_; }
+  const solver::FmpcSolver& solver() const noexcept { return solver_; }
+  const model::CornerVector& scheduling() const noexcept { return rho_; }  ///< rho of the last step [m/s]
+
+ private:
+  DampingCommand fail(DampingCommand command) noexcept;
+  bool solve_condensed(const model::StateVector& x, const model::CornerVector& w, DampingCommand& c) noexcept;
+  bool solve_stagewise(const model::StateVector& x, const model::CornerVector& w, DampingCommand& c) noexcept;
+  void capture(std::int64_t step, const model::StateVector& x, const model::CornerVector& w) noexcept;
+
+  LpvMpcSettings settings_;
+  MpcPredictionModel prediction_;
+  solver::OcpQp qp_;
+  solver::FmpcSolver solver_;
+  solver::OcpQpSolution warm_;
+  solver::FmpcInfo info_;
+  CondensedBarrierSolver condensed_;
+  CondensedBarrierInfo condensed_info_;
+  Eigen::MatrixXd h_;
+  Eigen::VectorXd g_, u_;
+  model::CornerVector rho_ = model::CornerVector::Zero();
+  bool has_warm_ = false;
+  std::int64_t step_ = 0;
+  struct Dump {
+    std::int64_t step;
+    solver::OcpQp qp;
+    solver::OcpQpSolution solution;
+    solver::FmpcInfo info;
+    bool captured = false;
+    bool written = false;
+  };
+  std::vector<Dump> dumps_;
+};
+
+std::unique_ptr<Controller> make_lpv_mpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
+                                         LpvMpcSettings settings);
+
+}  // namespace semiactive::control

@@ -1,0 +1,54 @@
+#pragma once
+/// A primal log-barrier Newton solver for the condensed, box-constrained MPC QP
+///
+///   minimise 1/2 U'HU + g'U   subject to  lb <= U <= ub   (n = 4N variables, H > 0),
+///
+/// the real-time method of Wang and Boyd (fixed barrier weight, a few Newton steps, warm start) applied
+/// to the condensed form: the dynamics are eliminated, so every iterate is feasible and each Newton
+/// step is one n x n Cholesky factorisation (n = 40 for the default horizon) instead of a Riccati
+/// recursion over 14 states. docs/mpc.md gives the measurement that made lpv-mpc use it.
+///
+/// Scaling: the variables are mapped to z = (U - lb) / (ub - lb) in (0, 1); the barrier weight is
+/// kappa times the mean diagonal of the scaled Hessian, so kappa is dimensionless (as in FmpcSettings).
+/// The barrier problem solved is  f(z) = 1/2 z'Hz z + gz'z - k sum(log z + log(1 - z)).
+/// All memory is allocated by the constructor; solve() does not allocate and does not throw.
+#include <Eigen/Dense>
+
+namespace semiactive::control {
+
+struct CondensedBarrierSettings {
+  double kappa = 1e-3;       ///< barrier weight, relative to the mean scaled Hessian diagonal; > 0
+  int newton_steps = 5;      ///< at most this many Newton steps per solve; >= 1
+  double tolerance = 1e-10;  ///< stop when the Newton decrement^2 / 2 (scaled objective units) is below
+  double margin = 1e-3;      ///< a warm start is pushed this far (scaled) inside the box
+};
+
+struct CondensedBarrierInfo {
+  bool ok = false;           ///< false: the factorisation failed or a value was not finite
+  int iterations = 0;        ///< Newton steps taken
+  double decrement = 0.0;    ///< last Newton decrement^2 / 2 (scaled)
+  double duality_gap = 0.0;  ///< 2 n k: bound on J(U) - J* at the barrier minimiser, caller's units
+};
+
+class CondensedBarrierSolver {
+ public:
+  /// n variables with bounds lb < ub (finite). Allocates. Throws std::invalid_argument on bad input.
+  CondensedBarrierSolver(const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, CondensedBarrierSettings s);
+
+  /// Solves from `u` (warm start, projected inside the box; pass the box centre for a cold start) and
+  /// overwrites `u` with the result, strictly inside the box. No allocation.
+  CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd& u) noexcept;
+
+  const CondensedBarrierSettings& settings() const noexcept { return s_; }
+  Eigen::Index size() const noexcept { return lb_.size(); }
+
+ private:
+  double barrier_objective(const Eigen::VectorXd& z, double k) const noexcept;
+  CondensedBarrierSettings s_;
+  Eigen::VectorXd lb_, width_;
+  Eigen::MatrixXd hz_, kkt_;
+  Eigen::VectorXd gz_, z_, grad_, dz_, trial_, hzz_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+}  // namespace semiactive::control

@@ -1,0 +1,41 @@
+#include "semiactive/control/clipped_mpc.hpp"
+
+namespace semiactive::control {
+
+ClippedMpc::ClippedMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
+                       const MpcCostSettings& cost)
+    : prediction_(car, discrete, cost),
+      h_(Eigen::MatrixXd::Zero(prediction_.variables(), prediction_.variables())),
+      g_(Eigen::VectorXd::Zero(prediction_.variables())),
+      u_(Eigen::VectorXd::Zero(prediction_.variables())),
+      llt_(prediction_.variables()) {}
+
+DampingCommand ClippedMpc::compute(const ControllerInput& input) noexcept {
+  DampingCommand command;
+  command.damping = prediction_.bounds().nominal;
+  model::CornerVector rho;
+  const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
+  if (input.state == nullptr || !w.allFinite() || !prediction_.scheduling(*input.state, rho)) {
+    command.fallback = true;
+    return command;
+  }
+  prediction_.condense(*input.state, w, rho, h_, g_);
+  llt_.compute(h_);
+  if (llt_.info() != Eigen::Success) {
+    command.fallback = true;
+    return command;
+  }
+  u_ = -g_;
+  llt_.solveInPlace(u_);
+  command.damping = prediction_.bounds().nominal + u_.head<4>();
+  command.fallback = !prediction_.bounds().clamp(command.damping);  // the clipping
+  return command;
+}
+
+std::unique_ptr<Controller> make_clipped_mpc(const model::FullCarModel& car,
+                                             const model::DiscreteModel& discrete,
+                                             const MpcCostSettings& cost) {
+  return std::make_unique<ClippedMpc>(car, discrete, cost);
+}
+
+}  // namespace semiactive::control

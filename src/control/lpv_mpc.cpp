@@ -1,0 +1,176 @@
+#include "semiactive/control/lpv_mpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "semiactive/solver/ocp_qp_json.hpp"
+
+namespace semiactive::control {
+
+namespace {
+
+solver::FmpcSettings fmpc_settings(const LpvMpcSettings& s) {
+  solver::FmpcSettings f = s.accurate
+                               ? solver::FmpcSettings::accurate(s.solver.tolerance)
+                               : solver::FmpcSettings::real_time(s.solver.kappa, s.solver.newton_steps);
+  // The stage Hessians are sums of squares (PSD by construction, tested in mpc_prediction_model_test)
+  // and rank deficient; the solver's LDLT check rejects such matrices (Eigen's LDLT reports
+  // NumericalIssue on a zero pivot with rounding-level entries below it). R > 0 is still checked.
+  f.check_convexity = false;
+  return f;
+}
+
+Eigen::VectorXd repeat(const model::CornerVector& v, int n) {
+  return v.replicate(n, 1);
+}
+
+CondensedBarrierSettings condensed_settings(const LpvMpcSettings& s) {
+  CondensedBarrierSettings c;
+  c.kappa = s.solver.kappa;
+  c.newton_steps = s.solver.newton_steps;
+  return c;
+}
+
+}  // namespace
+
+LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete, LpvMpcSettings settings)
+    : settings_(std::move(settings)),
+      prediction_(car, discrete, settings_.cost),
+      qp_(prediction_.make_qp()),
+      solver_(qp_.dims, fmpc_settings(settings_)),
+      warm_(qp_.dims),
+      condensed_(repeat(prediction_.lower(), prediction_.horizon()),
+                 repeat(prediction_.upper(), prediction_.horizon()), condensed_settings(settings_)),
+      h_(Eigen::MatrixXd::Zero(prediction_.variables(), prediction_.variables())),
+      g_(Eigen::VectorXd::Zero(prediction_.variables())),
+      u_(Eigen::VectorXd::Zero(prediction_.variables())) {
+  std::vector<std::int64_t> steps = settings_.dump.steps;
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  for (std::int64_t k : steps) dumps_.push_back({k, qp_, warm_, {}, false, false});
+}
+
+LpvMpc::~LpvMpc() {
+  try {
+    write_dumps();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: QP dump failed: %s\n", std::string(name()).c_str(), e.what());
+  }
+}
+
+void LpvMpc::reset() {
+  write_dumps();
+  for (Dump& d : dumps_) d.captured = d.written = false;
+  has_warm_ = false;
+  u_.setZero();
+  step_ = 0;
+}
+
+void LpvMpc::write_dumps() {
+  for (Dump& d : dumps_) {
+    if (!d.captured || d.written) continue;
+    const std::filesystem::path dir(settings_.dump.directory);
+    std::filesystem::create_directories(dir);
+    char stem[64];
+    std::snprintf(stem, sizeof stem, "%s-step-%06lld", std::string(name()).c_str(),
+                  static_cast<long long>(d.step));
+    solver::write_ocp_qp(d.qp, dir / (std::string(stem) + ".json"));
+    std::ofstream out(dir / (std::string(stem) + ".solution.json"));
+    out << solver::solution_to_json(d.qp, d.solution, d.info).dump(2) << '\n';
+    if (!out)
+      throw std::runtime_error("cannot write " + (dir / (std::string(stem) + ".solution.json")).string());
+    d.written = true;
+  }
+}
+
+DampingCommand LpvMpc::fail(DampingCommand command) noexcept {
+  command.damping = prediction_.bounds().nominal;
+  command.fallback = true;
+  has_warm_ = false;
+  return command;
+}
+
+DampingCommand LpvMpc::compute(const ControllerInput& input) noexcept {
+  DampingCommand command;
+  const std::int64_t step = step_++;
+  if (input.state == nullptr) return fail(command);
+  const model::StateVector& x = *input.state;
+  const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
+  if (!w.allFinite() || !prediction_.scheduling(x, rho_)) return fail(command);
+  const bool ok = condensed() ? solve_condensed(x, w, command) : solve_stagewise(x, w, command);
+  if (!ok) return fail(command);
+  command.damping = prediction_.bounds().nominal + u_.head<4>();
+  if (!command.damping.allFinite()) return fail(command);
+  prediction_.bounds().clamp(command.damping);
+  has_warm_ = true;
+  capture(step, x, w);
+  return command;
+}
+
+bool LpvMpc::solve_condensed(const model::StateVector& x, const model::CornerVector& w,
+                             DampingCommand& command) noexcept {
+  prediction_.condense(x, w, rho_, h_, g_);
+  const Eigen::Index n = u_.size();
+  if (has_warm_) {  // shift by one stage, last repeated
+    for (Eigen::Index i = 0; i + 4 < n; ++i) u_(i) = u_(i + 4);
+  } else {
+    u_.setZero();  // nominal damping (inside the box: c_min < c_nom < c_max)
+  }
+  condensed_info_ = condensed_.solve(h_, g_, u_);
+  command.solver_iterations = condensed_info_.iterations;
+  return condensed_info_.ok;
+}
+
+bool LpvMpc::solve_stagewise(const model::StateVector& x, const model::CornerVector& w,
+                             DampingCommand& command) noexcept {
+  prediction_.update(qp_, x, w, rho_);
+  // Accurate mode starts cold: warm-starting FMPC's primal-dual mode with the shifted duals ends at
+  // the iteration limit (reported to the solver's owner); the real-time mode warm starts.
+  info_ = has_warm_ && !settings_.accurate ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
+  command.solver_iterations = info_.iterations;
+  if (info_.status != solver::SolverStatus::Solved && info_.status != solver::SolverStatus::IterationLimit)
+    return false;
+  const solver::OcpQpSolution& solution = solver_.solution();
+  for (int k = 0; k < prediction_.horizon(); ++k) u_.segment<4>(4 * k) = solution.u[k].head<4>();
+  warm_ = solution;  // same sizes: no allocation
+  warm_.shift();
+  return true;
+}
+
+void LpvMpc::capture(std::int64_t step, const model::StateVector& x, const model::CornerVector& w) noexcept {
+  for (Dump& d : dumps_) {
+    if (d.step != step || d.captured) continue;
+    if (condensed()) {  // the stage-wise form of the QP just solved, and the plan simulated through it
+      prediction_.update(qp_, x, w, rho_);
+      d.solution.x[0] = qp_.x0;
+      for (int k = 0; k < prediction_.horizon(); ++k) {
+        d.solution.u[k] = u_.segment<4>(4 * k);
+        d.solution.x[k + 1].noalias() = qp_.A[k] * d.solution.x[k];
+        d.solution.x[k + 1].noalias() += qp_.B[k] * d.solution.u[k];
+        d.solution.x[k + 1] += qp_.b[k];
+      }
+      d.solution.has_duals = false;
+      d.info = {};
+      d.info.status = solver::SolverStatus::IterationLimit;
+      d.info.iterations = condensed_info_.iterations;
+      d.info.objective = solver::objective(qp_, d.solution);
+    } else {
+      d.solution = solver_.solution();
+      d.info = info_;
+    }
+    d.qp = qp_;  // same sizes: element-wise copies, no allocation
+    d.captured = true;
+  }
+}
+
+std::unique_ptr<Controller> make_lpv_mpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
+                                         LpvMpcSettings settings) {
+  return std::make_unique<LpvMpc>(car, discrete, std::move(settings));
+}
+
+}  // namespace semiactive::control

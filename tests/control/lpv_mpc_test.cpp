@@ -1,0 +1,358 @@
+#include "semiactive/control/lpv_mpc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "../support/allocation_counter.hpp"
+#include "mpc_test_support.hpp"
+#include "semiactive/control/clipped_mpc.hpp"
+#include "semiactive/solver/ocp_qp_json.hpp"
+
+namespace semiactive::control {
+namespace {
+
+using testing::SedanFixture;
+
+void expect_admissible(const DampingCommand& c, const DampingBounds& b) {
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(std::isfinite(c.damping(i)));
+    EXPECT_GE(c.damping(i), b.c_min);
+    EXPECT_LE(c.damping(i), b.c_max);
+  }
+}
+
+LpvMpcSettings exact() {
+  LpvMpcSettings s;
+  s.accurate = true;
+  return s;
+}
+
+TEST(LpvMpc, ExactEqualsClippedWhenBoundsAreInactive) {
+  SedanFixture f;
+  LpvMpc mpc(f.car, f.discrete, exact());
+  ClippedMpc clipped(f.car, f.discrete, MpcCostSettings{});
+  const MpcPredictionModel& m = clipped.prediction();
+  int checked = 0;
+  for (int steps : {5, 20, 60, 120}) {
+    for (double height : {0.001, 0.002, 0.003, 0.005}) {
+      const model::StateVector x = f.passive_state_after_step(steps, height);
+      const model::CornerVector w = f.step_road(height);
+      const ControllerInput in{0.0, nullptr, &x, &w};
+      const DampingCommand a = clipped.compute(in);
+      // Only where the unconstrained minimiser stays well inside the box at every stage.
+      const Eigen::VectorXd& U = clipped.unconstrained_solution();
+      bool inactive = true;
+      for (int k = 0; k < m.horizon(); ++k)
+        for (int c = 0; c < 4; ++c)
+          inactive = inactive && U(4 * k + c) > m.lower()(c) + 50.0 && U(4 * k + c) < m.upper()(c) - 50.0;
+      if (!inactive) continue;
+      mpc.reset();
+      const DampingCommand b = mpc.compute(in);
+      ASSERT_FALSE(b.fallback);
+      EXPECT_EQ(mpc.info().status, solver::SolverStatus::Solved);
+      EXPECT_LT((a.damping - b.damping).cwiseAbs().maxCoeff(), 1e-3)
+          << "steps " << steps << " height " << height;
+      // and the whole horizon, not only the first move
+      for (int k = 0; k < m.horizon(); ++k)
+        EXPECT_LT((mpc.solver().solution().u[k] - U.segment(4 * k, 4)).cwiseAbs().maxCoeff(), 1e-3);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(LpvMpc, CommandAdmissibleForZeroRho) {
+  SedanFixture f;
+  for (bool accurate : {false, true}) {
+    LpvMpcSettings s;
+    s.accurate = accurate;
+    LpvMpc mpc(f.car, f.discrete, s);
+    const model::StateVector x = model::StateVector::Zero();
+    const model::CornerVector w = model::CornerVector::Zero();
+    const DampingCommand c = mpc.compute({0.0, nullptr, &x, &w});
+    expect_admissible(c, mpc.prediction().bounds());
+    EXPECT_FALSE(c.fallback);
+    // No input has any effect at rho = 0: the input weight keeps it at nominal (the real-time barrier
+    // pulls it towards the box centre by about kappa of the range).
+    const DampingBounds& b = mpc.prediction().bounds();
+    EXPECT_LT((c.damping - b.nominal).cwiseAbs().maxCoeff(), accurate ? 1.0 : 0.01 * (b.c_max - b.c_min));
+  }
+}
+
+TEST(LpvMpc, CommandAdmissibleForHugeRho) {
+  SedanFixture f;
+  for (bool accurate : {false, true}) {
+    LpvMpcSettings s;
+    s.accurate = accurate;
+    LpvMpc mpc(f.car, f.discrete, s);
+    for (double scale : {1e2, 1e4, 1e8}) {
+      const model::StateVector x = scale * f.passive_state_after_step(30);
+      const model::CornerVector w = scale * f.step_road();
+      const DampingCommand c = mpc.compute({0.0, nullptr, &x, &w});
+      expect_admissible(c, mpc.prediction().bounds());
+      EXPECT_LE(mpc.scheduling().cwiseAbs().maxCoeff(), s.cost.max_deflection_rate);
+    }
+  }
+}
+
+TEST(LpvMpc, NonFiniteEstimateFallsBackToNominal) {
+  SedanFixture f;
+  LpvMpc mpc(f.car, f.discrete, LpvMpcSettings{});
+  const model::CornerVector w = f.step_road();
+  model::StateVector x = f.passive_state_after_step(30);
+  ASSERT_FALSE(mpc.compute({0.0, nullptr, &x, &w}).fallback);
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    for (int i : {0, 8, 13}) {
+      model::StateVector y = x;
+      y(i) = bad;
+      const DampingCommand c = mpc.compute({0.0, nullptr, &y, &w});
+      EXPECT_TRUE(c.fallback);
+      EXPECT_EQ(c.damping, mpc.prediction().bounds().nominal);
+    }
+    model::CornerVector v = w;
+    v(2) = bad;
+    const DampingCommand c = mpc.compute({0.0, nullptr, &x, &v});
+    EXPECT_TRUE(c.fallback);
+    EXPECT_EQ(c.damping, mpc.prediction().bounds().nominal);
+  }
+  const DampingCommand none = mpc.compute({0.0, nullptr, nullptr, nullptr});
+  EXPECT_TRUE(none.fallback);
+  // and it recovers on the next good estimate (cold start)
+  EXPECT_FALSE(mpc.compute({0.0, nullptr, &x, &w}).fallback);
+}
+
+/// Objective of a plan U (4N) in the stage-wise QP, states simulated through its dynamics.
+double plan_objective(const solver::OcpQp& qp, const Eigen::VectorXd& U) {
+  solver::OcpQpSolution s(qp.dims);
+  s.x[0] = qp.x0;
+  for (int k = 0; k < qp.dims.N; ++k) {
+    s.u[k] = U.segment(4 * k, 4);
+    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
+  }
+  return solver::objective(qp, s);
+}
+
+TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
+  SedanFixture f;
+  LpvMpcSettings s;
+  s.solver.newton_steps = 60;  // run the barrier problem to convergence: its minimiser is unique
+  LpvMpc warm(f.car, f.discrete, s);
+  LpvMpc cold(f.car, f.discrete, s);
+  const model::CornerVector w = f.step_road(0.03);
+  for (int k = 10; k < 80; ++k) {
+    const model::StateVector x = f.passive_state_after_step(k, 0.03);
+    const DampingCommand a = warm.compute({0.0, nullptr, &x, &w});  // warm started from step k-1
+    cold.reset();
+    const DampingCommand b = cold.compute({0.0, nullptr, &x, &w});
+    ASSERT_FALSE(a.fallback);
+    ASSERT_FALSE(b.fallback);
+    // Both stopped on the Newton-decrement tolerance (1e-10, scaled): the plans agree to that level.
+    ASSERT_LT(warm.condensed_info().decrement, s.solver.newton_steps > 0 ? 1e-10 : 0.0);
+    ASSERT_LT(cold.condensed_info().decrement, 1e-10);
+    // Compare by cost and by force: where |rho| ~ 0 a damping is nearly free, so the plans may differ
+    // there by more than the tolerance in N s/m without any difference in cost or force.
+    Eigen::MatrixXd H(warm.prediction().variables(), warm.prediction().variables());
+    Eigen::VectorXd g(warm.prediction().variables());
+    warm.prediction().condense(x, w, warm.scheduling(), H, g);
+    auto J = [&](const Eigen::VectorXd& U) { return 0.5 * U.dot(H * U) + g.dot(U); };
+    // The solver's tolerance on the cost: the barrier problem's duality gap 2 n kappa' (both converged).
+    EXPECT_NEAR(J(warm.plan()), J(cold.plan()), cold.condensed_info().duality_gap) << k;
+    const model::CornerVector df = (a.damping - b.damping).cwiseProduct(warm.scheduling());
+    EXPECT_LT(df.cwiseAbs().maxCoeff(), 1e-3) << k;  // [N]
+  }
+}
+
+TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
+  SedanFixture f;
+  LpvMpc rt(f.car, f.discrete, LpvMpcSettings{});
+  LpvMpc ex(f.car, f.discrete, exact());
+  LpvMpcSettings stagewise;
+  stagewise.condensed = false;
+  LpvMpc sw(f.car, f.discrete, stagewise);
+  const model::CornerVector w = f.step_road(0.03);
+  double worst_rt = 0.0, worst_sw = 0.0, mean_rt = 0.0;
+  for (int k = 1; k < 100; ++k) {
+    const model::StateVector x = f.passive_state_after_step(k, 0.03);
+    const DampingCommand a = rt.compute({0.0, nullptr, &x, &w});
+    ex.compute({0.0, nullptr, &x, &w});
+    const DampingCommand c = sw.compute({0.0, nullptr, &x, &w});
+    expect_admissible(a, rt.prediction().bounds());
+    expect_admissible(c, rt.prediction().bounds());
+    ASSERT_EQ(ex.info().status, solver::SolverStatus::Solved);
+    // Compare plans by the cost they achieve: where |rho| ~ 0 the damping is nearly free (the force
+    // c rho is ~0 whatever c), so the commands themselves may differ without any cost to speak of.
+    const double optimum = plan_objective(ex.qp(), ex.plan());
+    const double scale = std::fabs(optimum) + 1e-3;
+    worst_rt = std::max(worst_rt, (plan_objective(ex.qp(), rt.plan()) - optimum) / scale);
+    mean_rt += (plan_objective(ex.qp(), rt.plan()) - optimum) / scale / 99.0;
+    worst_sw = std::max(worst_sw, (plan_objective(ex.qp(), sw.plan()) - optimum) / scale);
+    EXPECT_GE(plan_objective(ex.qp(), rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
+  }
+  // Measured (kappa 1e-3, 5 Newton steps): mean 0.7 %, worst 19 % at the very first steps of the
+  // transient, where the optimal cost is small and the warm start is far (docs/mpc.md).
+  EXPECT_LT(mean_rt, 0.02) << "condensed real-time mode: mean relative excess cost";
+  EXPECT_LT(worst_rt, 0.3) << "condensed real-time mode: worst relative excess cost";
+  RecordProperty("stagewise_worst_excess", std::to_string(worst_sw));
+}
+
+TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
+  // The condensed barrier solver, run to convergence with a small kappa, against FMPC accurate mode.
+  SedanFixture f;
+  LpvMpcSettings s;
+  s.solver.kappa = 1e-8;
+  s.solver.newton_steps = 200;
+  LpvMpc condensed(f.car, f.discrete, s);
+  LpvMpc fmpc(f.car, f.discrete, exact());
+  const model::CornerVector w = f.step_road(0.03);
+  for (int k : {3, 12, 25, 50}) {
+    const model::StateVector x = f.passive_state_after_step(k, 0.03);
+    condensed.compute({0.0, nullptr, &x, &w});
+    fmpc.compute({0.0, nullptr, &x, &w});
+    const double optimum = plan_objective(fmpc.qp(), fmpc.plan());
+    EXPECT_NEAR(plan_objective(fmpc.qp(), condensed.plan()), optimum, 1e-6 * std::fabs(optimum) + 1e-9) << k;
+    // and the forces of the first move agree (the damping itself is free where rho ~ 0)
+    const model::CornerVector rho = condensed.scheduling();
+    const model::CornerVector df = (condensed.plan().head<4>() - fmpc.plan().head<4>()).cwiseProduct(rho);
+    EXPECT_LT(df.cwiseAbs().maxCoeff(), 1e-3 * 4000.0 * rho.cwiseAbs().maxCoeff() + 1e-6) << k;
+  }
+}
+
+TEST(LpvMpc, ComputeDoesNotAllocate) {
+  SedanFixture f;
+  for (int mode = 0; mode < 3; ++mode) {
+    const bool accurate = mode == 1;
+    LpvMpcSettings s;
+    s.accurate = accurate;
+    s.condensed = mode != 2;
+    s.dump.steps = {3};  // capturing a dump must not allocate either
+    s.dump.directory = (std::filesystem::temp_directory_path() / "semiactive-lpv-alloc").string();
+    LpvMpc mpc(f.car, f.discrete, s);
+    const model::CornerVector w = f.step_road(0.03);
+    std::vector<model::StateVector> xs;
+    for (int k = 1; k < 30; ++k) xs.push_back(f.passive_state_after_step(k, 0.03));
+    model::StateVector nan_state = xs[0];
+    nan_state(3) = std::nan("");
+    testing::AllocationCounter counter;
+    for (const model::StateVector& x : xs) mpc.compute({0.0, nullptr, &x, &w});
+    mpc.compute({0.0, nullptr, &nan_state, &w});
+    EXPECT_EQ(counter.allocations(), 0u) << "mode " << mode;
+  }
+}
+
+TEST(ClippedMpc, ComputeDoesNotAllocateAndClips) {
+  SedanFixture f;
+  ClippedMpc mpc(f.car, f.discrete, MpcCostSettings{});
+  const model::CornerVector w = f.step_road(0.05);
+  std::vector<model::StateVector> xs;
+  for (int k = 1; k < 30; ++k) xs.push_back(f.passive_state_after_step(k, 0.05));
+  std::vector<DampingCommand> out(xs.size());
+  testing::AllocationCounter counter;
+  for (std::size_t i = 0; i < xs.size(); ++i) out[i] = mpc.compute({0.0, nullptr, &xs[i], &w});
+  EXPECT_EQ(counter.allocations(), 0u);
+  bool saturated = false;
+  for (const DampingCommand& c : out) {
+    expect_admissible(c, mpc.prediction().bounds());
+    for (int i = 0; i < 4; ++i)
+      saturated = saturated || c.damping(i) == mpc.prediction().bounds().c_min ||
+                  c.damping(i) == mpc.prediction().bounds().c_max;
+  }
+  EXPECT_TRUE(saturated) << "a 5 cm step should drive the unconstrained optimum out of the box";
+}
+
+TEST(LpvMpc, DumpWritesTheSolvedQpsAsOcpQpFiles) {
+  SedanFixture f;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "semiactive-lpv-dump-test";
+  std::filesystem::remove_all(dir);
+  testing::ParsedSettings t("dump_steps = [2, 5]\ndump_dir = \"" + dir.string() + "\"\n");
+  auto law = make_controller("lpv-mpc", f.context, &t.table);
+  auto& mpc = dynamic_cast<LpvMpc&>(*law);
+  const model::CornerVector w = f.step_road(0.03);
+  solver::OcpQp at5 = mpc.qp();
+  for (int k = 0; k < 8; ++k) {
+    const model::StateVector x = f.passive_state_after_step(10 + k, 0.03);
+    mpc.compute({0.0, nullptr, &x, &w});
+    if (k == 5) at5 = mpc.qp();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "lpv-mpc-step-000005.json"));  // nothing written in compute()
+  mpc.write_dumps();
+  ASSERT_TRUE(std::filesystem::exists(dir / "lpv-mpc-step-000002.json"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "lpv-mpc-step-000002.solution.json"));
+  const solver::OcpQp back = solver::read_ocp_qp(dir / "lpv-mpc-step-000005.json");
+  EXPECT_TRUE(back.x0.isApprox(at5.x0));
+  for (int k = 0; k < at5.dims.N; ++k) {
+    EXPECT_TRUE(back.B[k].isApprox(at5.B[k]));
+    EXPECT_TRUE(back.S[k].isApprox(at5.S[k]));
+    EXPECT_TRUE(back.R[k].isApprox(at5.R[k]));
+    EXPECT_TRUE(back.ubu[k].isApprox(at5.ubu[k]));
+  }
+  // the replayed QP gives the same first move
+  solver::FmpcSettings replay = solver::FmpcSettings::accurate();
+  replay.check_convexity = false;  // see lpv_mpc.cpp: the solver's PSD check rejects these PSD Hessians
+  solver::FmpcSolver s(back.dims, replay);
+  EXPECT_EQ(s.solve(back).status, solver::SolverStatus::Solved);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MpcFactory, BuildsEveryMpcLawByName) {
+  SedanFixture f;
+  for (const char* name : {"lpv-mpc", "lpv-mpc-exact", "clipped-mpc", "optimal-mpc"}) {
+    auto law = make_controller(name, f.context);
+    ASSERT_NE(law, nullptr);
+    EXPECT_EQ(law->name(), name);
+  }
+  bool listed = false;
+  for (const ControllerInfo& i : controller_catalogue()) listed = listed || i.name == "lpv-mpc";
+  EXPECT_TRUE(listed);
+}
+
+TEST(MpcFactory, ReadsSettings) {
+  SedanFixture f;
+  testing::ParsedSettings t(
+      "horizon = 6\nheave_acceleration_weight = 2.0\nroll_weight = 3\nheave_weight = 0.5\npitch_weight = 1\n"
+      "travel_weight = 0.1\nheave_acceleration_max = 4\nroll_max = 0.02\nheave_max = 0.03\npitch_max = 0.02\n"
+      "travel_max = 0.05\ninput_weight = 0.01\nmax_deflection_rate = 2\nkappa = 0.05\nnewton_steps = 3\n"
+      "tolerance = 1e-7\nformulation = \"stagewise\"\n");
+  auto law = make_controller("lpv-mpc", f.context, &t.table);
+  const auto& mpc = dynamic_cast<const LpvMpc&>(*law);
+  EXPECT_EQ(mpc.prediction().horizon(), 6);
+  EXPECT_DOUBLE_EQ(mpc.prediction().settings().roll_weight, 3.0);
+  EXPECT_DOUBLE_EQ(mpc.prediction().settings().travel_max, 0.05);
+  EXPECT_EQ(mpc.solver().settings().max_newton_steps, 3);
+  EXPECT_DOUBLE_EQ(mpc.solver().settings().kappa, 0.05);
+  EXPECT_FALSE(mpc.condensed());
+}
+
+TEST(MpcFactory, RejectsBadSettingsWithFileAndKey) {
+  SedanFixture f;
+  auto expect_message = [&](const char* name, const std::string& text, const std::string& key) {
+    testing::ParsedSettings t(text);
+    try {
+      make_controller(name, f.context, &t.table);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("settings.toml"), std::string::npos) << what;
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+    }
+  };
+  expect_message("lpv-mpc", "horizon = 0\n", "horizon");
+  expect_message("lpv-mpc", "input_weight = 0.0\n", "input_weight");
+  expect_message("lpv-mpc", "roll_max = -1\n", "roll_max");
+  expect_message("lpv-mpc", "newton_steps = 0\n", "newton_steps");
+  expect_message("lpv-mpc", "kappa = -1\n", "kappa");
+  expect_message("lpv-mpc", "dump_steps = [-1]\n", "dump_steps");
+  expect_message("lpv-mpc", "horizon = \"ten\"\n", "horizon");
+  expect_message("lpv-mpc", "no_such_key = 1\n", "no_such_key");
+  expect_message("lpv-mpc", "formulation = \"dense\"\n", "formulation");
+  expect_message("clipped-mpc", "heave_acceleration_max = 0\n", "heave_acceleration_max");
+  expect_message("lpv-mpc-exact", "tolerance = 0\n", "tolerance");
+  expect_message("optimal-mpc", "max_iterations = 0\n", "max_iterations");
+  expect_message("optimal-mpc", "reference_deflection_rate = -0.1\n", "reference_deflection_rate");
+}
+
+}  // namespace
+}  // namespace semiactive::control

@@ -1,0 +1,187 @@
+#include "semiactive/control/mpc_prediction_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "mpc_test_support.hpp"
+#include "semiactive/solver/ocp_qp_solution.hpp"
+
+namespace semiactive::control {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+MpcCostSettings small_case() {
+  MpcCostSettings s;
+  s.horizon = 3;
+  s.pitch_weight = 0.3;  // every optional term on, so each is checked
+  s.travel_weight = 0.2;
+  return s;
+}
+
+/// The cost written straight from its definition (docs/mpc.md), by simulation: no matrices of the
+/// controller are used, only the car's continuous heave-acceleration row and the discrete model.
+double cost_by_definition(const model::FullCarModel& car, const model::DiscreteModel& d,
+                          const MpcCostSettings& s, const model::StateVector& x0,
+                          const model::CornerVector& w, const model::CornerVector& rho, const VectorXd& U) {
+  const model::OutputMap z = car.performance_outputs();
+  const int a = z.row("heave_acceleration");
+  const double range = car.parameters().damper.c_max - car.parameters().damper.c_min;
+  model::StateVector x = x0;
+  double J = 0.0;
+  for (int j = 0; j < s.horizon; ++j) {
+    const model::CornerVector dc = U.segment<4>(4 * j);
+    const model::CornerVector u = rho.cwiseProduct(dc);  // force beyond nominal
+    // heave acceleration over j -> j+1: caused by the input applied now (feedthrough)
+    const double acc = (z.C.row(a) * x + z.D1.row(a) * w + z.D2.row(a) * u)(0);
+    x = d.Ad * x + d.B1d * w + d.B2d * u;
+    const model::CornerVector def = car.deflection(x);
+    J += s.heave_acceleration_weight * std::pow(acc / s.heave_acceleration_max, 2) +
+         s.roll_weight * std::pow(x(model::state::roll) / s.roll_max, 2) +
+         s.heave_weight * std::pow(x(model::state::heave) / s.heave_max, 2) +
+         s.pitch_weight * std::pow(x(model::state::pitch) / s.pitch_max, 2) +
+         s.travel_weight * (def / s.travel_max).squaredNorm() + s.input_weight * (dc / range).squaredNorm();
+  }
+  return J;
+}
+
+/// Hessian and gradient at 0 of a quadratic function of n variables, from function values only
+/// (exact for a quadratic up to rounding), steps of size h.
+void identify_quadratic(const std::function<double(const VectorXd&)>& f, int n, double h, MatrixXd& H,
+                        VectorXd& g) {
+  H.resize(n, n);
+  g.resize(n);
+  const double f0 = f(VectorXd::Zero(n));
+  VectorXd fi(n);
+  for (int i = 0; i < n; ++i) fi(i) = f(h * VectorXd::Unit(n, i));
+  for (int i = 0; i < n; ++i) {
+    g(i) = (fi(i) - f(-h * VectorXd::Unit(n, i))) / (2 * h);
+    for (int j = 0; j < n; ++j)
+      H(i, j) = (f(h * (VectorXd::Unit(n, i) + VectorXd::Unit(n, j))) - fi(i) - fi(j) + f0) / (h * h);
+  }
+}
+
+/// Objective of the OcpQp at U with the states simulated through its own dynamics.
+double qp_objective(const solver::OcpQp& qp, const VectorXd& U) {
+  solver::OcpQpSolution s(qp.dims);
+  s.x[0] = qp.x0;
+  for (int k = 0; k < qp.dims.N; ++k) {
+    s.u[k] = U.segment(4 * k, 4);
+    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
+  }
+  return solver::objective(qp, s);
+}
+
+struct Case {
+  testing::SedanFixture f;
+  model::StateVector x = f.passive_state_after_step(40);
+  model::CornerVector w = f.step_road();
+  model::CornerVector rho = f.car.deflection_rate(x);
+};
+
+TEST(MpcPredictionModel, QpEqualsHandCondensedCostOnASmallCase) {
+  Case c;
+  const MpcCostSettings s = small_case();
+  const MpcPredictionModel m(c.f.car, c.f.discrete, s);
+  solver::OcpQp qp = m.make_qp();
+  m.update(qp, c.x, c.w, c.rho);
+  const int n = m.variables();
+  ASSERT_EQ(n, 12);
+
+  MatrixXd h_def, h_qp, h_cond(n, n);
+  VectorXd g_def, g_qp, g_cond(n);
+  const double step = 100.0;  // N s/m
+  identify_quadratic(
+      [&](const VectorXd& U) { return cost_by_definition(c.f.car, c.f.discrete, s, c.x, c.w, c.rho, U); }, n,
+      step, h_def, g_def);
+  identify_quadratic([&](const VectorXd& U) { return qp_objective(qp, U); }, n, step, h_qp, g_qp);
+  m.condense(c.x, c.w, c.rho, h_cond, g_cond);
+
+  // J = 1/2 U'HU + g'U + const in all three.
+  const double hs = h_def.cwiseAbs().maxCoeff(), gs = g_def.cwiseAbs().maxCoeff();
+  ASSERT_GT(hs, 0.0);
+  ASSERT_GT(gs, 0.0);
+  EXPECT_LT((h_qp - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
+  EXPECT_LT((g_qp - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+  EXPECT_LT((h_cond - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
+  EXPECT_LT((g_cond - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+
+  // And the objective differs from the definition only by a constant (terms in x0 and w alone).
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-800.0, 800.0);
+  const double offset = qp_objective(qp, VectorXd::Zero(n)) -
+                        cost_by_definition(c.f.car, c.f.discrete, s, c.x, c.w, c.rho, VectorXd::Zero(n));
+  for (int trial = 0; trial < 5; ++trial) {
+    VectorXd U(n);
+    for (int i = 0; i < n; ++i) U(i) = u(gen);
+    const double jd = cost_by_definition(c.f.car, c.f.discrete, s, c.x, c.w, c.rho, U);
+    EXPECT_NEAR(qp_objective(qp, U) - jd, offset, 1e-9 * std::fabs(jd) + 1e-12);
+  }
+}
+
+TEST(MpcPredictionModel, CurrentInputAccelerationGivesCrossTermAndInputHessian) {
+  Case c;
+  const MpcPredictionModel m(c.f.car, c.f.discrete, MpcCostSettings{});
+  solver::OcpQp qp = m.make_qp();
+  m.update(qp, c.x, c.w, c.rho);
+  const Eigen::RowVector4d db = m.acceleration_force_row().cwiseProduct(c.rho.transpose());
+  ASSERT_GT(db.norm(), 0.0);
+  for (int k = 0; k < m.horizon(); ++k) {
+    EXPECT_TRUE(qp.S[k].isApprox(2.0 * db.transpose() * m.acceleration_state_row()));
+    const Eigen::Matrix4d r = 2.0 * db.transpose() * db;
+    EXPECT_TRUE((qp.R[k] - r).isApprox(2.0 * Eigen::Matrix4d(m.input_weight().asDiagonal())));
+    EXPECT_TRUE(qp.B[k].isApprox(c.f.discrete.B2d * c.rho.asDiagonal()));
+    EXPECT_TRUE(qp.A[k].isApprox(c.f.discrete.Ad));
+    EXPECT_TRUE(qp.lbu[k].isApprox(m.lower()));
+    EXPECT_TRUE(qp.ubu[k].isApprox(m.upper()));
+  }
+  EXPECT_TRUE(qp.x0.isApprox(c.x));
+}
+
+TEST(MpcPredictionModel, BoundsAreTheDampingRangeAroundNominal) {
+  Case c;
+  const MpcPredictionModel m(c.f.car, c.f.discrete, MpcCostSettings{});
+  const auto& p = c.f.car.parameters();
+  EXPECT_DOUBLE_EQ(m.lower()(0), p.damper.c_min - p.front.nominal_damping);
+  EXPECT_DOUBLE_EQ(m.upper()(3), p.damper.c_max - p.rear.nominal_damping);
+  EXPECT_LT(m.lower().maxCoeff(), 0.0);
+  EXPECT_GT(m.upper().minCoeff(), 0.0);
+}
+
+TEST(MpcPredictionModel, SchedulingIsTheSaturatedDeflectionRate) {
+  Case c;
+  MpcCostSettings s;
+  s.max_deflection_rate = 0.5;
+  const MpcPredictionModel m(c.f.car, c.f.discrete, s);
+  model::CornerVector rho;
+  ASSERT_TRUE(m.scheduling(c.x, rho));
+  EXPECT_TRUE(rho.isApprox(c.f.car.deflection_rate(c.x)));
+  model::StateVector fast = 1e3 * c.x;
+  ASSERT_TRUE(m.scheduling(fast, rho));
+  EXPECT_LE(rho.cwiseAbs().maxCoeff(), 0.5);
+  EXPECT_DOUBLE_EQ(rho.cwiseAbs().maxCoeff(), 0.5);
+  model::StateVector bad = c.x;
+  bad(9) = std::nan("");
+  EXPECT_FALSE(m.scheduling(bad, rho));
+  EXPECT_TRUE(rho.isZero());
+}
+
+TEST(MpcPredictionModel, RejectsBadSettings) {
+  Case c;
+  MpcCostSettings s;
+  s.input_weight = 0.0;
+  EXPECT_THROW(MpcPredictionModel(c.f.car, c.f.discrete, s), std::invalid_argument);
+  s = {};
+  s.roll_max = -1.0;
+  EXPECT_THROW(MpcPredictionModel(c.f.car, c.f.discrete, s), std::invalid_argument);
+  s = {};
+  s.horizon = 0;
+  EXPECT_THROW(MpcPredictionModel(c.f.car, c.f.discrete, s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace semiactive::control
