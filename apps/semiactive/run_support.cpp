@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <iostream>
+#include <map>
 #include <sstream>
+
+#include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::apps {
 
@@ -60,10 +63,15 @@ RunOutput run_and_save(const sim::Scenario& scenario, const std::string& control
 }
 
 sim::EstimatorFactory estimator_factory() {
-  return [](const sim::Scenario& s, const model::FullCarModel&) -> std::unique_ptr<sim::StateEstimator> {
+  // One observer design per scenario, shared by every controller run on it.
+  auto cache = std::make_shared<std::map<std::string, observer::ObserverGain>>();
+  return [cache](const sim::Scenario& s,
+                 const model::FullCarModel& car) -> std::unique_ptr<sim::StateEstimator> {
     if (s.estimation == sim::Estimation::true_state) return std::make_unique<sim::TrueStateEstimator>();
-    throw std::invalid_argument(s.file.string() +
-                                ": control.estimation: the observer is not built into this program yet");
+    const std::string key = s.file.string() + "|" + s.name;
+    auto it = cache->find(key);
+    if (it == cache->end()) it = cache->emplace(key, sim::scenario_observer_gain(s, car)).first;
+    return std::make_unique<sim::ObserverEstimator>(car, it->second);
   };
 }
 

@@ -10,6 +10,7 @@
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/wheel_road.hpp"
+#include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {
 
@@ -63,11 +64,12 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
   } else if (scenario.estimation == Estimation::true_state) {
     estimator = std::make_unique<TrueStateEstimator>();
   } else {
-    throw std::invalid_argument(scenario.file.string() + ": control.estimation: no observer available");
+    estimator = std::make_unique<ObserverEstimator>(car, scenario_observer_gain(scenario, car));
   }
 
   plant.reset(0.0);
-  estimator->reset(plant.state(), plant.road());
+  // The estimator starts from the car at rest on a level road, as an ECU would.
+  estimator->reset(model::StateVector::Zero(), model::CornerVector::Zero());
   controller->reset();
 
   const long steps = scenario.steps();

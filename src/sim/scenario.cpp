@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/observer/augmented_model.hpp"
 
 namespace semiactive::sim {
 
@@ -127,6 +128,22 @@ Scenario load_scenario(const std::filesystem::path& file) {
       s.observer_gain = gain.is_relative() ? base / gain : gain;
     }
     control->finish();
+  }
+
+  s.observer_design.lambda = observer::default_lambda(s.sensors.set);
+  if (auto design = root.optional_table("observer")) {
+    observer::DesignSettings& d = s.observer_design;
+    d.lambda = design->number_or("lambda", d.lambda);
+    d.mu = design->number_or("mu", d.mu);
+    d.radius = design->number_or("radius", d.radius);
+    const std::string method = design->string_or("method", std::string(observer::to_string(d.method)));
+    try {
+      d.method = observer::parse_design_method(method);
+      d.validate();
+    } catch (const std::exception& e) {
+      design->fail("method", e.what());
+    }
+    design->finish();
   }
 
   if (auto plant = root.optional_table("plant")) {

@@ -7,6 +7,8 @@
 ///   [control]   ts (s, 0.005), measurements ("slides" | "production"), estimation ("true-state" |
 ///   "observer"),
 ///               observer_gain (path, optional: designed at start-up when absent)
+///   [observer]  lambda (default: 1 for slides, 0.98 for production measurements), mu, radius,
+///               method ("lmi" | "riccati"): the design at start-up when no gain file is given
 ///   [plant]     step (s, 0.001), damper ("ideal" | "er"), [plant.er_damper] c0, k0, fc, c1, k1,
 ///   reference_rate [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias,
 ///   position_bias, seed
@@ -23,6 +25,7 @@
 #include "semiactive/damper/er_damper.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
+#include "semiactive/observer/design_settings.hpp"
 #include "semiactive/plant/full_car_plant.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
@@ -43,7 +46,8 @@ struct Scenario {
   double start_distance_m = 0.0;  ///< front-axle distance at t = 0 [m]
   double ts = 0.005;              ///< control period [s]
   Estimation estimation = Estimation::true_state;
-  std::filesystem::path observer_gain;  ///< empty: design at start-up
+  std::filesystem::path observer_gain;       ///< empty: design at start-up
+  observer::DesignSettings observer_design;  ///< [observer]: lambda, mu, radius, method
   plant::PlantSettings plant;
   DamperKind damper = DamperKind::ideal;
   damper::ErDamperSettings er_damper;
