@@ -127,8 +127,14 @@ ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) 
   g.radius = number(j, origin, "radius");
   if (g.radius <= 0.0) fail(origin, "radius", "must be > 0");
   const nlohmann::json& noise = field(j, origin, "noise");
-  g.noise_accel = number(noise, origin, "noise.accel");
-  g.noise_position = number(noise, origin, "noise.position");
+  if (!noise.is_object()) fail(origin, "noise", "must be a table {accel, position}");
+  for (const char* key : {"accel", "position"}) {
+    if (!noise.contains(key)) fail(origin, std::string("noise.") + key, "missing");
+    const nlohmann::json& v = noise.at(key);
+    const double x = number_value(v, origin, std::string("noise.") + key);
+    if (x <= 0.0) fail(origin, std::string("noise.") + key, "must be > 0");
+    (std::string(key) == "accel" ? g.noise_accel : g.noise_position) = x;
+  }
   try {
     g.method = parse_design_method(text(j, origin, "method"));
   } catch (const std::invalid_argument&) {

@@ -25,9 +25,9 @@ struct DesignSettings {
   double noise_accel = 0.05;     ///< sigma of each body accelerometer [m/s^2]
   double noise_position = 5e-4;  ///< sigma of each position sensor (wheel displacement or deflection) [m]
   DesignMethod method = DesignMethod::lmi;
-  bool fallback = true;         ///< lmi: use the Riccati design when CSDP fails (recorded in the gain)
-  double riccati_weight = 1.0;  ///< riccati: process noise covariance q I in scaled units
-  double lmi_margin = 1e-7;     ///< lmi: every LMI block >= margin I (strict feasibility)
+  bool fallback = true;          ///< lmi: use the Riccati design when CSDP fails (recorded in the gain)
+  double riccati_weight = 1e-5;  ///< riccati: process noise q I in scaled units (small: near the H2 optimum)
+  double lmi_margin = 1e-7;      ///< lmi: every LMI block >= margin I (strict feasibility)
   AugmentedVector state_scale = default_state_scale();
 
   /// Throws std::invalid_argument naming the setting when a value is out of range.
