@@ -2,11 +2,14 @@
 /// realistic trajectory: the slides' scenario (frontal then lateral bump, 20 m/s, 7 s) driven through
 /// the discrete linear model in closed loop with lpv-mpc itself (the true force c z_def_dot applied),
 /// so the warm starts see what they see in a simulation. Each step is timed with steady_clock;
-/// counters: median_us, p99_us, p999_us, max_us, newton (mean iterations), fallbacks.
+/// counters: median_us, p99_us, p999_us, max_us (wall clock), cpu_median_us, cpu_p999_us, cpu_max_us
+/// (thread CPU time, which excludes preemption by other processes on a shared machine), newton (mean
+/// iterations per step), fallbacks.
 ///
 ///   build-mpc/bench/lpv_mpc_step_bench --benchmark_repetitions=1
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -65,6 +68,8 @@ void step_bench(benchmark::State& state, const char* name) {
   const model::MeasurementVector y = model::MeasurementVector::Zero();
   std::vector<double> times;
   times.reserve(1 << 20);
+  std::vector<double> cpu;  // thread CPU time: excludes preemption by other processes
+  cpu.reserve(1 << 20);
   std::size_t k = 0, newton = 0, fallbacks = 0;
   for (auto _ : state) {
     if (k == s.trajectory.x.size()) {
@@ -72,9 +77,15 @@ void step_bench(benchmark::State& state, const char* name) {
       law->reset();
     }
     const control::ControllerInput in{0.0, &y, &s.trajectory.x[k], &s.trajectory.w[k]};
+    timespec c0{}, c1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto t0 = std::chrono::steady_clock::now();
     const control::DampingCommand c = law->compute(in);
     const auto t1 = std::chrono::steady_clock::now();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+    if (cpu.size() < cpu.capacity())
+      cpu.push_back(1e6 * static_cast<double>(c1.tv_sec - c0.tv_sec) +
+                    1e-3 * static_cast<double>(c1.tv_nsec - c0.tv_nsec));
     benchmark::DoNotOptimize(c);
     if (times.size() < times.capacity())
       times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -83,9 +94,14 @@ void step_bench(benchmark::State& state, const char* name) {
     ++k;
   }
   std::sort(times.begin(), times.end());
-  auto pct = [&](double p) {
-    return times[std::min(times.size() - 1, static_cast<std::size_t>(p * times.size()))];
+  std::sort(cpu.begin(), cpu.end());
+  auto at = [](const std::vector<double>& v, double p) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
   };
+  auto pct = [&](double p) { return at(times, p); };
+  state.counters["cpu_median_us"] = at(cpu, 0.5);
+  state.counters["cpu_p999_us"] = at(cpu, 0.999);
+  state.counters["cpu_max_us"] = cpu.back();
   state.counters["median_us"] = pct(0.5);
   state.counters["p99_us"] = pct(0.99);
   state.counters["p999_us"] = pct(0.999);

@@ -70,14 +70,24 @@ CondensedBarrierInfo CondensedBarrierSolver::solve(const Eigen::MatrixXd& H, con
       if (dz_(i) < 0.0) t = std::fmin(t, -0.99 * z_(i) / dz_(i));
       if (dz_(i) > 0.0) t = std::fmin(t, 0.99 * (1.0 - z_(i)) / dz_(i));
     }
+    // Along the step the quadratic part is exact in t: q(z + t dz) = q(z) + t (Hz z + gz)'dz + t^2/2 dz'Hz
+    // dz, so each trial costs O(n) (the logarithms), not a matrix-vector product.
+    trial_.noalias() = hz_ * dz_;
+    const double curvature = dz_.dot(trial_), linear = (hzz_ + gz_).dot(dz_);
+    const double q0 = 0.5 * z_.dot(hzz_) + gz_.dot(z_);
     double ft = f;
-    for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
-      trial_ = z_ + t * dz_;
-      ft = barrier_objective(trial_, k);
+    for (int ls = 0; ls < 30; ++ls) {
+      if (ls > 0) t *= 0.5;
+      double b = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double zi = z_(i) + t * dz_(i);
+        b += std::log(zi) + std::log1p(-zi);
+      }
+      ft = q0 + t * linear + 0.5 * t * t * curvature - k * b;
       if (ft <= f + 0.01 * t * slope) break;
     }
     if (!(ft <= f)) break;  // no decrease possible at rounding level: done
-    z_ = trial_;
+    z_ += t * dz_;
     f = ft;
   }
   u = lb_ + width_.cwiseProduct(z_);
