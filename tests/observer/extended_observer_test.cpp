@@ -74,7 +74,7 @@ TEST(ExtendedObserver, ErrorConvergesFromAWrongInitialStateProductionLeakyRoad) 
 }
 
 TEST(ExtendedObserver, FilteredFormGivesTheSlidesPredictions) {
-  const observer::ObserverGain& gain = testing::sedan_gain(MeasurementSet::slides, DesignMethod::lmi);
+  const observer::ObserverGain& gain = testing::sedan_gain(MeasurementSet::slides, DesignMethod::riccati);
   observer::ExtendedObserver obs(testing::sedan(), gain);
   const observer::AugmentedModel& m = obs.model();
   observer::AugmentedVector xa = initial_truth();
@@ -96,7 +96,7 @@ TEST(ExtendedObserver, FilteredFormGivesTheSlidesPredictions) {
 
 TEST(ExtendedObserver, FormsTheLpvInputFromItsDeflectionRateEstimate) {
   const model::FullCarModel& car = testing::sedan();
-  observer::ExtendedObserver obs(car, testing::sedan_gain(MeasurementSet::slides, DesignMethod::lmi));
+  observer::ExtendedObserver obs(car, testing::sedan_gain(MeasurementSet::slides, DesignMethod::riccati));
   model::StateVector x0 = model::StateVector::Zero();
   x0(model::state::velocity) = 0.2;      // heave rate
   x0(model::state::velocity + 1) = 0.1;  // roll rate
@@ -117,7 +117,7 @@ TEST(ExtendedObserver, FormsTheLpvInputFromItsDeflectionRateEstimate) {
 TEST(ExtendedObserver, DampingInterfaceConvergesOnTheLpvPlant) {
   // The plant applies the true force (c - c_nom) rho_true; the observer its own (c - c_nom) rho_hat.
   const model::FullCarModel& car = testing::sedan();
-  observer::ExtendedObserver obs(car, testing::sedan_gain(MeasurementSet::slides, DesignMethod::lmi));
+  observer::ExtendedObserver obs(car, testing::sedan_gain(MeasurementSet::slides, DesignMethod::riccati));
   const observer::AugmentedModel& m = obs.model();
   const model::CornerValues nominal = car.parameters().nominal_damping();
   model::CornerVector c_nom;
@@ -145,7 +145,7 @@ TEST(ExtendedObserver, DampingInterfaceConvergesOnTheLpvPlant) {
 
 TEST(ExtendedObserver, NonFiniteMeasurementSkipsTheCorrectionWithoutNan) {
   observer::ExtendedObserver obs(testing::sedan(),
-                                 testing::sedan_gain(MeasurementSet::slides, DesignMethod::lmi));
+                                 testing::sedan_gain(MeasurementSet::slides, DesignMethod::riccati));
   obs.reset(model::StateVector::Zero(), model::CornerVector::Constant(0.01));
   obs.update(model::MeasurementVector::Zero(), model::CornerVector::Constant(1500.0));
   ASSERT_TRUE(obs.last_update_ok());
@@ -170,7 +170,7 @@ TEST(ExtendedObserver, NonFiniteMeasurementSkipsTheCorrectionWithoutNan) {
 
 TEST(ExtendedObserver, UpdateDoesNotAllocate) {
   observer::ExtendedObserver obs(testing::sedan(),
-                                 testing::sedan_gain(MeasurementSet::production, DesignMethod::lmi));
+                                 testing::sedan_gain(MeasurementSet::production, DesignMethod::riccati));
   obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
   model::MeasurementVector y = model::MeasurementVector::Constant(0.001);
   const model::CornerVector c = model::CornerVector::Constant(2000.0);
@@ -187,7 +187,7 @@ TEST(ExtendedObserver, UpdateDoesNotAllocate) {
 }
 
 TEST(ExtendedObserver, RejectsAGainOfAnotherMeasurementSetOrSamplingPeriod) {
-  const observer::ObserverGain& gain = testing::sedan_gain(MeasurementSet::slides, DesignMethod::lmi);
+  const observer::ObserverGain& gain = testing::sedan_gain(MeasurementSet::slides, DesignMethod::riccati);
   const model::DiscreteModel production =
       model::discretise(testing::sedan(), gain.ts, MeasurementSet::production);
   try {

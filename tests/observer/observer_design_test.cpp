@@ -37,23 +37,19 @@ TEST(ObserverDesign, LmiSolutionSatisfiesTheLmisAndPlacesThePoles) {
   }
 }
 
-TEST(ObserverDesign, LyapunovH2NormIsWithinTheLmiBound) {
-  for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
-    const observer::ObserverGain& g = testing::sedan_gain(set, DesignMethod::lmi);
-    EXPECT_EQ(g.method, DesignMethod::lmi);
-    EXPECT_GT(g.h2_norm, 0.0);
-    EXPECT_LE(g.h2_norm, g.gamma * (1.0 + 1e-6));
-    const observer::AugmentedModel m = augmented(set, g.lambda);
-    const observer::DesignSettings s = testing::settings_for(set, DesignMethod::lmi);
-    EXPECT_NEAR(observer::h2_norm(m, g.L, observer::noise_levels(s), s.state_scale), g.h2_norm, 1e-9);
-  }
-}
-
-TEST(ObserverDesign, BothMethodsStabiliseTheErrorAndRoughlyAgree) {
+TEST(ObserverDesign, BothMethodsStabiliseTheErrorWithinTheH2BoundAndRoughlyAgree) {
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::ObserverGain& lmi = testing::sedan_gain(set, DesignMethod::lmi);
     const observer::ObserverGain& ric = testing::sedan_gain(set, DesignMethod::riccati);
     EXPECT_EQ(ric.method, DesignMethod::riccati);
+    EXPECT_EQ(lmi.method, DesignMethod::lmi);
+    // The Lyapunov H2 norm, recomputed here, is within the LMI bound gamma.
+    const observer::DesignSettings s = testing::settings_for(set, DesignMethod::lmi);
+    const double h2 =
+        observer::h2_norm(augmented(set, lmi.lambda), lmi.L, observer::noise_levels(s), s.state_scale);
+    EXPECT_NEAR(h2, lmi.h2_norm, 1e-9);
+    EXPECT_GT(h2, 0.0);
+    EXPECT_LE(h2, lmi.gamma * (1.0 + 1e-6));
     for (const observer::ObserverGain* g : {&lmi, &ric}) {
       const observer::AugmentedModel m = augmented(set, g->lambda);
       for (const std::complex<double>& z : observer::error_poles(m, g->L)) {
