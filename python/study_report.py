@@ -78,6 +78,11 @@ def fmt_change(v, base):
     return "%+.1f %%" % (100.0 * (v - base) / abs(base))
 
 
+def num(v):
+    """A number of the set-up text (not a table value)."""
+    return "%.6g" % v
+
+
 def cell(v, base):
     c = fmt_change(v, base)
     return fmt_value(v) + (" (" + c + ")" if c else "")
@@ -152,15 +157,20 @@ STYLE = {
     "legend.framealpha": 0.85,
     "lines.linewidth": 1.2,
 }
-PALETTE = plt.get_cmap("tab10").colors
+
+
+FIXED_COLOURS = {"passive": "black", "clipped-mpc": "tab:blue", "lpv-mpc": "tab:red", "optimal-mpc": "tab:green"}
+OTHER_COLOURS = ["tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray",
+                 "gold", "navy", "teal"]
 
 
 def colour(controller, controllers):
-    if controller == "passive":
-        return "black"
-    others = [c for c in controllers if c != "passive"]
+    """The same colour for a controller in every figure: fixed for the slides' three and optimal-mpc."""
+    if controller in FIXED_COLOURS:
+        return FIXED_COLOURS[controller]
+    others = [c for c in controllers if c not in FIXED_COLOURS]
     i = others.index(controller) if controller in others else len(others)
-    return PALETTE[i % len(PALETTE)]
+    return OTHER_COLOURS[i % len(OTHER_COLOURS)]
 
 
 class Figures:
@@ -196,7 +206,7 @@ class Figures:
         fig, axes = plt.subplots(2, 2, figsize=(9, 5.5), sharex=True, sharey=True)
         for ax, corner in zip(axes.flat, CORNERS):
             ax.plot(log["time"], 1e3 * log["z_r_" + corner], color="black", label="road z_r")
-            ax.plot(log["time"], 1e3 * log["z_r_hat_" + corner], color=PALETTE[3], linestyle="--", label="estimate")
+            ax.plot(log["time"], 1e3 * log["z_r_hat_" + corner], color="tab:orange", linestyle="--", label="estimate")
             ax.set_title(CORNER_NAMES[corner])
             ax.set_ylabel("road height [mm]")
             ax.legend(loc="upper right")
@@ -356,7 +366,7 @@ class Figures:
         self.comfort_handling()
 
 
-def welch(x, fs, seconds=4.0):
+def welch(x, fs, seconds=2.5):
     """One-sided PSD by Welch's method: Hann window, 50 % overlap, mean removed per segment."""
     x = np.asarray(x, dtype=float)
     n = int(min(len(x), 2 ** int(round(math.log2(max(seconds * fs, 16))))))
@@ -553,13 +563,16 @@ def reading(study):
             worst = max(vals, key=vals.get)
             b = vals[ref]
             if best == ref:
-                words.append("%s: no controller beats %s (%s %s); the closest is %s" % (
-                    what, ref, fmt_value(scale * b), unit,
-                    min((c for c in ran if c != ref), key=vals.get, default=ref)))
+                closest = min((c for c in ran if c != ref), key=vals.get, default=ref)
+                words.append("%s: no controller beats %s (%s %s); the closest is %s (%s)" % (
+                    what, ref, fmt_value(scale * b), unit, closest,
+                    fmt_change(scale * vals[closest], scale * b) or "equal"))
             else:
-                words.append("%s: best %s, %s %s (%s against %s); worst %s (%s)" % (
-                    what, best, fmt_value(scale * vals[best]), unit, fmt_change(scale * vals[best], scale * b), ref,
-                    worst, fmt_change(scale * vals[worst], scale * b) or "the reference"))
+                text = "%s: best %s, %s %s (%s against %s)" % (
+                    what, best, fmt_value(scale * vals[best]), unit, fmt_change(scale * vals[best], scale * b), ref)
+                if worst != ref:
+                    text += ", worst %s (%s)" % (worst, fmt_change(scale * vals[worst], scale * b))
+                words.append(text)
         items.append("**%s**: " % name + "; ".join(words) + ".")
         # The MPCs against each other.
         wk = {c: study.value(name, c, "heave_acceleration_wk_rms") for c in ran}
@@ -628,24 +641,24 @@ def write_report(study, figs):
     er = sc0["er_damper"]
     items = [
         "Vehicle: %s (%s): sprung mass %s kg, roll inertia %s kg m^2, pitch inertia %s kg m^2, l_f %s m, l_r %s m, "
-        "half tracks %s / %s m." % (v["name"], v["source"], fmt_value(v["sprung_mass"]), fmt_value(v["roll_inertia"]),
-                                    fmt_value(v["pitch_inertia"]), fmt_value(v["lf"]), fmt_value(v["lr"]),
-                                    fmt_value(v["tf"]), fmt_value(v["tr"])),
+        "half tracks %s / %s m." % (v["name"], v["source"], num(v["sprung_mass"]), num(v["roll_inertia"]),
+                                    num(v["pitch_inertia"]), num(v["lf"]), num(v["lr"]),
+                                    num(v["tf"]), num(v["tr"])),
         "Suspension: springs %s / %s N/m, nominal (passive) damping %s / %s N s/m front / rear; tyres %s N/m; "
         "semi-active range c_min = %s, c_max = %s N s/m, valve time constant %s s." % (
-            fmt_value(v["front"]["spring_stiffness"]), fmt_value(v["rear"]["spring_stiffness"]),
-            fmt_value(v["front"]["nominal_damping"]), fmt_value(v["rear"]["nominal_damping"]),
-            fmt_value(v["front"]["tyre_stiffness"]), fmt_value(v["c_min"]), fmt_value(v["c_max"]),
-            fmt_value(v["time_constant"])),
+            num(v["front"]["spring_stiffness"]), num(v["rear"]["spring_stiffness"]),
+            num(v["front"]["nominal_damping"]), num(v["rear"]["nominal_damping"]),
+            num(v["front"]["tyre_stiffness"]), num(v["c_min"]), num(v["c_max"]),
+            num(v["time_constant"])),
         "Plant damper: %s%s." % (sc0["damper"], " (nonlinear electro-rheological damper, F = c0 v + k0 x + fc d "
                                  "tanh(c1 v + k1 x), projected on the dissipative set; c0 = %s N s/m, fc = %s N, "
-                                 "c1 = %s s/m, k1 = %s 1/m)" % (fmt_value(er["c0"]), fmt_value(er["fc"]),
-                                                                fmt_value(er["c1"]), fmt_value(er["k1"]))
+                                 "c1 = %s s/m, k1 = %s 1/m)" % (num(er["c0"]), num(er["fc"]),
+                                                                num(er["c1"]), num(er["k1"]))
                                  if sc0["damper"] == "er" else ""),
         "Sensors (%s set): accelerometer noise %s m/s^2, displacement noise %s m (standard deviations); control "
-        "period %s s, plant step %s s (RK4)." % (sc0["measurements"], fmt_value(sc0["acceleration_noise"]),
-                                                fmt_value(sc0["position_noise"]), fmt_value(sc0["ts"]),
-                                                fmt_value(sc0["plant_step"])),
+        "period %s s, plant step %s s (RK4)." % (sc0["measurements"], num(sc0["acceleration_noise"]),
+                                                num(sc0["position_noise"]), num(sc0["ts"]),
+                                                num(sc0["plant_step"])),
         "Estimation: %s." % cfg["estimation_note"],
         "Runs: %d at a time on this machine; the step times are wall-clock times of the controller's "
         "`compute`, measured in those runs." % cfg["jobs"],

@@ -271,13 +271,15 @@ nlohmann::json road_json(const std::vector<road::RoadSegment>& road) {
   return out;
 }
 
-/// The observer when the program has it: asks the estimator factory for one, once.
-std::pair<bool, std::string> observer_available(const sim::Scenario& scenario) {
+/// The observer when the program has it: asks the study's estimator factory for one (the factory
+/// keeps the gain it designs, so the runs on that scenario reuse it).
+std::pair<bool, std::string> observer_available(const sim::Scenario& scenario,
+                                                const sim::EstimatorFactory& factory) {
   sim::Scenario probe = scenario;
   probe.estimation = sim::Estimation::observer;
   try {
     const model::FullCarModel car(probe.vehicle);
-    auto estimator = estimator_factory()(probe, car);
+    auto estimator = factory(probe, car);
     return {estimator != nullptr, estimator ? "" : "the estimator factory returned no observer"};
   } catch (const std::exception& e) {
     return {false, e.what()};
@@ -323,12 +325,13 @@ void run_study(const StudyOptions& o) {
   }
 
   // Estimation: the study's choice overrides each scenario's.
+  const sim::EstimatorFactory factory = estimator_factory();
   bool use_observer = false;
   std::string estimation_note;
   if (config.estimation == EstimationChoice::true_state) {
     estimation_note = "true state (estimation = \"true-state\" in the study file)";
   } else {
-    const auto [available, why] = observer_available(scenarios.front());
+    const auto [available, why] = observer_available(scenarios.front(), factory);
     if (available) {
       use_observer = true;
       estimation_note = "extended observer of state and road, from the noisy measurements";
@@ -367,12 +370,12 @@ void run_study(const StudyOptions& o) {
   std::size_t total = 0;
   for (const auto& ch : chains) total += ch.size();
 
-  std::mutex mutex;  // stderr, the results and the estimator factory (an observer design may use CSDP)
+  std::mutex mutex;          // stderr and the results
+  std::mutex factory_mutex;  // the estimator factory: its gain cache, and an observer design may use CSDP
   std::atomic<std::size_t> next_chain{0};
   std::size_t done = 0;
   std::vector<std::string> errors;
   nlohmann::json runs = nlohmann::json::array();
-  const sim::EstimatorFactory factory = estimator_factory();
   auto worker = [&] {
     for (std::size_t ci = next_chain++; ci < chains.size(); ci = next_chain++) {
       for (const Task& task : chains[ci]) {
@@ -381,7 +384,7 @@ void run_study(const StudyOptions& o) {
         try {
           sim::RunOptions options;
           options.estimator = [&](const sim::Scenario& s, const model::FullCarModel& car) {
-            std::lock_guard lock(mutex);
+            std::lock_guard lock(factory_mutex);
             return factory(s, car);
           };
           const auto t0 = std::chrono::steady_clock::now();
@@ -397,7 +400,7 @@ void run_study(const StudyOptions& o) {
           std::lock_guard lock(mutex);
           ++done;
           std::fprintf(stderr,
-                       "study: [%2zu/%zu] %-14s %-14s %6.2f s  (step time mean %.0f us, max %.0f us)\n", done,
+                       "study: [%2zu/%zu] %-14s %-14s %6.2f s  (step time mean %.1f us, max %.0f us)\n", done,
                        total, scenario.name.c_str(), task.controller.c_str(), seconds,
                        m.controller_time_mean_us, m.controller_time_max_us);
           runs.push_back({{"scenario", scenario.name},
