@@ -625,6 +625,20 @@ def reading(study):
     return items
 
 
+def load_note(cfg):
+    """How busy the machine was: the step times are only as good as that."""
+    start, end, cores = cfg.get("load_average_start", -1), cfg.get("load_average_end", -1), cfg.get("cores", 0)
+    if start < 0 or not cores:
+        return ""
+    text = "Load average %s at the start, %s at the end of the runs, on %d cores" % (num(start), num(end), cores)
+    if max(start, end) > cores:
+        text += ": the machine was busier than its cores, so the step times (the maxima and p99 above all) are " \
+                "inflated by preemption."
+    else:
+        text += "."
+    return text
+
+
 def write_report(study, figs):
     out = study.out
     cfg = study.config
@@ -661,7 +675,7 @@ def write_report(study, figs):
                                                 num(sc0["plant_step"])),
         "Estimation: %s." % cfg["estimation_note"],
         "Runs: %d at a time on this machine; the step times are wall-clock times of the controller's "
-        "`compute`, measured in those runs." % cfg["jobs"],
+        "`compute`, measured in those runs. %s" % (cfg["jobs"], load_note(cfg)),
     ]
     if cfg["skipped_controllers"]:
         items.append("Requested but not in this program (skipped): %s." % ", ".join(cfg["skipped_controllers"]))
@@ -707,8 +721,9 @@ def write_report(study, figs):
     h_headers, h_rows = headline(study)
     summary = md_table("headline", h_headers, h_rows)
     with open(os.path.join(out, "summary.md"), "w") as f:
-        f.write("Changes against %s in brackets; estimation: %s.\n\n%s\n" % (
-            study.reference, cfg["estimation"], summary))
+        durations = ", ".join("%s %s s" % (sc["name"], num(sc["duration_s"])) for sc in study.scenarios)
+        f.write("Changes against %s in brackets; estimation: %s; plant damper: %s; durations: %s. %s\n\n%s\n" % (
+            study.reference, cfg["estimation"], study.scenarios[0]["damper"], durations, load_note(cfg), summary))
 
     tables = {b[1]: {"headers": b[2], "rows": b[3]} for b in doc.blocks if b[0] == "table"}
     tables["headline"] = {"headers": h_headers, "rows": h_rows}

@@ -219,6 +219,15 @@ fs::path report_script() {
   return io::data_directory().parent_path() / "python" / "study_report.py";
 }
 
+/// The 1-minute load average of the machine (from /proc/loadavg; -1 when unknown): the step times are
+/// wall-clock times, inflated when other work competes for the cores.
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double load = -1.0;
+  if (!(f >> load)) return -1.0;
+  return load;
+}
+
 // --- Runs -----------------------------------------------------------------------------------------
 
 struct Task {
@@ -288,6 +297,7 @@ std::pair<bool, std::string> observer_available(const sim::Scenario& scenario,
 
 void run_study(const StudyOptions& o) {
   const auto start = std::chrono::steady_clock::now();
+  const double load_start = load_average();
   const fs::path config_file =
       o.config.empty() ? io::data_directory() / "study" / "study.toml" : fs::path(o.config);
   const StudyConfig config = load_study_config(config_file);
@@ -446,7 +456,10 @@ void run_study(const StudyOptions& o) {
                        {"skipped_controllers", skipped},
                        {"estimation", use_observer ? "observer" : "true-state"},
                        {"estimation_note", estimation_note},
-                       {"simulation_wall_time_s", sim_seconds}};
+                       {"simulation_wall_time_s", sim_seconds},
+                       {"load_average_start", load_start},
+                       {"load_average_end", load_average()},
+                       {"cores", std::thread::hardware_concurrency()}};
   manifest["vehicle"] = vehicle_json(scenarios.front().vehicle);
   nlohmann::json sc = nlohmann::json::array();
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
