@@ -20,6 +20,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 
 import numpy as np
@@ -456,9 +457,10 @@ class Doc:
 
 
 def inline_html(text):
-    """Escapes text and turns `code` spans into <code>."""
+    """Escapes text; `code` spans become <code>, **bold** <strong>."""
     parts = text.split("`")
-    return "".join(("<code>%s</code>" if i % 2 else "%s") % html.escape(p) for i, p in enumerate(parts))
+    out = "".join(("<code>%s</code>" if i % 2 else "%s") % html.escape(p) for i, p in enumerate(parts))
+    return re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", out)
 
 
 def md_table(tag, headers, rows):
