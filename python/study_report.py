@@ -274,8 +274,10 @@ class Figures:
             ax.legend(loc="upper left", fontsize=7, markerscale=4)
         for ax in axes.flat[n:]:
             ax.set_visible(False)
-        for ax in axes[-1]:
-            ax.set_xlabel("deflection rate [m/s]")
+        for i, ax in enumerate(axes.flat[:n]):
+            if i + cols >= n:  # nothing below it: the lowest panel of its column
+                ax.xaxis.set_tick_params(labelbottom=True)
+                ax.set_xlabel("deflection rate [m/s]")
         for ax in axes[:, 0]:
             ax.set_ylabel("damper force [N]")
         ymax = max(np.max(np.abs(self.s.log(sc, c)["damper_force_rr"])) for c in ran) * 1.1 or 1.0
