@@ -2,7 +2,7 @@
 add_library(semiactive_test_support STATIC support/allocation_counter.cpp)
 target_link_libraries(semiactive_test_support PUBLIC semiactive_options)
 
-foreach(component IN LISTS SEMIACTIVE_COMPONENTS ITEMS apps)
+foreach(component IN LISTS SEMIACTIVE_COMPONENTS ITEMS apps study)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
