@@ -17,8 +17,14 @@ class CornerLaw : public Controller {
   DampingCommand compute(const ControllerInput& in) noexcept override {
     DampingCommand command;
     const CornerSignals s = CornerSignals::from(*car_, in);
+    // A non-finite estimate or measurement: nominal damping, and say so (a switching law would
+    // otherwise read a NaN comparison as "off" and return c_min silently).
+    if (!(s.body_velocity.allFinite() && s.wheel_velocity.allFinite() && s.body_acceleration.allFinite())) {
+      command.damping = bounds_.nominal;
+      command.fallback = true;
+      return command;
+    }
     for (int c = 0; c < model::kCorners; ++c) command.damping(c) = corner(s, c);
-    // NaN in the estimate: nominal damping, and say so.
     command.fallback = !bounds_.clamp(command.damping);
     return command;
   }
