@@ -29,14 +29,16 @@ struct CompareOptions {
 
 void run_simulate(const SimulateOptions& o) {
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
-  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
   const RunOutput run = run_and_save(scenario, o.controller, out, true);
   std::cout << "wrote " << run.csv.string() << " and " << run.json.string() << '\n';
 }
 
 void run_compare(const CompareOptions& o) {
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
-  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
   std::vector<std::string> names = o.controllers;
   // The change against passive needs a passive run.
   if (std::find(names.begin(), names.end(), "passive") == names.end()) names.insert(names.begin(), "passive");
