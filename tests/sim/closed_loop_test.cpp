@@ -76,6 +76,25 @@ TEST(ClosedLoop, SkyhookReducesRollAndSoftDampingRaisesIt) {
   EXPECT_GT(roll("soft"), passive);
 }
 
+TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
+  Scenario s = slides();
+  s.estimation = Estimation::observer;
+  s.sensors.acceleration_noise = 0.05;
+  s.sensors.position_noise = 5e-4;
+  const SimulationLog log = run_closed_loop(s, "sh-add");
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, s.vehicle, s.ts);
+  for (double ok : log.column("estimate_ok")) ASSERT_EQ(ok, 1.0);
+  EXPECT_EQ(m.commands_outside_bounds, 0);
+  // The estimate follows the road: its error is well below the 5 cm bumps, and the estimated roll
+  // differs from the true one by less than the roll itself on the lateral bump.
+  EXPECT_LT(m.road_error_rms, 0.01);
+  EXPECT_GT(m.road_error_rms, 0.0);
+  EXPECT_LT(m.roll_error_rms, m.roll_peak);
+  // Same seed, same run.
+  const SimulationLog again = run_closed_loop(s, "sh-add");
+  EXPECT_EQ(again.column("command_fl"), log.column("command_fl"));
+}
+
 TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
   // A synthetic log: heave acceleration a sine of amplitude 2 m/s^2 at 5 Hz (sampled on its crests), roll 1
   // mrad constant.
