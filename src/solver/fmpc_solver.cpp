@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -43,8 +44,11 @@ void symmetrise(MatrixXd& m) {
     for (Index i = j + 1; i < m.rows(); ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
 }
 
-bool finite(const MatrixXd& m) {
-  return m.allFinite();
+/// True when every entry is finite: x * 0 is 0 for finite x and NaN for NaN or Inf, so one vectorised sum
+/// answers (cheaper than Eigen's allFinite, which is evaluated coefficient by coefficient).
+template <typename Derived>
+bool finite(const Eigen::DenseBase<Derived>& m) {
+  return (m.derived().array() * 0.0).sum() == 0.0;
 }
 bool finite_or_inf_bounds(const VectorXd& v) {
   for (Index i = 0; i < v.size(); ++i)
@@ -186,6 +190,9 @@ struct FmpcSolver::Workspace {
         ldlt_stage(d.nx + d.nu),
         ldlt_terminal(d.nx),
         H(d.nx + d.nu, d.nx + d.nu),
+        checked_Q(matrices(N + 1, d.nx, d.nx)),
+        checked_S(matrices(N, d.nu, d.nx)),
+        checked_R(matrices(N, d.nu, d.nu)),
         solution(d) {
     llt_r.compute(MatrixXd::Identity(d.nu, d.nu));
     ldlt_stage.compute(MatrixXd::Identity(d.nx + d.nu, d.nx + d.nu));
@@ -214,11 +221,17 @@ struct FmpcSolver::Workspace {
   Eigen::LLT<MatrixXd> llt_r;
   Eigen::LDLT<MatrixXd> ldlt_stage, ldlt_terminal;
   MatrixXd H;
+  // The caller's Hessian data of the last problem found convex (with which settings.check_convexity):
+  // when a solve gets bitwise the same Q, S, R (the usual real-time case), the factorisations are skipped.
+  Matrices checked_Q, checked_S, checked_R;
+  bool checked_valid = false, checked_full = false;
   OcpQpSolution solution;
 
   // ---------------------------------------------------------------- validation and scaling
   bool check_data(const OcpQp& p, FmpcInfo& info);
   bool check_convexity(FmpcInfo& info);
+  bool hessians_unchanged(const OcpQp& p) const;
+  void remember_hessians(const OcpQp& p);
   void scale_data(const OcpQp& p);
   void initial_point(const OcpQpSolution* warm);
   // ---------------------------------------------------------------- iterations
@@ -242,18 +255,17 @@ bool FmpcSolver::Workspace::check_data(const OcpQp& p, FmpcInfo& info) {
   if (!(p.dims == dims) || !p.has_consistent_sizes())
     return fail(SolverStatus::InvalidDimensions, "problem sizes differ from the solver's dimensions", 0) ||
            (info.stage = -1, false);
-  if (!p.x0.allFinite())
-    return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
+  if (!finite(p.x0)) return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
   for (std::size_t k = 0; k <= N; ++k) {
     if (!finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
-    if (!p.q[k].allFinite()) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
+    if (!finite(p.q[k])) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
     if (k < N) {
       if (!finite(p.A[k])) return fail(SolverStatus::InvalidData, "A: NaN or Inf", k);
       if (!finite(p.B[k])) return fail(SolverStatus::InvalidData, "B: NaN or Inf", k);
-      if (!p.b[k].allFinite()) return fail(SolverStatus::InvalidData, "b: NaN or Inf", k);
+      if (!finite(p.b[k])) return fail(SolverStatus::InvalidData, "b: NaN or Inf", k);
       if (!finite(p.S[k])) return fail(SolverStatus::InvalidData, "S: NaN or Inf", k);
       if (!finite(p.R[k])) return fail(SolverStatus::InvalidData, "R: NaN or Inf", k);
-      if (!p.r[k].allFinite()) return fail(SolverStatus::InvalidData, "r: NaN or Inf", k);
+      if (!finite(p.r[k])) return fail(SolverStatus::InvalidData, "r: NaN or Inf", k);
       if (!finite_or_inf_bounds(p.lbu[k]) || !finite_or_inf_bounds(p.ubu[k]))
         return fail(SolverStatus::InvalidData, "lbu/ubu: NaN", k);
       for (Index i = 0; i < dims.nu; ++i) {
@@ -313,6 +325,34 @@ bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
     return false;
   }
   return true;
+}
+
+namespace {
+bool same_bits(const MatrixXd& a, const MatrixXd& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+}  // namespace
+
+bool FmpcSolver::Workspace::hessians_unchanged(const OcpQp& p) const {
+  if (!checked_valid || checked_full != settings.check_convexity) return false;
+  for (std::size_t k = 0; k <= N; ++k) {
+    if (!same_bits(p.Q[k], checked_Q[k])) return false;
+    if (k < N && (!same_bits(p.S[k], checked_S[k]) || !same_bits(p.R[k], checked_R[k]))) return false;
+  }
+  return true;
+}
+
+void FmpcSolver::Workspace::remember_hessians(const OcpQp& p) {
+  for (std::size_t k = 0; k <= N; ++k) {
+    checked_Q[k] = p.Q[k];
+    if (k < N) {
+      checked_S[k] = p.S[k];
+      checked_R[k] = p.R[k];
+    }
+  }
+  checked_valid = true;
+  checked_full = settings.check_convexity;
 }
 
 void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
@@ -561,7 +601,7 @@ double FmpcSolver::Workspace::complementarity(const Iterate& it) const {
 
 bool FmpcSolver::Workspace::step_finite() const {
   for (std::size_t k = 0; k < N; ++k)
-    if (!du[k].allFinite() || !dx[k + 1].allFinite() || !pin[k].allFinite()) return false;
+    if (!finite(du[k]) || !finite(dx[k + 1]) || !finite(pin[k])) return false;
   return true;
 }
 
@@ -904,10 +944,10 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
     }
     bool ok = true;
     for (std::size_t k = 0; k < w.N && ok; ++k) {
-      ok = warm->u[k].allFinite() && warm->x[k + 1].allFinite();
+      ok = finite(warm->u[k]) && finite(warm->x[k + 1]);
       if (warm->has_duals)
-        ok = ok && warm->pi[k].allFinite() && warm->lam_lbu[k].allFinite() && warm->lam_ubu[k].allFinite() &&
-             warm->lam_lbx[k + 1].allFinite() && warm->lam_ubx[k + 1].allFinite();
+        ok = ok && finite(warm->pi[k]) && finite(warm->lam_lbu[k]) && finite(warm->lam_ubu[k]) &&
+             finite(warm->lam_lbx[k + 1]) && finite(warm->lam_ubx[k + 1]);
     }
     if (!ok) {
       info.status = SolverStatus::InvalidData;
@@ -916,7 +956,11 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
     }
   }
   w.scale_data(problem);
-  if (!w.check_convexity(info)) return finish(info);
+  if (!w.hessians_unchanged(problem)) {
+    w.checked_valid = false;
+    if (!w.check_convexity(info)) return finish(info);
+    w.remember_hessians(problem);
+  }
   w.initial_point(warm);
   FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
   w.write_solution(w.best, w.settings.mode == FmpcMode::RealTime);

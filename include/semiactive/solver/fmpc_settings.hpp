@@ -47,6 +47,10 @@ struct FmpcSettings {
     FmpcSettings s;
     s.mode = FmpcMode::Accurate;
     s.tolerance = tolerance;
+    // A warm start pushed well inside the bounds is better centred: on the closed-loop benchmark a
+    // margin of 0.1 (scaled) takes ~14 instead of ~18 Mehrotra iterations. Set interior_margin small
+    // again to restart from an exact solution (then 1-2 iterations).
+    s.interior_margin = 0.1;
     return s;
   }
 };
