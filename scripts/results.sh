@@ -4,6 +4,7 @@
 # of issue 5 point 6 computed from the runs (nothing typed by hand).
 #
 #   scripts/results.sh [BUILD_DIR]        (default build-mpc; the CLI is built there if missing)
+#   RESULTS_SKIP_RUN=1 scripts/results.sh  only rebuild docs/results.md from the runs already in out/results
 #
 # optimal-mpc (IPOPT, tens of ms per step) dominates the run time: about 1 min on the slides' scenario and
 # about 10 min on the 60 s ISO road on the 2-core machine.
@@ -11,7 +12,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build-mpc}"
 cli="$build/bin/semiactive"
-if [[ ! -x "$cli" ]]; then
+if [[ ! -x "$cli" && "${RESULTS_SKIP_RUN:-0}" != 1 ]]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSEMIACTIVE_SKIP_INCOMPLETE=ON >/dev/null
   cmake --build "$build" -j2 --target semiactive_cli
 fi
@@ -19,6 +20,7 @@ laws="passive,soft,hard,skyhook,add,sh-add,clipped-mpc,lpv-mpc,lpv-mpc-exact,opt
 out="$root/out/results"
 scenarios=(slides-bumps iso-c-50kmh)
 for s in "${scenarios[@]}"; do
+  [[ "${RESULTS_SKIP_RUN:-0}" == 1 ]] && continue
   "$cli" compare --scenario "$root/data/scenarios/$s.toml" --controllers "$laws" --out "$out/$s" >/dev/null 2>&1
 done
 
@@ -40,7 +42,7 @@ def damping_use(path, c_min=300.0, c_max=4000.0):
     with open(path) as f:
         for row in csv.DictReader(f):
             for c in ("fl", "fr", "rl", "rr"):
-                v = float(row["damping_" + c])
+                v = float(row["command_" + c])  # the law's command, not the lagged damper
                 total += 1
                 span = c_max - c_min
                 inner += c_min + 0.01 * span < v < c_max - 0.01 * span
@@ -54,8 +56,8 @@ for s in scenarios:
     lines += [f"## {s}", "", md.strip(), ""]
     m = json.loads((d / "comparison.json").read_text())["metrics"]
     use = {name: damping_use(d / f"{name}.csv") for name in m}
-    lines += ["Use of the damping range (share of corner commands strictly between c_min and c_max, 1 % margins;",
-              "distinct levels at 10 N s/m):", "",
+    lines += ["Use of the damping range by the commands (share of corner commands strictly between c_min and",
+              "c_max, 1 % margins, and distinct levels at 10 N s/m; passive sits at its constant nominal):", "",
               "| controller | inside the range | levels | fallback steps | commands outside bounds |", "|---|---:|---:|---:|---:|"]
     for name in m:
         lines.append(f"| {name} | {100 * use[name][0]:.1f} % | {use[name][1]} | {m[name]['fallback_steps']} | {m[name]['commands_outside_bounds']} |")
