@@ -55,6 +55,9 @@ for s in scenarios:
     md = (d / "comparison.md").read_text().split("\n", 2)[2]
     lines += [f"## {s}", "", md.strip(), ""]
     m = json.loads((d / "comparison.json").read_text())["metrics"]
+    missing = [n for n in "passive,soft,hard,skyhook,add,sh-add,clipped-mpc,lpv-mpc,lpv-mpc-exact,optimal-mpc".split(",") if n not in m]
+    if missing:
+        lines += [f"**Not in this run: {', '.join(missing)}** (see docs/mpc.md, \"Closed-loop results\").", ""]
     use = {name: damping_use(d / f"{name}.csv") for name in m}
     lines += ["Use of the damping range by the commands (share of corner commands strictly between c_min and",
               "c_max, 1 % margins, and distinct levels at 10 N s/m; passive sits at its constant nominal):", "",
