@@ -24,6 +24,7 @@ struct ObserverDesignOptions {
   observer::DesignSettings settings;
   std::string method = "lmi";
   bool no_fallback = false;
+  bool robust = false;
   std::string out;
 };
 
@@ -35,13 +36,14 @@ void run_design(const ObserverDesignOptions& options) {
   settings.lambda = options.lambda.value_or(observer::default_lambda(set));
   settings.method = observer::parse_design_method(options.method);
   settings.fallback = !options.no_fallback;
+  settings.robust_damping = options.robust;
   const model::DiscreteModel discrete = model::discretise(car, options.ts, set);
 
   const observer::AugmentedModel augmented = observer::augment(discrete, settings.lambda);
   const observer::DetectabilityReport report = observer::check_detectability(
       augmented, settings.mu, settings.radius, settings.state_scale, observer::noise_levels(settings));
   std::cout << "Observer design for '" << parameters.name << "', " << report.message << '\n';
-  const observer::ObserverGain gain = observer::design_observer(discrete, parameters.name, settings);
+  const observer::ObserverGain gain = observer::design_observer(car, discrete, settings);
   observer::save_gain(gain, options.out);
 
   double slowest = 0.0;
@@ -53,7 +55,11 @@ void run_design(const ObserverDesignOptions& options) {
             << "\n  poles: max |z| " << gain.pole_radius << ", max |z - mu| " << gain.disk_distance
             << " (slowest time constant " << -gain.ts / std::log(slowest) * 1e3 << " ms)"
             << "\n  H2 (unit sensor noise -> scaled error): bound gamma " << gain.gamma << ", Lyapunov "
-            << gain.h2_norm << "\n  gain written to " << options.out << '\n';
+            << gain.h2_norm << "\n  damping vertices c in {" << parameters.damper.c_min << ", "
+            << parameters.damper.c_max << "}^4 ("
+            << (gain.robust_damping ? "robust design" : "nominal design")
+            << "): worst spectral radius of A(c) - L C(c) " << gain.vertex_radius << ", max |z - mu| "
+            << gain.vertex_disk_distance << "\n  gain written to " << options.out << '\n';
 }
 
 }  // namespace
@@ -87,6 +93,9 @@ void register_observer_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-fallback", options->no_fallback,
                 "Fail instead of falling back to Riccati when CSDP fails");
+  cmd->add_flag("--robust", options->robust,
+                "lmi: one Lyapunov matrix for the 16 damping vertices (about 20 s; needs a slower disk, e.g. "
+                "--radius 0.64)");
   cmd->add_option("--out", options->out, "Gain file to write (JSON)")->required();
   cmd->callback([options] { run_design(*options); });
 }

@@ -90,6 +90,9 @@ nlohmann::json gain_to_json(const ObserverGain& g) {
   j["h2_norm"] = g.h2_norm;
   j["pole_radius"] = g.pole_radius;
   j["disk_distance"] = g.disk_distance;
+  j["robust_damping"] = g.robust_damping;
+  if (std::isfinite(g.vertex_radius)) j["vertex_radius"] = g.vertex_radius;
+  if (std::isfinite(g.vertex_disk_distance)) j["vertex_disk_distance"] = g.vertex_disk_distance;
   nlohmann::json poles = nlohmann::json::array();
   for (const auto& z : g.poles) poles.push_back({z.real(), z.imag()});
   j["poles"] = poles;
@@ -145,6 +148,13 @@ ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) 
   g.h2_norm = number(j, origin, "h2_norm");
   g.pole_radius = number(j, origin, "pole_radius");
   g.disk_distance = number(j, origin, "disk_distance");
+  // Optional (added after format /1 shipped; an older file is a nominal design, vertices not checked).
+  if (j.contains("robust_damping")) {
+    if (!j.at("robust_damping").is_boolean()) fail(origin, "robust_damping", "must be true or false");
+    g.robust_damping = j.at("robust_damping").get<bool>();
+  }
+  if (j.contains("vertex_radius")) g.vertex_radius = number(j, origin, "vertex_radius");
+  if (j.contains("vertex_disk_distance")) g.vertex_disk_distance = number(j, origin, "vertex_disk_distance");
   const Eigen::MatrixXd poles = matrix(j, origin, "poles", kAugmentedStates, 2);
   for (int i = 0; i < kAugmentedStates; ++i) g.poles.emplace_back(poles(i, 0), poles(i, 1));
   g.state_scale = matrix(j, origin, "state_scale", kAugmentedStates, 1);

@@ -7,9 +7,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -53,19 +56,33 @@ Variables unpack(const Eigen::VectorXd& v) {
   return x;
 }
 
-/// The three LMI blocks at (P, Y, R); `with_constant` false gives the linear part only.
+/// The model instances the LMIs are written at: the damping vertices, or the nominal model.
+int vertex_count(const ScaledModel& s) {
+  return s.A_vertices.empty() ? 1 : static_cast<int>(s.A_vertices.size());
+}
+
+/// The LMI blocks at (P, Y, R): for each vertex the disk and H2 blocks, then the R block;
+/// `with_constant` false gives the linear part only.
 std::vector<Eigen::MatrixXd> blocks(const ScaledModel& s, double mu, double radius, const Variables& x,
                                     bool with_constant) {
-  const AugmentedMatrix Nd = (x.P * s.A - x.Y * s.C - mu * x.P) / radius;
-  const AugmentedMatrix N = x.P * s.A - x.Y * s.C;
-  std::vector<Eigen::MatrixXd> b(3);
-  b[0].resize(2 * n, 2 * n);
-  b[0] << x.P, Nd.transpose(), Nd, x.P;
-  b[1].resize(2 * n, 2 * n);
-  b[1] << x.P, N.transpose(), N, x.P;
-  if (with_constant) b[1].topLeftCorner<n, n>() -= AugmentedMatrix::Identity();
-  b[2].resize(p + n, p + n);
-  b[2] << x.R, x.Y.transpose(), x.Y, x.P;
+  const int vertices = vertex_count(s);
+  std::vector<Eigen::MatrixXd> b(static_cast<std::size_t>(2 * vertices + 1));
+  for (int v = 0; v < vertices; ++v) {
+    const AugmentedMatrix& A = s.A_vertices.empty() ? s.A : s.A_vertices[static_cast<std::size_t>(v)];
+    const AugmentedOutputMatrix& C = s.C_vertices.empty() ? s.C : s.C_vertices[static_cast<std::size_t>(v)];
+    const AugmentedMatrix N = x.P * A - x.Y * C;
+    const AugmentedMatrix Nd = (N - mu * x.P) / radius;
+    Eigen::MatrixXd& disk = b[static_cast<std::size_t>(2 * v)];
+    disk.resize(2 * n, 2 * n);
+    disk << x.P, Nd.transpose(), Nd, x.P;
+    Eigen::MatrixXd& h2 = b[static_cast<std::size_t>(2 * v + 1)];
+    h2.resize(2 * n, 2 * n);
+    h2 << x.P, N.transpose(), N, x.P;
+    if (with_constant) h2.topLeftCorner<n, n>() -= AugmentedMatrix::Identity();
+  }
+  Eigen::MatrixXd& r = b.back();
+  r.resize(p + n, p + n);
+  r << x.R, x.Y.transpose(), x.Y, x.P;
   return b;
 }
 
@@ -134,9 +151,12 @@ Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double
                                     const AugmentedMatrix& P, const GainMatrix& Y, const OutputMatrix& R) {
   Variables x{P, Y, R};
   const auto b = blocks(scaled, mu, radius, x, true);
-  Eigen::Vector3d m;
-  for (int i = 0; i < 3; ++i)
-    m(i) = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(b[i]).eigenvalues().minCoeff();
+  Eigen::Vector3d m = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const int kind = i + 1 == b.size() ? 2 : static_cast<int>(i % 2);
+    m(kind) =
+        std::min(m(kind), Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(b[i]).eigenvalues().minCoeff());
+  }
   return m;
 }
 
@@ -207,6 +227,7 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
   double* y = nullptr;
   double pobj = 0.0, dobj = 0.0;
   int code = -1;
+  const auto start = std::chrono::steady_clock::now();
   {
     SilenceStdout quiet;
     initsoln(total, kVars, C, a, constraints, &X, &y, &Z);
@@ -214,6 +235,8 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
   }
 
   LmiSolution solution;
+  solution.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  solution.vertices = vertex_count(scaled);
   solution.csdp_code = code;
   solution.status = "CSDP: " + std::string(csdp_meaning(code)) + " (" + std::to_string(code) + ")";
   solution.primal_objective = pobj;

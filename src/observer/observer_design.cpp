@@ -19,6 +19,16 @@ ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings) {
   return s;
 }
 
+ScaledModel scale(const AugmentedModel& model, const std::vector<DampingVertex>& vertices,
+                  const DesignSettings& settings) {
+  ScaledModel s = scale(model, settings);
+  for (const DampingVertex& v : vertices) {
+    s.A_vertices.push_back(s.T.cwiseInverse().asDiagonal() * v.A * s.T.asDiagonal());
+    s.C_vertices.push_back(s.F.cwiseInverse().asDiagonal() * v.C * s.T.asDiagonal());
+  }
+  return s;
+}
+
 namespace {
 
 struct Checked {
@@ -38,7 +48,7 @@ Checked check_poles(const AugmentedModel& model, const GainMatrix& L, double mu)
 
 }  // namespace
 
-ObserverGain design_observer(const model::DiscreteModel& discrete, const std::string& vehicle,
+ObserverGain design_observer(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                              const DesignSettings& settings) {
   settings.validate();
   const AugmentedModel model = augment(discrete, settings.lambda);
@@ -47,9 +57,11 @@ ObserverGain design_observer(const model::DiscreteModel& discrete, const std::st
       check_detectability(model, settings.mu, settings.radius, settings.state_scale, noise);
   if (!report.detectable) throw std::invalid_argument("observer design refused: " + report.message);
 
-  const ScaledModel scaled = scale(model, settings);
+  const std::vector<DampingVertex> vertices = damping_vertices(model, car);
+  const bool robust_lmi = settings.method == DesignMethod::lmi && settings.robust_damping;
+  const ScaledModel scaled = robust_lmi ? scale(model, vertices, settings) : scale(model, settings);
   ObserverGain gain;
-  gain.vehicle = vehicle;
+  gain.vehicle = car.parameters().name;
   gain.ts = model.ts;
   gain.set = model.set;
   gain.lambda = settings.lambda;
@@ -75,9 +87,13 @@ ObserverGain design_observer(const model::DiscreteModel& discrete, const std::st
     if (failure.empty()) {
       gain.L = to_physical(lmi.L_scaled);
       gain.method = DesignMethod::lmi;
+      gain.robust_damping = lmi.vertices > 1;
       gain.gamma = lmi.gamma;
       std::ostringstream s;
-      s << lmi.status << ", objective " << lmi.dual_objective << ", min LMI eigenvalues "
+      s << lmi.status
+        << (lmi.vertices > 1 ? ", robust over " + std::to_string(lmi.vertices) + " damping vertices"
+                             : ", nominal damping")
+        << ", " << lmi.seconds << " s, objective " << lmi.dual_objective << ", min LMI eigenvalues "
         << lmi.min_eigenvalues(0) << ", " << lmi.min_eigenvalues(1) << ", " << lmi.min_eigenvalues(2);
       gain.solver_status = s.str();
       designed = true;
@@ -104,6 +120,25 @@ ObserverGain design_observer(const model::DiscreteModel& discrete, const std::st
       << " from mu = " << settings.mu << ", outside the disk of radius " << settings.radius;
     throw std::runtime_error(s.str());
   }
+  // At the damping vertices: the robust LMI claims every vertex's poles inside the disk.
+  const VertexCheck vertex = check_vertices(vertices, gain.L, settings.mu);
+  gain.vertex_radius = vertex.worst_radius;
+  gain.vertex_disk_distance = vertex.worst_disk_distance;
+  std::ostringstream at;
+  at << "c = [" << vertex.worst_c.transpose() << "] N s/m";
+  if (gain.robust_damping && !(vertex.worst_disk_distance < settings.radius)) {
+    std::ostringstream s;
+    s << "observer design: the robust LMI gain leaves a pole of A(c) - L C(c) " << vertex.worst_disk_distance
+      << " from mu = " << settings.mu << ", outside the disk of radius " << settings.radius
+      << " (worst spectral radius " << vertex.worst_radius << " at " << at.str() << ")";
+    throw std::runtime_error(s.str());
+  }
+  if (!gain.robust_damping && !(vertex.worst_radius < 1.0)) {
+    std::ostringstream s;
+    s << "; WARNING: not robust to the damping: A(c) - L C(c) has spectral radius " << vertex.worst_radius
+      << " at the damping vertex " << at.str() << " (the estimate can diverge while the damping switches)";
+    gain.solver_status += s.str();
+  }
   gain.h2_norm = h2_norm(model, gain.L, noise, settings.state_scale);
   if (gain.method == DesignMethod::riccati) gain.gamma = gain.h2_norm;
   if (!(gain.h2_norm <= gain.gamma * (1.0 + 1e-6) + 1e-9)) {
@@ -117,7 +152,7 @@ ObserverGain design_observer(const model::DiscreteModel& discrete, const std::st
 
 ObserverGain design_observer(const model::FullCarModel& car, double ts, model::MeasurementSet set,
                              const DesignSettings& settings) {
-  return design_observer(model::discretise(car, ts, set), car.parameters().name, settings);
+  return design_observer(car, model::discretise(car, ts, set), settings);
 }
 
 }  // namespace semiactive::observer

@@ -14,3 +14,5 @@ if(TARGET observer_design_test)
                            nlohmann_json::nlohmann_json)
   add_dependencies(observer_command_test semiactive_cli)
 endif()
+semiactive_add_test(damping_robustness_test SOURCES damping_robustness_test.cpp
+                    LIBS semiactive_observer semiactive_model semiactive_io)

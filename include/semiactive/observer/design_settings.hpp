@@ -25,6 +25,14 @@ struct DesignSettings {
   double noise_accel = 0.05;     ///< sigma of each body accelerometer [m/s^2]
   double noise_position = 5e-4;  ///< sigma of each position sensor (wheel displacement or deflection) [m]
   DesignMethod method = DesignMethod::lmi;
+  /// lmi: one common P for the 16 damping vertices c in {c_min, c_max}^4 (the disk and H2 LMIs at each
+  /// A(c), C(c), see damping_vertices), so the error stays in the disk however the controller switches
+  /// the damping (the observer forms its input from its own deflection-rate estimate). false: the
+  /// nominal design at c_nom only, which can diverge in closed loop (docs/observer.md). Both methods
+  /// check the vertices after the design; only the robust LMI guarantees them. Not yet the default:
+  /// with the default disk the robust LMIs are infeasible (a reach of 0.99, radius 0.64, is feasible)
+  /// and CSDP takes about 20 s for the 33 blocks (docs/observer.md).
+  bool robust_damping = false;
   bool fallback = true;          ///< lmi: use the Riccati design when CSDP fails (recorded in the gain)
   double riccati_weight = 1e-5;  ///< riccati: process noise q I in scaled units (small: near the H2 optimum)
   double lmi_margin = 1e-7;      ///< lmi: every LMI block >= margin I (strict feasibility)

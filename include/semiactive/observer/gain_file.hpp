@@ -3,7 +3,9 @@
 ///   format, vehicle, ts, measurements, lambda, mu, radius, noise {accel, position}, method,
 ///   solver_status, gamma, h2_norm, pole_radius, disk_distance, poles [[re, im] x 18],
 ///   state_names (18), measurement_names (8), state_scale (18), L (18 rows of 8).
-/// Every key is required; errors name the file, the key and the reason.
+/// Every key is required except the optional robust_damping (bool, default false), vertex_radius and
+/// vertex_disk_distance (worst over the 16 damping vertices, default NaN: not checked), so files written
+/// before they existed still load. Errors name the file, the key and the reason.
 #include <filesystem>
 
 #include <nlohmann/json.hpp>

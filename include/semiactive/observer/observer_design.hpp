@@ -12,9 +12,11 @@
 ///   minimise trace(R):  ||T_{e nu}||_2^2 <= trace(L_s' X L_s) <= trace(R) = gamma^2.
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/observer/augmented_model.hpp"
+#include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/design_settings.hpp"
 #include "semiactive/observer/detectability.hpp"
 #include "semiactive/observer/observer_gain.hpp"
@@ -27,8 +29,15 @@ struct ScaledModel {
   AugmentedOutputMatrix C;  ///< F^-1 C_obs T
   AugmentedVector T;        ///< state scale (18)
   OutputVector F;           ///< noise levels (8)
+  /// Robust design: the damping vertices in the same coordinates (the LMIs are written at each of
+  /// them instead of at A, C); empty: the nominal design.
+  std::vector<AugmentedMatrix> A_vertices;
+  std::vector<AugmentedOutputMatrix> C_vertices;
 };
 ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings);
+/// The same with the vertices scaled too (the robust design).
+ScaledModel scale(const AugmentedModel& model, const std::vector<DampingVertex>& vertices,
+                  const DesignSettings& settings);
 
 /// The SDP's solution in scaled coordinates, and the smallest eigenvalue of each LMI block.
 struct LmiSolution {
@@ -40,14 +49,17 @@ struct LmiSolution {
   Eigen::Matrix<double, kOutputs, kOutputs> R;                ///< 8 x 8
   GainMatrix L_scaled;                                        ///< P^-1 Y
   double gamma = 0.0;                                         ///< sqrt(trace R)
-  Eigen::Vector3d min_eigenvalues = Eigen::Vector3d::Zero();  ///< disk, H2 and R blocks
+  Eigen::Vector3d min_eigenvalues = Eigen::Vector3d::Zero();  ///< disk, H2 and R blocks (min over vertices)
+  int vertices = 1;                                           ///< model instances the LMIs were written at
+  double seconds = 0.0;                                       ///< wall time of the CSDP solve
 };
 
 /// Solves the LMIs with CSDP (no detectability check: design_observer does that). Throws
 /// std::runtime_error when CSDP cannot be run; a failed solve is reported in csdp_code/status.
 LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings);
 
-/// Smallest eigenvalues of the three LMI blocks at (P, Y, R) (positive when the LMIs hold).
+/// Smallest eigenvalues of the three LMI blocks at (P, Y, R) (positive when the LMIs hold); with
+/// vertices, the disk and H2 blocks are the smallest over the vertices.
 Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
                                     const AugmentedMatrix& P, const GainMatrix& Y,
                                     const Eigen::Matrix<double, kOutputs, kOutputs>& R);
@@ -59,12 +71,17 @@ Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double
 GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radius, double q);
 
 /// Builds the augmented model, checks detectability (throws std::invalid_argument with the report's
-/// message when the disk cannot be reached), designs by the chosen method (LMI falls back to Riccati
-/// when CSDP fails and settings.fallback), then checks the gain independently: every pole strictly in
-/// the disk and, for LMI, the Lyapunov H2 norm <= gamma. Throws std::runtime_error when a check fails.
+/// message when the disk cannot be reached), designs by the chosen method (LMI, robust over the 16
+/// damping vertices when settings.robust_damping; falls back to Riccati when CSDP fails and
+/// settings.fallback), then checks the gain independently: every nominal pole strictly in the disk,
+/// for LMI the Lyapunov H2 norm <= gamma, and at the 16 damping vertices the spectral radius (recorded
+/// in vertex_radius): a robust LMI gain must keep every vertex strictly inside the disk (else
+/// std::runtime_error); a Riccati gain or a nominal LMI gain (no vertex guarantee) that leaves a vertex
+/// unstable is kept, with a "WARNING: ... vertex" note naming the worst vertex in solver_status.
+/// Throws std::runtime_error when a check fails.
 ObserverGain design_observer(const model::FullCarModel& car, double ts, model::MeasurementSet set,
                              const DesignSettings& settings);
-ObserverGain design_observer(const model::DiscreteModel& discrete, const std::string& vehicle,
+ObserverGain design_observer(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                              const DesignSettings& settings);
 
 }  // namespace semiactive::observer

@@ -1,6 +1,7 @@
 #pragma once
 /// The result of an observer design: the predictor gain and the figures that describe it.
 #include <complex>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,13 @@ struct ObserverGain {
   double pole_radius = 0.0;    ///< max |z| over the poles of A_obs - L C_obs
   double disk_distance = 0.0;  ///< max |z - mu| over the poles (< radius)
   std::vector<std::complex<double>> poles;  ///< 18 eigenvalues of A_obs - L C_obs
+  /// Designed robust over the damping range (one P for the 16 vertices c in {c_min, c_max}^4).
+  bool robust_damping = false;
+  /// max over the 16 damping vertices of the spectral radius of A(c) - L C(c) (< 1: the error decays
+  /// for any switching of the damping only if the design was robust; NaN when not checked, e.g. an
+  /// old gain file), and of max |z - mu|.
+  double vertex_radius = std::numeric_limits<double>::quiet_NaN();
+  double vertex_disk_distance = std::numeric_limits<double>::quiet_NaN();
   AugmentedVector state_scale = default_state_scale();
 };
 

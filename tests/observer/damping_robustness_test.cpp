@@ -1,0 +1,159 @@
+// The observer forms its input from its own deflection-rate estimate, so its error matrix is
+// A(c) - L C(c) of the model at the applied damping c. The nominal gain only guarantees c = c_nom;
+// the robust design (one P for the 16 vertices of {c_min, c_max}^4) guarantees the whole range.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "observer_fixtures.hpp"
+#include "semiactive/observer/design_analysis.hpp"
+#include "semiactive/observer/extended_observer.hpp"
+
+namespace semiactive {
+namespace {
+
+using model::MeasurementSet;
+using observer::DesignMethod;
+
+observer::AugmentedModel augmented(MeasurementSet set, double lambda) {
+  return observer::augment(model::discretise(testing::sedan(), model::kDefaultSamplingPeriod, set), lambda);
+}
+
+observer::ObserverGain design(MeasurementSet set, double mu, double radius, bool robust) {
+  observer::DesignSettings s = testing::settings_for(set, DesignMethod::lmi);
+  s.mu = mu;
+  s.radius = radius;
+  s.robust_damping = robust;
+  return observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, set, s);
+}
+
+TEST(DampingVertices, AreTheModelAtTheCornerDampings) {
+  const model::FullCarModel& car = testing::sedan();
+  const observer::AugmentedModel m = augmented(MeasurementSet::slides, 1.0);
+  const std::vector<observer::DampingVertex> v = observer::damping_vertices(m, car);
+  ASSERT_EQ(v.size(), 16u);
+  EXPECT_EQ(v[0].c, model::CornerVector::Constant(car.parameters().damper.c_min));
+  EXPECT_EQ(v[15].c, model::CornerVector::Constant(car.parameters().damper.c_max));
+  // (A(c) - A_obs) xa = B_obs ((c - c_nom) .* rho) for any state.
+  observer::AugmentedVector xa = observer::AugmentedVector::LinSpaced(-0.3, 0.4);
+  const model::CornerValues nominal = car.parameters().nominal_damping();
+  const model::CornerVector c_nom(nominal[0], nominal[1], nominal[2], nominal[3]);
+  const model::CornerVector rho =
+      car.deflection_map() * xa.segment<model::kPositions>(model::state::velocity);
+  const model::CornerVector u = (v[5].c - c_nom).cwiseProduct(rho);
+  EXPECT_LT(((v[5].A - m.A) * xa - m.B * u).norm(), 1e-9 * (m.B * u).norm());
+  EXPECT_LT(((v[5].C - m.C) * xa - m.D * u).norm(), 1e-9 * (m.D * u).norm());
+}
+
+// The diagnosis (docs/observer.md): the nominal designs leave damping vertices outside the disk (and,
+// for the faster disks, outside the unit circle); the figures are printed for the record.
+TEST(DampingVertices, NominalDesignIsNotGuaranteedAtTheVertices) {
+  struct Disk {
+    double mu, radius;
+  };
+  for (const Disk d : {Disk{0.35, 0.6}, Disk{0.2, 0.5}, Disk{0.3, 0.4}}) {
+    const observer::ObserverGain g = design(MeasurementSet::slides, d.mu, d.radius, false);
+    EXPECT_FALSE(g.robust_damping);
+    EXPECT_LT(g.disk_distance, d.radius);  // nominal: in the disk
+    const observer::VertexCheck check = observer::check_vertices(
+        observer::damping_vertices(augmented(MeasurementSet::slides, 1.0), testing::sedan()), g.L, d.mu);
+    EXPECT_NEAR(check.worst_radius, g.vertex_radius, 1e-12);
+    std::cout << "nominal LMI, disk (" << d.mu << ", " << d.radius << "): worst vertex radius "
+              << check.worst_radius << " at c = [" << check.worst_c.transpose() << "], max |z - mu| "
+              << check.worst_disk_distance << '\n';
+    EXPECT_GT(check.worst_disk_distance, d.radius) << "the nominal design happens to be robust";
+  }
+}
+
+/// The robust design of slides (lambda 1) in the disk (0.35, 0.64): the default disk (0.35, 0.6) is
+/// infeasible at the vertices. Made once (about 20 s of CSDP).
+const observer::ObserverGain& robust_slides_gain() {
+  static const observer::ObserverGain g = design(MeasurementSet::slides, 0.35, 0.64, true);
+  return g;
+}
+
+TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
+  observer::DesignSettings s = testing::settings_for(MeasurementSet::slides, DesignMethod::lmi);
+  s.robust_damping = true;
+  try {
+    (void)observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, MeasurementSet::slides,
+                                    s);
+    FAIL() << "the robust LMIs became feasible in the default disk: make robust_damping the default";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("infeasible"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
+  for (MeasurementSet set : {MeasurementSet::slides}) {
+    const observer::ObserverGain& g = robust_slides_gain();
+    ASSERT_TRUE(g.robust_damping) << g.solver_status;
+    const std::vector<observer::DampingVertex> vertices =
+        observer::damping_vertices(augmented(set, g.lambda), testing::sedan());
+    for (const observer::DampingVertex& v : vertices) {
+      for (const std::complex<double>& z : (v.A - g.L * v.C).eigenvalues()) {
+        EXPECT_LT(std::abs(z - g.mu), g.radius) << to_string(set) << " c = " << v.c.transpose() << ' ' << z;
+      }
+    }
+    EXPECT_LT(g.vertex_radius, g.mu + g.radius);
+    EXPECT_LT(g.vertex_disk_distance, g.radius);
+    std::cout << to_string(set) << " robust LMI: gamma " << g.gamma << ", H2 " << g.h2_norm
+              << ", worst vertex radius " << g.vertex_radius << ", " << g.solver_status << '\n';
+  }
+}
+
+/// The linear LPV plant whose damping switches at random between c_min and c_max at every step
+/// (each corner independently, seeded), the observer given the applied damping through update();
+/// returns the scaled error at the end over the one at the start.
+double switching_error_ratio(const observer::ObserverGain& gain, int steps, unsigned seed) {
+  const model::FullCarModel& car = testing::sedan();
+  observer::ExtendedObserver obs(car, gain);
+  const observer::AugmentedModel& m = obs.model();
+  const model::CornerValues nominal = car.parameters().nominal_damping();
+  const model::CornerVector c_nom(nominal[0], nominal[1], nominal[2], nominal[3]);
+  const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution high(0.5);
+  observer::AugmentedVector xa = observer::AugmentedVector::Zero();
+  xa(0) = 0.01;
+  xa(1) = -0.004;
+  xa(2) = 0.003;
+  xa(8) = 0.05;
+  xa(10) = 0.3;  // a wheel rate: the deflection rate the observer misjudges
+  xa.tail<4>() << 0.02, 0.01, -0.01, 0.015;
+  obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());  // wrong: all zero
+  const double e0 = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
+  model::CornerVector c_prev = c_nom, u_prev = model::CornerVector::Zero();
+  double e = e0;
+  for (int k = 0; k < steps; ++k) {
+    const model::MeasurementVector y = m.C * xa + m.D * u_prev;
+    obs.update(y, c_prev);
+    e = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
+    if (!std::isfinite(e) || e > 1e6 * e0) return e / e0;
+    model::CornerVector c;
+    for (int i = 0; i < 4; ++i) c(i) = high(rng) ? c_max : c_min;
+    const model::CornerVector rho =
+        car.deflection_map() * xa.segment<model::kPositions>(model::state::velocity);
+    const model::CornerVector u = (c - c_nom).cwiseProduct(rho);
+    xa = m.A * xa + m.B * u;
+    c_prev = c;
+    u_prev = u;
+  }
+  return e / e0;
+}
+
+TEST(DampingVertices, RobustGainConvergesWhileTheDampingSwitchesRandomly) {
+  // slides with lambda 1, three seeds (production with lambda 0.98 not yet: see docs/observer.md).
+  for (MeasurementSet set : {MeasurementSet::slides}) {
+    const observer::ObserverGain& g = robust_slides_gain();
+    ASSERT_TRUE(g.robust_damping);
+    for (unsigned seed : {1u, 2u, 3u}) {
+      EXPECT_LT(switching_error_ratio(g, 1200, seed), 1e-6) << to_string(set) << " seed " << seed;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace semiactive
