@@ -92,18 +92,20 @@ const std::vector<Entry>& registry() {
         s.dump = read_mpc_dump_settings(t);
         if (t != nullptr && !accurate) {
           const std::string f = t->string_or("formulation", "condensed");
-          if (f != "condensed" && f != "stagewise") t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
+          if (f != "condensed" && f != "stagewise")
+            t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
           s.condensed = f == "condensed";
         }
         return make_lpv_mpc(*c.car, *c.discrete, s);
       };
     };
     e.push_back({{"lpv-mpc", "LPV MPC, FMPC real-time mode (the product's controller)"}, lpv_mpc(false)});
-    e.push_back({{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"},
-                 lpv_mpc(true)});
+    e.push_back(
+        {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"}, lpv_mpc(true)});
     e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
                  [](const ControllerContext& c, io::TomlTable* t) {
-                   return make_clipped_mpc(*c.car, *c.discrete, read_mpc_cost_settings(t, c.car->parameters()));
+                   return make_clipped_mpc(*c.car, *c.discrete,
+                                           read_mpc_cost_settings(t, c.car->parameters()));
                  }});
     e.push_back({{"optimal-mpc", "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"},
                  [](const ControllerContext& c, io::TomlTable* t) {
