@@ -6,60 +6,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../tests/solver/random_ocp_qp.hpp"  // the same badly scaled problem the tests solve
 #include "semiactive/solver/fmpc_solver.hpp"
 
 namespace {
 
 using namespace semiactive::solver;
 
-Eigen::MatrixXd gaussian(std::mt19937& g, Eigen::Index r, Eigen::Index c) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j)
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n(g);
-  return m;
-}
-
-/// Chain of lightly damped oscillators (1-13 Hz), Ts = 5 ms; forces of order 1e3 N, states 1e-2 m.
-OcpQp suspension_like(const QpDimensions& d, unsigned seed) {
-  std::mt19937 g(seed);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
-  OcpQp qp(d);
-  const double ts = 0.005;
-  Eigen::MatrixXd Ac = Eigen::MatrixXd::Zero(d.nx, d.nx);
-  for (Eigen::Index i = 0; i + 1 < d.nx; i += 2) {
-    const double w = 2 * M_PI * (1.0 + 12.0 * uni(g)), zeta = 0.05 + 0.3 * uni(g);
-    Ac(i, i + 1) = 1.0;
-    Ac(i + 1, i) = -w * w;
-    Ac(i + 1, i + 1) = -2 * zeta * w;
-    if (i + 2 < d.nx) Ac(i + 1, i + 2) = 0.3 * w * w * uni(g);
-  }
-  const Eigen::MatrixXd Bc = 1e-3 * gaussian(g, d.nx, d.nu);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(d.nx, d.nx), B = Eigen::MatrixXd::Zero(d.nx, d.nu);
-  const Eigen::MatrixXd step = Eigen::MatrixXd::Identity(d.nx, d.nx) + ts / 20 * Ac;
-  for (int s = 0; s < 20; ++s) {
-    B = step * B + ts / 20 * Bc;
-    A = step * A;
-  }
-  const Eigen::MatrixXd C = gaussian(g, d.nx, d.nx);
-  const Eigen::MatrixXd Q = 1e4 * C.transpose() * C / static_cast<double>(d.nx);
-  for (Eigen::Index k = 0; k < d.N; ++k) {
-    qp.A[k] = A;
-    qp.B[k] = B;
-    qp.Q[k] = Q;
-    qp.R[k] = 1e-6 * Eigen::MatrixXd::Identity(d.nu, d.nu);
-    qp.lbu[k].setConstant(-1500.0);
-    qp.ubu[k].setConstant(1500.0);
-    for (Eigen::Index j = 0; j < d.nu; j += 2) qp.lbu[k][j] = 200.0;
-  }
-  qp.Q[d.N] = 10.0 * Q;
-  qp.x0 = 0.02 * gaussian(g, d.nx, 1);
-  return qp;
-}
-
 void run(benchmark::State& state, FmpcSettings settings) {
   const QpDimensions d{state.range(0), state.range(1), 4};
-  OcpQp qp = suspension_like(d, 1);
+  OcpQp qp = semiactive::solver::testing::suspension_like_qp(d, 1);
   FmpcSolver solver(d, settings);
   solver.solve(qp);
   OcpQpSolution warm = solver.solution();
