@@ -25,6 +25,9 @@ struct ObserverDesignOptions {
   std::string method = "lmi";
   bool no_fallback = false;
   bool robust = false;
+  bool scheduled = false;
+  std::string damping = "scheduled";
+  std::string schedule = "affine";
   std::string out;
 };
 
@@ -36,7 +39,10 @@ void run_design(const ObserverDesignOptions& options) {
   settings.lambda = options.lambda.value_or(observer::default_lambda(set));
   settings.method = observer::parse_design_method(options.method);
   settings.fallback = !options.no_fallback;
-  settings.robust_damping = options.robust;
+  settings.damping = observer::parse_damping_design(options.robust      ? "robust"
+                                                    : options.scheduled ? "scheduled"
+                                                                        : options.damping);
+  settings.schedule = observer::parse_schedule_kind(options.schedule);
   const model::DiscreteModel discrete = model::discretise(car, options.ts, set);
 
   const observer::AugmentedModel augmented = observer::augment(discrete, settings.lambda);
@@ -54,12 +60,24 @@ void run_design(const ObserverDesignOptions& options) {
             << " m; Ts " << gain.ts << " s"
             << "\n  poles: max |z| " << gain.pole_radius << ", max |z - mu| " << gain.disk_distance
             << " (slowest time constant " << -gain.ts / std::log(slowest) * 1e3 << " ms)"
-            << "\n  H2 (unit sensor noise -> scaled error): bound gamma " << gain.gamma << ", Lyapunov "
-            << gain.h2_norm << "\n  damping vertices c in {" << parameters.damper.c_min << ", "
-            << parameters.damper.c_max << "}^4 ("
-            << (gain.robust_damping ? "robust design" : "nominal design")
-            << "): worst spectral radius of A(c) - L C(c) " << gain.vertex_radius << ", max |z - mu| "
-            << gain.vertex_disk_distance << "\n  gain written to " << options.out << '\n';
+            << "\n  H2 (unit sensor noise -> scaled error"
+            << (gain.filter_gains.empty() ? "" : ", filtered form") << "): bound gamma " << gain.gamma
+            << ", Lyapunov " << gain.h2_norm << "\n  damping: " << observer::to_string(gain.damping)
+            << " design";
+  if (gain.damping == observer::DampingDesign::scheduled)
+    std::cout << " (" << observer::to_string(gain.schedule) << ", " << gain.filter_gains.size() << " gains)";
+  std::cout << "; error matrix (I - M(c) C(c)) A(c) at the 16 vertices c in {" << parameters.damper.c_min
+            << ", " << parameters.damper.c_max << "}^4: worst spectral radius " << gain.vertex_radius
+            << ", max |z - mu| " << gain.vertex_disk_distance
+            << "\n  spectral radius per vertex (corner i at c_max "
+            << "when bit i of the index is set):";
+  for (std::size_t i = 0; i < gain.vertex_radii.size(); ++i)
+    std::cout << (i % 8 == 0 ? "\n   " : "") << ' ' << i << ": " << std::setprecision(5)
+              << gain.vertex_radii[i];
+  std::cout << std::setprecision(6) << "\n  " << gain.interior_samples
+            << " random interior points: worst spectral radius " << gain.sampled_radius << ", max |z - mu| "
+            << gain.sampled_disk_distance << "\n  design time " << gain.design_seconds
+            << " s\n  gain written to " << options.out << '\n';
 }
 
 }  // namespace
@@ -93,9 +111,25 @@ void register_observer_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-fallback", options->no_fallback,
                 "Fail instead of falling back to Riccati when CSDP fails");
+  cmd->add_option(
+         "--damping", options->damping,
+         "lmi: nominal (c_nom only), robust (one gain for the 16 damping vertices) or scheduled (gain "
+         "interpolated in the damping command, common P for the 16 vertices)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"nominal", "robust", "scheduled"}));
   cmd->add_flag("--robust", options->robust,
-                "lmi: one Lyapunov matrix for the 16 damping vertices (about 20 s; needs a slower disk, e.g. "
-                "--radius 0.64)");
+                "Same as --damping robust (needs a slower disk, e.g. --radius 0.64)");
+  cmd->add_flag("--scheduled", options->scheduled, "Same as --damping scheduled (the default)");
+  cmd->add_option(
+         "--schedule", options->schedule,
+         "scheduled: affine (M0 + sum_j theta_j M_j, 5 gains) or multilinear (16 vertex gains; larger SDP)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"affine", "multilinear"}));
+  cmd->add_flag("--h2-at-vertices", options->settings.h2_at_vertices,
+                "robust/scheduled: the H2 LMIs at every vertex instead of at c_nom only (larger SDP)");
+  cmd->add_option("--samples", options->settings.interior_samples,
+                  "Random interior points of the damping box checked after the design")
+      ->capture_default_str();
   cmd->add_option("--out", options->out, "Gain file to write (JSON)")->required();
   cmd->callback([options] { run_design(*options); });
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 #include <unsupported/Eigen/KroneckerProduct>
@@ -43,36 +44,70 @@ double h2_norm(const AugmentedModel& model, const GainMatrix& L, const OutputVec
   return std::sqrt((B.transpose() * X * B).trace());
 }
 
-std::vector<DampingVertex> damping_vertices(const AugmentedModel& model, const model::FullCarModel& car) {
-  const model::CornerValues nominal = car.parameters().nominal_damping();
-  const model::CornerVector c_nom(nominal[0], nominal[1], nominal[2], nominal[3]);
-  const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
+DampingVertex damping_model(const AugmentedModel& model, const model::FullCarModel& car,
+                            const model::CornerVector& c) {
+  const DampingBox box = damping_box(car);
   Eigen::Matrix<double, model::kCorners, kAugmentedStates> Ev =
       Eigen::Matrix<double, model::kCorners, kAugmentedStates>::Zero();
   Ev.middleCols<model::kPositions>(model::state::velocity) = car.deflection_map();
+  DampingVertex v;
+  v.c = c;
+  const Eigen::Matrix<double, model::kCorners, kAugmentedStates> K = (c - box.c_nom).asDiagonal() * Ev;
+  v.A = model.A + model.B * K;
+  v.C = model.C + model.D * K;
+  return v;
+}
+
+std::vector<DampingVertex> damping_vertices(const AugmentedModel& model, const model::FullCarModel& car) {
+  const DampingBox box = damping_box(car);
   std::vector<DampingVertex> vertices;
-  for (int index = 0; index < (1 << model::kCorners); ++index) {
-    DampingVertex v;
-    for (int corner = 0; corner < model::kCorners; ++corner)
-      v.c(corner) = (index >> corner) & 1 ? c_max : c_min;
-    const Eigen::Matrix<double, model::kCorners, kAugmentedStates> K = (v.c - c_nom).asDiagonal() * Ev;
-    v.A = model.A + model.B * K;
-    v.C = model.C + model.D * K;
-    vertices.push_back(v);
-  }
+  for (int index = 0; index < (1 << model::kCorners); ++index)
+    vertices.push_back(damping_model(model, car, box_vertex(box, index)));
   return vertices;
 }
 
-VertexCheck check_vertices(const std::vector<DampingVertex>& vertices, const GainMatrix& L, double mu) {
+GainMatrix filter_gain_at(const ObserverGain& gain, const AugmentedModel& model,
+                          const model::CornerVector& c) {
+  if (gain.filter_gains.empty()) return model.A.partialPivLu().solve(gain.L);
+  if (gain.damping != DampingDesign::scheduled) return gain.filter_gains.front();
+  ScheduleWeights w;
+  schedule_weights(gain.schedule, gain.box, c, w);
+  GainMatrix M = GainMatrix::Zero();
+  for (std::size_t g = 0; g < gain.filter_gains.size(); ++g)
+    M += w(static_cast<int>(g)) * gain.filter_gains[g];
+  return M;
+}
+
+AugmentedMatrix filtered_error_matrix(const DampingVertex& at, const GainMatrix& M) {
+  return (AugmentedMatrix::Identity() - M * at.C) * at.A;
+}
+
+double filtered_h2_norm(const DampingVertex& at, const GainMatrix& M, const OutputVector& noise,
+                        const AugmentedVector& state_scale) {
+  const AugmentedMatrix T = state_scale.asDiagonal();
+  const AugmentedMatrix Tinv = state_scale.cwiseInverse().asDiagonal();
+  const AugmentedMatrix closed = Tinv * filtered_error_matrix(at, M) * T;
+  const GainMatrix B = Tinv * M * noise.asDiagonal();
+  if (closed.eigenvalues().cwiseAbs().maxCoeff() >= 1.0) return std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd X =
+      solve_discrete_lyapunov(closed, Eigen::MatrixXd::Identity(kAugmentedStates, kAugmentedStates));
+  return std::sqrt((B.transpose() * X * B).trace());
+}
+
+VertexCheck check_vertices(const std::vector<DampingVertex>& vertices, const ObserverGain& gain,
+                           const AugmentedModel& model, double mu) {
   VertexCheck check;
   for (std::size_t i = 0; i < vertices.size(); ++i) {
-    const Eigen::EigenSolver<AugmentedMatrix> solver(vertices[i].A - L * vertices[i].C, false);
+    const GainMatrix M = filter_gain_at(gain, model, vertices[i].c);
+    const Eigen::EigenSolver<AugmentedMatrix> solver(filtered_error_matrix(vertices[i], M), false);
     double radius = 0.0, distance = 0.0;
     for (int k = 0; k < kAugmentedStates; ++k) {
       const std::complex<double> z = solver.eigenvalues()(k);
       radius = std::max(radius, std::abs(z));
       distance = std::max(distance, std::abs(z - mu));
     }
+    if (!std::isfinite(radius)) radius = std::numeric_limits<double>::infinity();
+    check.radii.push_back(radius);
     if (!(radius <= check.worst_radius) || check.worst_radius_vertex < 0) {
       check.worst_radius = radius;
       check.worst_radius_vertex = static_cast<int>(i);
@@ -81,6 +116,20 @@ VertexCheck check_vertices(const std::vector<DampingVertex>& vertices, const Gai
     check.worst_disk_distance = std::max(check.worst_disk_distance, distance);
   }
   return check;
+}
+
+std::vector<DampingVertex> sample_damping_box(const AugmentedModel& model, const model::FullCarModel& car,
+                                              int count, unsigned seed) {
+  const DampingBox box = damping_box(car);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> damping(box.c_min, box.c_max);
+  std::vector<DampingVertex> points;
+  for (int k = 0; k < count; ++k) {
+    model::CornerVector c;
+    for (int j = 0; j < model::kCorners; ++j) c(j) = damping(rng);
+    points.push_back(damping_model(model, car, c));
+  }
+  return points;
 }
 
 }  // namespace semiactive::observer

@@ -17,6 +17,37 @@ DesignMethod parse_design_method(std::string_view name) {
                               "' (expected lmi or riccati)");
 }
 
+std::string_view to_string(DampingDesign design) {
+  switch (design) {
+    case DampingDesign::nominal:
+      return "nominal";
+    case DampingDesign::robust:
+      return "robust";
+    case DampingDesign::scheduled:
+      return "scheduled";
+  }
+  return "?";
+}
+
+DampingDesign parse_damping_design(std::string_view name) {
+  if (name == "nominal") return DampingDesign::nominal;
+  if (name == "robust") return DampingDesign::robust;
+  if (name == "scheduled") return DampingDesign::scheduled;
+  throw std::invalid_argument("observer: unknown damping design '" + std::string(name) +
+                              "' (expected nominal, robust or scheduled)");
+}
+
+std::string_view to_string(ScheduleKind kind) {
+  return kind == ScheduleKind::affine ? "affine" : "multilinear";
+}
+
+ScheduleKind parse_schedule_kind(std::string_view name) {
+  if (name == "affine") return ScheduleKind::affine;
+  if (name == "multilinear") return ScheduleKind::multilinear;
+  throw std::invalid_argument("observer: unknown gain schedule '" + std::string(name) +
+                              "' (expected affine or multilinear)");
+}
+
 AugmentedVector default_state_scale() {
   AugmentedVector t;
   t << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01,  // z_s, theta, phi, z_us x4 [m, rad]
@@ -45,6 +76,7 @@ void DesignSettings::validate() const {
           "noise_position must be > 0 [m], got " + std::to_string(noise_position));
   require(std::isfinite(riccati_weight) && riccati_weight > 0.0, "riccati_weight must be > 0");
   require(std::isfinite(lmi_margin) && lmi_margin >= 0.0, "lmi_margin must be >= 0");
+  require(interior_samples >= 0, "interior_samples must be >= 0");
   require(state_scale.allFinite() && (state_scale.array() > 0.0).all(), "state_scale must be finite and > 0");
 }
 

@@ -15,6 +15,20 @@ ExtendedObserver::ExtendedObserver(const model::FullCarModel& car, const model::
         << model::to_string(discrete.measurements.set) << "'";
   } else if (std::abs(discrete.ts - gain.ts) > 1e-12 * std::max(1.0, gain.ts)) {
     why << "the gain is for Ts = " << gain.ts << " s, the model has Ts = " << discrete.ts << " s";
+  } else if (!gain.filter_gains.empty() &&
+             (std::abs(gain.box.c_min - damping_box(car).c_min) > 1e-9 * damping_box(car).c_max ||
+              std::abs(gain.box.c_max - damping_box(car).c_max) > 1e-9 * damping_box(car).c_max ||
+              !gain.box.c_nom.isApprox(damping_box(car).c_nom, 1e-9))) {
+    why << "the gain's damping box [" << gain.box.c_min << ", " << gain.box.c_max << "] N s/m, c_nom ["
+        << gain.box.c_nom.transpose() << "] is not the car's [" << damping_box(car).c_min << ", "
+        << damping_box(car).c_max << "], [" << damping_box(car).c_nom.transpose() << "]";
+  } else if (gain.filter_gains.size() > static_cast<std::size_t>(kMaxScheduleGains) ||
+             (gain.damping == DampingDesign::scheduled &&
+              static_cast<int>(gain.filter_gains.size()) != schedule_size(gain.schedule)) ||
+             (gain.damping == DampingDesign::robust && gain.filter_gains.size() > 1)) {
+    why << "the gain has " << gain.filter_gains.size() << " filter gains, its design ("
+        << to_string(gain.damping) << ", " << to_string(gain.schedule) << ") needs "
+        << (gain.damping == DampingDesign::scheduled ? schedule_size(gain.schedule) : 1);
   } else if (!gain.L.allFinite()) {
     why << "the gain L is not finite";
   } else {
@@ -25,7 +39,20 @@ ExtendedObserver::ExtendedObserver(const model::FullCarModel& car, const model::
     }
   }
   if (!why.str().empty()) throw std::invalid_argument("ExtendedObserver: " + why.str());
-  M_ = model_.A.partialPivLu().solve(gain.L);
+  M_nominal_ = model_.A.partialPivLu().solve(gain.L);
+  box_ = damping_box(car);
+  if (gain.filter_gains.empty()) {
+    M_[0] = M_nominal_;
+    gains_ = 1;
+  } else {
+    gains_ = static_cast<int>(gain.filter_gains.size());
+    for (int g = 0; g < gains_; ++g)
+      M_[static_cast<std::size_t>(g)] = gain.filter_gains[static_cast<std::size_t>(g)];
+  }
+  scheduled_ = gain.damping == DampingDesign::scheduled && gains_ > 1;
+  for (int g = gains_; g < kMaxScheduleGains; ++g) M_[static_cast<std::size_t>(g)].setZero();
+  weights_.setZero();
+  weights_(0) = 1.0;
   E_ = car.deflection_map();
   const model::CornerValues c = car.parameters().nominal_damping();
   c_nom_ << c[0], c[1], c[2], c[3];
@@ -46,28 +73,37 @@ void ExtendedObserver::reset(const model::StateVector& x0, const model::CornerVe
   skipped_ = 0;
 }
 
+GainMatrix ExtendedObserver::filter_gain(const model::CornerVector& c) const noexcept {
+  if (!scheduled_) return M_[0];
+  ScheduleWeights w;
+  schedule_weights(gain_.schedule, box_, c, w);
+  GainMatrix M = GainMatrix::Zero();
+  for (int g = 0; g < gains_; ++g) M += w(g) * M_[static_cast<std::size_t>(g)];
+  return M;
+}
+
 void ExtendedObserver::update(const model::MeasurementVector& y,
                               const model::CornerVector& damping_applied) noexcept {
   const bool input_ok = damping_applied.allFinite();
   // u = (c - c_nom) .* rho_hat with rho_hat from the estimate at the start of the step (frozen scheduling).
-  model::CornerVector rho;
-  rho.noalias() = E_ * xa_.segment<model::kPositions>(model::state::velocity);
-  model::CornerVector u;
+  rho_.noalias() = E_ * xa_.segment<model::kPositions>(model::state::velocity);
   if (input_ok)
-    u = (damping_applied - c_nom_).cwiseProduct(rho);
+    delta_ = damping_applied - c_nom_;
   else
-    u.setZero();
-  step(y, u, input_ok);
+    delta_.setZero();
+  if (scheduled_) schedule_weights(gain_.schedule, box_, input_ok ? damping_applied : c_nom_, weights_);
+  step(y, delta_.cwiseProduct(rho_), &delta_, input_ok);
 }
 
 void ExtendedObserver::update_with_input(const model::MeasurementVector& y,
                                          const model::CornerVector& u) noexcept {
   const bool input_ok = u.allFinite();
-  step(y, input_ok ? u : model::CornerVector::Zero().eval(), input_ok);
+  if (scheduled_) schedule_weights(gain_.schedule, box_, c_nom_, weights_);
+  step(y, input_ok ? u : model::CornerVector::Zero().eval(), nullptr, input_ok);
 }
 
 void ExtendedObserver::step(const model::MeasurementVector& y, const model::CornerVector& u,
-                            bool input_ok) noexcept {
+                            const model::CornerVector* delta, bool input_ok) noexcept {
   u_ = u;
   if (primed_) {
     prediction_.noalias() = model_.A * xa_;
@@ -80,9 +116,21 @@ void ExtendedObserver::step(const model::MeasurementVector& y, const model::Corn
   if (y.allFinite()) {
     innovation_ = y;
     innovation_.noalias() -= model_.C * prediction_;
-    innovation_.noalias() -= model_.D * u;
+    if (delta != nullptr) {
+      // The accelerometers see the damper force at the sample instant: c .* the predicted rate.
+      rho_.noalias() = E_ * prediction_.segment<model::kPositions>(model::state::velocity);
+      innovation_.noalias() -= model_.D * delta->cwiseProduct(rho_);
+    } else {
+      innovation_.noalias() -= model_.D * u;
+    }
     xa_ = prediction_;
-    xa_.noalias() += M_ * innovation_;
+    if (scheduled_) {
+      for (int g = 0; g < gains_; ++g)
+        if (weights_(g) != 0.0)
+          xa_.noalias() += weights_(g) * (M_[static_cast<std::size_t>(g)] * innovation_);
+    } else {
+      xa_.noalias() += M_[0] * innovation_;
+    }
     corrected = xa_.allFinite();
   }
   if (!corrected) {

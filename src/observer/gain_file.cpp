@@ -12,7 +12,8 @@ namespace semiactive::observer {
 
 namespace {
 
-constexpr const char* kFormat = "semiactive-observer-gain/1";
+constexpr const char* kFormat = "semiactive-observer-gain/2";
+constexpr const char* kFormatV1 = "semiactive-observer-gain/1";  // still read: no filter gains
 
 [[noreturn]] void fail(const std::string& origin, const std::string& key, const std::string& reason) {
   throw std::invalid_argument(origin + ": " + key + ": " + reason);
@@ -90,9 +91,25 @@ nlohmann::json gain_to_json(const ObserverGain& g) {
   j["h2_norm"] = g.h2_norm;
   j["pole_radius"] = g.pole_radius;
   j["disk_distance"] = g.disk_distance;
-  j["robust_damping"] = g.robust_damping;
+  j["damping_design"] = std::string(to_string(g.damping));
+  j["robust_damping"] = g.robust_damping();
   if (std::isfinite(g.vertex_radius)) j["vertex_radius"] = g.vertex_radius;
   if (std::isfinite(g.vertex_disk_distance)) j["vertex_disk_distance"] = g.vertex_disk_distance;
+  if (!g.vertex_radii.empty()) j["vertex_radii"] = g.vertex_radii;
+  if (std::isfinite(g.sampled_radius)) {
+    j["interior_samples"] = g.interior_samples;
+    j["sampled_radius"] = g.sampled_radius;
+    j["sampled_disk_distance"] = g.sampled_disk_distance;
+  }
+  if (std::isfinite(g.design_seconds)) j["design_seconds"] = g.design_seconds;
+  if (!g.filter_gains.empty()) {
+    j["schedule"] = std::string(to_string(g.schedule));
+    j["damping_box"] = {
+        {"c_min", g.box.c_min}, {"c_max", g.box.c_max}, {"c_nom", io::matrix_to_json(g.box.c_nom)}};
+    nlohmann::json gains = nlohmann::json::array();
+    for (const GainMatrix& M : g.filter_gains) gains.push_back(io::matrix_to_json(M));
+    j["filter_gains"] = gains;
+  }
   nlohmann::json poles = nlohmann::json::array();
   for (const auto& z : g.poles) poles.push_back({z.real(), z.imag()});
   j["poles"] = poles;
@@ -114,8 +131,9 @@ nlohmann::json gain_to_json(const ObserverGain& g) {
 ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) {
   ObserverGain g;
   const std::string format = text(j, origin, "format");
-  if (format != kFormat)
-    fail(origin, "format", "expected '" + std::string(kFormat) + "', got '" + format + "'");
+  if (format != kFormat && format != kFormatV1)
+    fail(origin, "format",
+         "expected '" + std::string(kFormat) + "' (or '" + kFormatV1 + "'), got '" + format + "'");
   g.vehicle = text(j, origin, "vehicle");
   g.ts = number(j, origin, "ts");
   if (g.ts <= 0.0) fail(origin, "ts", "must be > 0 [s]");
@@ -151,10 +169,66 @@ ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) 
   // Optional (added after format /1 shipped; an older file is a nominal design, vertices not checked).
   if (j.contains("robust_damping")) {
     if (!j.at("robust_damping").is_boolean()) fail(origin, "robust_damping", "must be true or false");
-    g.robust_damping = j.at("robust_damping").get<bool>();
+    if (j.at("robust_damping").get<bool>()) g.damping = DampingDesign::robust;
+  }
+  if (j.contains("damping_design")) {
+    try {
+      g.damping = parse_damping_design(text(j, origin, "damping_design"));
+    } catch (const std::invalid_argument&) {
+      fail(origin, "damping_design", "must be 'nominal', 'robust' or 'scheduled'");
+    }
   }
   if (j.contains("vertex_radius")) g.vertex_radius = number(j, origin, "vertex_radius");
   if (j.contains("vertex_disk_distance")) g.vertex_disk_distance = number(j, origin, "vertex_disk_distance");
+  if (j.contains("vertex_radii")) {
+    const Eigen::MatrixXd r = matrix(j, origin, "vertex_radii", 1 << model::kCorners, 1);
+    g.vertex_radii.assign(r.data(), r.data() + r.size());
+  }
+  if (j.contains("sampled_radius")) {
+    g.sampled_radius = number(j, origin, "sampled_radius");
+    g.sampled_disk_distance = number(j, origin, "sampled_disk_distance");
+    const double samples = number(j, origin, "interior_samples");
+    if (samples < 0 || samples != std::floor(samples))
+      fail(origin, "interior_samples", "must be a count >= 0");
+    g.interior_samples = static_cast<int>(samples);
+  }
+  if (j.contains("design_seconds")) g.design_seconds = number(j, origin, "design_seconds");
+  // Filter gains: required by a robust or scheduled design of format /2 (a /1 robust file has none and
+  // runs with A_obs^-1 L like a nominal gain).
+  const bool needs_gains = format == kFormat && g.damping != DampingDesign::nominal;
+  if (needs_gains || j.contains("filter_gains")) {
+    if (g.damping == DampingDesign::scheduled) {
+      try {
+        g.schedule = parse_schedule_kind(text(j, origin, "schedule"));
+      } catch (const std::invalid_argument&) {
+        fail(origin, "schedule", "must be 'affine' or 'multilinear'");
+      }
+    }
+    const int expected = g.damping == DampingDesign::scheduled ? schedule_size(g.schedule) : 1;
+    const nlohmann::json& gains = field(j, origin, "filter_gains");
+    if (!gains.is_array() || static_cast<int>(gains.size()) != expected) {
+      fail(origin, "filter_gains",
+           "must be a list of " + std::to_string(expected) + " gain matrices for damping_design '" +
+               std::string(to_string(g.damping)) + "'" +
+               (g.damping == DampingDesign::scheduled
+                    ? " with schedule '" + std::string(to_string(g.schedule)) + "'"
+                    : std::string()) +
+               (gains.is_array() ? ", got " + std::to_string(gains.size()) : std::string()));
+    }
+    for (int k = 0; k < expected; ++k) {
+      nlohmann::json wrapper;
+      const std::string key = "filter_gains[" + std::to_string(k) + "]";
+      wrapper[key] = gains[static_cast<std::size_t>(k)];
+      g.filter_gains.push_back(matrix(wrapper, origin, key, kAugmentedStates, kOutputs));
+    }
+    const nlohmann::json& box = field(j, origin, "damping_box");
+    if (!box.is_object()) fail(origin, "damping_box", "must be a table {c_min, c_max, c_nom}");
+    g.box.c_min = number(box, origin + ": damping_box", "c_min");
+    g.box.c_max = number(box, origin + ": damping_box", "c_max");
+    if (!(g.box.c_min > 0.0 && g.box.c_max > g.box.c_min))
+      fail(origin, "damping_box", "needs 0 < c_min < c_max");
+    g.box.c_nom = matrix(box, origin + ": damping_box", "c_nom", model::kCorners, 1);
+  }
   const Eigen::MatrixXd poles = matrix(j, origin, "poles", kAugmentedStates, 2);
   for (int i = 0; i < kAugmentedStates; ++i) g.poles.emplace_back(poles(i, 0), poles(i, 1));
   g.state_scale = matrix(j, origin, "state_scale", kAugmentedStates, 1);

@@ -32,57 +32,121 @@ using OutputMatrix = Eigen::Matrix<double, kOutputs, kOutputs>;
 constexpr int n = kAugmentedStates;
 constexpr int p = kOutputs;
 
-/// The decision variables: P (n(n+1)/2), Y (n p), R (p(p+1)/2).
+/// The decision variables: P (n(n+1)/2), Y_g (n p each, g < gains), R (p(p+1)/2).
 constexpr int kPVars = n * (n + 1) / 2;
 constexpr int kYVars = n * p;
 constexpr int kRVars = p * (p + 1) / 2;
-constexpr int kVars = kPVars + kYVars + kRVars;
+int variable_count(int gains) {
+  return kPVars + gains * kYVars + kRVars;
+}
 
 struct Variables {
   AugmentedMatrix P = AugmentedMatrix::Zero();
-  GainMatrix Y = GainMatrix::Zero();
+  std::vector<GainMatrix> Y;
   OutputMatrix R = OutputMatrix::Zero();
 };
 
-Variables unpack(const Eigen::VectorXd& v) {
+int gain_count(const ScaledModel& s) {
+  return std::max(1, s.gains);
+}
+
+Variables zero_variables(const ScaledModel& s) {
   Variables x;
-  int k = 0;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i, ++k) x.P(i, j) = x.P(j, i) = v(k);
-  for (int j = 0; j < p; ++j)
-    for (int i = 0; i < n; ++i, ++k) x.Y(i, j) = v(k);
-  for (int j = 0; j < p; ++j)
-    for (int i = 0; i <= j; ++i, ++k) x.R(i, j) = x.R(j, i) = v(k);
+  x.Y.assign(static_cast<std::size_t>(gain_count(s)), GainMatrix::Zero());
   return x;
 }
 
-/// The model instances the LMIs are written at: the damping vertices, or the nominal model.
+/// Sets variable k (0-based) of x to `value` (x otherwise untouched).
+void set_variable(Variables& x, int k, double value) {
+  if (k < kPVars) {
+    int j = 0;
+    while ((j + 1) * (j + 2) / 2 <= k) ++j;
+    const int i = k - j * (j + 1) / 2;
+    x.P(i, j) = x.P(j, i) = value;
+    return;
+  }
+  k -= kPVars;
+  const int gains = static_cast<int>(x.Y.size());
+  if (k < gains * kYVars) {
+    const int g = k / kYVars, r = k % kYVars;
+    x.Y[static_cast<std::size_t>(g)](r % n, r / n) = value;
+    return;
+  }
+  k -= gains * kYVars;
+  int j = 0;
+  while ((j + 1) * (j + 2) / 2 <= k) ++j;
+  const int i = k - j * (j + 1) / 2;
+  x.R(i, j) = x.R(j, i) = value;
+}
+
+Variables unpack(const ScaledModel& s, const Eigen::VectorXd& v) {
+  Variables x = zero_variables(s);
+  for (int k = 0; k < v.size(); ++k) set_variable(x, k, v(k));
+  return x;
+}
+
+/// The model instances the disk LMIs are written at: the damping vertices, or the nominal model.
 int vertex_count(const ScaledModel& s) {
   return s.A_vertices.empty() ? 1 : static_cast<int>(s.A_vertices.size());
 }
 
-/// The LMI blocks at (P, Y, R): for each vertex the disk and H2 blocks, then the R block;
-/// `with_constant` false gives the linear part only.
-std::vector<Eigen::MatrixXd> blocks(const ScaledModel& s, double mu, double radius, const Variables& x,
-                                    bool with_constant) {
+/// The gain at vertex v (or at the nominal model, v = -1): sum_g w_g Y_g.
+GainMatrix gain_at(const ScaledModel& s, const Variables& x, int v) {
+  const std::vector<double>* w = nullptr;
+  if (v >= 0 && !s.vertex_weights.empty()) w = &s.vertex_weights[static_cast<std::size_t>(v)];
+  if (v < 0 && !s.nominal_weights.empty()) w = &s.nominal_weights;
+  if (w == nullptr) return x.Y.front();
+  GainMatrix Y = GainMatrix::Zero();
+  for (std::size_t g = 0; g < x.Y.size(); ++g)
+    if ((*w)[g] != 0.0) Y += (*w)[g] * x.Y[g];
+  return Y;
+}
+
+/// What each LMI block is: 0 disk, 1 H2 (Gramian), 2 R >= L' P L.
+struct Block {
+  Eigen::MatrixXd matrix;
+  int kind = 0;
+};
+
+void append_h2_blocks(std::vector<Block>& b, const AugmentedMatrix& A, const AugmentedOutputMatrix& C,
+                      const Variables& x, const GainMatrix& Y, bool with_constant, bool with_r) {
+  const AugmentedMatrix N = x.P * A - Y * C;
+  Block h2{Eigen::MatrixXd(2 * n, 2 * n), 1};
+  h2.matrix << x.P, N.transpose(), N, x.P;
+  if (with_constant) h2.matrix.topLeftCorner<n, n>() -= AugmentedMatrix::Identity();
+  b.push_back(std::move(h2));
+  if (!with_r) return;
+  Block r{Eigen::MatrixXd(p + n, p + n), 2};
+  r.matrix << x.R, Y.transpose(), Y, x.P;
+  b.push_back(std::move(r));
+}
+
+/// The LMI blocks at (P, Y_g, R): for each vertex the disk block, and the H2 blocks either at each
+/// vertex (with its R block when the gain varies) or at the nominal model; `with_constant` false gives
+/// the linear part only.
+std::vector<Block> blocks(const ScaledModel& s, double mu, double radius, const Variables& x,
+                          bool with_constant) {
   const int vertices = vertex_count(s);
-  std::vector<Eigen::MatrixXd> b(static_cast<std::size_t>(2 * vertices + 1));
+  const bool vertex_h2 = s.A_vertices.empty() || s.h2_at_vertices;
+  const bool one_gain = gain_count(s) == 1;
+  std::vector<Block> b;
   for (int v = 0; v < vertices; ++v) {
     const AugmentedMatrix& A = s.A_vertices.empty() ? s.A : s.A_vertices[static_cast<std::size_t>(v)];
     const AugmentedOutputMatrix& C = s.C_vertices.empty() ? s.C : s.C_vertices[static_cast<std::size_t>(v)];
-    const AugmentedMatrix N = x.P * A - x.Y * C;
-    const AugmentedMatrix Nd = (N - mu * x.P) / radius;
-    Eigen::MatrixXd& disk = b[static_cast<std::size_t>(2 * v)];
-    disk.resize(2 * n, 2 * n);
-    disk << x.P, Nd.transpose(), Nd, x.P;
-    Eigen::MatrixXd& h2 = b[static_cast<std::size_t>(2 * v + 1)];
-    h2.resize(2 * n, 2 * n);
-    h2 << x.P, N.transpose(), N, x.P;
-    if (with_constant) h2.topLeftCorner<n, n>() -= AugmentedMatrix::Identity();
+    const GainMatrix Y = gain_at(s, x, s.A_vertices.empty() ? -1 : v);
+    const AugmentedMatrix Nd = (x.P * A - Y * C - mu * x.P) / radius;
+    Block disk{Eigen::MatrixXd(2 * n, 2 * n), 0};
+    disk.matrix << x.P, Nd.transpose(), Nd, x.P;
+    b.push_back(std::move(disk));
+    if (vertex_h2) append_h2_blocks(b, A, C, x, Y, with_constant, !one_gain);
   }
-  Eigen::MatrixXd& r = b.back();
-  r.resize(p + n, p + n);
-  r << x.R, x.Y.transpose(), x.Y, x.P;
+  if (!vertex_h2) {
+    append_h2_blocks(b, s.A, s.C, x, gain_at(s, x, -1), with_constant, true);
+  } else if (one_gain) {
+    Block r{Eigen::MatrixXd(p + n, p + n), 2};
+    r.matrix << x.R, x.Y.front().transpose(), x.Y.front(), x.P;
+    b.push_back(std::move(r));
+  }
   return b;
 }
 
@@ -148,31 +212,38 @@ class SilenceStdout {
 }  // namespace
 
 Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
-                                    const AugmentedMatrix& P, const GainMatrix& Y, const OutputMatrix& R) {
+                                    const AugmentedMatrix& P, const std::vector<GainMatrix>& Y,
+                                    const OutputMatrix& R) {
   Variables x{P, Y, R};
-  const auto b = blocks(scaled, mu, radius, x, true);
+  if (static_cast<int>(x.Y.size()) != gain_count(scaled))
+    throw std::invalid_argument("lmi_min_eigenvalues: wrong number of gains");
   Eigen::Vector3d m = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const int kind = i + 1 == b.size() ? 2 : static_cast<int>(i % 2);
-    m(kind) =
-        std::min(m(kind), Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(b[i]).eigenvalues().minCoeff());
+  for (const Block& b : blocks(scaled, mu, radius, x, true)) {
+    m(b.kind) = std::min(m(b.kind),
+                         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(b.matrix).eigenvalues().minCoeff());
   }
   return m;
+}
+
+Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
+                                    const AugmentedMatrix& P, const GainMatrix& Y, const OutputMatrix& R) {
+  return lmi_min_eigenvalues(scaled, mu, radius, P, std::vector<GainMatrix>{Y}, R);
 }
 
 LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings) {
   const double mu = settings.mu, radius = settings.radius, margin = settings.lmi_margin;
   // F_0 (the constant part) and F_i = F(e_i) - F_0 for each variable.
-  const std::vector<Eigen::MatrixXd> F0 = blocks(scaled, mu, radius, Variables{}, true);
+  const int kVars = variable_count(gain_count(scaled));
+  const std::vector<Block> F0 = blocks(scaled, mu, radius, zero_variables(scaled), true);
   const int nblocks = static_cast<int>(F0.size());
   int total = 0;
-  for (const auto& b : F0) total += static_cast<int>(b.rows());
+  for (const Block& b : F0) total += static_cast<int>(b.matrix.rows());
 
   blockmatrix C{};
   C.nblocks = nblocks;
   C.blocks = c_alloc<blockrec>(static_cast<std::size_t>(nblocks) + 1);
   for (int b = 1; b <= nblocks; ++b) {
-    const Eigen::MatrixXd& f0 = F0[static_cast<std::size_t>(b - 1)];
+    const Eigen::MatrixXd& f0 = F0[static_cast<std::size_t>(b - 1)].matrix;
     const int size = static_cast<int>(f0.rows());
     C.blocks[b].blockcategory = MATRIX;
     C.blocks[b].blocksize = size;
@@ -184,15 +255,15 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
 
   double* a = c_alloc<double>(kVars + 1);
   constraintmatrix* constraints = c_alloc<constraintmatrix>(kVars + 1);
+  Variables unit = zero_variables(scaled);
   for (int k = 1; k <= kVars; ++k) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(kVars);
-    e(k - 1) = 1.0;
-    const Variables x = unpack(e);
-    a[k] = x.R.trace() - 0.0;  // the objective: trace(R)
-    const std::vector<Eigen::MatrixXd> Fk = blocks(scaled, mu, radius, x, false);
+    set_variable(unit, k - 1, 1.0);
+    a[k] = unit.R.trace();  // the objective: trace(R)
+    const std::vector<Block> Fk = blocks(scaled, mu, radius, unit, false);
+    set_variable(unit, k - 1, 0.0);
     constraints[k].blocks = nullptr;
     for (int b = nblocks; b >= 1; --b) {  // prepend: the list ends in increasing block order
-      const Eigen::MatrixXd& f = Fk[static_cast<std::size_t>(b - 1)];
+      const Eigen::MatrixXd& f = Fk[static_cast<std::size_t>(b - 1)].matrix;
       const int size = static_cast<int>(f.rows());
       int count = 0;
       for (int j = 0; j < size; ++j)
@@ -245,16 +316,24 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
   for (int k = 0; k < kVars; ++k) v(k) = y[k + 1];
   free_prob(total, kVars, C, a, constraints, X, y, Z);
 
-  const Variables x = unpack(v);
+  const Variables x = unpack(scaled, v);
   solution.P = x.P;
-  solution.Y = x.Y;
+  solution.Y = gain_at(scaled, x, -1);
+  solution.Y_gains = x.Y;
   solution.R = x.R;
   solution.gamma = std::sqrt(std::max(0.0, x.R.trace()));
-  if (x.P.allFinite() && x.Y.allFinite())
-    solution.L_scaled = x.P.ldlt().solve(x.Y);
-  else
-    solution.L_scaled.setConstant(std::nan(""));
+  const bool finite = x.P.allFinite() &&
+                      std::all_of(x.Y.begin(), x.Y.end(), [](const GainMatrix& Y) { return Y.allFinite(); });
+  const Eigen::LDLT<AugmentedMatrix> P_factor(x.P);
+  for (const GainMatrix& Y : x.Y) {
+    GainMatrix L = GainMatrix::Constant(std::nan(""));
+    if (finite) L = P_factor.solve(Y);
+    solution.L_gains_scaled.push_back(L);
+  }
+  solution.L_scaled = finite ? P_factor.solve(solution.Y).eval() : GainMatrix::Constant(std::nan(""));
   solution.min_eigenvalues = lmi_min_eigenvalues(scaled, mu, radius, x.P, x.Y, x.R);
+  solution.variables = kVars;
+  solution.blocks = nblocks;
   return solution;
 }
 

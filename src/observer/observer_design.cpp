@@ -1,6 +1,7 @@
 #include "semiactive/observer/observer_design.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -19,13 +20,27 @@ ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings) {
   return s;
 }
 
-ScaledModel scale(const AugmentedModel& model, const std::vector<DampingVertex>& vertices,
-                  const DesignSettings& settings) {
+ScaledModel scale_filtered(const AugmentedModel& model, const model::FullCarModel& car,
+                           const std::vector<DampingVertex>& vertices, const DesignSettings& settings) {
   ScaledModel s = scale(model, settings);
+  const AugmentedMatrix T = s.T.asDiagonal(), Tinv = s.T.cwiseInverse().asDiagonal();
+  const Eigen::Matrix<double, kOutputs, kOutputs> Finv = s.F.cwiseInverse().asDiagonal();
+  s.C = Finv * model.C * model.A * T;  // nominal pair (A_obs, C_obs A_obs)
+  s.gains = settings.damping == DampingDesign::scheduled ? schedule_size(settings.schedule) : 1;
+  s.h2_at_vertices = settings.h2_at_vertices;
+  const DampingBox box = damping_box(car);
+  ScheduleWeights w;
+  const auto weights = [&](const model::CornerVector& c) {
+    if (s.gains == 1) return std::vector<double>{1.0};
+    schedule_weights(settings.schedule, box, c, w);
+    return std::vector<double>(w.data(), w.data() + s.gains);
+  };
   for (const DampingVertex& v : vertices) {
-    s.A_vertices.push_back(s.T.cwiseInverse().asDiagonal() * v.A * s.T.asDiagonal());
-    s.C_vertices.push_back(s.F.cwiseInverse().asDiagonal() * v.C * s.T.asDiagonal());
+    s.A_vertices.push_back(Tinv * v.A * T);
+    s.C_vertices.push_back(Finv * v.C * v.A * T);
+    s.vertex_weights.push_back(weights(v.c));
   }
+  s.nominal_weights = weights(box.c_nom);
   return s;
 }
 
@@ -48,8 +63,19 @@ Checked check_poles(const AugmentedModel& model, const GainMatrix& L, double mu)
 
 }  // namespace
 
+namespace {
+
+std::string figures(const VertexCheck& check) {
+  std::ostringstream at;
+  at << "c = [" << check.worst_c.transpose() << "] N s/m";
+  return at.str();
+}
+
+}  // namespace
+
 ObserverGain design_observer(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                              const DesignSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
   settings.validate();
   const AugmentedModel model = augment(discrete, settings.lambda);
   const OutputVector noise = noise_levels(settings);
@@ -58,8 +84,10 @@ ObserverGain design_observer(const model::FullCarModel& car, const model::Discre
   if (!report.detectable) throw std::invalid_argument("observer design refused: " + report.message);
 
   const std::vector<DampingVertex> vertices = damping_vertices(model, car);
-  const bool robust_lmi = settings.method == DesignMethod::lmi && settings.robust_damping;
-  const ScaledModel scaled = robust_lmi ? scale(model, vertices, settings) : scale(model, settings);
+  const DampingBox box = damping_box(car);
+  const bool vertex_lmi = settings.method == DesignMethod::lmi && settings.damping != DampingDesign::nominal;
+  const ScaledModel scaled =
+      vertex_lmi ? scale_filtered(model, car, vertices, settings) : scale(model, settings);
   ObserverGain gain;
   gain.vehicle = car.parameters().name;
   gain.ts = model.ts;
@@ -70,6 +98,7 @@ ObserverGain design_observer(const model::FullCarModel& car, const model::Discre
   gain.noise_accel = settings.noise_accel;
   gain.noise_position = settings.noise_position;
   gain.state_scale = settings.state_scale;
+  gain.box = box;
   const auto to_physical = [&](const GainMatrix& Ls) -> GainMatrix {
     return scaled.T.asDiagonal() * Ls * scaled.F.cwiseInverse().asDiagonal();
   };
@@ -78,33 +107,49 @@ ObserverGain design_observer(const model::FullCarModel& car, const model::Discre
   if (settings.method == DesignMethod::lmi) {
     const LmiSolution lmi = solve_h2_lmi(scaled, settings);
     std::string failure;
-    if (lmi.csdp_code != 0 && lmi.csdp_code != 3)
+    ObserverGain candidate = gain;
+    if (lmi.csdp_code != 0 && lmi.csdp_code != 3) {
       failure = lmi.status;
-    else if (!lmi.L_scaled.allFinite())
+    } else if (!lmi.L_scaled.allFinite()) {
       failure = lmi.status + ", gain not finite";
-    else if (check_poles(model, to_physical(lmi.L_scaled), settings.mu).disk_distance >= settings.radius)
+    } else if (vertex_lmi) {
+      candidate.damping = settings.damping;
+      candidate.schedule = settings.schedule;
+      for (const GainMatrix& Ms : lmi.L_gains_scaled) candidate.filter_gains.push_back(to_physical(Ms));
+      candidate.L = model.A * filter_gain_at(candidate, model, box.c_nom);
+    } else {
+      candidate.L = to_physical(lmi.L_scaled);
+    }
+    if (failure.empty() && check_poles(model, candidate.L, settings.mu).disk_distance >= settings.radius)
       failure = lmi.status + ", poles outside the disk";
     if (failure.empty()) {
-      gain.L = to_physical(lmi.L_scaled);
+      gain = candidate;
       gain.method = DesignMethod::lmi;
-      gain.robust_damping = lmi.vertices > 1;
       gain.gamma = lmi.gamma;
       std::ostringstream s;
-      s << lmi.status
-        << (lmi.vertices > 1 ? ", robust over " + std::to_string(lmi.vertices) + " damping vertices"
-                             : ", nominal damping")
-        << ", " << lmi.seconds << " s, objective " << lmi.dual_objective << ", min LMI eigenvalues "
-        << lmi.min_eigenvalues(0) << ", " << lmi.min_eigenvalues(1) << ", " << lmi.min_eigenvalues(2);
+      s << lmi.status;
+      if (!vertex_lmi)
+        s << ", nominal damping";
+      else if (settings.damping == DampingDesign::robust)
+        s << ", robust: one gain for " << lmi.vertices << " damping vertices";
+      else
+        s << ", scheduled (" << to_string(settings.schedule) << ", " << scaled.gains << " gains) over "
+          << lmi.vertices << " damping vertices";
+      if (vertex_lmi) s << ", H2 " << (settings.h2_at_vertices ? "at every vertex" : "at c_nom");
+      s << ", " << lmi.variables << " variables, " << lmi.blocks << " blocks, " << lmi.seconds
+        << " s, objective " << lmi.dual_objective << ", min LMI eigenvalues " << lmi.min_eigenvalues(0)
+        << ", " << lmi.min_eigenvalues(1) << ", " << lmi.min_eigenvalues(2);
       gain.solver_status = s.str();
       designed = true;
     } else if (!settings.fallback) {
       throw std::runtime_error("observer LMI design failed: " + failure);
     } else {
-      gain.solver_status = "LMI failed (" + failure + "); Riccati fallback";
+      gain.solver_status = "LMI failed (" + failure + "); Riccati fallback (nominal damping)";
     }
   }
   if (!designed) {
-    gain.L = to_physical(solve_riccati_gain(scaled, settings.mu, settings.radius, settings.riccati_weight));
+    gain.L = to_physical(
+        solve_riccati_gain(scale(model, settings), settings.mu, settings.radius, settings.riccati_weight));
     gain.method = DesignMethod::riccati;
     if (gain.solver_status.empty()) gain.solver_status = "Riccati (doubling): converged";
   }
@@ -120,26 +165,46 @@ ObserverGain design_observer(const model::FullCarModel& car, const model::Discre
       << " from mu = " << settings.mu << ", outside the disk of radius " << settings.radius;
     throw std::runtime_error(s.str());
   }
-  // At the damping vertices: the robust LMI claims every vertex's poles inside the disk.
-  const VertexCheck vertex = check_vertices(vertices, gain.L, settings.mu);
+  // The observer's error matrix at the damping vertices (guaranteed inside the disk by the robust and
+  // scheduled LMIs) and at random interior points (evidence only).
+  const VertexCheck vertex = check_vertices(vertices, gain, model, settings.mu);
   gain.vertex_radius = vertex.worst_radius;
   gain.vertex_disk_distance = vertex.worst_disk_distance;
-  std::ostringstream at;
-  at << "c = [" << vertex.worst_c.transpose() << "] N s/m";
-  if (gain.robust_damping && !(vertex.worst_disk_distance < settings.radius)) {
+  gain.vertex_radii = vertex.radii;
+  if (gain.robust_damping() && !(vertex.worst_disk_distance < settings.radius)) {
     std::ostringstream s;
-    s << "observer design: the robust LMI gain leaves a pole of A(c) - L C(c) " << vertex.worst_disk_distance
-      << " from mu = " << settings.mu << ", outside the disk of radius " << settings.radius
-      << " (worst spectral radius " << vertex.worst_radius << " at " << at.str() << ")";
+    s << "observer design: the " << to_string(gain.damping) << " LMI gain leaves a pole of the error matrix "
+      << vertex.worst_disk_distance << " from mu = " << settings.mu << ", outside the disk of radius "
+      << settings.radius << " (worst spectral radius " << vertex.worst_radius << " at " << figures(vertex)
+      << ")";
     throw std::runtime_error(s.str());
   }
-  if (!gain.robust_damping && !(vertex.worst_radius < 1.0)) {
+  if (!gain.robust_damping() && !(vertex.worst_radius < 1.0)) {
     std::ostringstream s;
-    s << "; WARNING: not robust to the damping: A(c) - L C(c) has spectral radius " << vertex.worst_radius
-      << " at the damping vertex " << at.str() << " (the estimate can diverge while the damping switches)";
+    s << "; WARNING: not robust to the damping: the error matrix has spectral radius " << vertex.worst_radius
+      << " at the damping vertex " << figures(vertex)
+      << " (the estimate can diverge while the damping switches)";
     gain.solver_status += s.str();
   }
-  gain.h2_norm = h2_norm(model, gain.L, noise, settings.state_scale);
+  gain.interior_samples = settings.interior_samples;
+  if (settings.interior_samples > 0) {
+    const VertexCheck sampled =
+        check_vertices(sample_damping_box(model, car, settings.interior_samples), gain, model, settings.mu);
+    gain.sampled_radius = sampled.worst_radius;
+    gain.sampled_disk_distance = sampled.worst_disk_distance;
+  }
+  if (gain.filter_gains.empty()) {
+    gain.h2_norm = h2_norm(model, gain.L, noise, settings.state_scale);
+  } else {
+    // Filtered error: at c_nom, or the worst vertex when the H2 LMIs were written at every vertex.
+    gain.h2_norm = filtered_h2_norm(damping_model(model, car, box.c_nom),
+                                    filter_gain_at(gain, model, box.c_nom), noise, settings.state_scale);
+    if (settings.h2_at_vertices) {
+      for (const DampingVertex& v : vertices)
+        gain.h2_norm = std::max(
+            gain.h2_norm, filtered_h2_norm(v, filter_gain_at(gain, model, v.c), noise, settings.state_scale));
+    }
+  }
   if (gain.method == DesignMethod::riccati) gain.gamma = gain.h2_norm;
   if (!(gain.h2_norm <= gain.gamma * (1.0 + 1e-6) + 1e-9)) {
     std::ostringstream s;
@@ -147,6 +212,7 @@ ObserverGain design_observer(const model::FullCarModel& car, const model::Discre
       << gain.gamma;
     throw std::runtime_error(s.str());
   }
+  gain.design_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return gain;
 }
 

@@ -1,9 +1,39 @@
 #include "semiactive/sim/observer_estimator.hpp"
 
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+
+#include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/gain_file.hpp"
 #include "semiactive/observer/observer_design.hpp"
 
 namespace semiactive::sim {
+
+namespace {
+
+/// Everything the design depends on, as text: the same scenario run for several controllers (or in
+/// several threads) designs its gain once. The lock also serialises CSDP, which is not thread-safe.
+std::string design_key(const model::FullCarModel& car, const model::DiscreteModel& d,
+                       const observer::DesignSettings& s) {
+  const double ts = d.ts;
+  const model::MeasurementSet set = d.measurements.set;
+  std::ostringstream k;
+  k.precision(17);
+  const model::VehicleParameters& p = car.parameters();
+  k << p.name << '|' << p.damper.c_min << '|' << p.damper.c_max << '|' << ts << '|' << model::to_string(set)
+    << '|' << s.lambda << '|' << s.mu << '|' << s.radius << '|' << s.noise_accel << '|' << s.noise_position
+    << '|' << observer::to_string(s.method) << '|' << observer::to_string(s.damping) << '|'
+    << observer::to_string(s.schedule) << '|' << s.h2_at_vertices << '|' << s.interior_samples << '|'
+    << s.fallback << '|' << s.riccati_weight << '|' << s.lmi_margin << '|' << s.state_scale.transpose();
+  // The car's model, not only its name: two parameter files may share a name.
+  k << '|' << d.Ad.sum() << '|' << d.B1d.sum() << '|' << d.B2d.sum() << '|' << d.measurements.C.sum() << '|'
+    << d.measurements.D2.sum() << '|' << p.nominal_damping()[0] << '|' << p.nominal_damping()[2];
+  return k.str();
+}
+
+}  // namespace
 
 observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const model::FullCarModel& car) {
   if (!scenario.observer_gain.empty()) return observer::load_gain(scenario.observer_gain);
@@ -11,7 +41,16 @@ observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const mo
   // Design for the sensors the scenario has (their noise, when it has any).
   if (scenario.sensors.acceleration_noise > 0.0) settings.noise_accel = scenario.sensors.acceleration_noise;
   if (scenario.sensors.position_noise > 0.0) settings.noise_position = scenario.sensors.position_noise;
-  return observer::design_observer(car, scenario.ts, scenario.sensors.set, settings);
+  static std::mutex mutex;
+  static std::map<std::string, observer::ObserverGain> designed;
+  const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
+  const std::string key = design_key(car, discrete, settings);
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto found = designed.find(key);
+  if (found != designed.end()) return found->second;
+  observer::ObserverGain gain = observer::design_observer(car, discrete, settings);
+  designed.emplace(key, gain);
+  return gain;
 }
 
 }  // namespace semiactive::sim

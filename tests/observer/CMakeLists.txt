@@ -16,3 +16,5 @@ if(TARGET observer_design_test)
 endif()
 semiactive_add_test(damping_robustness_test SOURCES damping_robustness_test.cpp
                     LIBS semiactive_observer semiactive_model semiactive_io)
+semiactive_add_test(gain_schedule_test SOURCES gain_schedule_test.cpp
+                    LIBS semiactive_observer semiactive_model semiactive_io)

@@ -25,7 +25,7 @@ observer::ObserverGain design(MeasurementSet set, double mu, double radius, bool
   observer::DesignSettings s = testing::settings_for(set, DesignMethod::lmi);
   s.mu = mu;
   s.radius = radius;
-  s.robust_damping = robust;
+  s.damping = robust ? observer::DampingDesign::robust : observer::DampingDesign::nominal;
   return observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, set, s);
 }
 
@@ -55,10 +55,11 @@ TEST(DampingVertices, NominalDesignIsNotGuaranteedAtTheVertices) {
   };
   for (const Disk d : {Disk{0.35, 0.6}, Disk{0.2, 0.5}, Disk{0.3, 0.4}}) {
     const observer::ObserverGain g = design(MeasurementSet::slides, d.mu, d.radius, false);
-    EXPECT_FALSE(g.robust_damping);
+    EXPECT_FALSE(g.robust_damping());
     EXPECT_LT(g.disk_distance, d.radius);  // nominal: in the disk
-    const observer::VertexCheck check = observer::check_vertices(
-        observer::damping_vertices(augmented(MeasurementSet::slides, 1.0), testing::sedan()), g.L, d.mu);
+    const observer::AugmentedModel m = augmented(MeasurementSet::slides, 1.0);
+    const observer::VertexCheck check =
+        observer::check_vertices(observer::damping_vertices(m, testing::sedan()), g, m, d.mu);
     EXPECT_NEAR(check.worst_radius, g.vertex_radius, 1e-12);
     std::cout << "nominal LMI, disk (" << d.mu << ", " << d.radius << "): worst vertex radius "
               << check.worst_radius << " at c = [" << check.worst_c.transpose() << "], max |z - mu| "
@@ -76,7 +77,7 @@ const observer::ObserverGain& robust_slides_gain() {
 
 TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
   observer::DesignSettings s = testing::settings_for(MeasurementSet::slides, DesignMethod::lmi);
-  s.robust_damping = true;
+  s.damping = observer::DampingDesign::robust;
   try {
     (void)observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, MeasurementSet::slides,
                                     s);
@@ -89,11 +90,12 @@ TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
 TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();
-    ASSERT_TRUE(g.robust_damping) << g.solver_status;
+    ASSERT_TRUE(g.robust_damping()) << g.solver_status;
     const std::vector<observer::DampingVertex> vertices =
         observer::damping_vertices(augmented(set, g.lambda), testing::sedan());
     for (const observer::DampingVertex& v : vertices) {
-      for (const std::complex<double>& z : (v.A - g.L * v.C).eigenvalues()) {
+      const observer::GainMatrix M = observer::filter_gain_at(g, augmented(set, g.lambda), v.c);
+      for (const std::complex<double>& z : observer::filtered_error_matrix(v, M).eigenvalues()) {
         EXPECT_LT(std::abs(z - g.mu), g.radius) << to_string(set) << " c = " << v.c.transpose() << ' ' << z;
       }
     }
@@ -125,21 +127,17 @@ double switching_error_ratio(const observer::ObserverGain& gain, int steps, unsi
   xa.tail<4>() << 0.02, 0.01, -0.01, 0.015;
   obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());  // wrong: all zero
   const double e0 = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
-  model::CornerVector c_prev = c_nom, u_prev = model::CornerVector::Zero();
+  model::CornerVector c_prev = c_nom;
   double e = e0;
   for (int k = 0; k < steps; ++k) {
-    const model::MeasurementVector y = m.C * xa + m.D * u_prev;
+    const model::MeasurementVector y = observer::damping_model(m, car, c_prev).C * xa;
     obs.update(y, c_prev);
     e = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
     if (!std::isfinite(e) || e > 1e6 * e0) return e / e0;
     model::CornerVector c;
     for (int i = 0; i < 4; ++i) c(i) = high(rng) ? c_max : c_min;
-    const model::CornerVector rho =
-        car.deflection_map() * xa.segment<model::kPositions>(model::state::velocity);
-    const model::CornerVector u = (c - c_nom).cwiseProduct(rho);
-    xa = m.A * xa + m.B * u;
+    xa = observer::damping_model(m, car, c).A * xa;
     c_prev = c;
-    u_prev = u;
   }
   return e / e0;
 }
@@ -148,7 +146,7 @@ TEST(DampingVertices, RobustGainConvergesWhileTheDampingSwitchesRandomly) {
   // slides with lambda 1, three seeds (production with lambda 0.98 not yet: see docs/observer.md).
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();
-    ASSERT_TRUE(g.robust_damping);
+    ASSERT_TRUE(g.robust_damping());
     for (unsigned seed : {1u, 2u, 3u}) {
       EXPECT_LT(switching_error_ratio(g, 1200, seed), 1e-6) << to_string(set) << " seed " << seed;
     }

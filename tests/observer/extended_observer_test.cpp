@@ -125,10 +125,13 @@ TEST(ExtendedObserver, DampingInterfaceConvergesOnTheLpvPlant) {
   observer::AugmentedVector xa = initial_truth();
   obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
   const double e0 = (obs.augmented_state() - xa).cwiseQuotient(obs.gain().state_scale).norm();
-  model::CornerVector c_prev = c_nom, u_prev = model::CornerVector::Zero();
+  model::CornerVector c_prev = c_nom;
   double e = 0.0;
   for (int k = 0; k < 600; ++k) {
-    const model::MeasurementVector y = m.C * xa + m.D * u_prev;
+    // The accelerometers see the force at the sample instant: damping in force, current rate.
+    const model::CornerVector rho_now =
+        car.deflection_map() * xa.segment<model::kPositions>(model::state::velocity);
+    const model::MeasurementVector y = m.C * xa + m.D * (c_prev - c_nom).cwiseProduct(rho_now);
     obs.update(y, c_prev);
     e = (obs.augmented_state() - xa).cwiseQuotient(obs.gain().state_scale).norm();
     model::CornerVector c;
@@ -138,7 +141,6 @@ TEST(ExtendedObserver, DampingInterfaceConvergesOnTheLpvPlant) {
     const model::CornerVector u = (c - c_nom).cwiseProduct(rho);
     xa = m.A * xa + m.B * u;
     c_prev = c;
-    u_prev = u;
   }
   EXPECT_LT(e / e0, 1e-6);
 }
@@ -169,21 +171,28 @@ TEST(ExtendedObserver, NonFiniteMeasurementSkipsTheCorrectionWithoutNan) {
 }
 
 TEST(ExtendedObserver, UpdateDoesNotAllocate) {
-  observer::ExtendedObserver obs(testing::sedan(),
-                                 testing::sedan_gain(MeasurementSet::production, DesignMethod::riccati));
-  obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
-  model::MeasurementVector y = model::MeasurementVector::Constant(0.001);
-  const model::CornerVector c = model::CornerVector::Constant(2000.0);
-  double sink = 0.0;
-  testing::AllocationCounter counter;
-  for (int k = 0; k < 1000; ++k) {
-    y(k % 8) += 1e-4;
-    obs.update(y, c);
-    sink += obs.state()(0) + obs.road()(1);
+  // A nominal gain (one filter gain) and the default scheduled gain (5 gains interpolated in the
+  // damping command, which changes at every step here).
+  for (const observer::ObserverGain* gain :
+       {&testing::sedan_gain(MeasurementSet::production, DesignMethod::riccati),
+        &testing::scheduled_gain(MeasurementSet::slides)}) {
+    observer::ExtendedObserver obs(testing::sedan(), *gain);
+    obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
+    model::MeasurementVector y = model::MeasurementVector::Constant(0.001);
+    model::CornerVector c = model::CornerVector::Constant(2000.0);
+    double sink = 0.0;
+    testing::AllocationCounter counter;
+    for (int k = 0; k < 1000; ++k) {
+      y(k % 8) += 1e-4;
+      c(k % 4) = k % 3 == 0 ? 300.0 : 4000.0;
+      obs.update(y, c);
+      sink += obs.state()(0) + obs.road()(1);
+    }
+    obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
+    EXPECT_EQ(counter.allocations(), 0u) << observer::to_string(gain->damping);
+    EXPECT_TRUE(std::isfinite(sink));
+    EXPECT_EQ(obs.gain_count(), gain->filter_gains.empty() ? 1 : static_cast<int>(gain->filter_gains.size()));
   }
-  obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
-  EXPECT_EQ(counter.allocations(), 0u);
-  EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(ExtendedObserver, RejectsAGainOfAnotherMeasurementSetOrSamplingPeriod) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "observer_fixtures.hpp"
+#include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer/gain_file.hpp"
 
 namespace semiactive {
@@ -77,6 +78,78 @@ TEST(GainFile, EachKindOfBadFileIsRejectedNamingTheField) {
   EXPECT_NE(error_of(j).find("bad.json: format: expected"), std::string::npos);
 
   EXPECT_NE(error_of(nlohmann::json::array()).find("must be a JSON object"), std::string::npos);
+}
+
+/// A scheduled gain (5 affine filter gains) built from the Riccati gain, for the file format only.
+observer::ObserverGain scheduled_for_format() {
+  observer::ObserverGain g = gain();
+  g.damping = observer::DampingDesign::scheduled;
+  g.schedule = observer::ScheduleKind::affine;
+  g.box = observer::damping_box(testing::sedan());
+  for (int k = 0; k < 5; ++k) g.filter_gains.push_back((1.0 + 0.1 * k) * g.L);
+  g.vertex_radii.assign(16, 0.9);
+  g.sampled_radius = 0.91;
+  g.sampled_disk_distance = 0.55;
+  g.interior_samples = 200;
+  return g;
+}
+
+TEST(GainFile, ScheduledGainRoundTripsWithItsFilterGainsAndFigures) {
+  const observer::ObserverGain g = scheduled_for_format();
+  const observer::ObserverGain back = observer::gain_from_json(observer::gain_to_json(g), "x.json");
+  EXPECT_EQ(back.damping, observer::DampingDesign::scheduled);
+  EXPECT_EQ(back.schedule, observer::ScheduleKind::affine);
+  ASSERT_EQ(back.filter_gains.size(), 5u);
+  for (int k = 0; k < 5; ++k)
+    EXPECT_EQ((back.filter_gains[k] - g.filter_gains[k]).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(back.box.c_nom, g.box.c_nom);
+  EXPECT_DOUBLE_EQ(back.box.c_max, g.box.c_max);
+  EXPECT_EQ(back.vertex_radii.size(), 16u);
+  EXPECT_DOUBLE_EQ(back.sampled_radius, 0.91);
+  EXPECT_EQ(back.interior_samples, 200);
+}
+
+TEST(GainFile, FormatOneFilesStillLoadAsNominalGains) {
+  nlohmann::json j = observer::gain_to_json(gain());
+  j["format"] = "semiactive-observer-gain/1";
+  j.erase("damping_design");
+  j.erase("vertex_radii");
+  j.erase("design_seconds");
+  const observer::ObserverGain back = observer::gain_from_json(j, "old.json");
+  EXPECT_EQ(back.damping, observer::DampingDesign::nominal);
+  EXPECT_TRUE(back.filter_gains.empty());
+}
+
+TEST(GainFile, BadScheduledFileIsRejectedNamingTheField) {
+  const nlohmann::json good = observer::gain_to_json(scheduled_for_format());
+  ASSERT_EQ(error_of(good), "");
+  nlohmann::json j = good;
+  j.erase("filter_gains");
+  EXPECT_EQ(error_of(j), "bad.json: filter_gains: missing");
+  j = good;
+  j["filter_gains"].erase(j["filter_gains"].end() - 1);
+  EXPECT_EQ(error_of(j),
+            "bad.json: filter_gains: must be a list of 5 gain matrices for damping_design 'scheduled' with "
+            "schedule 'affine', got 4");
+  j = good;
+  j["filter_gains"][3][7][2] = "x";
+  EXPECT_EQ(error_of(j), "bad.json: filter_gains[3][7][2]: must be a number, got string");
+  j = good;
+  j["schedule"] = "cubic";
+  EXPECT_EQ(error_of(j), "bad.json: schedule: must be 'affine' or 'multilinear'");
+  j = good;
+  j["damping_design"] = "adaptive";
+  EXPECT_EQ(error_of(j), "bad.json: damping_design: must be 'nominal', 'robust' or 'scheduled'");
+  j = good;
+  j["damping_box"].erase("c_max");
+  EXPECT_EQ(error_of(j), "bad.json: damping_box: c_max: missing");
+  j = good;
+  j["damping_box"]["c_nom"].erase(j["damping_box"]["c_nom"].begin());
+  EXPECT_EQ(error_of(j), "bad.json: damping_box: c_nom: must have 4 rows, got 3");
+  // A damping box other than the car's is refused by the observer.
+  observer::ObserverGain other = scheduled_for_format();
+  other.box.c_max = 5000.0;
+  EXPECT_THROW(observer::ExtendedObserver(testing::sedan(), other), std::invalid_argument);
 }
 
 TEST(GainFile, MissingOrMalformedFileIsAClearError) {

@@ -7,6 +7,7 @@
 
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/observer/augmented_model.hpp"
+#include "semiactive/observer/observer_gain.hpp"
 
 namespace semiactive::observer {
 
@@ -34,18 +35,43 @@ struct DampingVertex {
   AugmentedOutputMatrix C;  ///< C(c)
 };
 
+/// The model at damping c (any c, not only a vertex).
+DampingVertex damping_model(const AugmentedModel& model, const model::FullCarModel& car,
+                            const model::CornerVector& c);
+
 /// The 16 vertices c in {c_min, c_max}^4 (corner i at c_max when bit i of the index is set), with the
 /// car's damper range and nominal damping.
 std::vector<DampingVertex> damping_vertices(const AugmentedModel& model, const model::FullCarModel& car);
 
-/// The gain checked at every vertex: the largest spectral radius of A(c) - L C(c), the largest
-/// distance of a pole from mu, and the vertex where each is reached.
+/// The filter gain the online observer uses at damping c: M(c) from the gain's filter gains (robust,
+/// scheduled), or A_obs^-1 L (nominal gains, c-independent).
+GainMatrix filter_gain_at(const ObserverGain& gain, const AugmentedModel& model,
+                          const model::CornerVector& c);
+
+/// The observer's filtered error matrix at damping c, e[k|k] = (I - M C(c)) A(c) e[k-1|k-1] (the
+/// update of ExtendedObserver with the model at c); similar to A(c) - L C(c) with L = A(c) M.
+AugmentedMatrix filtered_error_matrix(const DampingVertex& at, const GainMatrix& M);
+
+/// H2 norm of the filtered error e[k|k] = Phi e[k-1|k-1] - M F nu[k], z = T^-1 e, Phi = (I - M C) A of
+/// the model `at`: from unit-variance sensor noise to the scaled error. Infinity when Phi is unstable.
+double filtered_h2_norm(const DampingVertex& at, const GainMatrix& M, const OutputVector& noise,
+                        const AugmentedVector& state_scale);
+
+/// The observer's error matrix checked at a set of dampings (the 16 vertices, or samples): the
+/// largest spectral radius, the largest distance of a pole from mu, the point where the radius is
+/// largest, and the radius at each point.
 struct VertexCheck {
-  double worst_radius = 0.0;         ///< max over vertices of max |z|
-  double worst_disk_distance = 0.0;  ///< max over vertices of max |z - mu|
+  double worst_radius = 0.0;         ///< max over the points of max |z|
+  double worst_disk_distance = 0.0;  ///< max over the points of max |z - mu|
   int worst_radius_vertex = -1;
-  model::CornerVector worst_c = model::CornerVector::Zero();  ///< damping of the worst-radius vertex
+  model::CornerVector worst_c = model::CornerVector::Zero();  ///< damping of the worst-radius point
+  std::vector<double> radii;                                  ///< max |z| at each point
 };
-VertexCheck check_vertices(const std::vector<DampingVertex>& vertices, const GainMatrix& L, double mu);
+VertexCheck check_vertices(const std::vector<DampingVertex>& vertices, const ObserverGain& gain,
+                           const AugmentedModel& model, double mu);
+
+/// `count` points drawn uniformly in the damping box (seeded: reproducible).
+std::vector<DampingVertex> sample_damping_box(const AugmentedModel& model, const model::FullCarModel& car,
+                                              int count, unsigned seed = 12345);
 
 }  // namespace semiactive::observer

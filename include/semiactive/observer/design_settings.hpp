@@ -13,26 +13,50 @@ std::string_view to_string(DesignMethod method);
 /// Throws std::invalid_argument for a name other than "lmi" or "riccati".
 DesignMethod parse_design_method(std::string_view name);
 
+/// How the design treats the damping command c in [c_min, c_max] per corner. Online the observer forms
+/// its input from its own deflection-rate estimate, so its error matrix is that of the model at the
+/// applied c (docs/observer.md, "Robustness to the damping"):
+///   nominal:   the LMIs at c_nom only (no guarantee elsewhere; the estimate can diverge in closed loop);
+///   robust:    one filter gain M for the 16 vertices c in {c_min, c_max}^4, common Lyapunov matrix P;
+///   scheduled: a gain M(c) interpolated online from vertex designs (GainSchedule), common P, the disk
+///              LMI at every vertex: much less conservative than one gain.
+enum class DampingDesign { nominal, robust, scheduled };
+std::string_view to_string(DampingDesign design);
+/// Throws std::invalid_argument for a name other than "nominal", "robust" or "scheduled".
+DampingDesign parse_damping_design(std::string_view name);
+
+/// The parametrisation of a scheduled gain (GainSchedule):
+///   affine:      M(c) = M_0 + sum_j theta_j M_j, theta_j = (c_j - c_nom_j) / (c_max - c_min): 5 matrices;
+///   multilinear: M(c) = sum_i alpha_i(c) M_i over the 16 vertices, alpha_i the multilinear coordinates
+///                of c in the damping box: 16 matrices (a larger SDP, see docs/observer.md).
+enum class ScheduleKind { affine, multilinear };
+std::string_view to_string(ScheduleKind kind);
+/// Throws std::invalid_argument for a name other than "affine" or "multilinear".
+ScheduleKind parse_schedule_kind(std::string_view name);
+
 /// Typical magnitudes of the 18 augmented states, the units the design works in: heave and wheels
 /// 0.01 m, roll and pitch 0.01 rad, heave rate 0.1 m/s, roll and pitch rates 0.1 rad/s, wheel rates
 /// 0.5 m/s, road 0.01 m. They make the SDP well conditioned and weight the H2 error.
 AugmentedVector default_state_scale();
 
 struct DesignSettings {
-  double lambda = 1.0;           ///< road model w[k+1] = lambda w[k], in (0, 1]
-  double mu = 0.35;              ///< centre of the pole disk (real axis)
-  double radius = 0.6;           ///< varrho, radius of the pole disk (reach mu + varrho = 0.95)
+  double lambda = 1.0;  ///< road model w[k+1] = lambda w[k], in (0, 1]
+  double mu = 0.35;     ///< centre of the pole disk (real axis)
+  /// varrho, radius of the pole disk (reach mu + varrho = 0.99). 0.64, not 0.6: with the damping box
+  /// the vertex LMIs (robust and scheduled) are infeasible in (0.35, 0.6) and feasible in (0.35, 0.64)
+  /// (docs/observer.md); a nominal design with --radius 0.6 reproduces the older gains.
+  double radius = 0.64;
   double noise_accel = 0.05;     ///< sigma of each body accelerometer [m/s^2]
   double noise_position = 5e-4;  ///< sigma of each position sensor (wheel displacement or deflection) [m]
   DesignMethod method = DesignMethod::lmi;
-  /// lmi: one common P for the 16 damping vertices c in {c_min, c_max}^4 (the disk and H2 LMIs at each
-  /// A(c), C(c), see damping_vertices), so the error stays in the disk however the controller switches
-  /// the damping (the observer forms its input from its own deflection-rate estimate). false: the
-  /// nominal design at c_nom only, which can diverge in closed loop (docs/observer.md). Both methods
-  /// check the vertices after the design; only the robust LMI guarantees them. Not yet the default:
-  /// with the default disk the robust LMIs are infeasible (a reach of 0.99, radius 0.64, is feasible)
-  /// and CSDP takes about 20 s for the 33 blocks (docs/observer.md).
-  bool robust_damping = false;
+  /// lmi: how the damping range is handled (nominal, robust, scheduled; see DampingDesign). The
+  /// default is the gain-scheduled design; riccati always designs at c_nom (checked at the vertices).
+  DampingDesign damping = DampingDesign::scheduled;
+  ScheduleKind schedule = ScheduleKind::affine;  ///< scheduled: the gain's parametrisation in c
+  /// robust / scheduled: the H2 LMIs at every vertex (gamma bounds every vertex's H2 norm) instead of
+  /// at c_nom only (gamma bounds the nominal H2 norm; the SDP has 18 instead of 48 blocks).
+  bool h2_at_vertices = false;
+  int interior_samples = 200;    ///< random interior points of the damping box checked after the design
   bool fallback = true;          ///< lmi: use the Riccati design when CSDP fails (recorded in the gain)
   double riccati_weight = 1e-5;  ///< riccati: process noise q I in scaled units (small: near the H2 optimum)
   double lmi_margin = 1e-7;      ///< lmi: every LMI block >= margin I (strict feasibility)

@@ -1,18 +1,22 @@
 #pragma once
 /// The online extended observer: estimates the car's state and the road under the wheels every Ts.
 ///
-/// The gain L is the slides' predictor gain; the observer runs the equivalent filtered form with
-/// M = A_obs^-1 L (A_obs is invertible for lambda > 0), which gives the same predictions and lets the
-/// controller at step k use y[k]:
-///   predict   xa[k|k-1] = A_obs xa[k-1|k-1] + B_obs u[k-1]
-///   correct   xa[k|k]   = xa[k|k-1] + M (y[k] - C_obs xa[k|k-1] - D u[k-1])
-/// so xa[k+1|k] = A_obs xa[k|k-1] + B_obs u + L (y[k] - y_hat[k]) exactly as in the slides, and the
-/// filtered error obeys e[k|k] = (I - M C_obs) A_obs e[k-1|k-1], with the poles of A_obs - L C_obs.
-/// The model input is formed inside: u = (c - c_nom) .* rho_hat, rho_hat = E q_dot_hat the estimated
-/// deflection rate (the LPV form F_d = c_nom z_def_dot + u of the notes).
+/// The gain file holds the slides' predictor gain L and, for robust and scheduled designs, the filter
+/// gains M_g of M(c) (gain_schedule.hpp); a nominal gain runs with M = A_obs^-1 L. At each step, with c
+/// the damping in force during the step that ended at k (also when y[k] was sampled):
+///   predict   xa[k|k-1] = A_obs xa[k-1|k-1] + B_obs u,    u = (c - c_nom) .* rho_hat[k-1|k-1]
+///   correct   xa[k|k]   = xa[k|k-1] + M(c) (y[k] - C_obs xa[k|k-1] - D (c - c_nom) .* rho_hat[k|k-1])
+/// (the feedthrough uses the predicted deflection rate: the accelerometers see the force at the sample
+/// instant). On the LPV model at c the filtered error obeys e[k|k] = (I - M(c) C(c)) A(c) e[k-1|k-1],
+/// the matrix the robust and scheduled designs place in the disk at every vertex with one Lyapunov
+/// matrix (so also under arbitrary switching between the vertices). With c = c_nom this is the slides'
+/// predictor recursion xa[k+1|k] = A_obs xa[k|k-1] + B_obs u + L (y[k] - y_hat[k]) with L = A_obs M.
+#include <array>
+
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/observer/augmented_model.hpp"
+#include "semiactive/observer/gain_schedule.hpp"
 #include "semiactive/observer/observer_gain.hpp"
 
 namespace semiactive::observer {
@@ -20,8 +24,8 @@ namespace semiactive::observer {
 class ExtendedObserver {
  public:
   /// Throws std::invalid_argument when the gain was designed for another measurement set, sampling
-  /// period or road model than `discrete`, or when A_obs - L C_obs is not Schur stable with this model
-  /// (a gain of another vehicle, say).
+  /// period or road model than `discrete`, for another damping box than the car's (filter gains), or when
+  /// A_obs - L C_obs is not Schur stable with this model (a gain of another vehicle, say).
   ExtendedObserver(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                    const ObserverGain& gain);
   /// Discretises the car at the gain's ts and measurement set.
@@ -52,20 +56,31 @@ class ExtendedObserver {
 
   const ObserverGain& gain() const noexcept { return gain_; }
   const AugmentedModel& model() const noexcept { return model_; }
-  const GainMatrix& filter_gain() const noexcept { return M_; }  ///< M = A_obs^-1 L (18 x 8)
+  /// The filter gain at c_nom (18 x 8): A_obs^-1 L.
+  const GainMatrix& filter_gain() const noexcept { return M_nominal_; }
+  /// The filter gain the update uses at damping c (interpolated for a scheduled gain).
+  GainMatrix filter_gain(const model::CornerVector& c) const noexcept;
+  /// Number of filter gains interpolated online: 1 (nominal, robust), 5 or 16 (scheduled).
+  int gain_count() const noexcept { return gains_; }
 
  private:
-  void step(const model::MeasurementVector& y, const model::CornerVector& u, bool input_ok) noexcept;
+  void step(const model::MeasurementVector& y, const model::CornerVector& u, const model::CornerVector* delta,
+            bool input_ok) noexcept;
 
   ObserverGain gain_;
   AugmentedModel model_;
-  GainMatrix M_;
+  std::array<GainMatrix, kMaxScheduleGains> M_;  ///< filter gains M_g (the first gains_)
+  GainMatrix M_nominal_;
+  int gains_ = 1;
+  bool scheduled_ = false;
+  DampingBox box_;
+  ScheduleWeights weights_;
   model::DeflectionMap E_;     ///< 4 x 7, q -> deflection
   model::CornerVector c_nom_;  ///< [N s/m]
   AugmentedVector xa_, prediction_;
   OutputVector innovation_;
   model::StateVector x_;
-  model::CornerVector w_, u_;
+  model::CornerVector w_, u_, delta_, rho_;
   bool primed_ = false;
   bool ok_ = true;
   long skipped_ = 0;

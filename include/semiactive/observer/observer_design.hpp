@@ -29,25 +29,38 @@ struct ScaledModel {
   AugmentedOutputMatrix C;  ///< F^-1 C_obs T
   AugmentedVector T;        ///< state scale (18)
   OutputVector F;           ///< noise levels (8)
-  /// Robust design: the damping vertices in the same coordinates (the LMIs are written at each of
-  /// them instead of at A, C); empty: the nominal design.
+  /// Vertex designs (robust, scheduled): the LMIs are written at each vertex i on the pair
+  /// (A_vertices[i], C_vertices[i]) with the gain variable Y(i) = sum_g vertex_weights[i][g] Y_g of the
+  /// `gains` gain variables (robust: 1 gain, weight 1). Empty: the nominal design at (A, C).
   std::vector<AugmentedMatrix> A_vertices;
   std::vector<AugmentedOutputMatrix> C_vertices;
+  std::vector<std::vector<double>> vertex_weights;
+  int gains = 1;
+  /// Vertex designs: the H2 LMIs at every vertex (true), or once at (A, C) with the gain
+  /// sum_g nominal_weights[g] Y_g (false).
+  bool h2_at_vertices = true;
+  std::vector<double> nominal_weights;
 };
 ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings);
-/// The same with the vertices scaled too (the robust design).
-ScaledModel scale(const AugmentedModel& model, const std::vector<DampingVertex>& vertices,
-                  const DesignSettings& settings);
+/// The robust or scheduled design in the observer's filtered form: the error e[k|k] =
+/// (I - M C(c)) A(c) e[k-1|k-1], so the LMIs are written on the pairs (A(c_i), C(c_i) A(c_i)) at the
+/// vertices (and (A_obs, C_obs A_obs) for the nominal H2 part), with Y = P M_s; gains and weights from
+/// settings.damping and settings.schedule.
+ScaledModel scale_filtered(const AugmentedModel& model, const model::FullCarModel& car,
+                           const std::vector<DampingVertex>& vertices, const DesignSettings& settings);
 
 /// The SDP's solution in scaled coordinates, and the smallest eigenvalue of each LMI block.
 struct LmiSolution {
   int csdp_code = -1;  ///< easy_sdp's return code (0 success, 3 partial success, ...)
   std::string status;  ///< readable
   double primal_objective = 0.0, dual_objective = 0.0;
-  AugmentedMatrix P;                                          ///< 18 x 18
-  GainMatrix Y;                                               ///< 18 x 8
+  AugmentedMatrix P;  ///< 18 x 18
+  GainMatrix Y;       ///< 18 x 8 (vertex designs: the gain at the nominal weights, or Y_0)
   Eigen::Matrix<double, kOutputs, kOutputs> R;                ///< 8 x 8
   GainMatrix L_scaled;                                        ///< P^-1 Y
+  std::vector<GainMatrix> Y_gains;                            ///< every gain variable Y_g (vertex designs)
+  std::vector<GainMatrix> L_gains_scaled;                     ///< P^-1 Y_g
+  int variables = 0, blocks = 0;                              ///< size of the SDP
   double gamma = 0.0;                                         ///< sqrt(trace R)
   Eigen::Vector3d min_eigenvalues = Eigen::Vector3d::Zero();  ///< disk, H2 and R blocks (min over vertices)
   int vertices = 1;                                           ///< model instances the LMIs were written at
@@ -63,6 +76,10 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
 Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
                                     const AugmentedMatrix& P, const GainMatrix& Y,
                                     const Eigen::Matrix<double, kOutputs, kOutputs>& R);
+/// The same with every gain variable Y_g (vertex designs).
+Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
+                                    const AugmentedMatrix& P, const std::vector<GainMatrix>& Y,
+                                    const Eigen::Matrix<double, kOutputs, kOutputs>& R);
 
 /// The stabilising solution of the filter Riccati equation on the scaled pair
 /// (A_d, C_d) = ((A_s - mu I)/varrho, C_s/varrho) with process noise q I and unit measurement noise,
@@ -71,14 +88,16 @@ Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double
 GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radius, double q);
 
 /// Builds the augmented model, checks detectability (throws std::invalid_argument with the report's
-/// message when the disk cannot be reached), designs by the chosen method (LMI, robust over the 16
-/// damping vertices when settings.robust_damping; falls back to Riccati when CSDP fails and
-/// settings.fallback), then checks the gain independently: every nominal pole strictly in the disk,
-/// for LMI the Lyapunov H2 norm <= gamma, and at the 16 damping vertices the spectral radius (recorded
-/// in vertex_radius): a robust LMI gain must keep every vertex strictly inside the disk (else
-/// std::runtime_error); a Riccati gain or a nominal LMI gain (no vertex guarantee) that leaves a vertex
-/// unstable is kept, with a "WARNING: ... vertex" note naming the worst vertex in solver_status.
-/// Throws std::runtime_error when a check fails.
+/// message when the disk cannot be reached), designs by the chosen method (LMI: nominal, robust or
+/// scheduled over the 16 damping vertices per settings.damping; falls back to Riccati, a nominal design,
+/// when CSDP fails and settings.fallback), then checks the gain independently: the nominal poles
+/// strictly in the disk, the Lyapunov H2 norm <= gamma (nominal: predictor error; robust and scheduled:
+/// the filtered error at c_nom, or the worst vertex with h2_at_vertices), and the observer's error matrix
+/// (I - M(c) C(c)) A(c) at the 16 vertices (vertex_radii) and at settings.interior_samples random points
+/// of the damping box (sampled_radius). A robust or scheduled gain must keep every vertex strictly inside
+/// the disk (else std::runtime_error); a nominal gain that leaves a vertex unstable is kept with a
+/// "WARNING: ... vertex" note naming the worst vertex in solver_status. Throws std::runtime_error when a
+/// check fails.
 ObserverGain design_observer(const model::FullCarModel& car, double ts, model::MeasurementSet set,
                              const DesignSettings& settings);
 ObserverGain design_observer(const model::FullCarModel& car, const model::DiscreteModel& discrete,

@@ -7,6 +7,7 @@
 
 #include "semiactive/observer/augmented_model.hpp"
 #include "semiactive/observer/design_settings.hpp"
+#include "semiactive/observer/gain_schedule.hpp"
 
 namespace semiactive::observer {
 
@@ -31,13 +32,29 @@ struct ObserverGain {
   double pole_radius = 0.0;    ///< max |z| over the poles of A_obs - L C_obs
   double disk_distance = 0.0;  ///< max |z - mu| over the poles (< radius)
   std::vector<std::complex<double>> poles;  ///< 18 eigenvalues of A_obs - L C_obs
-  /// Designed robust over the damping range (one P for the 16 vertices c in {c_min, c_max}^4).
-  bool robust_damping = false;
-  /// max over the 16 damping vertices of the spectral radius of A(c) - L C(c) (< 1: the error decays
-  /// for any switching of the damping only if the design was robust; NaN when not checked, e.g. an
-  /// old gain file), and of max |z - mu|.
+  /// How the design treated the damping range (nominal: c_nom only; robust: one filter gain for the 16
+  /// vertices; scheduled: M(c) interpolated from filter_gains, see gain_schedule.hpp).
+  DampingDesign damping = DampingDesign::nominal;
+  ScheduleKind schedule = ScheduleKind::affine;  ///< scheduled: the parametrisation of M(c)
+  /// Filter gains (18 x 8 each, state units per measurement unit) of the online update
+  /// xa[k|k] = xa[k|k-1] + M(c) (y[k] - C(c) xa[k|k-1]): robust 1 (M), scheduled schedule_size(schedule)
+  /// (M(c) = sum_g w_g(c) filter_gains[g]); nominal: empty (the observer uses M = A_obs^-1 L). With
+  /// filter gains, L = A_obs M(c_nom), the slides' predictor gain at nominal damping.
+  std::vector<GainMatrix> filter_gains;
+  DampingBox box;  ///< the damping box the filter gains were designed for (checked against the car)
+  bool robust_damping() const noexcept { return damping != DampingDesign::nominal; }
+  /// Worst over the 16 damping vertices of the spectral radius of the observer's error matrix
+  /// (I - M(c) C(c)) A(c) (similar to A(c) - L(c) C(c), L(c) = A(c) M(c)), and of max |z - mu|; NaN when
+  /// not checked (an old gain file). vertex_radii: per vertex (16, order of damping_vertices).
   double vertex_radius = std::numeric_limits<double>::quiet_NaN();
   double vertex_disk_distance = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> vertex_radii;
+  /// The same at `interior_samples` random points of the damping box (evidence: the LMI guarantee is
+  /// for the vertices).
+  int interior_samples = 0;
+  double sampled_radius = std::numeric_limits<double>::quiet_NaN();
+  double sampled_disk_distance = std::numeric_limits<double>::quiet_NaN();
+  double design_seconds = std::numeric_limits<double>::quiet_NaN();  ///< wall time of the design
   AugmentedVector state_scale = default_state_scale();
 };
 
