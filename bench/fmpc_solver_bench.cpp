@@ -1,6 +1,7 @@
 /// FMPC solver benchmarks: badly scaled suspension-like QPs (inputs ~1e3 N, states ~1e-2 m), box bounds
 /// on u, warm started as in closed loop (the previous solution shifted by one stage, x0 moved along it).
-/// Counters: newton = iterations per solve.
+/// Counters: newton = iterations per solve. The *Fixed variants run a fixed sequence of 100 solves (same
+/// start points whatever the speed), for instruction counts under valgrind --tool=callgrind.
 #include <cmath>
 #include <random>
 
@@ -65,5 +66,14 @@ BENCHMARK(BM_FmpcAccurate)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
+
+void BM_FmpcRealTimeFixed(benchmark::State& state) {
+  run(state, FmpcSettings::real_time());
+}
+void BM_FmpcAccurateFixed(benchmark::State& state) {
+  run(state, FmpcSettings::accurate(1e-8));
+}
+BENCHMARK(BM_FmpcRealTimeFixed)->Args({10, 14})->Args({10, 18})->Unit(benchmark::kMicrosecond)->Iterations(100);
+BENCHMARK(BM_FmpcAccurateFixed)->Args({10, 14})->Args({10, 18})->Unit(benchmark::kMicrosecond)->Iterations(100);
 
 }  // namespace

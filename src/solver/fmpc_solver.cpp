@@ -185,6 +185,7 @@ struct FmpcSolver::Workspace {
         gu(vectors(N, d.nu)),
         dl(d.nx > d.nu ? d.nx : d.nu),
         du2(d.nx > d.nu ? d.nx : d.nu),
+        pd(d.N, d.nx, d.nu),
         riccati(d.N, d.nx, d.nu),
         llt_r(d.nu),
         ldlt_stage(d.nx + d.nu),
@@ -217,6 +218,7 @@ struct FmpcSolver::Workspace {
   Vectors pin;               // new dynamics multipliers from the LQ solve
   Vectors gx, gu;            // LQ gradient (accurate mode)
   VectorXd dl, du2;          // per-stage scratch for bound multiplier steps
+  detail::PaddedStageData pd;  // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
   detail::RiccatiRecursion riccati;
   Eigen::LLT<MatrixXd> llt_r;
   Eigen::LDLT<MatrixXd> ldlt_stage, ldlt_terminal;
@@ -445,6 +447,7 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       }
     }
   }
+  pd.load(A, B, Q, S, R);
   n_bounds = 0;
   for (std::size_t k = 0; k <= N; ++k) {
     if (k >= 1)
@@ -515,19 +518,21 @@ void FmpcSolver::Workspace::initial_point(const OcpQpSolution* warm) {
 // Objective gradient (plus kappa * barrier gradient if kappa > 0), defects and stationarity residual
 // r = g + C'pi. In real-time mode also its 2-norm; in accurate mode the caller adds the bound multipliers.
 void FmpcSolver::Workspace::evaluate(Iterate& it, double kappa) {
+  using detail::gemv;
+  using detail::Op;
+  const Index nx = dims.nx, nu = dims.nu, nxp = pd.nxp, nup = pd.nup;
   for (std::size_t k = 0; k < N; ++k) {
-    it.e[k] = b[k];
-    it.e[k].noalias() += A[k] * it.x[k];
-    it.e[k].noalias() += B[k] * it.u[k];
-    it.e[k] -= it.x[k + 1];
+    it.e[k] = b[k] - it.x[k + 1];
+    gemv<Op::Add>(it.e[k].data(), nx, pd.A[k].data(), nxp, it.x[k].data(), nx);
+    gemv<Op::Add>(it.e[k].data(), nx, pd.B[k].data(), nxp, it.u[k].data(), nu);
     it.gu[k] = r[k];
-    it.gu[k].noalias() += R[k] * it.u[k];
-    it.gu[k].noalias() += S[k] * it.x[k];
+    gemv<Op::Add>(it.gu[k].data(), nu, pd.R[k].data(), nup, it.u[k].data(), nu);
+    gemv<Op::Add>(it.gu[k].data(), nu, pd.S[k].data(), nup, it.x[k].data(), nx);
   }
   for (std::size_t k = 1; k <= N; ++k) {
     it.gx[k] = q[k];
-    it.gx[k].noalias() += Q[k] * it.x[k];
-    if (k < N) it.gx[k].noalias() += S[k].transpose() * it.u[k];
+    gemv<Op::Add>(it.gx[k].data(), nx, pd.Q[k].data(), nxp, it.x[k].data(), nx);
+    if (k < N) gemv<Op::Add>(it.gx[k].data(), nx, pd.St[k].data(), nxp, it.u[k].data(), nu);
   }
   if (kappa > 0) {
     auto barrier = [kappa](VectorXd& g, VectorXd& h, const VectorXd& z, const VectorXd& lb,
@@ -553,13 +558,13 @@ void FmpcSolver::Workspace::evaluate(Iterate& it, double kappa) {
   double n2 = 0.0, rp = 0.0;
   for (std::size_t k = 0; k < N; ++k) {
     it.ru[k] = it.gu[k];
-    it.ru[k].noalias() += B[k].transpose() * it.pi[k];
+    gemv<Op::Add>(it.ru[k].data(), nu, pd.Bt[k].data(), nup, it.pi[k].data(), nx);
     n2 += it.ru[k].squaredNorm() + it.e[k].squaredNorm();
     rp = std::max(rp, it.e[k].lpNorm<Eigen::Infinity>());
   }
   for (std::size_t k = 1; k <= N; ++k) {
     it.rx[k] = it.gx[k] - it.pi[k - 1];
-    if (k < N) it.rx[k].noalias() += A[k].transpose() * it.pi[k];
+    if (k < N) gemv<Op::Add>(it.rx[k].data(), nx, pd.At[k].data(), nxp, it.pi[k].data(), nx);
     n2 += it.rx[k].squaredNorm();
   }
   it.norm2 = std::sqrt(n2);
@@ -620,13 +625,13 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       break;
     }
     ++info.factorizations;
-    if (!riccati.factor(A, B, Q, S, R, sx, su) && !riccati.factor(A, B, Q, S, R, sx, su, 1e-12) &&
-        !riccati.factor(A, B, Q, S, R, sx, su, 1e-8)) {
+    if (!riccati.factor(pd, sx, su) && !riccati.factor(pd, sx, su, 1e-12) &&
+        !riccati.factor(pd, sx, su, 1e-8)) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
-    riccati.solve(A, B, cur.gx, cur.gu, cur.e, dx, du, pin);
+    riccati.solve(pd, cur.gx, cur.gu, cur.e, dx, du, pin);
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Newton step not finite";
@@ -703,14 +708,14 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     for (std::size_t k = 0; k < N; ++k) sigma(su[k], cur.u[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k) sigma(sx[k], cur.x[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     ++info.factorizations;
-    if (!riccati.factor(A, B, Q, S, R, sx, su) && !riccati.factor(A, B, Q, S, R, sx, su, 1e-12) &&
-        !riccati.factor(A, B, Q, S, R, sx, su, 1e-8)) {
+    if (!riccati.factor(pd, sx, su) && !riccati.factor(pd, sx, su, 1e-12) &&
+        !riccati.factor(pd, sx, su, 1e-8)) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
     // Predictor (affine scaling): LQ gradient = objective gradient.
-    riccati.solve(A, B, cur.gx, cur.gu, cur.e, dxa, dua, pin);
+    riccati.solve(pd, cur.gx, cur.gu, cur.e, dxa, dua, pin);
     // Step lengths of the affine direction; dlam_l = -lam_l - lam_l/s_l dz, dlam_u = -lam_u + lam_u/s_u dz.
     double alpha = 1.0;
     auto affine_steps = [&](const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub,
@@ -778,7 +783,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       corrector_gradient(gu[k], cur.gu[k], cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k)
       corrector_gradient(gx[k], cur.gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
-    riccati.solve(A, B, gx, gu, cur.e, dx, du, pin);
+    riccati.solve(pd, gx, gu, cur.e, dx, du, pin);
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Newton step not finite";

@@ -7,10 +7,15 @@
 /// factor() costs O(N (nx^3 + nx^2 nu + nu^3)), solve() O(N (nx^2 + nx nu)); all storage is made by the
 /// constructor, neither allocates. The multipliers returned are those of the LQ problem:
 /// pi_k = P_{k+1} dx_{k+1} + p_{k+1}, the full (not incremental) multipliers of the dynamics.
+///
+/// All products are padded-block kernels (padded_kernels.hpp) on the data of a PaddedStageData:
+///   PB = P B, Ruu = R + su + B'(PB) = L L', Y' = (S' + A'(PB)) L^-T, K' = -Y' L^-1,
+///   P_k = Q + sx + A'(P A) - Y'Y (lower triangle, mirrored).
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+
+#include "padded_stage_data.hpp"
 
 namespace semiactive::solver::detail {
 
@@ -21,24 +26,25 @@ class RiccatiRecursion {
  public:
   RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index nu);
 
-  /// Factorise for the Hessian blocks (sx indexed 0..N, entry 0 unused; su 0..N-1).
+  /// Factorise for the Hessian blocks of d (sx indexed 0..N, entry 0 unused; su 0..N-1).
   /// Returns false if some reduced input Hessian is not positive definite.
   /// regularisation is added to the diagonal of every reduced input Hessian (0: exact Newton step).
-  bool factor(const Matrices& A, const Matrices& B, const Matrices& Q, const Matrices& S, const Matrices& R,
-              const Vectors& sx, const Vectors& su, double regularisation = 0.0);
+  bool factor(const PaddedStageData& d, const Vectors& sx, const Vectors& su, double regularisation = 0.0);
 
   /// Solve for the gradients gx (0..N, entry 0 unused), gu, defects e; writes dx (0..N, dx_0 = 0), du, pi.
-  void solve(const Matrices& A, const Matrices& B, const Vectors& gx, const Vectors& gu, const Vectors& e,
-             Vectors& dx, Vectors& du, Vectors& pi);
+  void solve(const PaddedStageData& d, const Vectors& gx, const Vectors& gu, const Vectors& e, Vectors& dx,
+             Vectors& du, Vectors& pi);
 
  private:
-  Eigen::Index N_, nx_, nu_;
-  Matrices P_;                                    // N+1 of nx x nx (P_0 unused)
-  Matrices K_;                                    // N of nu x nx (K_0 unused: dx_0 = 0)
-  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // N, of R + su + B'PB (nu x nu)
-  Vectors p_;                                     // N+1 of nx
-  Vectors kff_;                                   // N of nu
-  Eigen::MatrixXd PA_, PB_, Y_, Ruu_;
+  Eigen::Index N_, nx_, nu_, nxp_, nup_;
+  Matrices P_;    // N+1 of nxp x nx, symmetric (both triangles; P_0 unused)
+  Matrices L_;    // N of nup x nu: lower Cholesky factor of R + su + B'PB
+  Vectors dinv_;  // N of nu: 1 / diag(L)
+  Matrices Kt_;   // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
+  Matrices K_;    // N of nup x nx
+  Vectors p_;     // N+1 of nxp
+  Vectors kff_;   // N of nu
+  Eigen::MatrixXd PA_, PB_, Yt_;
   Eigen::VectorXd w_, ru_;
 };
 
