@@ -1,10 +1,15 @@
 #include "semiactive/sim/observer_estimator.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <sstream>
 #include <string>
 
+#include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/gain_file.hpp"
 #include "semiactive/observer/observer_design.hpp"
@@ -33,6 +38,36 @@ std::string design_key(const model::FullCarModel& car, const model::DiscreteMode
   return k.str();
 }
 
+/// A gain shipped in data/observers/ designed with exactly these settings for this car (the offline
+/// design of `semiactive observer design`): the simulator then starts without the SDP (1-2 minutes for
+/// the scheduled design). Matched on every design setting, checked by the observer's constructor
+/// (measurement set, Ts, damping box, stability with this car's model).
+std::optional<observer::ObserverGain> shipped_gain(const model::FullCarModel& car, const model::DiscreteModel& d,
+                                                    const observer::DesignSettings& s) {
+  const std::filesystem::path folder = io::data_directory() / "observers";
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error)) return std::nullopt;
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    if (entry.path().extension() != ".json") continue;
+    try {
+      observer::ObserverGain g = observer::load_gain(entry.path());
+      if (g.vehicle != car.parameters().name || g.set != d.measurements.set || !same(g.ts, d.ts) ||
+          !same(g.lambda, s.lambda) || !same(g.mu, s.mu) || !same(g.radius, s.radius) ||
+          !same(g.noise_accel, s.noise_accel) || !same(g.noise_position, s.noise_position) ||
+          g.method != s.method || g.damping != s.damping ||
+          (g.damping == observer::DampingDesign::scheduled && g.schedule != s.schedule) ||
+          g.state_scale != s.state_scale)
+        continue;
+      observer::ExtendedObserver check(car, d, g);  // throws for another car's model
+      return g;
+    } catch (const std::exception&) {
+      continue;  // not a usable match: design instead
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const model::FullCarModel& car) {
@@ -48,7 +83,8 @@ observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const mo
   const std::lock_guard<std::mutex> lock(mutex);
   const auto found = designed.find(key);
   if (found != designed.end()) return found->second;
-  observer::ObserverGain gain = observer::design_observer(car, discrete, settings);
+  const std::optional<observer::ObserverGain> shipped = shipped_gain(car, discrete, settings);
+  observer::ObserverGain gain = shipped ? *shipped : observer::design_observer(car, discrete, settings);
   designed.emplace(key, gain);
   return gain;
 }

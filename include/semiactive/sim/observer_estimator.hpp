@@ -25,8 +25,9 @@ class ObserverEstimator final : public StateEstimator {
   observer::ExtendedObserver observer_;
 };
 
-/// The observer gain a scenario asks for: its gain file when given, else designed now from the
-/// scenario's [observer] settings and its sensor noise levels.
+/// The observer gain a scenario asks for: its gain file when given; else a gain shipped in
+/// data/observers/ made with exactly the scenario's [observer] settings and sensor noise for this car;
+/// else designed now (once per process and settings; the scheduled default takes 1-2 minutes of CSDP).
 observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const model::FullCarModel& car);
 
 }  // namespace semiactive::sim
