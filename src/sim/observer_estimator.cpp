@@ -4,8 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -42,8 +42,9 @@ std::string design_key(const model::FullCarModel& car, const model::DiscreteMode
 /// design of `semiactive observer design`): the simulator then starts without the SDP (1-2 minutes for
 /// the scheduled design). Matched on every design setting, checked by the observer's constructor
 /// (measurement set, Ts, damping box, stability with this car's model).
-std::optional<observer::ObserverGain> shipped_gain(const model::FullCarModel& car, const model::DiscreteModel& d,
-                                                    const observer::DesignSettings& s) {
+std::optional<observer::ObserverGain> shipped_gain(const model::FullCarModel& car,
+                                                   const model::DiscreteModel& d,
+                                                   const observer::DesignSettings& s) {
   const std::filesystem::path folder = io::data_directory() / "observers";
   std::error_code error;
   if (!std::filesystem::is_directory(folder, error)) return std::nullopt;
