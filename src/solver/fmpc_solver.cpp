@@ -39,11 +39,6 @@ Vectors vectors(std::size_t count, Index size) {
   return Vectors(count, VectorXd::Zero(size));
 }
 
-void symmetrise(MatrixXd& m) {
-  for (Index j = 0; j < m.cols(); ++j)
-    for (Index i = j + 1; i < m.rows(); ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
-}
-
 /// True when every entry is finite: x * 0 is 0 for finite x and NaN for NaN or Inf, so one vectorised sum
 /// answers (cheaper than Eigen's allFinite, which is evaluated coefficient by coefficient).
 template <typename Derived>
@@ -154,11 +149,6 @@ struct FmpcSolver::Workspace {
       : dims(d),
         settings(s),
         N(static_cast<std::size_t>(d.N)),
-        A(matrices(N, d.nx, d.nx)),
-        B(matrices(N, d.nx, d.nu)),
-        Q(matrices(N + 1, d.nx, d.nx)),
-        S(matrices(N, d.nu, d.nx)),
-        R(matrices(N, d.nu, d.nu)),
         b(vectors(N, d.nx)),
         q(vectors(N + 1, d.nx)),
         r(vectors(N, d.nu)),
@@ -169,6 +159,7 @@ struct FmpcSolver::Workspace {
         x0(d.nx),
         dxs(VectorXd::Ones(d.nx)),
         dus(VectorXd::Ones(d.nu)),
+        dxinv(VectorXd::Ones(d.nx)),
         reach(d.nx),
         reach_next(d.nx),
         cur(N, d.nx, d.nu),
@@ -203,11 +194,10 @@ struct FmpcSolver::Workspace {
   QpDimensions dims;
   FmpcSettings settings;
   std::size_t N;
-  // Scaled data: x = dxs .* xs, u = dus .* us, objective multiplied by cost.
-  Matrices A, B, Q, S, R;
+  // Scaled data: x = dxs .* xs, u = dus .* us, objective multiplied by cost. The matrices are in pd.
   Vectors b, q, r, lbx, ubx, lbu, ubu;
   VectorXd x0;
-  VectorXd dxs, dus;
+  VectorXd dxs, dus, dxinv;
   double cost = 1.0;
   VectorXd reach, reach_next;
   Index n_bounds = 0;
@@ -292,7 +282,7 @@ bool FmpcSolver::Workspace::check_data(const OcpQp& p, FmpcInfo& info) {
 bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
   const Index nx = dims.nx, nu = dims.nu;
   for (std::size_t k = 0; k < N; ++k) {
-    llt_r.compute(R[k]);
+    llt_r.compute(pd.R[k].topRows(nu));
     if (llt_r.info() != Eigen::Success) {
       info.status = SolverStatus::NonConvex;
       info.detail = "R is not positive definite";
@@ -307,10 +297,10 @@ bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
     return ldlt.vectorD().minCoeff() >= -1e-9 * scale;
   };
   for (std::size_t k = 1; k < N; ++k) {
-    H.topLeftCorner(nu, nu) = R[k];
-    H.topRightCorner(nu, nx) = S[k];
-    H.bottomLeftCorner(nx, nu) = S[k].transpose();
-    H.bottomRightCorner(nx, nx) = Q[k];
+    H.topLeftCorner(nu, nu) = pd.R[k].topRows(nu);
+    H.topRightCorner(nu, nx) = pd.S[k].topRows(nu);
+    H.bottomLeftCorner(nx, nu) = pd.St[k].topRows(nx);
+    H.bottomRightCorner(nx, nx) = pd.Q[k].topRows(nx);
     ldlt_stage.compute(H);
     if (!psd(ldlt_stage)) {
       info.status = SolverStatus::NonConvex;
@@ -319,7 +309,7 @@ bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
       return false;
     }
   }
-  ldlt_terminal.compute(Q[N]);
+  ldlt_terminal.compute(pd.Q[N].topRows(nx));
   if (!psd(ldlt_terminal)) {
     info.status = SolverStatus::NonConvex;
     info.detail = "terminal Q is not positive semidefinite";
@@ -361,7 +351,6 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   const Index nx = dims.nx, nu = dims.nu;
   dxs.setOnes();
   dus.setOnes();
-  cost = 1.0;
   if (settings.scale) {
     // Inputs: by the largest finite bound magnitude, else by 1/sqrt(R_ii).
     for (Index j = 0; j < nu; ++j) {
@@ -408,46 +397,46 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
     for (Index i = 0; i < nx; ++i)
       xmag[i] = std::clamp(std::isfinite(xmag[i]) ? xmag[i] : big, 1e-8 * big, big);
   }
-  // Scaled data (symmetrised Hessian blocks).
-  for (std::size_t k = 0; k <= N; ++k) {
-    Q[k] = dxs.asDiagonal() * p.Q[k] * dxs.asDiagonal();
-    symmetrise(Q[k]);
-    q[k] = dxs.cwiseProduct(p.q[k]);
-    lbx[k] = p.lbx[k].cwiseQuotient(dxs);
-    ubx[k] = p.ubx[k].cwiseQuotient(dxs);
-    if (k < N) {
-      A[k] = dxs.cwiseInverse().asDiagonal() * p.A[k] * dxs.asDiagonal();
-      B[k] = dxs.cwiseInverse().asDiagonal() * p.B[k] * dus.asDiagonal();
-      b[k] = p.b[k].cwiseQuotient(dxs);
-      S[k] = dus.asDiagonal() * p.S[k] * dxs.asDiagonal();
-      R[k] = dus.asDiagonal() * p.R[k] * dus.asDiagonal();
-      symmetrise(R[k]);
-      r[k] = dus.cwiseProduct(p.r[k]);
-      lbu[k] = p.lbu[k].cwiseQuotient(dus);
-      ubu[k] = p.ubu[k].cwiseQuotient(dus);
-    }
-  }
-  x0 = p.x0.cwiseQuotient(dxs);
+  // Objective scale: the largest scaled Hessian diagonal entry becomes 1.
+  cost = 1.0;
   if (settings.scale) {
     double h = 0.0;
     for (std::size_t k = 0; k <= N; ++k) {
-      if (k >= 1) h = std::max(h, Q[k].diagonal().cwiseAbs().maxCoeff());
-      if (k < N) h = std::max(h, R[k].diagonal().cwiseAbs().maxCoeff());
+      if (k >= 1)
+        for (Index i = 0; i < nx; ++i) h = std::max(h, std::abs(p.Q[k](i, i)) * dxs[i] * dxs[i]);
+      if (k < N)
+        for (Index j = 0; j < nu; ++j) h = std::max(h, std::abs(p.R[k](j, j)) * dus[j] * dus[j]);
     }
-    cost = h > 0 ? 1.0 / h : 1.0;
-    if (cost != 1.0) {
-      for (std::size_t k = 0; k <= N; ++k) {
-        Q[k] *= cost;
-        q[k] *= cost;
-        if (k < N) {
-          S[k] *= cost;
-          R[k] *= cost;
-          r[k] *= cost;
-        }
-      }
-    }
+    cost = h > 0 && std::isfinite(1.0 / h) ? 1.0 / h : 1.0;
   }
-  pd.load(A, B, Q, S, R);
+  // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
+  dxinv = dxs.cwiseInverse();
+  for (std::size_t k = 0; k <= N; ++k) {
+    const MatrixXd& pQ = p.Q[k];
+    MatrixXd& sQ = pd.Q[k];
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
+    q[k] = cost * dxs.cwiseProduct(p.q[k]);
+    lbx[k] = p.lbx[k].cwiseQuotient(dxs);
+    ubx[k] = p.ubx[k].cwiseQuotient(dxs);
+    if (k == N) break;
+    const MatrixXd &pA = p.A[k], &pB = p.B[k], &pS = p.S[k], &pR = p.R[k];
+    MatrixXd &sA = pd.A[k], &sAt = pd.At[k], &sB = pd.B[k], &sBt = pd.Bt[k], &sS = pd.S[k], &sSt = pd.St[k],
+             &sR = pd.R[k];
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
+    b[k] = p.b[k].cwiseProduct(dxinv);
+    r[k] = cost * dus.cwiseProduct(p.r[k]);
+    lbu[k] = p.lbu[k].cwiseQuotient(dus);
+    ubu[k] = p.ubu[k].cwiseQuotient(dus);
+  }
+  x0 = p.x0.cwiseQuotient(dxs);
   n_bounds = 0;
   for (std::size_t k = 0; k <= N; ++k) {
     if (k >= 1)
@@ -472,8 +461,8 @@ void FmpcSolver::Workspace::initial_point(const OcpQpSolution* warm) {
       it.u[k].setZero();
       project_inside(it.u[k], lbu[k], ubu[k], margin);
       it.x[k + 1] = b[k];
-      it.x[k + 1].noalias() += A[k] * it.x[k];
-      it.x[k + 1].noalias() += B[k] * it.u[k];
+      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.A[k].data(), pd.nxp, it.x[k].data(), dims.nx);
+      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.B[k].data(), pd.nxp, it.u[k].data(), dims.nu);
     }
   }
   for (std::size_t k = 0; k < N; ++k) project_inside(it.u[k], lbu[k], ubu[k], margin);

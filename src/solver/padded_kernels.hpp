@@ -34,20 +34,26 @@ using Eigen::internal::pmadd;
 using Eigen::internal::pset1;
 using Eigen::internal::psub;
 
+/// c = v (Set), c0 + v (Add) or c0 - v (Sub); c0 may be c.
 template <Op op>
-inline void store(double* c, const Packet& v) {
+inline void store(double* c, const double* c0, const Packet& v) {
   if constexpr (op == Op::Set)
     Eigen::internal::pstoreu(c, v);
   else if constexpr (op == Op::Add)
-    Eigen::internal::pstoreu(c, padd(Eigen::internal::ploadu<Packet>(c), v));
+    Eigen::internal::pstoreu(c, padd(Eigen::internal::ploadu<Packet>(c0), v));
   else
-    Eigen::internal::pstoreu(c, psub(Eigen::internal::ploadu<Packet>(c), v));
+    Eigen::internal::pstoreu(c, psub(Eigen::internal::ploadu<Packet>(c0), v));
+}
+template <Op op>
+inline void store(double* c, const Packet& v) {
+  store<op>(c, c, v);
 }
 
-/// C(0 : MP packets, 0 : JB) op= X(0 : MP packets, 0 : K) * Y(0 : K, 0 : JB), Y(l, j) = y[l * yr + j * yc].
+/// C(0 : MP packets, 0 : JB) = C0 op X(0 : MP packets, 0 : K) * Y(0 : K, 0 : JB), Y(l, j) = y[l * yr + j * yc];
+/// C0 has the leading dimension of C (and may be C).
 template <int MP, int JB, Op op>
-inline void gemm_block(double* C, Index ldc, const double* X, Index ldx, const double* Y, Index yr, Index yc,
-                       Index K) {
+inline void gemm_block(double* C, const double* C0, Index ldc, const double* X, Index ldx, const double* Y,
+                       Index yr, Index yc, Index K) {
   Packet acc[JB][MP];
   for (int j = 0; j < JB; ++j)
     for (int p = 0; p < MP; ++p) acc[j][p] = pset1<Packet>(0.0);
@@ -61,7 +67,7 @@ inline void gemm_block(double* C, Index ldc, const double* X, Index ldx, const d
     }
   }
   for (int j = 0; j < JB; ++j)
-    for (int p = 0; p < MP; ++p) store<op>(C + j * ldc + p * kPacket, acc[j][p]);
+    for (int p = 0; p < MP; ++p) store<op>(C + j * ldc + p * kPacket, C0 + j * ldc + p * kPacket, acc[j][p]);
 }
 
 /// Columns per block: as many as keep MP x JB accumulators, MP loads and a broadcast in 16 registers.
@@ -70,30 +76,32 @@ constexpr int columns_per_block(int mp) {
 }
 
 template <int MP, Op op>
-inline void gemm_panel(double* C, Index ldc, const double* X, Index ldx, const double* Y, Index yr, Index yc,
-                       Index K, Index N) {
+inline void gemm_panel(double* C, const double* C0, Index ldc, const double* X, Index ldx, const double* Y,
+                       Index yr, Index yc, Index K, Index N) {
   constexpr int JB = columns_per_block(MP);
   Index j = 0;
-  for (; j + JB <= N; j += JB) gemm_block<MP, JB, op>(C + j * ldc, ldc, X, ldx, Y + j * yc, yr, yc, K);
-  for (; j < N; ++j) gemm_block<MP, 1, op>(C + j * ldc, ldc, X, ldx, Y + j * yc, yr, yc, K);
+  for (; j + JB <= N; j += JB)
+    gemm_block<MP, JB, op>(C + j * ldc, C0 + j * ldc, ldc, X, ldx, Y + j * yc, yr, yc, K);
+  for (; j < N; ++j) gemm_block<MP, 1, op>(C + j * ldc, C0 + j * ldc, ldc, X, ldx, Y + j * yc, yr, yc, K);
 }
 
 template <Op op>
-inline void gemm_rows(double* C, Index ldc, const double* X, Index ldx, const double* Y, Index yr, Index yc,
-                      Index mp, Index K, Index N) {
+inline void gemm_rows(double* C, const double* C0, Index ldc, const double* X, Index ldx, const double* Y,
+                      Index yr, Index yc, Index mp, Index K, Index N) {
   while (mp > 0) {
     const int m = static_cast<int>(std::min<Index>(mp, kMaxPackets));
     switch (m) {
-      case 1: gemm_panel<1, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 2: gemm_panel<2, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 3: gemm_panel<3, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 4: gemm_panel<4, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 5: gemm_panel<5, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 6: gemm_panel<6, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 7: gemm_panel<7, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
-      default: gemm_panel<8, op>(C, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 1: gemm_panel<1, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 2: gemm_panel<2, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 3: gemm_panel<3, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 4: gemm_panel<4, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 5: gemm_panel<5, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 6: gemm_panel<6, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 7: gemm_panel<7, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      default: gemm_panel<8, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
     }
     C += m * kPacket;
+    C0 += m * kPacket;
     X += m * kPacket;
     mp -= m;
   }
@@ -135,20 +143,14 @@ inline void gemv_block(double* y, Index rows, const double* X, Index ldx, const 
 template <Op op>
 inline void gemm(double* C, Eigen::Index ldc, const double* X, Eigen::Index ldx, const double* Y, Eigen::Index yr,
                  Eigen::Index yc, Eigen::Index mp, Eigen::Index K, Eigen::Index N) {
-  kernels::gemm_rows<op>(C, ldc, X, ldx, Y, yr, yc, mp, K, N);
+  kernels::gemm_rows<op>(C, C, ldc, X, ldx, Y, yr, yc, mp, K, N);
 }
 
-/// As gemm, but only the packets of rows that hold the lower triangle (row >= column) are computed:
-/// column block j starts at the packet of row j (some entries just above the diagonal are written too).
+/// C = C0 op X Y (op Add or Sub), C0 a block with the leading dimension of C: saves copying C0 into C first.
 template <Op op>
-inline void gemm_lower(double* C, Eigen::Index ldc, const double* X, Eigen::Index ldx, const double* Y,
-                       Eigen::Index yr, Eigen::Index yc, Eigen::Index mp, Eigen::Index K, Eigen::Index N) {
-  for (Eigen::Index j = 0; j < N; j += kPacket) {
-    const Eigen::Index p0 = j / kPacket;
-    const Eigen::Index nb = std::min<Eigen::Index>(kPacket, N - j);
-    kernels::gemm_rows<op>(C + j * ldc + p0 * kPacket, ldc, X + p0 * kPacket, ldx, Y + j * yc, yr, yc, mp - p0,
-                           K, nb);
-  }
+inline void gemm(double* C, const double* C0, Eigen::Index ldc, const double* X, Eigen::Index ldx, const double* Y,
+                 Eigen::Index yr, Eigen::Index yc, Eigen::Index mp, Eigen::Index K, Eigen::Index N) {
+  kernels::gemm_rows<op>(C, C0, ldc, X, ldx, Y, yr, yc, mp, K, N);
 }
 
 /// y(0 : rows) op= X x, X a padded block of padded(rows) x K.

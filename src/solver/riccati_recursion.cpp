@@ -41,6 +41,24 @@ void cholesky_solve_negated(const double* L, Index ld, Index n, const double* di
   for (Index j = 0; j < n; ++j) v[j] = -v[j];
 }
 
+/// Whole-packet vector operations on padded columns (n a multiple of the packet size).
+void axpy(Index n, double a, const double* x, double* y) {
+  const Packet pa = Eigen::internal::pset1<Packet>(a);
+  for (Index i = 0; i < n; i += kPacket)
+    Eigen::internal::pstoreu(y + i, Eigen::internal::pmadd(pa, Eigen::internal::ploadu<Packet>(x + i),
+                                                           Eigen::internal::ploadu<Packet>(y + i)));
+}
+void scale(Index n, double a, double* y) {
+  const Packet pa = Eigen::internal::pset1<Packet>(a);
+  for (Index i = 0; i < n; i += kPacket)
+    Eigen::internal::pstoreu(y + i, Eigen::internal::pmul(pa, Eigen::internal::ploadu<Packet>(y + i)));
+}
+void copy_scaled(Index n, double a, const double* x, double* y) {
+  const Packet pa = Eigen::internal::pset1<Packet>(a);
+  for (Index i = 0; i < n; i += kPacket)
+    Eigen::internal::pstoreu(y + i, Eigen::internal::pmul(pa, Eigen::internal::ploadu<Packet>(x + i)));
+}
+
 }  // namespace
 
 RiccatiRecursion::RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index nu)
@@ -68,42 +86,41 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
   const Index nx = nx_, nu = nu_, nxp = nxp_, nup = nup_;
   const Index mpx = nxp / kPacket, mpu = nup / kPacket;
   P_[N] = d.Q[N];
-  P_[N].diagonal().head(nx) += sx[N];
+  for (Index i = 0; i < nx; ++i) P_[N](i, i) += sx[N][i];
   for (std::size_t k = N; k-- > 0;) {
     const double* P = P_[k + 1].data();  // symmetric: P B = P' B
     gemm<Op::Set>(PB_.data(), nxp, P, nxp, d.B[k].data(), 1, nxp, mpx, nx, nu);
     Eigen::MatrixXd& L = L_[k];
-    L = d.R[k];
-    L.diagonal().head(nu) += su[k];
-    gemm<Op::Add>(L.data(), nup, d.Bt[k].data(), nup, PB_.data(), 1, nxp, mpu, nx, nu);
+    gemm<Op::Add>(L.data(), d.R[k].data(), nup, d.Bt[k].data(), nup, PB_.data(), 1, nxp, mpu, nx, nu);
+    for (Index i = 0; i < nu; ++i) L(i, i) += su[k][i];
     if (regularisation > 0)
       L.diagonal().array() += regularisation * (1.0 + L.diagonal().cwiseAbs().maxCoeff());
     if (!cholesky(L.data(), nup, nu, dinv_[k].data())) return false;
     if (k == 0) break;  // x_0 is fixed: neither K_0 nor P_0 is needed
     // Y' = (S' + A'PB) L^-T, column by column; K' = -Y' L^-1.
-    Yt_ = d.St[k];
-    gemm<Op::Add>(Yt_.data(), nxp, d.At[k].data(), nxp, PB_.data(), 1, nxp, mpx, nx, nu);
+    gemm<Op::Add>(Yt_.data(), d.St[k].data(), nxp, d.At[k].data(), nxp, PB_.data(), 1, nxp, mpx, nx, nu);
     for (Index j = 0; j < nu; ++j) {
-      for (Index i = 0; i < j; ++i) Yt_.col(j) -= L(j, i) * Yt_.col(i);
-      Yt_.col(j) *= dinv_[k][j];
+      double* y = Yt_.col(j).data();
+      for (Index i = 0; i < j; ++i) axpy(nxp, -L(j, i), Yt_.col(i).data(), y);
+      scale(nxp, dinv_[k][j], y);
     }
     Eigen::MatrixXd& Kt = Kt_[k];
     for (Index j = nu; j-- > 0;) {
-      Kt.col(j) = -Yt_.col(j);
-      for (Index i = j + 1; i < nu; ++i) Kt.col(j) -= L(i, j) * Kt.col(i);
-      Kt.col(j) *= dinv_[k][j];
+      double* c = Kt.col(j).data();
+      copy_scaled(nxp, -1.0, Yt_.col(j).data(), c);
+      for (Index i = j + 1; i < nu; ++i) axpy(nxp, -L(i, j), Kt.col(i).data(), c);
+      scale(nxp, dinv_[k][j], c);
     }
-    K_[k].topRows(nu) = Kt.topRows(nx).transpose();
-    // P_k = Q + sx + A'(PA) - Y'Y, lower triangle, then mirrored.
+    double* K = K_[k].data();
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nx; ++i) K[j + i * nup] = Kt(i, j);
+    // P_k = Q + sx + A'(PA) - Y'Y, both triangles (cheaper than computing one and mirroring it; P_k is
+    // then symmetric to rounding only, which the products above do not mind).
     gemm<Op::Set>(PA_.data(), nxp, P, nxp, d.A[k].data(), 1, nxp, mpx, nx, nx);
     Eigen::MatrixXd& Pk = P_[k];
-    Pk = d.Q[k];
-    Pk.diagonal().head(nx) += sx[k];
-    gemm_lower<Op::Add>(Pk.data(), nxp, d.At[k].data(), nxp, PA_.data(), 1, nxp, mpx, nx, nx);
-    gemm_lower<Op::Sub>(Pk.data(), nxp, Yt_.data(), nxp, Yt_.data(), nxp, 1, mpx, nu, nx);
-    double* pk = Pk.data();
-    for (Index j = 1; j < nx; ++j)
-      for (Index i = 0; i < j; ++i) pk[i + j * nxp] = pk[j + i * nxp];
+    gemm<Op::Add>(Pk.data(), d.Q[k].data(), nxp, d.At[k].data(), nxp, PA_.data(), 1, nxp, mpx, nx, nx);
+    gemm<Op::Sub>(Pk.data(), nxp, Yt_.data(), nxp, Yt_.data(), nxp, 1, mpx, nu, nx);
+    for (Index i = 0; i < nx; ++i) Pk(i, i) += sx[k][i];
   }
   return true;
 }

@@ -10,7 +10,7 @@
 ///
 /// All products are padded-block kernels (padded_kernels.hpp) on the data of a PaddedStageData:
 ///   PB = P B, Ruu = R + su + B'(PB) = L L', Y' = (S' + A'(PB)) L^-T, K' = -Y' L^-1,
-///   P_k = Q + sx + A'(P A) - Y'Y (lower triangle, mirrored).
+///   P_k = Q + sx + A'(P A) - Y'Y.
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,7 +37,7 @@ class RiccatiRecursion {
 
  private:
   Eigen::Index N_, nx_, nu_, nxp_, nup_;
-  Matrices P_;    // N+1 of nxp x nx, symmetric (both triangles; P_0 unused)
+  Matrices P_;    // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
   Matrices L_;    // N of nup x nu: lower Cholesky factor of R + su + B'PB
   Vectors dinv_;  // N of nu: 1 / diag(L)
   Matrices Kt_;   // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
