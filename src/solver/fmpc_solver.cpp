@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 
 #include "riccati_recursion.hpp"
+#include "stage_hessian_check.hpp"
 
 #ifdef EIGEN_RUNTIME_NO_MALLOC
 #define SEMIACTIVE_NO_MALLOC_SCOPE ::semiactive::solver::detail::NoMallocScope no_malloc_scope
@@ -142,6 +143,12 @@ void project_inside(VectorXd& z, const VectorXd& lb, const VectorXd& ub, double 
   }
 }
 
+template <typename M>
+bool same_bits(const M& a, const M& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+
 }  // namespace
 
 struct FmpcSolver::Workspace {
@@ -162,6 +169,7 @@ struct FmpcSolver::Workspace {
         dxinv(VectorXd::Ones(d.nx)),
         reach(d.nx),
         reach_next(d.nx),
+        xdef(d.nx),
         cur(N, d.nx, d.nu),
         trial(N, d.nx, d.nu),
         best(N, d.nx, d.nu),
@@ -178,17 +186,18 @@ struct FmpcSolver::Workspace {
         du2(d.nx > d.nu ? d.nx : d.nu),
         pd(d.N, d.nx, d.nu),
         riccati(d.N, d.nx, d.nu),
-        llt_r(d.nu),
-        ldlt_stage(d.nx + d.nu),
-        ldlt_terminal(d.nx),
-        H(d.nx + d.nu, d.nx + d.nu),
+        hessian_check(d.nx, d.nu),
+        scaled_A(matrices(N, d.nx, d.nx)),
+        scaled_B(matrices(N, d.nx, d.nu)),
+        scaled_Q(matrices(N + 1, d.nx, d.nx)),
+        scaled_S(matrices(N, d.nu, d.nx)),
+        scaled_R(matrices(N, d.nu, d.nu)),
+        scaled_dxs(d.nx),
+        scaled_dus(d.nu),
         checked_Q(matrices(N + 1, d.nx, d.nx)),
         checked_S(matrices(N, d.nu, d.nx)),
         checked_R(matrices(N, d.nu, d.nu)),
         solution(d) {
-    llt_r.compute(MatrixXd::Identity(d.nu, d.nu));
-    ldlt_stage.compute(MatrixXd::Identity(d.nx + d.nu, d.nx + d.nu));
-    ldlt_terminal.compute(MatrixXd::Identity(d.nx, d.nx));
   }
 
   QpDimensions dims;
@@ -199,7 +208,7 @@ struct FmpcSolver::Workspace {
   VectorXd x0;
   VectorXd dxs, dus, dxinv;
   double cost = 1.0;
-  VectorXd reach, reach_next;
+  VectorXd reach, reach_next, xdef;
   Index n_bounds = 0;
   // Iterates.
   Iterate cur, trial, best;
@@ -210,9 +219,12 @@ struct FmpcSolver::Workspace {
   VectorXd dl, du2;          // per-stage scratch for bound multiplier steps
   detail::PaddedStageData pd;  // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
   detail::RiccatiRecursion riccati;
-  Eigen::LLT<MatrixXd> llt_r;
-  Eigen::LDLT<MatrixXd> ldlt_stage, ldlt_terminal;
-  MatrixXd H;
+  detail::StageHessianCheck hessian_check;
+  // The caller's matrices and the scaling from which the blocks of pd were last computed.
+  Matrices scaled_A, scaled_B, scaled_Q, scaled_S, scaled_R;
+  VectorXd scaled_dxs, scaled_dus;
+  double scaled_cost = 0.0;
+  bool scaled_valid = false;
   // The caller's Hessian data of the last problem found convex (with which settings.check_convexity):
   // when a solve gets bitwise the same Q, S, R (the usual real-time case), the factorisations are skipped.
   Matrices checked_Q, checked_S, checked_R;
@@ -280,51 +292,25 @@ bool FmpcSolver::Workspace::check_data(const OcpQp& p, FmpcInfo& info) {
 }
 
 bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
-  const Index nx = dims.nx, nu = dims.nu;
-  for (std::size_t k = 0; k < N; ++k) {
-    llt_r.compute(pd.R[k].topRows(nu));
-    if (llt_r.info() != Eigen::Success) {
-      info.status = SolverStatus::NonConvex;
-      info.detail = "R is not positive definite";
-      info.stage = static_cast<Index>(k);
-      return false;
-    }
-  }
-  if (!settings.check_convexity) return true;
-  auto psd = [](const Eigen::LDLT<MatrixXd>& ldlt) {
-    if (ldlt.info() != Eigen::Success) return false;
-    const double scale = std::max(1.0, ldlt.vectorD().cwiseAbs().maxCoeff());
-    return ldlt.vectorD().minCoeff() >= -1e-9 * scale;
-  };
-  for (std::size_t k = 1; k < N; ++k) {
-    H.topLeftCorner(nu, nu) = pd.R[k].topRows(nu);
-    H.topRightCorner(nu, nx) = pd.S[k].topRows(nu);
-    H.bottomLeftCorner(nx, nu) = pd.St[k].topRows(nx);
-    H.bottomRightCorner(nx, nx) = pd.Q[k].topRows(nx);
-    ldlt_stage.compute(H);
-    if (!psd(ldlt_stage)) {
-      info.status = SolverStatus::NonConvex;
-      info.detail = "stage Hessian [R S; S' Q] is not positive semidefinite";
-      info.stage = static_cast<Index>(k);
-      return false;
-    }
-  }
-  ldlt_terminal.compute(pd.Q[N].topRows(nx));
-  if (!psd(ldlt_terminal)) {
+  auto fail = [&info](const char* what, std::size_t k) {
     info.status = SolverStatus::NonConvex;
-    info.detail = "terminal Q is not positive semidefinite";
-    info.stage = static_cast<Index>(N);
+    info.detail = what;
+    info.stage = static_cast<Index>(k);
     return false;
+  };
+  for (std::size_t k = 0; k < N; ++k) {
+    if (!hessian_check.input_hessian_positive_definite(pd.R[k].data(), pd.nup))
+      return fail("R is not positive definite", k);
+    // Stage 0: x_0 is fixed, only R_0 matters.
+    if (settings.check_convexity && k >= 1 &&
+        !hessian_check.stage_hessian_psd(pd.Q[k].data(), pd.nxp, pd.S[k].data(), pd.nup))
+      return fail("stage Hessian [R S; S' Q] is not positive semidefinite", k);
   }
+  if (settings.check_convexity && !hessian_check.psd(pd.Q[N].data(), pd.nxp))
+    return fail("terminal Q is not positive semidefinite", N);
   return true;
 }
 
-namespace {
-bool same_bits(const MatrixXd& a, const MatrixXd& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
-}
-}  // namespace
 
 bool FmpcSolver::Workspace::hessians_unchanged(const OcpQp& p) const {
   if (!checked_valid || checked_full != settings.check_convexity) return false;
@@ -363,21 +349,13 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       dus[j] = m > 0 ? m : (rmax > 0 ? 1.0 / std::sqrt(rmax) : 1.0);
     }
     // States: by their bounds, else by 1/sqrt(Q_ii) (the size at which a state costs as much as an input
-    // at its scale), else by the reach of the dynamics from x0 under inputs of size dus.
-    reach = p.x0.cwiseAbs();
-    VectorXd& xmag = dxs;
-    xmag = reach;
-    for (std::size_t k = 0; k < N; ++k) {
-      reach_next = p.b[k].cwiseAbs();
-      for (Index j = 0; j < nx; ++j) reach_next += p.A[k].col(j).cwiseAbs() * reach[j];
-      for (Index j = 0; j < nu; ++j) reach_next += p.B[k].col(j).cwiseAbs() * dus[j];
-      reach.swap(reach_next);
-      xmag = xmag.cwiseMax(reach);
-    }
+    // at its scale), else by the reach of the dynamics from x0 under inputs of size dus (only computed
+    // when some state needs it).
     // Input cost at scale: max_j R_jj dus_j^2; a state of size 1/sqrt(Q_ii / that) costs the same.
     double input_cost = 0.0;
     for (std::size_t k = 0; k < N; ++k)
       for (Index j = 0; j < nu; ++j) input_cost = std::max(input_cost, p.R[k](j, j) * dus[j] * dus[j]);
+    bool need_reach = false;
     for (Index i = 0; i < nx; ++i) {
       double m = 0.0, qmax = 0.0;
       for (std::size_t k = 1; k <= N; ++k) {
@@ -385,11 +363,29 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
         if (std::isfinite(p.ubx[k][i])) m = std::max(m, std::abs(p.ubx[k][i]));
         qmax = std::max(qmax, p.Q[k](i, i));
       }
-      if (m > 0)
-        xmag[i] = m;
-      else if (qmax > 0 && input_cost > 0)
-        xmag[i] = std::sqrt(input_cost / qmax);
+      if (m > 0) {
+        xdef[i] = m;
+      } else if (qmax > 0 && input_cost > 0) {
+        xdef[i] = std::sqrt(input_cost / qmax);
+      } else {
+        xdef[i] = -1.0;  // by the reach
+        need_reach = true;
+      }
     }
+    VectorXd& xmag = dxs;
+    if (need_reach) {
+      reach = p.x0.cwiseAbs();
+      xmag = reach;
+      for (std::size_t k = 0; k < N; ++k) {
+        reach_next = p.b[k].cwiseAbs();
+        for (Index j = 0; j < nx; ++j) reach_next += p.A[k].col(j).cwiseAbs() * reach[j];
+        for (Index j = 0; j < nu; ++j) reach_next += p.B[k].col(j).cwiseAbs() * dus[j];
+        reach.swap(reach_next);
+        xmag = xmag.cwiseMax(reach);
+      }
+    }
+    for (Index i = 0; i < nx; ++i)
+      if (xdef[i] >= 0) xmag[i] = xdef[i];
     double big = 0.0;
     for (Index i = 0; i < nx; ++i)
       if (std::isfinite(xmag[i])) big = std::max(big, xmag[i]);
@@ -410,12 +406,22 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
     cost = h > 0 && std::isfinite(1.0 / h) ? 1.0 / h : 1.0;
   }
   // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
+  // A block is only rescaled when its source or the scaling changed since it was last written (in closed
+  // loop x0 and some of A, B change; the weights and usually the scaling do not).
+  const bool same_scale = scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) &&
+                          cost == scaled_cost;
+  auto stale = [same_scale](const MatrixXd& source, MatrixXd& last) {
+    if (same_scale && same_bits(source, last)) return false;
+    last = source;  // same size: no allocation
+    return true;
+  };
   dxinv = dxs.cwiseInverse();
   for (std::size_t k = 0; k <= N; ++k) {
     const MatrixXd& pQ = p.Q[k];
     MatrixXd& sQ = pd.Q[k];
-    for (Index j = 0; j < nx; ++j)
-      for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
+    if (stale(pQ, scaled_Q[k]))
+      for (Index j = 0; j < nx; ++j)
+        for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
     q[k] = cost * dxs.cwiseProduct(p.q[k]);
     lbx[k] = p.lbx[k].cwiseQuotient(dxs);
     ubx[k] = p.ubx[k].cwiseQuotient(dxs);
@@ -423,19 +429,27 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
     const MatrixXd &pA = p.A[k], &pB = p.B[k], &pS = p.S[k], &pR = p.R[k];
     MatrixXd &sA = pd.A[k], &sAt = pd.At[k], &sB = pd.B[k], &sBt = pd.Bt[k], &sS = pd.S[k], &sSt = pd.St[k],
              &sR = pd.R[k];
-    for (Index j = 0; j < nx; ++j)
-      for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
-    for (Index j = 0; j < nu; ++j)
-      for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
-    for (Index j = 0; j < nx; ++j)
-      for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
-    for (Index j = 0; j < nu; ++j)
-      for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
+    if (stale(pA, scaled_A[k]))
+      for (Index j = 0; j < nx; ++j)
+        for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
+    if (stale(pB, scaled_B[k]))
+      for (Index j = 0; j < nu; ++j)
+        for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
+    if (stale(pS, scaled_S[k]))
+      for (Index j = 0; j < nx; ++j)
+        for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
+    if (stale(pR, scaled_R[k]))
+      for (Index j = 0; j < nu; ++j)
+        for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
     b[k] = p.b[k].cwiseProduct(dxinv);
     r[k] = cost * dus.cwiseProduct(p.r[k]);
     lbu[k] = p.lbu[k].cwiseQuotient(dus);
     ubu[k] = p.ubu[k].cwiseQuotient(dus);
   }
+  scaled_dxs = dxs;
+  scaled_dus = dus;
+  scaled_cost = cost;
+  scaled_valid = true;
   x0 = p.x0.cwiseQuotient(dxs);
   n_bounds = 0;
   for (std::size_t k = 0; k <= N; ++k) {
@@ -606,6 +620,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   const double kappa = settings.kappa;
   evaluate(cur, kappa);
   copy_point(cur, best);
+  bool best_is_cur = true;
   info.status = SolverStatus::IterationLimit;
   int it = 0;
   for (; it < settings.max_newton_steps; ++it) {
@@ -645,9 +660,13 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       t *= settings.line_search_beta;
     }
     std::swap(cur, trial);
-    if (cur.norm2 < best.norm2) copy_point(cur, best);
+    best_is_cur = cur.norm2 < best.norm2;
+    if (best_is_cur) copy_point(cur, best);
   }
-  if (info.status == SolverStatus::Solved) copy_point(cur, best);
+  if (info.status == SolverStatus::Solved) {
+    best_is_cur = true;
+    copy_point(cur, best);
+  }
   info.iterations = it;
   // Barrier estimates of the bound multipliers: lam = kappa / slack.
   auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb,
@@ -659,8 +678,10 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   };
   for (std::size_t k = 0; k < N; ++k) barrier_lam(best.llu[k], best.luu[k], best.u[k], lbu[k], ubu[k]);
   for (std::size_t k = 1; k <= N; ++k) barrier_lam(best.llx[k], best.lux[k], best.x[k], lbx[k], ubx[k]);
-  evaluate(best, kappa);
-  info.dual_residual = best.rd_inf;
+  // The residuals of best are those of cur when best is a copy of it (the bound multipliers do not enter
+  // the barrier residual), else they are evaluated again.
+  if (!best_is_cur) evaluate(best, kappa);
+  info.dual_residual = best_is_cur ? cur.rd_inf : best.rd_inf;
   info.duality_gap = static_cast<double>(n_bounds) * kappa / cost;
   info.best_iterate_returned = info.status == SolverStatus::NumericalFailure;
   return info;

@@ -111,9 +111,10 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
       for (Index i = j + 1; i < nu; ++i) axpy(nxp, -L(i, j), Kt.col(i).data(), c);
       scale(nxp, dinv_[k][j], c);
     }
-    double* K = K_[k].data();
+    double* __restrict K = K_[k].data();
+    const double* __restrict kt = Kt.data();
     for (Index j = 0; j < nu; ++j)
-      for (Index i = 0; i < nx; ++i) K[j + i * nup] = Kt(i, j);
+      for (Index i = 0; i < nx; ++i) K[j + i * nup] = kt[i + j * nxp];
     // P_k = Q + sx + A'(PA) - Y'Y, both triangles (cheaper than computing one and mirroring it; P_k is
     // then symmetric to rounding only, which the products above do not mind).
     gemm<Op::Set>(PA_.data(), nxp, P, nxp, d.A[k].data(), 1, nxp, mpx, nx, nx);

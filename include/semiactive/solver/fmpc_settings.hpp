@@ -31,8 +31,9 @@ struct FmpcSettings {
 
   // Both modes.
   double interior_margin = 1e-3;  ///< a (warm) start is pushed this far (scaled) inside the bounds
-  bool check_convexity = true;    ///< verify each stage Hessian is PSD (LDLT) before solving;
-                                  ///< R_k > 0 is always checked
+  bool check_convexity = true;    ///< verify each stage Hessian is PSD before solving (smallest
+                                  ///< eigenvalue of Q - S'R^-1 S, relative tolerance 1e-9: rank-deficient
+                                  ///< PSD Hessians pass); R_k > 0 is always checked
   bool scale = true;              ///< scale inputs, states and objective internally
 
   /// Presets (HPIPM style).
