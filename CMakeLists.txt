@@ -11,6 +11,7 @@ endif()
 
 option(SEMIACTIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SEMIACTIVE_NATIVE "Compile for the CPU of the build machine (-march=native: AVX2/FMA where it has them); OFF for a portable binary" ON)
 option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -21,6 +22,21 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 include(cmake/semiactive_helpers.cmake)
+
+# The real-time kernels (Riccati factorisations, Cholesky of the condensed Hessian) are small dense
+# linear algebra: wide SIMD and FMA roughly halve their time. Every translation unit must get the same
+# flag (Eigen's fixed-size types change alignment with the vector width), hence a directory-wide option.
+# An ECU build sets its own target (-mcpu=...) with SEMIACTIVE_NATIVE=OFF. AVX-512 is left out: the
+# matrices are 4 to 40 wide (8-wide packets mostly leave remainders), and GCC 12's AVX-512 headers give
+# false -Wmaybe-uninitialized warnings inside Eigen (GCC bug 105593).
+if(SEMIACTIVE_NATIVE)
+  add_compile_options(-march=native)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mno-avx512f SEMIACTIVE_HAS_MNO_AVX512F)
+  if(SEMIACTIVE_HAS_MNO_AVX512F)
+    add_compile_options(-mno-avx512f)
+  endif()
+endif()
 
 # Every target of the project gets these warnings; the code is kept clean of them.
 add_library(semiactive_options INTERFACE)

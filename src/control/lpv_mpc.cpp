@@ -33,6 +33,7 @@ CondensedBarrierSettings condensed_settings(const LpvMpcSettings& s) {
   CondensedBarrierSettings c;
   c.kappa = s.solver.kappa;
   c.newton_steps = s.solver.newton_steps;
+  c.gap_fraction = s.solver.gap_fraction;
   return c;
 }
 

@@ -12,7 +12,8 @@ CondensedBarrierSolver::CondensedBarrierSolver(const Eigen::VectorXd& lb, const 
   if (n < 1 || ub.size() != n) throw std::invalid_argument("condensed solver: bound sizes");
   if (!lb.allFinite() || !ub.allFinite() || !(width_.minCoeff() > 0.0))
     throw std::invalid_argument("condensed solver: bounds must be finite with lb < ub");
-  if (!(s.kappa > 0.0) || s.newton_steps < 1 || !(s.tolerance > 0.0) || !(s.margin > 0.0 && s.margin < 0.5))
+  if (!(s.kappa > 0.0) || s.newton_steps < 1 || !(s.tolerance > 0.0) || !(s.gap_fraction >= 0.0) ||
+      !(s.margin > 0.0 && s.margin < 0.5))
     throw std::invalid_argument("condensed solver: settings out of range");
   hz_.setZero(n, n);
   kkt_.setZero(n, n);
@@ -22,13 +23,37 @@ CondensedBarrierSolver::CondensedBarrierSolver(const Eigen::VectorXd& lb, const 
   dz_.setZero(n);
   trial_.setZero(n);
   hzz_.setZero(n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  lambda_.setZero(n);
+  hdz_.setZero(n);
 }
 
+namespace {
+
+// Halvings of the step in the line search: bounded work per Newton step. 2^-20 of a step that cannot
+// decrease the barrier objective is a step at rounding level; the loop then stops (no decrease).
+constexpr int kMaxBacktracks = 20;
+
+// sum_i log z_i + log(1 - z_i) = sum_i log(z_i (1 - z_i)), z in (0, 1): one vectorised logarithm per
+// variable (Eigen's packet log) instead of two scalar ones; it is the inner loop of the line search.
+double log_barrier(const Eigen::VectorXd& z) noexcept {
+  return (z.array() * (1.0 - z.array())).log().sum();
+}
+
+}  // namespace
+
 double CondensedBarrierSolver::barrier_objective(const Eigen::VectorXd& z, double k) const noexcept {
-  double b = 0.0;
-  for (Eigen::Index i = 0; i < z.size(); ++i) b += std::log(z(i)) + std::log1p(-z(i));
-  return 0.5 * z.dot(hz_ * z) + gz_.dot(z) - k * b;
+  return 0.5 * z.dot(hzz_) + gz_.dot(z) - k * log_barrier(z);  // hzz_ = Hz z
+}
+
+bool CondensedBarrierSolver::factorise_and_solve() noexcept {
+  // Eigen's unblocked (left-looking, matrix-vector) Cholesky: at n = 40 it is ~30 % faster than
+  // Eigen::LLT, whose blocked algorithm packs panels for its matrix-matrix kernel (measured in
+  // docs/mpc.md). Only the lower triangle of kkt_ is read and overwritten by L.
+  if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(kkt_) != -1) return false;
+  dz_ = -grad_;
+  kkt_.triangularView<Eigen::Lower>().solveInPlace(dz_);
+  kkt_.triangularView<Eigen::Lower>().adjoint().solveInPlace(dz_);
+  return true;
 }
 
 CondensedBarrierInfo CondensedBarrierSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
@@ -46,24 +71,24 @@ CondensedBarrierInfo CondensedBarrierSolver::solve(const Eigen::MatrixXd& H, con
     const double z = (u(i) - lb_(i)) / width_(i);
     z_(i) = std::isfinite(z) ? std::fmin(std::fmax(z, s_.margin), 1.0 - s_.margin) : 0.5;
   }
+  const double stop = std::fmax(s_.tolerance, s_.gap_fraction * info.duality_gap);
+  // The one matrix-vector product of the solve: afterwards Hz z is updated from Hz dz, which the Newton
+  // system gives for free (Hz dz = -grad - Lambda dz).
+  hzz_.noalias() = hz_ * z_;
   double f = barrier_objective(z_, k);
   for (int it = 0; it < s_.newton_steps; ++it) {
-    hzz_.noalias() = hz_ * z_;
-    kkt_ = hz_;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double a = 1.0 / z_(i), b = 1.0 / (1.0 - z_(i));
-      grad_(i) = hzz_(i) + gz_(i) - k * a + k * b;
-      kkt_(i, i) += k * (a * a + b * b);
-    }
-    llt_.compute(kkt_);
-    if (llt_.info() != Eigen::Success) return info;
-    dz_ = -grad_;
-    llt_.solveInPlace(dz_);
+    const auto a = z_.array().inverse();
+    const auto b = (1.0 - z_.array()).inverse();
+    grad_ = hzz_ + gz_ + k * (b - a).matrix();
+    lambda_ = k * (a.square() + b.square()).matrix();
+    kkt_.triangularView<Eigen::Lower>() = hz_;
+    kkt_.diagonal() += lambda_;
+    if (!factorise_and_solve()) return info;
     const double slope = grad_.dot(dz_);  // -decrement^2
     info.iterations = it + 1;
     info.decrement = -0.5 * slope;
     if (!std::isfinite(slope)) return info;
-    if (info.decrement < s_.tolerance) break;
+    if (info.decrement < stop) break;
     // Largest step keeping 1% of the distance to the bounds, then backtracking (Armijo).
     double t = 1.0;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -72,22 +97,20 @@ CondensedBarrierInfo CondensedBarrierSolver::solve(const Eigen::MatrixXd& H, con
     }
     // Along the step the quadratic part is exact in t: q(z + t dz) = q(z) + t (Hz z + gz)'dz + t^2/2 dz'Hz
     // dz, so each trial costs O(n) (the logarithms), not a matrix-vector product.
-    trial_.noalias() = hz_ * dz_;
-    const double curvature = dz_.dot(trial_), linear = (hzz_ + gz_).dot(dz_);
+    hdz_ = -grad_ - lambda_.cwiseProduct(dz_);  // = Hz dz
+    const double curvature = dz_.dot(hdz_);
+    const double linear = (hzz_ + gz_).dot(dz_);
     const double q0 = 0.5 * z_.dot(hzz_) + gz_.dot(z_);
     double ft = f;
-    for (int ls = 0; ls < 30; ++ls) {
+    for (int ls = 0; ls < kMaxBacktracks; ++ls) {
       if (ls > 0) t *= 0.5;
-      double b = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double zi = z_(i) + t * dz_(i);
-        b += std::log(zi) + std::log1p(-zi);
-      }
-      ft = q0 + t * linear + 0.5 * t * t * curvature - k * b;
+      trial_ = z_ + t * dz_;
+      ft = q0 + t * linear + 0.5 * t * t * curvature - k * log_barrier(trial_);
       if (ft <= f + 0.01 * t * slope) break;
     }
     if (!(ft <= f)) break;  // no decrease possible at rounding level: done
     z_ += t * dz_;
+    hzz_ += t * hdz_;
     f = ft;
   }
   u = lb_ + width_.cwiseProduct(z_);

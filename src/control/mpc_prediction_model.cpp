@@ -106,15 +106,20 @@ void MpcPredictionModel::update(solver::OcpQp& qp, const model::StateVector& x, 
 void MpcPredictionModel::condense(const model::StateVector& x, const model::CornerVector& w,
                                   const model::CornerVector& rho, Eigen::MatrixXd& H,
                                   Eigen::VectorXd& g) const noexcept {
-  const int nv = variables();
-  for (int j = 0; j < nv; ++j) {
-    const double rj = rho(j % 4);
-    for (int i = 0; i < nv; ++i) H(i, j) = rho(i % 4) * h0_(i, j) * rj;
-    H(j, j) += 2.0 * qu_(j % 4);
+  // H = D H0 D + 2 Qu, g = D (Fx x + Fw w), D = blockdiag(diag(rho)): column by column, 4 x 4 blocks.
+  const int n = horizon();
+  for (int jb = 0; jb < n; ++jb) {
+    for (int jc = 0; jc < 4; ++jc) {
+      const int j = 4 * jb + jc;
+      const double rj = rho(jc);
+      for (int ib = 0; ib < n; ++ib)
+        H.col(j).segment<4>(4 * ib) = (rj * rho).cwiseProduct(h0_.col(j).segment<4>(4 * ib));
+      H(j, j) += 2.0 * qu_(jc);
+    }
   }
   g.noalias() = fx_ * x;
   g.noalias() += fw_ * w;
-  for (int i = 0; i < nv; ++i) g(i) *= rho(i % 4);
+  for (int ib = 0; ib < n; ++ib) g.segment<4>(4 * ib).array() *= rho.array();
 }
 
 }  // namespace semiactive::control

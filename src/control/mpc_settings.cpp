@@ -59,6 +59,7 @@ MpcSolverSettings read_mpc_solver_settings(io::TomlTable* t) {
   MpcSolverSettings s;
   s.kappa = positive(t, "kappa", s.kappa);
   s.newton_steps = integer_in(t, "newton_steps", s.newton_steps, 1, 100);
+  s.gap_fraction = non_negative(t, "gap_fraction", s.gap_fraction);
   s.tolerance = positive(t, "tolerance", s.tolerance);
   return s;
 }

@@ -140,6 +140,7 @@ TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
   SedanFixture f;
   LpvMpcSettings s;
   s.solver.newton_steps = 60;  // run the barrier problem to convergence: its minimiser is unique
+  s.solver.gap_fraction = 0.0;
   LpvMpc warm(f.car, f.discrete, s);
   LpvMpc cold(f.car, f.discrete, s);
   const model::CornerVector w = f.step_road(0.03);
@@ -315,7 +316,7 @@ TEST(MpcFactory, ReadsSettings) {
       "horizon = 6\nheave_acceleration_weight = 2.0\nroll_weight = 3\nheave_weight = 0.5\npitch_weight = 1\n"
       "travel_weight = 0.1\nheave_acceleration_max = 4\nroll_max = 0.02\nheave_max = 0.03\npitch_max = 0.02\n"
       "travel_max = 0.05\ninput_weight = 0.01\nmax_deflection_rate = 2\nkappa = 0.05\nnewton_steps = 3\n"
-      "tolerance = 1e-7\nformulation = \"stagewise\"\n");
+      "tolerance = 1e-7\ngap_fraction = 0.2\nformulation = \"stagewise\"\n");
   auto law = make_controller("lpv-mpc", f.context, &t.table);
   const auto& mpc = dynamic_cast<const LpvMpc&>(*law);
   EXPECT_EQ(mpc.prediction().horizon(), 6);
@@ -323,6 +324,7 @@ TEST(MpcFactory, ReadsSettings) {
   EXPECT_DOUBLE_EQ(mpc.prediction().settings().travel_max, 0.05);
   EXPECT_EQ(mpc.solver().settings().max_newton_steps, 3);
   EXPECT_DOUBLE_EQ(mpc.solver().settings().kappa, 0.05);
+  EXPECT_DOUBLE_EQ(mpc.condensed_solver().settings().gap_fraction, 0.2);
   EXPECT_FALSE(mpc.condensed());
 }
 
@@ -344,6 +346,7 @@ TEST(MpcFactory, RejectsBadSettingsWithFileAndKey) {
   expect_message("lpv-mpc", "roll_max = -1\n", "roll_max");
   expect_message("lpv-mpc", "newton_steps = 0\n", "newton_steps");
   expect_message("lpv-mpc", "kappa = -1\n", "kappa");
+  expect_message("lpv-mpc", "gap_fraction = -0.1\n", "gap_fraction");
   expect_message("lpv-mpc", "dump_steps = [-1]\n", "dump_steps");
   expect_message("lpv-mpc", "horizon = \"ten\"\n", "horizon");
   expect_message("lpv-mpc", "no_such_key = 1\n", "no_such_key");

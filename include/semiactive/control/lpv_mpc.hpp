@@ -65,6 +65,7 @@ class LpvMpc final : public Controller {
   const solver::FmpcInfo& info() const noexcept { return info_; }  ///< stage-wise solves
   const CondensedBarrierInfo& condensed_info() const noexcept { return condensed_info_; }
   const solver::FmpcSolver& solver() const noexcept { return solver_; }
+  const CondensedBarrierSolver& condensed_solver() const noexcept { return condensed_; }
   const model::CornerVector& scheduling() const noexcept { return rho_; }  ///< rho of the last step [m/s]
 
  private:

@@ -20,7 +20,11 @@ struct CondensedBarrierSettings {
   double kappa = 1e-3;       ///< barrier weight, relative to the mean scaled Hessian diagonal; > 0
   int newton_steps = 5;      ///< at most this many Newton steps per solve; >= 1
   double tolerance = 1e-10;  ///< stop when the Newton decrement^2 / 2 (scaled objective units) is below
-  double margin = 1e-3;      ///< a warm start is pushed this far (scaled) inside the box
+  /// ... or below this fraction of the barrier's duality gap 2 n k: the barrier minimiser is itself up
+  /// to 2 n k from the QP optimum, so Newton steps beyond a small fraction of it buy no accuracy.
+  /// 0: converge to `tolerance`.
+  double gap_fraction = 1e-2;
+  double margin = 1e-3;  ///< a warm start is pushed this far (scaled) inside the box
 };
 
 struct CondensedBarrierInfo {
@@ -44,11 +48,12 @@ class CondensedBarrierSolver {
 
  private:
   double barrier_objective(const Eigen::VectorXd& z, double k) const noexcept;
+  /// Cholesky of kkt_ in place and dz_ = -kkt_^-1 grad_; false if kkt_ is not positive definite.
+  bool factorise_and_solve() noexcept;
   CondensedBarrierSettings s_;
   Eigen::VectorXd lb_, width_;
   Eigen::MatrixXd hz_, kkt_;
-  Eigen::VectorXd gz_, z_, grad_, dz_, trial_, hzz_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd gz_, z_, grad_, dz_, trial_, hzz_, lambda_, hdz_;
 };
 
 }  // namespace semiactive::control

@@ -35,8 +35,12 @@ struct MpcCostSettings {
 
 /// Real-time and accurate solver settings of lpv-mpc / lpv-mpc-exact.
 struct MpcSolverSettings {
-  double kappa = 1e-3;      ///< barrier weight of the real-time mode (scaled units), key `kappa`
-  int newton_steps = 5;     ///< Newton steps per period in real-time mode, key `newton_steps`
+  double kappa = 1e-3;   ///< barrier weight of the real-time mode (scaled units), key `kappa`
+  int newton_steps = 5;  ///< Newton steps per period in real-time mode, key `newton_steps`
+  /// Real-time mode stops early once the Newton decrement is below this fraction of the barrier's
+  /// duality gap (see CondensedBarrierSettings), key `gap_fraction`; 0: always `newton_steps`
+  /// unless converged to rounding level.
+  double gap_fraction = 1e-2;
   double tolerance = 1e-8;  ///< accurate mode tolerance (scaled), key `tolerance`
 };
 
