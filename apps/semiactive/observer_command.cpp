@@ -16,6 +16,10 @@ namespace semiactive::apps {
 
 namespace {
 
+/// The disk radius the robust and scheduled designs use when --radius is not given (reach 0.99 with mu
+/// 0.35; docs/observer.md: both are infeasible in the default 0.6).
+constexpr double kGuaranteedRadius = 0.64;
+
 struct ObserverDesignOptions {
   std::string vehicle;
   std::string measurements = "slides";
@@ -26,7 +30,8 @@ struct ObserverDesignOptions {
   bool no_fallback = false;
   bool robust = false;
   bool scheduled = false;
-  std::string damping = "scheduled";
+  std::string damping = "nominal";
+  bool radius_given = false;  ///< --radius on the command line (else robust/scheduled use 0.64)
   std::string schedule = "affine";
   std::string out;
 };
@@ -43,6 +48,13 @@ void run_design(const ObserverDesignOptions& options) {
                                                     : options.scheduled ? "scheduled"
                                                                         : options.damping);
   settings.schedule = observer::parse_schedule_kind(options.schedule);
+  // The vertex LMIs of the guaranteed designs are infeasible in the default disk (0.35, 0.6).
+  if (settings.damping != observer::DampingDesign::nominal && !options.radius_given) {
+    settings.radius = kGuaranteedRadius;
+    std::cout << "damping design " << observer::to_string(settings.damping) << ": disk radius "
+              << kGuaranteedRadius << " (no --radius given; infeasible in the default "
+              << options.settings.radius << ")\n";
+  }
   const model::DiscreteModel discrete = model::discretise(car, options.ts, set);
 
   const observer::AugmentedModel augmented = observer::augment(discrete, settings.lambda);
@@ -98,7 +110,9 @@ void register_observer_command(CLI::App& app) {
                   "Road model w[k+1] = lambda w[k], in (0, 1] (default 1 for slides, 0.98 for production)");
   cmd->add_option("--ts", options->ts, "Sampling period [s]")->capture_default_str();
   cmd->add_option("--mu", options->settings.mu, "Centre of the pole disk")->capture_default_str();
-  cmd->add_option("--radius", options->settings.radius, "Radius of the pole disk")->capture_default_str();
+  CLI::Option* radius = cmd->add_option("--radius", options->settings.radius,
+                                        "Radius of the pole disk (robust/scheduled without it: 0.64)")
+                            ->capture_default_str();
   cmd->add_option("--noise-accel", options->settings.noise_accel, "Accelerometer noise sigma [m/s^2]")
       ->capture_default_str();
   cmd->add_option("--noise-position", options->settings.noise_position, "Position sensor noise sigma [m]")
@@ -113,13 +127,14 @@ void register_observer_command(CLI::App& app) {
                 "Fail instead of falling back to Riccati when CSDP fails");
   cmd->add_option(
          "--damping", options->damping,
-         "lmi: nominal (c_nom only), robust (one gain for the 16 damping vertices) or scheduled (gain "
-         "interpolated in the damping command, common P for the 16 vertices)")
+         "lmi: nominal (c_nom only; the default, best in the loop), robust (one gain for the 16 damping "
+         "vertices) or scheduled (gain interpolated in the damping command, common P for the 16 vertices); "
+         "robust and scheduled need the slower disk 0.35/0.64")
       ->capture_default_str()
       ->check(CLI::IsMember({"nominal", "robust", "scheduled"}));
-  cmd->add_flag("--robust", options->robust,
-                "Same as --damping robust (needs a slower disk, e.g. --radius 0.64)");
-  cmd->add_flag("--scheduled", options->scheduled, "Same as --damping scheduled (the default)");
+  cmd->add_flag("--robust", options->robust, "Same as --damping robust (radius 0.64 unless --radius)");
+  cmd->add_flag("--scheduled", options->scheduled,
+                "Same as --damping scheduled (radius 0.64 unless --radius)");
   cmd->add_option(
          "--schedule", options->schedule,
          "scheduled: affine (M0 + sum_j theta_j M_j, 5 gains) or multilinear (16 vertex gains; larger SDP)")
@@ -131,7 +146,10 @@ void register_observer_command(CLI::App& app) {
                   "Random interior points of the damping box checked after the design")
       ->capture_default_str();
   cmd->add_option("--out", options->out, "Gain file to write (JSON)")->required();
-  cmd->callback([options] { run_design(*options); });
+  cmd->callback([options, radius] {
+    options->radius_given = radius->count() > 0;
+    run_design(*options);
+  });
 }
 
 }  // namespace semiactive::apps

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "observer_fixtures.hpp"
+#include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer/gain_file.hpp"
 
@@ -150,6 +153,46 @@ TEST(GainFile, BadScheduledFileIsRejectedNamingTheField) {
   observer::ObserverGain other = scheduled_for_format();
   other.box.c_max = 5000.0;
   EXPECT_THROW(observer::ExtendedObserver(testing::sedan(), other), std::invalid_argument);
+}
+
+// The shipped gains the simulator loads for scenarios with default [observer] settings are the default
+// design: nominal LMI in the disk (0.35, 0.6), poles strictly inside it at c_nom, every damping vertex
+// Schur stable (the vertex check recorded in the file and recomputed here from L alone).
+TEST(GainFile, ShippedGainsAreTheDefaultNominalDesign) {
+  const observer::DesignSettings defaults;
+  struct Shipped {
+    const char* file;
+    model::MeasurementSet set;
+    double lambda;
+  };
+  for (const Shipped& f :
+       {Shipped{"sedan_slides_lambda1.json", model::MeasurementSet::slides, 1.0},
+        Shipped{"sedan_production_lambda098.json", model::MeasurementSet::production, 0.98}}) {
+    const observer::ObserverGain g = observer::load_gain(io::data_directory() / "observers" / f.file);
+    EXPECT_EQ(g.damping, observer::DampingDesign::nominal) << f.file;
+    EXPECT_EQ(g.damping, defaults.damping) << f.file;
+    EXPECT_EQ(g.method, observer::DesignMethod::lmi) << f.file << ": " << g.solver_status;
+    EXPECT_EQ(g.set, f.set) << f.file;
+    EXPECT_DOUBLE_EQ(g.lambda, f.lambda) << f.file;
+    EXPECT_DOUBLE_EQ(g.mu, defaults.mu) << f.file;
+    EXPECT_DOUBLE_EQ(g.radius, defaults.radius) << f.file;
+    EXPECT_DOUBLE_EQ(g.noise_accel, defaults.noise_accel) << f.file;
+    EXPECT_DOUBLE_EQ(g.noise_position, defaults.noise_position) << f.file;
+    EXPECT_TRUE(g.filter_gains.empty()) << f.file;
+    const observer::ExtendedObserver obs(testing::sedan(), g);
+    const observer::AugmentedModel& m = obs.model();
+    double disk = 0.0;
+    for (const std::complex<double>& z : (m.A - g.L * m.C).eigenvalues())
+      disk = std::max(disk, std::abs(z - g.mu));
+    EXPECT_LT(disk, g.radius) << f.file;
+    EXPECT_NEAR(disk, g.disk_distance, 1e-9) << f.file;
+    double worst = 0.0;
+    for (const observer::DampingVertex& v : observer::damping_vertices(m, testing::sedan()))
+      worst = std::max(
+          worst, observer::filtered_error_matrix(v, obs.filter_gain()).eigenvalues().cwiseAbs().maxCoeff());
+    EXPECT_LT(worst, 1.0) << f.file << ": a damping vertex is unstable";
+    EXPECT_NEAR(worst, g.vertex_radius, 1e-9) << f.file;
+  }
 }
 
 TEST(GainFile, MissingOrMalformedFileIsAClearError) {

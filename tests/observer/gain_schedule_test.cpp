@@ -100,6 +100,24 @@ TEST(GainSchedule, LmiResidualsArePositiveAtEveryVertex) {
             << " s\n";
 }
 
+TEST(GainSchedule, ShippedScheduledGainsHaveTheScheduledSettings) {
+  for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
+    const observer::ObserverGain& g = testing::scheduled_gain(set);
+    const observer::DesignSettings s = testing::scheduled_settings(set);
+    EXPECT_EQ(g.set, set);
+    EXPECT_EQ(g.damping, observer::DampingDesign::scheduled) << g.solver_status;
+    EXPECT_EQ(g.schedule, s.schedule);
+    EXPECT_EQ(g.method, observer::DesignMethod::lmi) << g.solver_status;
+    EXPECT_EQ(g.filter_gains.size(), 5u);
+    EXPECT_DOUBLE_EQ(g.lambda, s.lambda);
+    EXPECT_DOUBLE_EQ(g.mu, s.mu);
+    EXPECT_DOUBLE_EQ(g.radius, s.radius);
+    EXPECT_DOUBLE_EQ(g.noise_accel, s.noise_accel);
+    EXPECT_DOUBLE_EQ(g.noise_position, s.noise_position);
+    EXPECT_LT(g.vertex_disk_distance, g.radius);
+  }
+}
+
 TEST(GainSchedule, ErrorMatrixInsideTheDiskAtTheVerticesAndAtRandomInteriorPoints) {
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::ObserverGain& g = testing::scheduled_gain(set);
@@ -189,6 +207,9 @@ TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
   const observer::ObserverGain fast =
       observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, MeasurementSet::slides, s);
   ASSERT_EQ(fast.damping, observer::DampingDesign::nominal);
+  ASSERT_LT(fast.disk_distance, 0.5);  // a good gain at c_nom ...
+  EXPECT_GT(fast.vertex_radius, 1.0);  // ... unstable at a damping vertex
+  std::cout << "nominal (0.2, 0.5): worst vertex radius " << fast.vertex_radius << '\n';
   for (unsigned seed : {1u, 2u, 3u}) {
     const double r = switching_error_ratio(fast, 2000, seed);
     EXPECT_GT(r, 1.0) << "seed " << seed << ": the nominal (0.2, 0.5) gain passes the switching test";

@@ -1,5 +1,7 @@
 #pragma once
 // Designs shared by the observer tests (each LMI design takes about a second, so it is made once).
+#include <filesystem>
+
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/gain_file.hpp"
@@ -12,37 +14,45 @@ inline const model::FullCarModel& sedan() {
   return car;
 }
 
-/// The nominal design (the LMIs at c_nom only), which the older tests check.
+/// The nominal design (the LMIs at c_nom only), the product's default, with every setting spelled out
+/// (the disk (0.35, 0.6), reach 0.95) so that the tests do not follow a change of the defaults silently.
 inline observer::DesignSettings settings_for(model::MeasurementSet set, observer::DesignMethod method) {
   observer::DesignSettings s;
   s.lambda = observer::default_lambda(set);
   s.method = method;
   s.damping = observer::DampingDesign::nominal;
-  s.radius = 0.6;  // the nominal design's disk (reach 0.95) the older figures are for
+  s.mu = 0.35;
+  s.radius = 0.6;
   s.fallback = false;
   return s;
 }
 
-/// The product's default: the gain-scheduled LMI design (every other setting at its default).
+/// The gain-scheduled LMI design (an option: `observer design --scheduled`) in the disk (0.35, 0.64) it
+/// needs (infeasible in (0.35, 0.6)); every other setting at its default.
 inline observer::DesignSettings scheduled_settings(model::MeasurementSet set) {
   observer::DesignSettings s;
   s.lambda = observer::default_lambda(set);
+  s.damping = observer::DampingDesign::scheduled;
+  s.schedule = observer::ScheduleKind::affine;
+  s.mu = 0.35;
+  s.radius = 0.64;
   s.fallback = false;
   return s;
 }
 
-/// The default scheduled design of the sedan for slides (lambda 1), made on first use (one SDP of
-/// 927 variables: 1-2 minutes of CSDP on a loaded machine); for production (lambda 0.98) the shipped
-/// file data/observers/sedan_production_lambda098.json, made by `semiactive observer design` with the
-/// same defaults (checked by the same tests, saving a second solve).
+/// The scheduled designs shipped in data/observers/ (`semiactive observer design --scheduled`, 1-5
+/// minutes of CSDP each on a loaded machine, so the tests check the files instead of solving again;
+/// GainSchedule.LmiResidualsArePositiveAtEveryVertex solves the slides SDP itself): slides with
+/// lambda 1, production with lambda 0.98. Their settings are checked to be scheduled_settings(set).
 inline const observer::ObserverGain& scheduled_gain(model::MeasurementSet set) {
+  const std::filesystem::path folder = io::data_directory() / "observers";
   if (set == model::MeasurementSet::slides) {
     static const observer::ObserverGain g =
-        observer::design_observer(sedan(), model::kDefaultSamplingPeriod, set, scheduled_settings(set));
+        observer::load_gain(folder / "sedan_slides_lambda1_scheduled.json");
     return g;
   }
   static const observer::ObserverGain g =
-      observer::load_gain(io::data_directory() / "observers" / "sedan_production_lambda098.json");
+      observer::load_gain(folder / "sedan_production_lambda098_scheduled.json");
   return g;
 }
 

@@ -16,7 +16,8 @@ DesignMethod parse_design_method(std::string_view name);
 /// How the design treats the damping command c in [c_min, c_max] per corner. Online the observer forms
 /// its input from its own deflection-rate estimate, so its error matrix is that of the model at the
 /// applied c (docs/observer.md, "Robustness to the damping"):
-///   nominal:   the LMIs at c_nom only (no guarantee elsewhere; the estimate can diverge in closed loop);
+///   nominal:   the LMIs at c_nom only (the default; no guarantee elsewhere: in the default disk every
+///              vertex is still Schur stable, in faster disks the estimate can diverge in closed loop);
 ///   robust:    one filter gain M for the 16 vertices c in {c_min, c_max}^4, common Lyapunov matrix P;
 ///   scheduled: a gain M(c) interpolated online from vertex designs (GainSchedule), common P, the disk
 ///              LMI at every vertex: much less conservative than one gain.
@@ -42,16 +43,17 @@ AugmentedVector default_state_scale();
 struct DesignSettings {
   double lambda = 1.0;  ///< road model w[k+1] = lambda w[k], in (0, 1]
   double mu = 0.35;     ///< centre of the pole disk (real axis)
-  /// varrho, radius of the pole disk (reach mu + varrho = 0.99). 0.64, not 0.6: with the damping box
-  /// the vertex LMIs (robust and scheduled) are infeasible in (0.35, 0.6) and feasible in (0.35, 0.64)
-  /// (docs/observer.md); a nominal design with --radius 0.6 reproduces the older gains.
-  double radius = 0.64;
+  /// varrho, radius of the pole disk (reach mu + varrho = 0.95). The robust and scheduled designs are
+  /// infeasible in (0.35, 0.6) and need --radius 0.64 (reach 0.99), which is too slow in the loop
+  /// (docs/observer.md, "In the loop").
+  double radius = 0.6;
   double noise_accel = 0.05;     ///< sigma of each body accelerometer [m/s^2]
   double noise_position = 5e-4;  ///< sigma of each position sensor (wheel displacement or deflection) [m]
   DesignMethod method = DesignMethod::lmi;
-  /// lmi: how the damping range is handled (nominal, robust, scheduled; see DampingDesign). The
-  /// default is the gain-scheduled design; riccati always designs at c_nom (checked at the vertices).
-  DampingDesign damping = DampingDesign::scheduled;
+  /// lmi: how the damping range is handled (nominal, robust, scheduled; see DampingDesign). The default
+  /// is nominal: in closed loop its estimates are the best measured (the guaranteed designs need the
+  /// slower disk 0.35/0.64); riccati always designs at c_nom (checked at the vertices).
+  DampingDesign damping = DampingDesign::nominal;
   ScheduleKind schedule = ScheduleKind::affine;  ///< scheduled: the gain's parametrisation in c
   /// robust / scheduled: the H2 LMIs at every vertex (gamma bounds every vertex's H2 norm) instead of
   /// at c_nom only (gamma bounds the nominal H2 norm; the SDP has 18 instead of 48 blocks).
