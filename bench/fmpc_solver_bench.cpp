@@ -73,7 +73,15 @@ void BM_FmpcRealTimeFixed(benchmark::State& state) {
 void BM_FmpcAccurateFixed(benchmark::State& state) {
   run(state, FmpcSettings::accurate(1e-8));
 }
-BENCHMARK(BM_FmpcRealTimeFixed)->Args({10, 14})->Args({10, 18})->Unit(benchmark::kMicrosecond)->Iterations(100);
-BENCHMARK(BM_FmpcAccurateFixed)->Args({10, 14})->Args({10, 18})->Unit(benchmark::kMicrosecond)->Iterations(100);
+BENCHMARK(BM_FmpcRealTimeFixed)
+    ->Args({10, 14})
+    ->Args({10, 18})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(100);
+BENCHMARK(BM_FmpcAccurateFixed)
+    ->Args({10, 14})
+    ->Args({10, 18})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(100);
 
 }  // namespace

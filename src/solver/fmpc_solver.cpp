@@ -197,8 +197,7 @@ struct FmpcSolver::Workspace {
         checked_Q(matrices(N + 1, d.nx, d.nx)),
         checked_S(matrices(N, d.nu, d.nx)),
         checked_R(matrices(N, d.nu, d.nu)),
-        solution(d) {
-  }
+        solution(d) {}
 
   QpDimensions dims;
   FmpcSettings settings;
@@ -212,11 +211,11 @@ struct FmpcSolver::Workspace {
   Index n_bounds = 0;
   // Iterates.
   Iterate cur, trial, best;
-  Vectors sx, su;            // barrier / complementarity Hessian diagonal
-  Vectors dx, du, dxa, dua;  // step, affine step
-  Vectors pin;               // new dynamics multipliers from the LQ solve
-  Vectors gx, gu;            // LQ gradient (accurate mode)
-  VectorXd dl, du2;          // per-stage scratch for bound multiplier steps
+  Vectors sx, su;              // barrier / complementarity Hessian diagonal
+  Vectors dx, du, dxa, dua;    // step, affine step
+  Vectors pin;                 // new dynamics multipliers from the LQ solve
+  Vectors gx, gu;              // LQ gradient (accurate mode)
+  VectorXd dl, du2;            // per-stage scratch for bound multiplier steps
   detail::PaddedStageData pd;  // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
   detail::RiccatiRecursion riccati;
   detail::StageHessianCheck hessian_check;
@@ -310,7 +309,6 @@ bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
     return fail("terminal Q is not positive semidefinite", N);
   return true;
 }
-
 
 bool FmpcSolver::Workspace::hessians_unchanged(const OcpQp& p) const {
   if (!checked_valid || checked_full != settings.check_convexity) return false;
@@ -408,8 +406,8 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
   // A block is only rescaled when its source or the scaling changed since it was last written (in closed
   // loop x0 and some of A, B change; the weights and usually the scaling do not).
-  const bool same_scale = scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) &&
-                          cost == scaled_cost;
+  const bool same_scale =
+      scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) && cost == scaled_cost;
   auto stale = [same_scale](const MatrixXd& source, MatrixXd& last) {
     if (same_scale && same_bits(source, last)) return false;
     last = source;  // same size: no allocation
@@ -475,8 +473,10 @@ void FmpcSolver::Workspace::initial_point(const OcpQpSolution* warm) {
       it.u[k].setZero();
       project_inside(it.u[k], lbu[k], ubu[k], margin);
       it.x[k + 1] = b[k];
-      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.A[k].data(), pd.nxp, it.x[k].data(), dims.nx);
-      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.B[k].data(), pd.nxp, it.u[k].data(), dims.nu);
+      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.A[k].data(), pd.nxp, it.x[k].data(),
+                                    dims.nx);
+      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.B[k].data(), pd.nxp, it.u[k].data(),
+                                    dims.nu);
     }
   }
   for (std::size_t k = 0; k < N; ++k) project_inside(it.u[k], lbu[k], ubu[k], margin);

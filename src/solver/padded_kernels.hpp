@@ -49,8 +49,8 @@ inline void store(double* c, const Packet& v) {
   store<op>(c, c, v);
 }
 
-/// C(0 : MP packets, 0 : JB) = C0 op X(0 : MP packets, 0 : K) * Y(0 : K, 0 : JB), Y(l, j) = y[l * yr + j * yc];
-/// C0 has the leading dimension of C (and may be C).
+/// C(0 : MP packets, 0 : JB) = C0 op X(0 : MP packets, 0 : K) * Y(0 : K, 0 : JB), Y(l, j) = y[l * yr + j *
+/// yc]; C0 has the leading dimension of C (and may be C).
 template <int MP, int JB, Op op>
 inline void gemm_block(double* C, const double* C0, Index ldc, const double* X, Index ldx, const double* Y,
                        Index yr, Index yc, Index K) {
@@ -91,14 +91,30 @@ inline void gemm_rows(double* C, const double* C0, Index ldc, const double* X, I
   while (mp > 0) {
     const int m = static_cast<int>(std::min<Index>(mp, kMaxPackets));
     switch (m) {
-      case 1: gemm_panel<1, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 2: gemm_panel<2, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 3: gemm_panel<3, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 4: gemm_panel<4, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 5: gemm_panel<5, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 6: gemm_panel<6, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      case 7: gemm_panel<7, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
-      default: gemm_panel<8, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N); break;
+      case 1:
+        gemm_panel<1, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      case 2:
+        gemm_panel<2, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      case 3:
+        gemm_panel<3, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      case 4:
+        gemm_panel<4, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      case 5:
+        gemm_panel<5, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      case 6:
+        gemm_panel<6, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      case 7:
+        gemm_panel<7, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
+      default:
+        gemm_panel<8, op>(C, C0, ldc, X, ldx, Y, yr, yc, K, N);
+        break;
     }
     C += m * kPacket;
     C0 += m * kPacket;
@@ -141,33 +157,51 @@ inline void gemv_block(double* y, Index rows, const double* X, Index ldx, const 
 /// C op= X Y for padded blocks: X has mp packets of rows and K columns, Y(l, j) = y[l * yr + j * yc]
 /// (yr = 1, yc = ld for a column-major Y; yr = ld, yc = 1 for the transpose of one), C has N columns.
 template <Op op>
-inline void gemm(double* C, Eigen::Index ldc, const double* X, Eigen::Index ldx, const double* Y, Eigen::Index yr,
-                 Eigen::Index yc, Eigen::Index mp, Eigen::Index K, Eigen::Index N) {
+inline void gemm(double* C, Eigen::Index ldc, const double* X, Eigen::Index ldx, const double* Y,
+                 Eigen::Index yr, Eigen::Index yc, Eigen::Index mp, Eigen::Index K, Eigen::Index N) {
   kernels::gemm_rows<op>(C, C, ldc, X, ldx, Y, yr, yc, mp, K, N);
 }
 
 /// C = C0 op X Y (op Add or Sub), C0 a block with the leading dimension of C: saves copying C0 into C first.
 template <Op op>
-inline void gemm(double* C, const double* C0, Eigen::Index ldc, const double* X, Eigen::Index ldx, const double* Y,
-                 Eigen::Index yr, Eigen::Index yc, Eigen::Index mp, Eigen::Index K, Eigen::Index N) {
+inline void gemm(double* C, const double* C0, Eigen::Index ldc, const double* X, Eigen::Index ldx,
+                 const double* Y, Eigen::Index yr, Eigen::Index yc, Eigen::Index mp, Eigen::Index K,
+                 Eigen::Index N) {
   kernels::gemm_rows<op>(C, C0, ldc, X, ldx, Y, yr, yc, mp, K, N);
 }
 
 /// y(0 : rows) op= X x, X a padded block of padded(rows) x K.
 template <Op op>
-inline void gemv(double* y, Eigen::Index rows, const double* X, Eigen::Index ldx, const double* x, Eigen::Index K) {
+inline void gemv(double* y, Eigen::Index rows, const double* X, Eigen::Index ldx, const double* x,
+                 Eigen::Index K) {
   using namespace kernels;
   while (rows > 0) {
     const Eigen::Index mp = std::min<Eigen::Index>((rows + kPacket - 1) / kPacket, kMaxPackets);
     switch (mp) {
-      case 1: gemv_block<1, op>(y, rows, X, ldx, x, K); break;
-      case 2: gemv_block<2, op>(y, rows, X, ldx, x, K); break;
-      case 3: gemv_block<3, op>(y, rows, X, ldx, x, K); break;
-      case 4: gemv_block<4, op>(y, rows, X, ldx, x, K); break;
-      case 5: gemv_block<5, op>(y, rows, X, ldx, x, K); break;
-      case 6: gemv_block<6, op>(y, rows, X, ldx, x, K); break;
-      case 7: gemv_block<7, op>(y, rows, X, ldx, x, K); break;
-      default: gemv_block<8, op>(y, rows, X, ldx, x, K); break;
+      case 1:
+        gemv_block<1, op>(y, rows, X, ldx, x, K);
+        break;
+      case 2:
+        gemv_block<2, op>(y, rows, X, ldx, x, K);
+        break;
+      case 3:
+        gemv_block<3, op>(y, rows, X, ldx, x, K);
+        break;
+      case 4:
+        gemv_block<4, op>(y, rows, X, ldx, x, K);
+        break;
+      case 5:
+        gemv_block<5, op>(y, rows, X, ldx, x, K);
+        break;
+      case 6:
+        gemv_block<6, op>(y, rows, X, ldx, x, K);
+        break;
+      case 7:
+        gemv_block<7, op>(y, rows, X, ldx, x, K);
+        break;
+      default:
+        gemv_block<8, op>(y, rows, X, ldx, x, K);
+        break;
     }
     y += mp * kPacket;
     X += mp * kPacket;

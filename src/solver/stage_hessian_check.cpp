@@ -32,7 +32,8 @@ bool StageHessianCheck::input_hessian_positive_definite(const double* R, Eigen::
   return true;
 }
 
-bool StageHessianCheck::stage_hessian_psd(const double* Q, Eigen::Index ldq, const double* S, Eigen::Index lds) {
+bool StageHessianCheck::stage_hessian_psd(const double* Q, Eigen::Index ldq, const double* S,
+                                          Eigen::Index lds) {
   // Z = L^{-1} S by forward substitution, then schur = Q - Z'Z (symmetrised Q).
   for (Index c = 0; c < nx_; ++c)
     for (Index i = 0; i < nu_; ++i) {

@@ -14,3 +14,9 @@ semiactive_add_test(fmpc_allocation_test SOURCES fmpc_allocation_test.cpp ${solv
 target_compile_definitions(fmpc_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(fmpc_allocation_test PRIVATE -UNDEBUG)
 target_include_directories(fmpc_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
+
+# Internal pieces of the solver (headers in src/solver), checked on their own.
+semiactive_add_test(riccati_recursion_test SOURCES riccati_recursion_test.cpp LIBS semiactive_solver)
+target_include_directories(riccati_recursion_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
+semiactive_add_test(stage_hessian_check_test SOURCES stage_hessian_check_test.cpp LIBS semiactive_solver)
+target_include_directories(stage_hessian_check_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)

@@ -24,6 +24,7 @@ TEST(FmpcSolver, SolveDoesNotAllocate) {
       for (int step = 0; step < 5; ++step) {
         qp.x0 = warm.x[1];  // in-place data update as in closed loop
         qp.B[0].col(1) *= 1.01;
+        qp.Q[2] *= 1.001;          // a changed weight: the convexity check and the rescaling run again
         warm = solver.solution();  // same sizes: no allocation
         warm.shift();
         const FmpcInfo info = solver.solve(qp, warm);

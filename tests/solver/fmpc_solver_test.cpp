@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -232,6 +233,66 @@ TEST(FmpcSolver, BadDataIsReportedBeforeAnyWork) {
   }
   EXPECT_EQ(validate(good).status, SolverStatus::Solved);
   EXPECT_EQ(to_string(SolverStatus::NonConvex), "non_convex");
+}
+
+TEST(FmpcSolver, RankDeficientPsdStageHessiansAreAcceptedIndefiniteRejected) {
+  const QpDimensions d{6, 6, 2};
+  OcpQp qp = random_ocp_qp(d, 31);
+  std::mt19937 g(5);
+  for (std::size_t k = 0; k <= 6; ++k) {
+    const Eigen::MatrixXd C = testing::random_matrix(g, 2, 6);  // output weight of rank 2
+    qp.Q[k] = 1e4 * C.transpose() * C;
+    if (k < 6) qp.S[k].setZero();
+  }
+  EXPECT_EQ(validate(qp).status, SolverStatus::Solved);
+  FmpcSolver solver(d, FmpcSettings::accurate());
+  EXPECT_EQ(solver.solve(qp).status, SolverStatus::Solved);
+  const auto ref = solve_with_ipopt(qp);
+  ASSERT_TRUE(ref.success);
+  EXPECT_LT(relative(solver.solve(qp).objective, ref.objective), 1e-6);
+  // A coupling S that makes [Q S'; S R] indefinite although Q and R are PSD.
+  qp.S[3] = 10.0 * testing::random_matrix(g, 2, 6);
+  const FmpcInfo info = validate(qp);
+  EXPECT_EQ(info.status, SolverStatus::NonConvex);
+  EXPECT_EQ(info.stage, 3);
+}
+
+TEST(FmpcSolver, ReusedSolverAgreesWithFreshSolverWhenDataChange) {
+  // The scaled blocks are cached between solves and recomputed only when their source or the scaling
+  // changes: every kind of change must give what a fresh solver gives.
+  const QpDimensions d{8, 7, 3};
+  OcpQp qp = random_ocp_qp(d, 51);
+  FmpcSolver reused(d, FmpcSettings::accurate());
+  ASSERT_EQ(reused.solve(qp).status, SolverStatus::Solved);
+  for (int change = 0; change < 6; ++change) {
+    switch (change) {
+      case 0:
+        qp.A[2](1, 1) += 0.05;
+        break;
+      case 1:
+        qp.B[5].col(0) *= 1.3;
+        break;
+      case 2:
+        qp.Q[4].diagonal().array() += 0.2;
+        break;
+      case 3:
+        qp.S[1](0, 2) += 0.01;
+        break;
+      case 4:
+        qp.R[0] *= 2.0;
+        break;
+      default:
+        qp.ubu[3] *= 3.0;
+        break;  // changes the input scaling
+    }
+    const FmpcInfo a = reused.solve(qp);
+    FmpcSolver fresh(d, FmpcSettings::accurate());
+    const FmpcInfo b = fresh.solve(qp);
+    ASSERT_EQ(a.status, SolverStatus::Solved);
+    ASSERT_EQ(b.status, SolverStatus::Solved);
+    EXPECT_EQ(a.objective, b.objective) << "change " << change;
+    EXPECT_EQ(max_relative_difference(reused.solution(), fresh.solution()), 0.0) << "change " << change;
+  }
 }
 
 TEST(FmpcSolver, IterationLimitReturnsBestInteriorIterate) {
