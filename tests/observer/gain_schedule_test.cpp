@@ -215,11 +215,22 @@ TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
     EXPECT_GT(r, 1.0) << "seed " << seed << ": the nominal (0.2, 0.5) gain passes the switching test";
     std::cout << "nominal (0.2, 0.5), seed " << seed << ": error ratio " << r << '\n';
   }
-  const observer::ObserverGain& nominal =
-      testing::sedan_gain(MeasurementSet::slides, observer::DesignMethod::lmi);
-  std::cout << "nominal (0.35, 0.6), seed 1: error ratio after 2000 steps "
-            << switching_error_ratio(nominal, 2000, 1) << " (vertex radius " << nominal.vertex_radius
-            << ")\n";
+}
+
+TEST(GainSchedule, TheShippedDefaultNominalGainsConvergeWhileTheDampingSwitches) {
+  // The default (nominal, disk 0.35/0.6) carries no switching guarantee, but every vertex of its error
+  // matrix is Schur stable (worst spectral radius 0.981) and under the same random switching it converges.
+  for (const char* file : {"sedan_slides_lambda1.json", "sedan_production_lambda098.json"}) {
+    const observer::ObserverGain g = observer::load_gain(io::data_directory() / "observers" / file);
+    ASSERT_EQ(g.damping, observer::DampingDesign::nominal) << file;
+    EXPECT_LT(g.vertex_radius, 1.0) << file;
+    for (unsigned seed : {1u, 2u, 3u}) {
+      const double r = switching_error_ratio(g, 2000, seed);
+      EXPECT_LT(r, 1e-6) << file << " seed " << seed;
+      std::cout << file << " (nominal 0.35/0.6, vertex radius " << g.vertex_radius << "), seed " << seed
+                << ": error ratio after 2000 steps " << r << '\n';
+    }
+  }
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/metrics/iso2631_weighting.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/observer/gain_file.hpp"
+#include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {
 namespace {
@@ -93,6 +95,25 @@ TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
   // Same seed, same run.
   const SimulationLog again = run_closed_loop(s, "sh-add");
   EXPECT_EQ(again.column("command_fl"), log.column("command_fl"));
+}
+
+TEST(ObserverGainForScenario, IsTheShippedDefaultGainWhenTheSettingsMatchElseADesign) {
+  // The study's slides scenario (ER damper, noise 0.05 m/s^2 and 0.5 mm, default [observer] settings)
+  // gets the shipped nominal gain as it is in the file; other noise levels get a gain designed for them.
+  Scenario s = load_scenario(io::data_directory() / "study" / "slides-bumps.toml");
+  ASSERT_EQ(s.estimation, Estimation::observer);
+  const model::FullCarModel car(s.vehicle);
+  const observer::ObserverGain shipped =
+      observer::load_gain(io::data_directory() / "observers" / "sedan_slides_lambda1.json");
+  const observer::ObserverGain g = scenario_observer_gain(s, car);
+  EXPECT_EQ(g.damping, observer::DampingDesign::nominal);
+  EXPECT_DOUBLE_EQ(g.radius, 0.6);
+  EXPECT_EQ((g.L - shipped.L).cwiseAbs().maxCoeff(), 0.0);
+  s.sensors.acceleration_noise = 0.2;  // four times noisier accelerometers: a slower, different gain
+  const observer::ObserverGain other = scenario_observer_gain(s, car);
+  EXPECT_DOUBLE_EQ(other.noise_accel, 0.2);
+  EXPECT_GT((other.L - shipped.L).cwiseAbs().maxCoeff(), 1e-3 * shipped.L.cwiseAbs().maxCoeff());
+  EXPECT_LT(other.disk_distance, other.radius);
 }
 
 TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
