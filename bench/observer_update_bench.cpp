@@ -1,33 +1,42 @@
-// The online observer step (predict + correct, 18 states, 8 measurements) as the control loop calls it.
+// The online observer step (predict + correct, 18 states, 8 measurements) as the control loop calls it,
+// with the shipped gains: the default nominal gain (one filter gain) and the gain-scheduled option
+// (five filter gains M_0 + sum_j theta_j M_j, weighted by the damping command at every step).
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/observer/extended_observer.hpp"
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer/gain_file.hpp"
 
 namespace {
 
-void observer_update(benchmark::State& state, semiactive::model::MeasurementSet set) {
+void observer_update(benchmark::State& state, const std::string& gain_file) {
   using namespace semiactive;
   const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
-  observer::DesignSettings settings;
-  settings.lambda = observer::default_lambda(set);
-  settings.method = observer::DesignMethod::riccati;  // the gain's origin does not matter for the step
-  const observer::ObserverGain gain =
-      observer::design_observer(car, model::kDefaultSamplingPeriod, set, settings);
+  const observer::ObserverGain gain = observer::load_gain(io::data_directory() / "observers" / gain_file);
   observer::ExtendedObserver obs(car, gain);
   obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
   model::MeasurementVector y = model::MeasurementVector::Constant(1e-3);
-  const model::CornerVector c = model::CornerVector::Constant(2000.0);
+  // A command that changes every step and is away from c_nom at every corner (the scheduled gain then
+  // uses all five filter gains).
+  const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
+  model::CornerVector c(c_min, c_max, 0.3 * c_min + 0.7 * c_max, 0.8 * c_min + 0.2 * c_max);
   int k = 0;
   for (auto _ : state) {
-    y(k++ % 8) += 1e-6;
+    y(k % 8) += 1e-6;
+    c(k % 4) = (k & 4) != 0 ? c_max : c_min;
+    ++k;
     obs.update(y, c);
     benchmark::DoNotOptimize(obs.state().data());
   }
+  state.counters["gains"] = obs.gain_count();
 }
 
-BENCHMARK_CAPTURE(observer_update, slides, semiactive::model::MeasurementSet::slides);
-BENCHMARK_CAPTURE(observer_update, production, semiactive::model::MeasurementSet::production);
+BENCHMARK_CAPTURE(observer_update, slides_nominal, std::string("sedan_slides_lambda1.json"));
+BENCHMARK_CAPTURE(observer_update, production_nominal, std::string("sedan_production_lambda098.json"));
+BENCHMARK_CAPTURE(observer_update, slides_scheduled, std::string("sedan_slides_lambda1_scheduled.json"));
+BENCHMARK_CAPTURE(observer_update, production_scheduled,
+                  std::string("sedan_production_lambda098_scheduled.json"));
 
 }  // namespace
