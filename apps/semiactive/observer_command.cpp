@@ -69,10 +69,11 @@ void run_design(const ObserverDesignOptions& options) {
   std::cout << std::setprecision(6) << "  method " << observer::to_string(gain.method) << ": "
             << gain.solver_status << "\n  disk mu " << gain.mu << ", radius " << gain.radius << " (reach "
             << gain.mu + gain.radius << "); noise " << gain.noise_accel << " m/s^2, " << gain.noise_position
-            << " m; Ts " << gain.ts << " s"
-            << "\n  poles: max |z| " << gain.pole_radius << ", max |z - mu| " << gain.disk_distance
-            << " (slowest time constant " << -gain.ts / std::log(slowest) * 1e3 << " ms)"
-            << "\n  H2 (unit sensor noise -> scaled error"
+            << " m; Ts " << gain.ts << " s" << std::setprecision(8) << "\n  poles at c_nom: max |z| "
+            << gain.pole_radius << ", max |z - mu| " << gain.disk_distance
+            << (gain.disk_distance < gain.radius ? " < " : " >= ") << gain.radius
+            << " (slowest time constant " << std::setprecision(4) << -gain.ts / std::log(slowest) * 1e3
+            << " ms)" << std::setprecision(6) << "\n  H2 (unit sensor noise -> scaled error"
             << (gain.filter_gains.empty() ? "" : ", filtered form") << "): bound gamma " << gain.gamma
             << ", Lyapunov " << gain.h2_norm << "\n  damping: " << observer::to_string(gain.damping)
             << " design";
