@@ -39,9 +39,9 @@ std::string design_key(const model::FullCarModel& car, const model::DiscreteMode
 }
 
 /// A gain shipped in data/observers/ designed with exactly these settings for this car (the offline
-/// design of `semiactive observer design`): the simulator then starts without the SDP (1-2 minutes for
-/// the scheduled design). Matched on every design setting, checked by the observer's constructor
-/// (measurement set, Ts, damping box, stability with this car's model).
+/// design of `semiactive observer design`): the simulator then starts without the SDP (about a second
+/// for the default nominal design, 3-5 minutes for the scheduled option). Matched on every design setting,
+/// checked by the observer's constructor (measurement set, Ts, damping box, stability with this car's model).
 std::optional<observer::ObserverGain> shipped_gain(const model::FullCarModel& car,
                                                    const model::DiscreteModel& d,
                                                    const observer::DesignSettings& s) {

@@ -171,8 +171,8 @@ TEST(ExtendedObserver, NonFiniteMeasurementSkipsTheCorrectionWithoutNan) {
 }
 
 TEST(ExtendedObserver, UpdateDoesNotAllocate) {
-  // A nominal gain (one filter gain) and the default scheduled gain (5 gains interpolated in the
-  // damping command, which changes at every step here).
+  // A nominal gain (one filter gain, as the default) and the shipped scheduled gain of the option (5 gains
+  // interpolated in the damping command, which changes at every step here).
   for (const observer::ObserverGain* gain :
        {&testing::sedan_gain(MeasurementSet::production, DesignMethod::riccati),
         &testing::scheduled_gain(MeasurementSet::slides)}) {

@@ -198,9 +198,9 @@ TEST(GainSchedule, EstimateConvergesWhileTheDampingSwitchesRandomlyEveryStep) {
 
 TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
   // The same test must be able to fail: the nominal design in the faster disk (0.2, 0.5), whose error
-  // matrix is unstable at the c_max vertex (spectral radius 2.9), diverges. (The nominal gain of the
-  // default disk happens to pass it: its worst vertex radius is 0.98 < 1, so the divergence seen in
-  // closed loop came from the faster disks.)
+  // matrix is unstable at the c_max vertex (spectral radius 2.86), diverges. (The default nominal gain
+  // passes it, see the next test: its worst vertex radius is 0.98 < 1; the divergence seen in closed
+  // loop came from the faster disks.)
   observer::DesignSettings s = testing::settings_for(MeasurementSet::slides, observer::DesignMethod::lmi);
   s.mu = 0.2;
   s.radius = 0.5;

@@ -27,7 +27,8 @@ class ObserverEstimator final : public StateEstimator {
 
 /// The observer gain a scenario asks for: its gain file when given; else a gain shipped in
 /// data/observers/ made with exactly the scenario's [observer] settings and sensor noise for this car;
-/// else designed now (once per process and settings; the scheduled default takes 1-2 minutes of CSDP).
+/// else designed now (once per process and settings: about a second for the default nominal design,
+/// minutes of CSDP for the scheduled option).
 observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const model::FullCarModel& car);
 
 }  // namespace semiactive::sim
