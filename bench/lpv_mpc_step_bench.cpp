@@ -13,8 +13,10 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <toml++/toml.h>
 
 #include "semiactive/control/controller_factory.hpp"
+#include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/road/slides_scenario.hpp"
 #include "semiactive/road/wheel_road.hpp"
@@ -62,9 +64,12 @@ const Setup& setup() {
   return s;
 }
 
-void step_bench(benchmark::State& state, const char* name) {
+/// `settings`: the law's TOML table (as in a scenario's [controllers.<name>]), empty for the defaults.
+void step_bench(benchmark::State& state, const char* name, const char* settings = "") {
   const Setup& s = setup();
-  auto law = control::make_controller(name, s.context);
+  const toml::table root = toml::parse(settings);
+  io::TomlTable table(root, "lpv_mpc_step_bench", std::string("controllers.") + name);
+  auto law = control::make_controller(name, s.context, &table);
   const model::MeasurementVector y = model::MeasurementVector::Zero();
   std::vector<double> times;
   times.reserve(1 << 20);
@@ -113,6 +118,10 @@ void step_bench(benchmark::State& state, const char* name) {
 }  // namespace
 
 BENCHMARK_CAPTURE(step_bench, lpv_mpc, "lpv-mpc")->Iterations(14000)->Unit(benchmark::kMicrosecond);
+// The more precise real-time setting of docs/mpc.md (closer to lpv-mpc-exact, more Newton steps).
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_kappa3e - 4_8steps, "lpv-mpc", "kappa = 3e-4\nnewton_steps = 8\n")
+    ->Iterations(14000)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_exact, "lpv-mpc-exact")
     ->Iterations(1400)
     ->Unit(benchmark::kMicrosecond);

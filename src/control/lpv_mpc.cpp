@@ -15,14 +15,10 @@ namespace semiactive::control {
 namespace {
 
 solver::FmpcSettings fmpc_settings(const LpvMpcSettings& s) {
-  solver::FmpcSettings f = s.accurate
-                               ? solver::FmpcSettings::accurate(s.solver.tolerance)
-                               : solver::FmpcSettings::real_time(s.solver.kappa, s.solver.newton_steps);
-  // The stage Hessians are sums of squares (PSD by construction, tested in mpc_prediction_model_test)
-  // and rank deficient; the solver's LDLT check rejects such matrices (Eigen's LDLT reports
-  // NumericalIssue on a zero pivot with rounding-level entries below it). R > 0 is still checked.
-  f.check_convexity = false;
-  return f;
+  // The stage Hessians are sums of squares, PSD and rank deficient; the solver's convexity check (Schur
+  // complement Q - S'R^-1 S with a relative tolerance) accepts them, so it stays on.
+  return s.accurate ? solver::FmpcSettings::accurate(s.solver.tolerance)
+                    : solver::FmpcSettings::real_time(s.solver.kappa, s.solver.newton_steps);
 }
 
 Eigen::VectorXd repeat(const model::CornerVector& v, int n) {

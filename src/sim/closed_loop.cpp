@@ -81,6 +81,8 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
 
   for (long k = 0; k < steps; ++k) {
     const model::MeasurementVector y = sensors.measure(plant);
+    // The timed control step is what an ECU runs each period: the observer update, then the law.
+    const auto start = std::chrono::steady_clock::now();
     estimator->update(y, applied, plant);
     control::ControllerInput input;
     input.time = plant.time();
@@ -88,7 +90,6 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
     input.state = &estimator->state();
     input.road = &estimator->road();
 
-    const auto start = std::chrono::steady_clock::now();
     const control::DampingCommand command = controller->compute(input);
     const auto stop = std::chrono::steady_clock::now();
     const double elapsed_us = std::chrono::duration<double, std::micro>(stop - start).count();
