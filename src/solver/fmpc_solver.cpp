@@ -182,6 +182,9 @@ struct FmpcSolver::Workspace {
         pin(vectors(N, d.nx)),
         gx(vectors(N + 1, d.nx)),
         gu(vectors(N, d.nu)),
+        bx(vectors(N + 1, d.nx)),
+        bu(vectors(N, d.nu)),
+        x_bounded(N + 1, false),
         dl(d.nx > d.nu ? d.nx : d.nu),
         du2(d.nx > d.nu ? d.nx : d.nu),
         pd(d.N, d.nx, d.nu),
@@ -211,12 +214,14 @@ struct FmpcSolver::Workspace {
   Index n_bounds = 0;
   // Iterates.
   Iterate cur, trial, best;
-  Vectors sx, su;              // barrier / complementarity Hessian diagonal
-  Vectors dx, du, dxa, dua;    // step, affine step
-  Vectors pin;                 // new dynamics multipliers from the LQ solve
-  Vectors gx, gu;              // LQ gradient (accurate mode)
-  VectorXd dl, du2;            // per-stage scratch for bound multiplier steps
-  detail::PaddedStageData pd;  // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
+  Vectors sx, su;               // barrier / complementarity Hessian diagonal
+  Vectors dx, du, dxa, dua;     // step, affine step
+  Vectors pin;                  // new dynamics multipliers from the LQ solve
+  Vectors gx, gu;               // LQ gradient (accurate mode)
+  Vectors bx, bu;               // barrier gradient at the point last evaluated (real-time mode; with sx, su)
+  std::vector<bool> x_bounded;  // x_k has some finite bound
+  VectorXd dl, du2;             // per-stage scratch for bound multiplier steps
+  detail::PaddedStageData pd;   // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
   detail::RiccatiRecursion riccati;
   detail::StageHessianCheck hessian_check;
   // The caller's matrices and the scaling from which the blocks of pd were last computed.
@@ -451,8 +456,13 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   x0 = p.x0.cwiseQuotient(dxs);
   n_bounds = 0;
   for (std::size_t k = 0; k <= N; ++k) {
+    x_bounded[k] = false;
     if (k >= 1)
-      for (Index i = 0; i < dims.nx; ++i) n_bounds += std::isfinite(lbx[k][i]) + std::isfinite(ubx[k][i]);
+      for (Index i = 0; i < dims.nx; ++i) {
+        const int nb = std::isfinite(lbx[k][i]) + std::isfinite(ubx[k][i]);
+        n_bounds += nb;
+        if (nb > 0) x_bounded[k] = true;
+      }
     if (k < N)
       for (Index i = 0; i < dims.nu; ++i) n_bounds += std::isfinite(lbu[k][i]) + std::isfinite(ubu[k][i]);
   }
@@ -538,25 +548,27 @@ void FmpcSolver::Workspace::evaluate(Iterate& it, double kappa) {
     if (k < N) gemv<Op::Add>(it.gx[k].data(), nx, pd.St[k].data(), nxp, it.u[k].data(), nu);
   }
   if (kappa > 0) {
-    auto barrier = [kappa](VectorXd& g, VectorXd& h, const VectorXd& z, const VectorXd& lb,
+    auto barrier = [kappa](VectorXd& g, VectorXd& bg, VectorXd& h, const VectorXd& z, const VectorXd& lb,
                            const VectorXd& ub) {
       for (Index i = 0; i < z.size(); ++i) {
-        double hi = 0.0;
+        double gi = 0.0, hi = 0.0;
         if (std::isfinite(lb[i])) {
           const double s = 1.0 / (z[i] - lb[i]);
-          g[i] -= kappa * s;
+          gi -= kappa * s;
           hi += kappa * s * s;
         }
         if (std::isfinite(ub[i])) {
           const double s = 1.0 / (ub[i] - z[i]);
-          g[i] += kappa * s;
+          gi += kappa * s;
           hi += kappa * s * s;
         }
+        g[i] += gi;
+        bg[i] = gi;
         h[i] = hi;
       }
     };
-    for (std::size_t k = 0; k < N; ++k) barrier(it.gu[k], su[k], it.u[k], lbu[k], ubu[k]);
-    for (std::size_t k = 1; k <= N; ++k) barrier(it.gx[k], sx[k], it.x[k], lbx[k], ubx[k]);
+    for (std::size_t k = 0; k < N; ++k) barrier(it.gu[k], bu[k], su[k], it.u[k], lbu[k], ubu[k]);
+    for (std::size_t k = 1; k <= N; ++k) barrier(it.gx[k], bx[k], sx[k], it.x[k], lbx[k], ubx[k]);
   }
   double n2 = 0.0, rp = 0.0;
   for (std::size_t k = 0; k < N; ++k) {
@@ -615,15 +627,68 @@ bool FmpcSolver::Workspace::step_finite() const {
 
 // ------------------------------------------------------------------------------------------------
 // Real-time mode: infeasible-start Newton on the barrier problem with fixed kappa (Wang & Boyd).
+//
+// The residual along the step is predicted instead of evaluated. The Newton step solves the LQ problem with
+// the residual (r, e) as gradient and defects, so it returns (dz, dpi) with (H + Sigma + Delta) dz + C'dpi =
+// -r, C dz = -e (H the objective Hessian, Sigma the barrier Hessian at z, Delta the regularisation of the
+// factorisation, if any). The objective gradient and the constraints are affine in (z, pi), so at z + t dz,
+// pi + t dpi:
+//   e(t) = (1 - t) e,   r(t) = (1 - t) r + [gb(z + t dz) - gb(z) - t Sigma dz] - t Delta dz,
+// where gb is the barrier gradient: only the bounded entries (and regularised stages) need element-wise work,
+// the other entries scale by (1 - t). No matrix-vector products in the line search; the prediction differs
+// from an evaluation only by the rounding of the step (and is made exact again by an evaluation before a
+// convergence is reported, and for the returned iterate).
 FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   FmpcInfo info;
   const double kappa = settings.kappa;
   evaluate(cur, kappa);
+  bool cur_exact = true;
   copy_point(cur, best);
-  bool best_is_cur = true;
   info.status = SolverStatus::IterationLimit;
+  // Sum of squares of one block of r(t) (z, dz, r, gb, Sigma of that block; shift: Delta of the stage).
+  auto predicted2 = [kappa](const VectorXd& z, const VectorXd& dz, const VectorXd& res, const VectorXd& gb,
+                            const VectorXd& h, const VectorXd& lb, const VectorXd& ub, double shift,
+                            double t) {
+    double n2 = 0.0;
+    for (Index i = 0; i < z.size(); ++i) {
+      const double zt = z[i] + t * dz[i];
+      double g = 0.0;
+      if (std::isfinite(lb[i])) g -= kappa / (zt - lb[i]);
+      if (std::isfinite(ub[i])) g += kappa / (ub[i] - zt);
+      const double ri = (1.0 - t) * res[i] + (g - gb[i] - t * (h[i] + shift) * dz[i]);
+      n2 += ri * ri;
+    }
+    return n2;
+  };
+  // The same block moved to t: z, r, gb and Sigma of the new point.
+  auto move = [kappa](VectorXd& z, const VectorXd& dz, VectorXd& res, VectorXd& gb, VectorXd& h,
+                      const VectorXd& lb, const VectorXd& ub, double shift, double t) {
+    for (Index i = 0; i < z.size(); ++i) {
+      const double zt = z[i] + t * dz[i];
+      double g = 0.0, hi = 0.0;
+      if (std::isfinite(lb[i])) {
+        const double s = 1.0 / (zt - lb[i]);
+        g -= kappa * s;
+        hi += kappa * s * s;
+      }
+      if (std::isfinite(ub[i])) {
+        const double s = 1.0 / (ub[i] - zt);
+        g += kappa * s;
+        hi += kappa * s * s;
+      }
+      res[i] = (1.0 - t) * res[i] + (g - gb[i] - t * (h[i] + shift) * dz[i]);
+      z[i] = zt;
+      gb[i] = g;
+      h[i] = hi;
+    }
+  };
   int it = 0;
   for (; it < settings.max_newton_steps; ++it) {
+    if (cur.norm2 <= settings.realtime_tolerance && !cur_exact) {
+      evaluate(cur, kappa);  // a convergence is only reported on an evaluated residual
+      cur_exact = true;
+      if (cur.norm2 < best.norm2) copy_point(cur, best);
+    }
     if (cur.norm2 <= settings.realtime_tolerance) {
       info.status = SolverStatus::Solved;
       break;
@@ -635,7 +700,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
-    riccati.solve(pd, cur.gx, cur.gu, cur.e, dx, du, pin);
+    riccati.solve(pd, cur.rx, cur.ru, cur.e, dx, du, pin);  // pin: the multiplier step dpi
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Newton step not finite";
@@ -648,25 +713,52 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       t = max_step(cur.x[k + 1], dx[k + 1], lbx[k + 1], ubx[k + 1], t);
     }
     if (t < 1.0) t *= 0.99;
+    // The part of ||(r, e)||^2 that scales by (1 - t)^2: the defects and the blocks of unbounded states.
+    double scaled2 = 0.0;
+    for (std::size_t k = 0; k < N; ++k) scaled2 += cur.e[k].squaredNorm();
+    for (std::size_t k = 1; k <= N; ++k)
+      if (!x_bounded[k]) scaled2 += cur.rx[k].squaredNorm();
+    double t_tried = t;
     for (int ls = 0; ls < settings.max_line_search_steps; ++ls) {
-      trial.x[0] = cur.x[0];
-      for (std::size_t k = 0; k < N; ++k) {
-        trial.u[k] = cur.u[k] + t * du[k];
-        trial.x[k + 1] = cur.x[k + 1] + t * dx[k + 1];
-        trial.pi[k] = cur.pi[k] + t * (pin[k] - cur.pi[k]);
-      }
-      evaluate(trial, kappa);
-      if (trial.norm2 <= (1.0 - settings.line_search_alpha * t) * cur.norm2) break;
+      double n2 = (1.0 - t) * (1.0 - t) * scaled2;
+      for (std::size_t k = 0; k < N; ++k)
+        n2 += predicted2(cur.u[k], du[k], cur.ru[k], bu[k], su[k], lbu[k], ubu[k],
+                         riccati.input_shift(static_cast<Index>(k)), t);
+      for (std::size_t k = 1; k <= N; ++k)
+        if (x_bounded[k]) n2 += predicted2(cur.x[k], dx[k], cur.rx[k], bx[k], sx[k], lbx[k], ubx[k], 0.0, t);
+      t_tried = t;
+      if (std::sqrt(n2) <= (1.0 - settings.line_search_alpha * t) * cur.norm2) break;
       t *= settings.line_search_beta;
     }
-    std::swap(cur, trial);
-    best_is_cur = cur.norm2 < best.norm2;
-    if (best_is_cur) copy_point(cur, best);
+    // Move to the (last tried) point.
+    t = t_tried;
+    double n2 = 0.0, rp = 0.0, rd = 0.0;
+    for (std::size_t k = 0; k < N; ++k) {
+      move(cur.u[k], du[k], cur.ru[k], bu[k], su[k], lbu[k], ubu[k],
+           riccati.input_shift(static_cast<Index>(k)), t);
+      cur.pi[k] += t * pin[k];
+      cur.e[k] *= 1.0 - t;
+      n2 += cur.ru[k].squaredNorm() + cur.e[k].squaredNorm();
+      rp = std::max(rp, cur.e[k].lpNorm<Eigen::Infinity>());
+      rd = std::max(rd, cur.ru[k].lpNorm<Eigen::Infinity>());
+    }
+    for (std::size_t k = 1; k <= N; ++k) {
+      if (x_bounded[k]) {
+        move(cur.x[k], dx[k], cur.rx[k], bx[k], sx[k], lbx[k], ubx[k], 0.0, t);
+      } else {
+        cur.x[k] += t * dx[k];
+        cur.rx[k] *= 1.0 - t;
+      }
+      n2 += cur.rx[k].squaredNorm();
+      rd = std::max(rd, cur.rx[k].lpNorm<Eigen::Infinity>());
+    }
+    cur.norm2 = std::sqrt(n2);
+    cur.rp_inf = rp;
+    cur.rd_inf = rd;
+    cur_exact = false;
+    if (cur.norm2 < best.norm2) copy_point(cur, best);
   }
-  if (info.status == SolverStatus::Solved) {
-    best_is_cur = true;
-    copy_point(cur, best);
-  }
+  if (info.status == SolverStatus::Solved) copy_point(cur, best);
   info.iterations = it;
   // Barrier estimates of the bound multipliers: lam = kappa / slack.
   auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb,
@@ -678,10 +770,9 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   };
   for (std::size_t k = 0; k < N; ++k) barrier_lam(best.llu[k], best.luu[k], best.u[k], lbu[k], ubu[k]);
   for (std::size_t k = 1; k <= N; ++k) barrier_lam(best.llx[k], best.lux[k], best.x[k], lbx[k], ubx[k]);
-  // The residuals of best are those of cur when best is a copy of it (the bound multipliers do not enter
-  // the barrier residual), else they are evaluated again.
-  if (!best_is_cur) evaluate(best, kappa);
-  info.dual_residual = best_is_cur ? cur.rd_inf : best.rd_inf;
+  // The returned residuals are evaluated (the bound multipliers do not enter the barrier residual).
+  evaluate(best, kappa);
+  info.dual_residual = best.rd_inf;
   info.duality_gap = static_cast<double>(n_bounds) * kappa / cost;
   info.best_iterate_returned = info.status == SolverStatus::NumericalFailure;
   return info;

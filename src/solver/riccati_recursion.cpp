@@ -74,6 +74,7 @@ RiccatiRecursion::RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index
       K_(N, Eigen::MatrixXd::Zero(nup_, nx)),
       p_(N + 1, Eigen::VectorXd::Zero(nxp_)),
       kff_(N, Eigen::VectorXd::Zero(nup_)),
+      shift_(Eigen::VectorXd::Zero(N)),
       PA_(Eigen::MatrixXd::Zero(nxp_, nx)),
       PB_(Eigen::MatrixXd::Zero(nxp_, nu)),
       Yt_(Eigen::MatrixXd::Zero(nxp_, nu)),
@@ -93,8 +94,11 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
     Eigen::MatrixXd& L = L_[k];
     gemm<Op::Add>(L.data(), d.R[k].data(), nup, d.Bt[k].data(), nup, PB_.data(), 1, nxp, mpu, nx, nu);
     for (Index i = 0; i < nu; ++i) L(i, i) += su[k][i];
-    if (regularisation > 0)
-      L.diagonal().array() += regularisation * (1.0 + L.diagonal().cwiseAbs().maxCoeff());
+    shift_[static_cast<Index>(k)] = 0.0;
+    if (regularisation > 0) {
+      shift_[static_cast<Index>(k)] = regularisation * (1.0 + L.diagonal().cwiseAbs().maxCoeff());
+      L.diagonal().array() += shift_[static_cast<Index>(k)];
+    }
     if (!cholesky(L.data(), nup, nu, dinv_[k].data())) return false;
     if (k == 0) break;  // x_0 is fixed: neither K_0 nor P_0 is needed
     // Y' = (S' + A'PB) L^-T, column by column; K' = -Y' L^-1.

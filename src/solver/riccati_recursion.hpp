@@ -35,15 +35,21 @@ class RiccatiRecursion {
   void solve(const PaddedStageData& d, const Vectors& gx, const Vectors& gu, const Vectors& e, Vectors& dx,
              Vectors& du, Vectors& pi);
 
+  /// What the last successful factor() added to the diagonal of the reduced input Hessian of stage k (0
+  /// without regularisation): the step then solves the LQ problem with R_k + input_shift(k) I, which a caller
+  /// that predicts the residual along the step has to take into account.
+  double input_shift(Eigen::Index k) const { return shift_[k]; }
+
  private:
   Eigen::Index N_, nx_, nu_, nxp_, nup_;
-  Matrices P_;    // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
-  Matrices L_;    // N of nup x nu: lower Cholesky factor of R + su + B'PB
-  Vectors dinv_;  // N of nu: 1 / diag(L)
-  Matrices Kt_;   // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
-  Matrices K_;    // N of nup x nx
-  Vectors p_;     // N+1 of nxp
-  Vectors kff_;   // N of nu
+  Matrices P_;             // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
+  Matrices L_;             // N of nup x nu: lower Cholesky factor of R + su + B'PB
+  Vectors dinv_;           // N of nu: 1 / diag(L)
+  Matrices Kt_;            // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
+  Matrices K_;             // N of nup x nx
+  Vectors p_;              // N+1 of nxp
+  Vectors kff_;            // N of nu
+  Eigen::VectorXd shift_;  // N: regularisation added to the diagonal of R + su + B'PB
   Eigen::MatrixXd PA_, PB_, Yt_;
   Eigen::VectorXd w_, ru_;
 };
