@@ -780,18 +780,33 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
 
 // ------------------------------------------------------------------------------------------------
 // Accurate mode: Mehrotra predictor-corrector primal-dual interior point, iterates inside the box.
+//
+// As in real-time mode, the residuals of a new iterate are predicted, not evaluated: the Newton steps solve
+// the LQ problem with the gradient h = g + C'pi (the stationarity residual without the bound multipliers), so
+// they return dpi, and the linearised stationarity and dynamics then hold along the step,
+//   rd(a) = (1 - a) rd - a Delta du,   e(a) = (1 - a) e
+// (Delta: regularisation of the factorisation, if any); only the complementarity is evaluated element-wise.
+// Convergence is only reported on evaluated residuals.
 FmpcInfo FmpcSolver::Workspace::solve_accurate() {
   FmpcInfo info;
   const double tol = settings.tolerance;
   const double tau = settings.fraction_to_boundary;
   info.status = SolverStatus::IterationLimit;
   auto merit = [](const Iterate& it) { return std::max({it.rd_inf, it.rp_inf, it.mu}); };
+  auto converged = [tol](const Iterate& i) { return i.rd_inf <= tol && i.rp_inf <= tol && i.mu <= tol; };
   evaluate(cur, 0.0);
   add_bound_multipliers(cur);
+  bool cur_exact = true;
   copy_point(cur, best);
   int it = 0;
   for (; it <= settings.max_iterations; ++it) {
-    if (cur.rd_inf <= tol && cur.rp_inf <= tol && cur.mu <= tol) {
+    if (!cur_exact && converged(cur)) {
+      evaluate(cur, 0.0);
+      add_bound_multipliers(cur);
+      cur_exact = true;
+      if (merit(cur) < merit(best)) copy_point(cur, best);
+    }
+    if (converged(cur)) {
       info.status = SolverStatus::Solved;
       break;
     }
@@ -815,8 +830,10 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
-    // Predictor (affine scaling): LQ gradient = objective gradient.
-    riccati.solve(pd, cur.gx, cur.gu, cur.e, dxa, dua, pin);
+    // Predictor (affine scaling): LQ gradient h = g + C'pi = rd + lam_l - lam_u (the step returns dpi).
+    for (std::size_t k = 0; k < N; ++k) gu[k] = cur.ru[k] + cur.llu[k] - cur.luu[k];
+    for (std::size_t k = 1; k <= N; ++k) gx[k] = cur.rx[k] + cur.llx[k] - cur.lux[k];
+    riccati.solve(pd, gx, gu, cur.e, dxa, dua, pin);
     // Step lengths of the affine direction; dlam_l = -lam_l - lam_l/s_l dz, dlam_u = -lam_u + lam_u/s_u dz.
     double alpha = 1.0;
     auto affine_steps = [&](const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub,
@@ -862,11 +879,9 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       const double ratio = std::clamp(mu_aff / mu, 0.0, 1.0);
       target = ratio * ratio * ratio * mu;
     }
-    // Corrector: complementarity targets c = target - ds_aff dlam_aff; LQ gradient g - c_l/s_l + c_u/s_u.
-    auto corrector_gradient = [&](VectorXd& g, const VectorXd& g0, const VectorXd& z, const VectorXd& dz,
-                                  const VectorXd& lb, const VectorXd& ub, const VectorXd& ll,
-                                  const VectorXd& lu) {
-      g = g0;
+    // Corrector: complementarity targets c = target - ds_aff dlam_aff; LQ gradient h - c_l/s_l + c_u/s_u.
+    auto corrector_gradient = [&](VectorXd& g, const VectorXd& z, const VectorXd& dz, const VectorXd& lb,
+                                  const VectorXd& ub, const VectorXd& ll, const VectorXd& lu) {
       for (Index i = 0; i < z.size(); ++i) {
         if (std::isfinite(lb[i])) {
           const double s = z[i] - lb[i];
@@ -881,9 +896,9 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       }
     };
     for (std::size_t k = 0; k < N; ++k)
-      corrector_gradient(gu[k], cur.gu[k], cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
+      corrector_gradient(gu[k], cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k)
-      corrector_gradient(gx[k], cur.gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+      corrector_gradient(gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     riccati.solve(pd, gx, gu, cur.e, dx, du, pin);
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
@@ -928,21 +943,31 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       amax = max_dual_step(cur.lux[k], trial.lux[k], amax);
     }
     const double a = std::min(1.0, tau * amax);
+    double rd = 0.0, rp = 0.0;
     trial.x[0] = cur.x[0];
     for (std::size_t k = 0; k < N; ++k) {
       trial.u[k] = cur.u[k] + a * du[k];
-      trial.pi[k] = cur.pi[k] + a * (pin[k] - cur.pi[k]);
+      trial.pi[k] = cur.pi[k] + a * pin[k];
       trial.llu[k] = cur.llu[k] + a * trial.llu[k];
       trial.luu[k] = cur.luu[k] + a * trial.luu[k];
+      const double shift = riccati.input_shift(static_cast<Index>(k));
+      trial.ru[k] = (1.0 - a) * cur.ru[k] - (a * shift) * du[k];
+      trial.e[k] = (1.0 - a) * cur.e[k];
+      rd = std::max(rd, trial.ru[k].lpNorm<Eigen::Infinity>());
+      rp = std::max(rp, trial.e[k].lpNorm<Eigen::Infinity>());
     }
     for (std::size_t k = 1; k <= N; ++k) {
       trial.x[k] = cur.x[k] + a * dx[k];
       trial.llx[k] = cur.llx[k] + a * trial.llx[k];
       trial.lux[k] = cur.lux[k] + a * trial.lux[k];
+      trial.rx[k] = (1.0 - a) * cur.rx[k];
+      rd = std::max(rd, trial.rx[k].lpNorm<Eigen::Infinity>());
     }
-    evaluate(trial, 0.0);
-    add_bound_multipliers(trial);
+    trial.rd_inf = rd;
+    trial.rp_inf = rp;
+    trial.mu = complementarity(trial);
     std::swap(cur, trial);
+    cur_exact = false;
     if (merit(cur) < merit(best)) copy_point(cur, best);
   }
   if (info.status == SolverStatus::Solved) copy_point(cur, best);
