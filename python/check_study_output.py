@@ -156,7 +156,8 @@ def main(argv):
                     continue
                 true = scale * float(m[key])
                 c.check(close(float(mm.group("v")), true), "value equals the JSON (%.6g): %s" % (true, where))
-                if row[0] != reference and base is not None and float(base[key]) != 0.0:
+                # The report prints no change against a reference that is rounding noise (<= 1e-12, SI).
+                if row[0] != reference and base is not None and abs(float(base[key])) > 1e-12:
                     change = 100.0 * (float(m[key]) - float(base[key])) / abs(float(base[key]))
                     c.check(mm.group("c") is not None and abs(float(mm.group("c")) - change) <= 0.05 + 1e-9,
                             "change equals the JSON's (%+.3f %%): %s" % (change, where))

@@ -72,9 +72,14 @@ def fmt_value(v):
     return "%.4g" % v
 
 
+# Below this (SI units) a reference value is rounding noise; the C++ comparison table uses the same.
+NEGLIGIBLE = 1e-12
+
+
 def fmt_change(v, base):
-    """The change against the reference, in percent of |reference|; empty when undefined."""
-    if base is None or v is None or base == 0.0:
+    """The change against the reference, in percent of |reference|; empty when undefined or when the
+    reference is rounding noise (below NEGLIGIBLE, e.g. the ~1e-20 rad roll of a symmetric road)."""
+    if base is None or v is None or abs(base) <= NEGLIGIBLE:
         return ""
     return "%+.1f %%" % (100.0 * (v - base) / abs(base))
 

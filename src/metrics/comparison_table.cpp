@@ -31,7 +31,9 @@ std::string markdown_table(const NamedMetrics& runs, const std::string& referenc
       out += cell;
       if (base != nullptr && &m != base && c.key != "controller_time_p99_us") {
         const double b = metric_value(*base, c.key) * c.scale;
-        if (std::fabs(b) > 0.0) {
+        // A reference below 1e-12 in SI units is rounding noise (a symmetric road gives the passive car
+        // ~1e-20 rad of roll): a change against it means nothing, so none is printed.
+        if (std::fabs(metric_value(*base, c.key)) > 1e-12) {
           std::snprintf(cell, sizeof cell, " (%+.1f %%)", 100.0 * (v - b) / std::fabs(b));
           out += cell;
         }
