@@ -122,6 +122,10 @@ BENCHMARK_CAPTURE(step_bench, lpv_mpc, "lpv-mpc")->Iterations(14000)->Unit(bench
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_kappa3e - 4_8steps, "lpv-mpc", "kappa = 3e-4\nnewton_steps = 8\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
+// The same QP stage-wise, FMPC real-time mode (Riccati over 14 states): the alternative to condensing.
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_stagewise, "lpv-mpc", "formulation = \"stagewise\"\n")
+    ->Iterations(14000)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_exact, "lpv-mpc-exact")
     ->Iterations(1400)
     ->Unit(benchmark::kMicrosecond);

@@ -15,10 +15,14 @@ namespace semiactive::control {
 namespace {
 
 solver::FmpcSettings fmpc_settings(const LpvMpcSettings& s) {
-  // The stage Hessians are sums of squares, PSD and rank deficient; the solver's convexity check (Schur
-  // complement Q - S'R^-1 S with a relative tolerance) accepts them, so it stays on.
-  return s.accurate ? solver::FmpcSettings::accurate(s.solver.tolerance)
-                    : solver::FmpcSettings::real_time(s.solver.kappa, s.solver.newton_steps);
+  if (s.accurate) return solver::FmpcSettings::accurate(s.solver.tolerance);
+  // The stage Hessians are sums of squares: PSD by construction (mpc_prediction_model_test checks it),
+  // and rank deficient, which the solver's check (Schur complement Q - S'R^-1 S, one eigen-decomposition
+  // per stage) accepts. S and R change with rho every period, so the check would run in every solve;
+  // the real-time path skips it (R > 0 is still checked), the accurate yardstick keeps it.
+  solver::FmpcSettings f = solver::FmpcSettings::real_time(s.solver.kappa, s.solver.newton_steps);
+  f.check_convexity = false;
+  return f;
 }
 
 Eigen::VectorXd repeat(const model::CornerVector& v, int n) {
