@@ -66,6 +66,7 @@ void validate_settings(const FmpcSettings& s) {
   require(s.line_search_beta > 0 && s.line_search_beta < 1, "line_search_beta must be in (0, 1)");
   require(s.max_line_search_steps >= 1, "max_line_search_steps must be >= 1");
   require(s.fraction_to_boundary > 0 && s.fraction_to_boundary < 1, "fraction_to_boundary must be in (0, 1)");
+  require(s.warm_dual_floor >= 0 && s.warm_dual_floor <= 1, "warm_dual_floor must be in [0, 1]");
   require(std::isfinite(s.interior_margin) && s.interior_margin > 0,
           "interior_margin must be finite and > 0");
 }
@@ -526,6 +527,28 @@ void FmpcSolver::Workspace::initial_point(const OcpQpSolution* warm) {
       init_lam(it.luu[k], it.u[k], ubu[k], false, duals ? &warm->lam_ubu[k] : nullptr, dus);
     }
   }
+  // Centring of warm duals: the multipliers of the bounds a warm solution had active are large, the others
+  // small, so after the primal projection the products slack * multiplier spread over orders of magnitude and
+  // the first steps are short. Raising the small ones to a fraction of the mean keeps the active set's
+  // information (the large multipliers) and centres the rest.
+  if (duals && accurate && settings.warm_dual_floor > 0 && n_bounds > 0) {
+    const double floor = settings.warm_dual_floor * complementarity(it);
+    auto raise = [floor](VectorXd& lam, const VectorXd& z, const VectorXd& bound, bool lower) {
+      for (Index i = 0; i < z.size(); ++i)
+        if (std::isfinite(bound[i]))
+          lam[i] = std::max(lam[i], floor / (lower ? z[i] - bound[i] : bound[i] - z[i]));
+    };
+    for (std::size_t k = 0; k <= N; ++k) {
+      if (k >= 1) {
+        raise(it.llx[k], it.x[k], lbx[k], true);
+        raise(it.lux[k], it.x[k], ubx[k], false);
+      }
+      if (k < N) {
+        raise(it.llu[k], it.u[k], lbu[k], true);
+        raise(it.luu[k], it.u[k], ubu[k], false);
+      }
+    }
+  }
 }
 
 // Objective gradient (plus kappa * barrier gradient if kappa > 0), defects and stationarity residual
@@ -942,7 +965,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       amax = max_dual_step(cur.llx[k], trial.llx[k], amax);
       amax = max_dual_step(cur.lux[k], trial.lux[k], amax);
     }
-    const double a = std::min(1.0, tau * amax);
+    const double a = std::min(1.0, std::max(tau, 1.0 - cur.mu) * amax);
     double rd = 0.0, rp = 0.0;
     trial.x[0] = cur.x[0];
     for (std::size_t k = 0; k < N; ++k) {

@@ -27,7 +27,11 @@ struct FmpcSettings {
   // Accurate mode (primal-dual interior point).
   double tolerance = 1e-8;   ///< on scaled stationarity, dynamics residual and mean complementarity
   int max_iterations = 100;  ///< interior-point iterations; >= 1
-  double fraction_to_boundary = 0.995;  ///< step kept this fraction inside the bounds
+  double fraction_to_boundary = 0.995;  ///< step kept at least this fraction inside the bounds; the fraction
+                                        ///< used is max(this, 1 - mu) (mu: scaled mean complementarity), so
+                                        ///< steps near the solution go closer to the boundary
+  double warm_dual_floor = 0.1;         ///< warm-start bound multipliers raised so that every product slack *
+                                 ///< multiplier is at least this fraction of their mean (centring); 0: off
 
   // Both modes.
   double interior_margin = 1e-3;  ///< a (warm) start is pushed this far (scaled) inside the bounds
@@ -49,9 +53,10 @@ struct FmpcSettings {
     s.mode = FmpcMode::Accurate;
     s.tolerance = tolerance;
     // A warm start pushed well inside the bounds is better centred: on the closed-loop benchmark a
-    // margin of 0.1 (scaled) takes ~14 instead of ~18 Mehrotra iterations. Set interior_margin small
-    // again to restart from an exact solution (then 1-2 iterations).
-    s.interior_margin = 0.1;
+    // margin of 0.1 (scaled) takes ~14 instead of ~18 Mehrotra iterations, and with the dual floor and
+    // the adaptive fraction to the boundary a margin of 0.25 takes ~9.7 (0.1: ~10.3). Set interior_margin
+    // small again to restart from an exact solution (then 1-2 iterations).
+    s.interior_margin = 0.25;
     return s;
   }
 };
