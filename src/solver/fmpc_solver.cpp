@@ -95,15 +95,19 @@ struct Iterate {
   double rd_inf = 0.0, rp_inf = 0.0, mu = 0.0;
 };
 
-void copy_point(const Iterate& from, Iterate& to) {
+/// Copies the point (and its residual norms); the bound multipliers only if bound_duals (real-time mode has
+/// none: they are formed from the barrier at the end).
+void copy_point(const Iterate& from, Iterate& to, bool bound_duals = true) {
   for (std::size_t k = 0; k < from.x.size(); ++k) {
     to.x[k] = from.x[k];
+    if (!bound_duals) continue;
     to.llx[k] = from.llx[k];
     to.lux[k] = from.lux[k];
   }
   for (std::size_t k = 0; k < from.u.size(); ++k) {
     to.u[k] = from.u[k];
     to.pi[k] = from.pi[k];
+    if (!bound_duals) continue;
     to.llu[k] = from.llu[k];
     to.luu[k] = from.luu[k];
   }
@@ -666,7 +670,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   const double kappa = settings.kappa;
   evaluate(cur, kappa);
   bool cur_exact = true;
-  copy_point(cur, best);
+  copy_point(cur, best, false);
   info.status = SolverStatus::IterationLimit;
   // Sum of squares of one block of r(t) (z, dz, r, gb, Sigma of that block; shift: Delta of the stage).
   auto predicted2 = [kappa](const VectorXd& z, const VectorXd& dz, const VectorXd& res, const VectorXd& gb,
@@ -710,7 +714,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     if (cur.norm2 <= settings.realtime_tolerance && !cur_exact) {
       evaluate(cur, kappa);  // a convergence is only reported on an evaluated residual
       cur_exact = true;
-      if (cur.norm2 < best.norm2) copy_point(cur, best);
+      if (cur.norm2 < best.norm2) copy_point(cur, best, false);
     }
     if (cur.norm2 <= settings.realtime_tolerance) {
       info.status = SolverStatus::Solved;
@@ -779,9 +783,9 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     cur.rp_inf = rp;
     cur.rd_inf = rd;
     cur_exact = false;
-    if (cur.norm2 < best.norm2) copy_point(cur, best);
+    if (cur.norm2 < best.norm2) copy_point(cur, best, false);
   }
-  if (info.status == SolverStatus::Solved) copy_point(cur, best);
+  if (info.status == SolverStatus::Solved) copy_point(cur, best, false);
   info.iterations = it;
   // Barrier estimates of the bound multipliers: lam = kappa / slack.
   auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb,
