@@ -133,6 +133,26 @@ TEST(FmpcSolver, RealTimeObjectiveWithinBarrierGap) {
   }
 }
 
+TEST(FmpcSolver, RealTimePredictedResidualsMatchEvaluatedOnes) {
+  // The line search predicts the residual along each step instead of evaluating it (element-wise barrier
+  // terms for the bounded entries, here on states and inputs); convergence is only reported on an evaluated
+  // residual, and the reported residuals are evaluated ones.
+  unsigned seed = 300;
+  for (const Case& c : kCases) {
+    const QpDimensions d{c.N, c.nx, c.nu};
+    testing::RandomQpOptions o;
+    o.input_bounds = true;
+    o.state_bounds = true;
+    const OcpQp qp = random_ocp_qp(d, seed++, o);
+    FmpcSolver rt(d, FmpcSettings::real_time(1e-2, 100));
+    const FmpcInfo info = rt.solve(qp);
+    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx;
+    EXPECT_LE(info.dual_residual, 1e-8);
+    EXPECT_LT(info.primal_residual, 1e-7);
+    EXPECT_EQ(info.max_bound_violation, 0.0);
+  }
+}
+
 TEST(FmpcSolver, RealTimeModeWithFiveStepsIsCloseOnBadlyScaledProblem) {
   const QpDimensions d{10, 14, 4};
   const OcpQp qp = testing::suspension_like_qp(d, 3);

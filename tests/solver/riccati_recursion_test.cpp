@@ -127,6 +127,31 @@ TEST(RiccatiRecursion, AgreesWithDenseKktSolveForAllKernelSizes) {
   }
 }
 
+TEST(RiccatiRecursion, RegularisedStepSolvesTheShiftedProblem) {
+  // The solver predicts the residual along a step from the step's own equations, so what the regularisation
+  // changes must be exactly R_k + input_shift(k) I.
+  const Index N = 4, nx = 7, nu = 3;
+  Lq p = random_lq(N, nx, nu, 11);
+  PaddedStageData d(N, nx, nu);
+  d.load(p.A, p.B, p.Q, p.S, p.R);
+  RiccatiRecursion riccati(N, nx, nu);
+  ASSERT_TRUE(riccati.factor(d, p.sx, p.su));
+  for (Index k = 0; k < N; ++k) EXPECT_EQ(riccati.input_shift(k), 0.0);
+  ASSERT_TRUE(riccati.factor(d, p.sx, p.su, 1e-3));
+  Vectors dx(N + 1, VectorXd::Zero(nx)), du(N, VectorXd::Zero(nu)), pi(N, VectorXd::Zero(nx));
+  riccati.solve(d, p.gx, p.gu, p.e, dx, du, pi);
+  Lq shifted = p;
+  for (Index k = 0; k < N; ++k) {
+    EXPECT_GT(riccati.input_shift(k), 1e-3);
+    shifted.su[static_cast<std::size_t>(k)].array() += riccati.input_shift(k);
+  }
+  Vectors rdx, rdu, rpi;
+  dense_solve(shifted, N, nx, nu, rdx, rdu, rpi);
+  EXPECT_LT(max_abs_diff(dx, rdx) / max_abs(rdx), 1e-9);
+  EXPECT_LT(max_abs_diff(du, rdu) / max_abs(rdu), 1e-9);
+  EXPECT_LT(max_abs_diff(pi, rpi) / max_abs(rpi), 1e-9);
+}
+
 TEST(RiccatiRecursion, ReportsIndefiniteReducedHessian) {
   const Index N = 3, nx = 5, nu = 2;
   Lq p = random_lq(N, nx, nu, 7);
