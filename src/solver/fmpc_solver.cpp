@@ -642,7 +642,8 @@ double FmpcSolver::Workspace::complementarity(const Iterate& it) const {
     }
   };
   for (std::size_t k = 0; k < N; ++k) add(it.u[k], lbu[k], ubu[k], it.llu[k], it.luu[k]);
-  for (std::size_t k = 1; k <= N; ++k) add(it.x[k], lbx[k], ubx[k], it.llx[k], it.lux[k]);
+  for (std::size_t k = 1; k <= N; ++k)
+    if (x_bounded[k]) add(it.x[k], lbx[k], ubx[k], it.llx[k], it.lux[k]);
   return sum / static_cast<double>(n_bounds);
 }
 
@@ -737,7 +738,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     double t = 1.0;
     for (std::size_t k = 0; k < N; ++k) {
       t = max_step(cur.u[k], du[k], lbu[k], ubu[k], t);
-      t = max_step(cur.x[k + 1], dx[k + 1], lbx[k + 1], ubx[k + 1], t);
+      if (x_bounded[k + 1]) t = max_step(cur.x[k + 1], dx[k + 1], lbx[k + 1], ubx[k + 1], t);
     }
     if (t < 1.0) t *= 0.99;
     // The part of ||(r, e)||^2 that scales by (1 - t)^2: the defects and the blocks of unbounded states.
@@ -849,7 +850,14 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       }
     };
     for (std::size_t k = 0; k < N; ++k) sigma(su[k], cur.u[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
-    for (std::size_t k = 1; k <= N; ++k) sigma(sx[k], cur.x[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+    // Blocks of states without bounds (x_bounded false) have no slacks and zero bound multipliers: the
+    // element-wise passes below skip them.
+    for (std::size_t k = 1; k <= N; ++k) {
+      if (x_bounded[k])
+        sigma(sx[k], cur.x[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+      else
+        sx[k].setZero();
+    }
     ++info.factorizations;
     if (!riccati.factor(pd, sx, su) && !riccati.factor(pd, sx, su, 1e-12) &&
         !riccati.factor(pd, sx, su, 1e-8)) {
@@ -880,7 +888,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     for (std::size_t k = 0; k < N; ++k)
       affine_steps(cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k)
-      affine_steps(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+      if (x_bounded[k]) affine_steps(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     double mu_aff = 0.0;
     auto affine_mu = [&](const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub,
                          const VectorXd& ll, const VectorXd& lu) {
@@ -898,7 +906,8 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       }
     };
     for (std::size_t k = 0; k < N; ++k) affine_mu(cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
-    for (std::size_t k = 1; k <= N; ++k) affine_mu(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+    for (std::size_t k = 1; k <= N; ++k)
+      if (x_bounded[k]) affine_mu(cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     const double mu = cur.mu;
     double target = 0.0;
     if (n_bounds > 0 && mu > 0) {
@@ -925,7 +934,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     for (std::size_t k = 0; k < N; ++k)
       corrector_gradient(gu[k], cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k)
-      corrector_gradient(gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
+      if (x_bounded[k]) corrector_gradient(gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
     riccati.solve(pd, gx, gu, cur.e, dx, du, pin);
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
@@ -963,6 +972,11 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       amax = max_dual_step(cur.luu[k], trial.luu[k], amax);
     }
     for (std::size_t k = 1; k <= N; ++k) {
+      if (!x_bounded[k]) {
+        trial.llx[k].setZero();
+        trial.lux[k].setZero();
+        continue;
+      }
       dual_direction(trial.llx[k], trial.lux[k], cur.x[k], dx[k], dxa[k], lbx[k], ubx[k], cur.llx[k],
                      cur.lux[k]);
       amax = max_step(cur.x[k], dx[k], lbx[k], ubx[k], amax);
