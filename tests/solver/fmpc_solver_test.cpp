@@ -335,6 +335,9 @@ TEST(FmpcSolver, InvalidSettingsThrow) {
   s.kappa = -1.0;
   EXPECT_THROW(FmpcSolver(QpDimensions{2, 2, 1}, s), std::invalid_argument);
   EXPECT_THROW(FmpcSolver(QpDimensions{0, 2, 1}), std::invalid_argument);
+  FmpcSettings f;
+  f.warm_dual_floor = 2.0;
+  EXPECT_THROW(FmpcSolver(QpDimensions{2, 2, 1}, f), std::invalid_argument);
 }
 
 TEST(OcpQpSolution, ShiftMovesStagesByOne) {

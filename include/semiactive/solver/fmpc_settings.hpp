@@ -30,8 +30,10 @@ struct FmpcSettings {
   double fraction_to_boundary = 0.995;  ///< step kept at least this fraction inside the bounds; the fraction
                                         ///< used is max(this, 1 - mu) (mu: scaled mean complementarity), so
                                         ///< steps near the solution go closer to the boundary
-  double warm_dual_floor = 0.1;         ///< warm-start bound multipliers raised so that every product slack *
-                                 ///< multiplier is at least this fraction of their mean (centring); 0: off
+  /// Warm starts with duals: the bound multipliers are raised so that every product slack * multiplier is at
+  /// least this fraction of their mean (centring; the large multipliers of the active bounds are kept); 0:
+  /// off.
+  double warm_dual_floor = 0.1;
 
   // Both modes.
   double interior_margin = 1e-3;  ///< a (warm) start is pushed this far (scaled) inside the bounds
