@@ -4,7 +4,8 @@
 /// so the warm starts see what they see in a simulation. Each step is timed with steady_clock;
 /// counters: median_us, p99_us, p999_us, max_us (wall clock), cpu_median_us, cpu_p999_us, cpu_max_us
 /// (thread CPU time, which excludes preemption by other processes on a shared machine), newton (mean
-/// iterations per step), fallbacks.
+/// iterations per step), fallbacks; with at least two passes over the trajectory, denoised_median_us,
+/// denoised_p999_us, denoised_max_us: percentiles over the steps of each step's fastest pass.
 ///
 ///   build-mpc/bench/lpv_mpc_step_bench --benchmark_repetitions=1
 #include <algorithm>
@@ -75,6 +76,10 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
   times.reserve(1 << 20);
   std::vector<double> cpu;  // thread CPU time: excludes preemption by other processes
   cpu.reserve(1 << 20);
+  // Every pass over the trajectory starts from reset(): the same inputs, warm starts and work per step.
+  // The minimum over the passes of step k is its time without the machine's noise (interrupts,
+  // preemption, cache pollution), so the percentiles of those minima show the algorithm's own tail.
+  std::vector<double> best(s.trajectory.x.size(), 1e300);
   std::size_t k = 0, newton = 0, fallbacks = 0;
   for (auto _ : state) {
     if (k == s.trajectory.x.size()) {
@@ -94,6 +99,7 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
     benchmark::DoNotOptimize(c);
     if (times.size() < times.capacity())
       times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    best[k] = std::min(best[k], std::chrono::duration<double, std::micro>(t1 - t0).count());
     newton += static_cast<std::size_t>(c.solver_iterations);
     fallbacks += c.fallback ? 1 : 0;
     ++k;
@@ -111,6 +117,12 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
   state.counters["p99_us"] = pct(0.99);
   state.counters["p999_us"] = pct(0.999);
   state.counters["max_us"] = times.back();
+  std::sort(best.begin(), best.end());
+  if (state.iterations() >= static_cast<benchmark::IterationCount>(2 * best.size())) {
+    state.counters["denoised_median_us"] = at(best, 0.5);
+    state.counters["denoised_p999_us"] = at(best, 0.999);
+    state.counters["denoised_max_us"] = best.back();
+  }
   state.counters["newton"] = static_cast<double>(newton) / static_cast<double>(state.iterations());
   state.counters["fallbacks"] = static_cast<double>(fallbacks);
 }
