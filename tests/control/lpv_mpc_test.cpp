@@ -193,11 +193,14 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
     worst_sw = std::max(worst_sw, (plan_objective(ex.qp(), sw.plan()) - optimum) / scale);
     EXPECT_GE(plan_objective(ex.qp(), rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
   }
-  // Measured (kappa 1e-3, 5 Newton steps): mean 0.7 %, worst 19 % at the very first steps of the
-  // transient, where the optimal cost is small and the warm start is far (docs/mpc.md).
+  // Measured (kappa 1e-3, 5 Newton steps, early stop at 1 % of the gap): mean 0.73 %, worst 20 % at the
+  // very first steps of the transient, where the optimal cost is small and the warm start is far
+  // (docs/mpc.md); recorded as test properties.
   EXPECT_LT(mean_rt, 0.02) << "condensed real-time mode: mean relative excess cost";
   EXPECT_LT(worst_rt, 0.3) << "condensed real-time mode: worst relative excess cost";
   RecordProperty("stagewise_worst_excess", std::to_string(worst_sw));
+  RecordProperty("condensed_mean_excess", std::to_string(mean_rt));
+  RecordProperty("condensed_worst_excess", std::to_string(worst_rt));
 }
 
 TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
