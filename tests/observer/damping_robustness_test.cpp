@@ -10,6 +10,7 @@
 #include "observer_fixtures.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/extended_observer.hpp"
+#include "switching_error.hpp"
 
 namespace semiactive {
 namespace {
@@ -106,49 +107,13 @@ TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
   }
 }
 
-/// The linear LPV plant whose damping switches at random between c_min and c_max at every step
-/// (each corner independently, seeded), the observer given the applied damping through update();
-/// returns the scaled error at the end over the one at the start.
-double switching_error_ratio(const observer::ObserverGain& gain, int steps, unsigned seed) {
-  const model::FullCarModel& car = testing::sedan();
-  observer::ExtendedObserver obs(car, gain);
-  const observer::AugmentedModel& m = obs.model();
-  const model::CornerValues nominal = car.parameters().nominal_damping();
-  const model::CornerVector c_nom(nominal[0], nominal[1], nominal[2], nominal[3]);
-  const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution high(0.5);
-  observer::AugmentedVector xa = observer::AugmentedVector::Zero();
-  xa(0) = 0.01;
-  xa(1) = -0.004;
-  xa(2) = 0.003;
-  xa(8) = 0.05;
-  xa(10) = 0.3;  // a wheel rate: the deflection rate the observer misjudges
-  xa.tail<4>() << 0.02, 0.01, -0.01, 0.015;
-  obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());  // wrong: all zero
-  const double e0 = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
-  model::CornerVector c_prev = c_nom;
-  double e = e0;
-  for (int k = 0; k < steps; ++k) {
-    const model::MeasurementVector y = observer::damping_model(m, car, c_prev).C * xa;
-    obs.update(y, c_prev);
-    e = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
-    if (!std::isfinite(e) || e > 1e6 * e0) return e / e0;
-    model::CornerVector c;
-    for (int i = 0; i < 4; ++i) c(i) = high(rng) ? c_max : c_min;
-    xa = observer::damping_model(m, car, c).A * xa;
-    c_prev = c;
-  }
-  return e / e0;
-}
-
 TEST(DampingVertices, RobustGainConvergesWhileTheDampingSwitchesRandomly) {
   // slides with lambda 1, three seeds (production with lambda 0.98 not yet: see docs/observer.md).
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();
     ASSERT_TRUE(g.robust_damping());
     for (unsigned seed : {1u, 2u, 3u}) {
-      EXPECT_LT(switching_error_ratio(g, 1200, seed), 1e-6) << to_string(set) << " seed " << seed;
+      EXPECT_LT(testing::switching_error_ratio(g, 1200, seed), 1e-6) << to_string(set) << " seed " << seed;
     }
   }
 }

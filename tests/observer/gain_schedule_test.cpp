@@ -13,6 +13,7 @@
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer/gain_schedule.hpp"
+#include "switching_error.hpp"
 
 namespace semiactive {
 namespace {
@@ -150,45 +151,13 @@ TEST(GainSchedule, ErrorMatrixInsideTheDiskAtTheVerticesAndAtRandomInteriorPoint
   }
 }
 
-/// The linear LPV plant xa+ = A(c) xa, y = C(c) xa whose damping switches at random between c_min and
-/// c_max at every step (each corner independently, seeded), the observer given the applied damping; the
-/// scaled estimation error after `steps` over the initial one (no noise, wrong initial state).
-double switching_error_ratio(const observer::ObserverGain& gain, int steps, unsigned seed) {
-  const model::FullCarModel& car = testing::sedan();
-  observer::ExtendedObserver obs(car, gain);
-  const observer::AugmentedModel& m = obs.model();
-  const observer::DampingBox box = observer::damping_box(car);
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution high(0.5);
-  observer::AugmentedVector xa = observer::AugmentedVector::Zero();
-  xa(0) = 0.01;
-  xa(1) = -0.004;
-  xa(2) = 0.003;
-  xa(8) = 0.05;
-  xa(10) = 0.3;  // a wheel rate: the deflection rate the observer misjudges
-  xa.tail<4>() << 0.02, 0.01, -0.01, 0.015;
-  obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());  // wrong: all zero
-  const double e0 = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
-  double e = e0;
-  model::CornerVector c = box.c_nom;  // in force during the step that ends at the first sample
-  for (int k = 0; k < steps; ++k) {
-    const observer::DampingVertex at = observer::damping_model(m, car, c);
-    obs.update(at.C * xa, c);  // sampled with the damping c in force
-    e = (obs.augmented_state() - xa).cwiseQuotient(gain.state_scale).norm();
-    if (!std::isfinite(e) || e > 1e6 * e0) return std::isfinite(e) ? e / e0 : 1e300;
-    for (int i = 0; i < 4; ++i) c(i) = high(rng) ? box.c_max : box.c_min;  // the next command
-    xa = observer::damping_model(m, car, c).A * xa;
-  }
-  return e / e0;
-}
-
 TEST(GainSchedule, EstimateConvergesWhileTheDampingSwitchesRandomlyEveryStep) {
   // One Lyapunov matrix for the disk at every vertex: ||e||_P shrinks at least by mu + radius = 0.99 per
   // step whatever the switching between the vertices; 2000 steps take the error below 1e-6.
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::ObserverGain& g = testing::scheduled_gain(set);
     for (unsigned seed : {1u, 2u, 3u}) {
-      const double r = switching_error_ratio(g, 2000, seed);
+      const double r = testing::switching_error_ratio(g, 2000, seed);
       EXPECT_LT(r, 1e-6) << to_string(set) << " seed " << seed;
       std::cout << to_string(set) << " scheduled, seed " << seed << ": error ratio after 2000 steps " << r
                 << '\n';
@@ -211,7 +180,7 @@ TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
   EXPECT_GT(fast.vertex_radius, 1.0);  // ... unstable at a damping vertex
   std::cout << "nominal (0.2, 0.5): worst vertex radius " << fast.vertex_radius << '\n';
   for (unsigned seed : {1u, 2u, 3u}) {
-    const double r = switching_error_ratio(fast, 2000, seed);
+    const double r = testing::switching_error_ratio(fast, 2000, seed);
     EXPECT_GT(r, 1.0) << "seed " << seed << ": the nominal (0.2, 0.5) gain passes the switching test";
     std::cout << "nominal (0.2, 0.5), seed " << seed << ": error ratio " << r << '\n';
   }
@@ -225,7 +194,7 @@ TEST(GainSchedule, TheShippedDefaultNominalGainsConvergeWhileTheDampingSwitches)
     ASSERT_EQ(g.damping, observer::DampingDesign::nominal) << file;
     EXPECT_LT(g.vertex_radius, 1.0) << file;
     for (unsigned seed : {1u, 2u, 3u}) {
-      const double r = switching_error_ratio(g, 2000, seed);
+      const double r = testing::switching_error_ratio(g, 2000, seed);
       EXPECT_LT(r, 1e-6) << file << " seed " << seed;
       std::cout << file << " (nominal 0.35/0.6, vertex radius " << g.vertex_radius << "), seed " << seed
                 << ": error ratio after 2000 steps " << r << '\n';
