@@ -8,20 +8,19 @@ namespace semiactive::observer {
 
 ExtendedObserver::ExtendedObserver(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                                    const ObserverGain& gain)
-    : gain_(gain), model_(augment(discrete, gain.lambda)) {
+    : gain_(gain), model_(augment(discrete, gain.lambda)), box_(damping_box(car)) {
   std::ostringstream why;
   if (discrete.measurements.set != gain.set) {
     why << "the gain is for measurements '" << model::to_string(gain.set) << "', the model has '"
         << model::to_string(discrete.measurements.set) << "'";
   } else if (std::abs(discrete.ts - gain.ts) > 1e-12 * std::max(1.0, gain.ts)) {
     why << "the gain is for Ts = " << gain.ts << " s, the model has Ts = " << discrete.ts << " s";
-  } else if (!gain.filter_gains.empty() &&
-             (std::abs(gain.box.c_min - damping_box(car).c_min) > 1e-9 * damping_box(car).c_max ||
-              std::abs(gain.box.c_max - damping_box(car).c_max) > 1e-9 * damping_box(car).c_max ||
-              !gain.box.c_nom.isApprox(damping_box(car).c_nom, 1e-9))) {
+  } else if (!gain.filter_gains.empty() && (std::abs(gain.box.c_min - box_.c_min) > 1e-9 * box_.c_max ||
+                                            std::abs(gain.box.c_max - box_.c_max) > 1e-9 * box_.c_max ||
+                                            !gain.box.c_nom.isApprox(box_.c_nom, 1e-9))) {
     why << "the gain's damping box [" << gain.box.c_min << ", " << gain.box.c_max << "] N s/m, c_nom ["
-        << gain.box.c_nom.transpose() << "] is not the car's [" << damping_box(car).c_min << ", "
-        << damping_box(car).c_max << "], [" << damping_box(car).c_nom.transpose() << "]";
+        << gain.box.c_nom.transpose() << "] is not the car's [" << box_.c_min << ", " << box_.c_max << "], ["
+        << box_.c_nom.transpose() << "]";
   } else if (gain.filter_gains.size() > static_cast<std::size_t>(kMaxScheduleGains) ||
              (gain.damping == DampingDesign::scheduled &&
               static_cast<int>(gain.filter_gains.size()) != schedule_size(gain.schedule)) ||
@@ -40,7 +39,6 @@ ExtendedObserver::ExtendedObserver(const model::FullCarModel& car, const model::
   }
   if (!why.str().empty()) throw std::invalid_argument("ExtendedObserver: " + why.str());
   M_nominal_ = model_.A.partialPivLu().solve(gain.L);
-  box_ = damping_box(car);
   if (gain.filter_gains.empty()) {
     M_[0] = M_nominal_;
     gains_ = 1;
