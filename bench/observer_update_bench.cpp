@@ -1,6 +1,7 @@
 // The online observer step (predict + correct, 18 states, 8 measurements) as the control loop calls it,
 // with the shipped gains: the default nominal gain (one filter gain) and the gain-scheduled option
-// (five filter gains M_0 + sum_j theta_j M_j, weighted by the damping command at every step).
+// (five filter gains M_0 + sum_j theta_j M_j, weighted by the damping command at every step); and the
+// time-varying Kalman filter (covariance propagated at the applied damping and Joseph update every step).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -8,6 +9,7 @@
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer/gain_file.hpp"
+#include "semiactive/observer/kalman_observer.hpp"
 
 namespace {
 
@@ -33,10 +35,33 @@ void observer_update(benchmark::State& state, const std::string& gain_file) {
   state.counters["gains"] = obs.gain_count();
 }
 
+void kalman_update(benchmark::State& state, semiactive::model::MeasurementSet set, double lambda) {
+  using namespace semiactive;
+  const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
+  observer::KalmanSettings settings;
+  settings.lambda = lambda;
+  observer::KalmanObserver kf(car, model::kDefaultSamplingPeriod, set, settings);
+  kf.reset(model::StateVector::Zero(), model::CornerVector::Zero());
+  model::MeasurementVector y = model::MeasurementVector::Constant(1e-3);
+  // The same changing command as above: the filter's work does not depend on it, its numbers do.
+  const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
+  model::CornerVector c(c_min, c_max, 0.3 * c_min + 0.7 * c_max, 0.8 * c_min + 0.2 * c_max);
+  int k = 0;
+  for (auto _ : state) {
+    y(k % 8) += 1e-6;
+    c(k % 4) = (k & 4) != 0 ? c_max : c_min;
+    ++k;
+    kf.update(y, c);
+    benchmark::DoNotOptimize(kf.state().data());
+  }
+}
+
 BENCHMARK_CAPTURE(observer_update, slides_nominal, std::string("sedan_slides_lambda1.json"));
 BENCHMARK_CAPTURE(observer_update, production_nominal, std::string("sedan_production_lambda098.json"));
 BENCHMARK_CAPTURE(observer_update, slides_scheduled, std::string("sedan_slides_lambda1_scheduled.json"));
 BENCHMARK_CAPTURE(observer_update, production_scheduled,
                   std::string("sedan_production_lambda098_scheduled.json"));
+BENCHMARK_CAPTURE(kalman_update, slides_kalman, semiactive::model::MeasurementSet::slides, 1.0);
+BENCHMARK_CAPTURE(kalman_update, production_kalman, semiactive::model::MeasurementSet::production, 0.98);
 
 }  // namespace

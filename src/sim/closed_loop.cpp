@@ -58,14 +58,8 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
   std::unique_ptr<control::Controller> controller =
       control::make_controller(controller_name, context, settings ? &*settings : nullptr);
 
-  std::unique_ptr<StateEstimator> estimator;
-  if (options.estimator) {
-    estimator = options.estimator(scenario, car);
-  } else if (scenario.estimation == Estimation::true_state) {
-    estimator = std::make_unique<TrueStateEstimator>();
-  } else {
-    estimator = std::make_unique<ObserverEstimator>(car, scenario_observer_gain(scenario, car));
-  }
+  std::unique_ptr<StateEstimator> estimator =
+      options.estimator ? options.estimator(scenario, car) : make_state_estimator(scenario, car);
 
   plant.reset(0.0);
   // The estimator starts from the car at rest on a level road, as an ECU would.

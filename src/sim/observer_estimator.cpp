@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "semiactive/io/vehicle_file.hpp"
@@ -71,7 +72,34 @@ std::optional<observer::ObserverGain> shipped_gain(const model::FullCarModel& ca
 
 }  // namespace
 
+observer::KalmanSettings scenario_kalman_settings(const Scenario& scenario) {
+  observer::KalmanSettings settings = scenario.kalman;
+  settings.lambda = scenario.observer_design.lambda;
+  settings.state_scale = scenario.observer_design.state_scale;
+  // The filter's R is the sensors' noise; ideal sensors get the design's default levels (R > 0).
+  settings.noise_accel = scenario.sensors.acceleration_noise > 0.0 ? scenario.sensors.acceleration_noise
+                                                                   : scenario.observer_design.noise_accel;
+  settings.noise_position = scenario.sensors.position_noise > 0.0 ? scenario.sensors.position_noise
+                                                                  : scenario.observer_design.noise_position;
+  return settings;
+}
+
+std::unique_ptr<StateEstimator> make_state_estimator(const Scenario& scenario,
+                                                     const model::FullCarModel& car) {
+  if (scenario.estimation == Estimation::true_state) return std::make_unique<TrueStateEstimator>();
+  if (scenario.observer == ObserverKind::kalman) {
+    return std::make_unique<KalmanEstimator>(car, model::discretise(car, scenario.ts, scenario.sensors.set),
+                                             scenario_kalman_settings(scenario));
+  }
+  return std::make_unique<ObserverEstimator>(car, scenario_observer_gain(scenario, car));
+}
+
 observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const model::FullCarModel& car) {
+  if (scenario.observer == ObserverKind::kalman) {
+    throw std::invalid_argument(scenario.file.string() +
+                                ": control.observer: \"kalman\" has no observer gain; the estimator must be "
+                                "built with sim::make_state_estimator");
+  }
   if (!scenario.observer_gain.empty()) return observer::load_gain(scenario.observer_gain);
   observer::DesignSettings settings = scenario.observer_design;
   // Design for the sensors the scenario has (their noise, when it has any).

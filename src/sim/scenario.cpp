@@ -123,10 +123,36 @@ Scenario load_scenario(const std::filesystem::path& file) {
     } else {
       control->fail("estimation", "must be \"true-state\" or \"observer\", got \"" + estimation + "\"");
     }
+    const std::string observer = control->string_or("observer", "gain");
+    if (observer == "gain") {
+      s.observer = ObserverKind::gain;
+    } else if (observer == "kalman") {
+      s.observer = ObserverKind::kalman;
+    } else {
+      control->fail("observer", "must be \"gain\" or \"kalman\", got \"" + observer + "\"");
+    }
     if (control->has("observer_gain")) {
+      if (s.observer == ObserverKind::kalman)
+        control->fail("observer_gain",
+                      "is a gain file, not used by observer = \"kalman\" (its gain is computed online)");
       const std::filesystem::path gain = control->string("observer_gain");
       s.observer_gain = gain.is_relative() ? base / gain : gain;
     }
+    for (const char* key : {"kalman_road_noise", "kalman_state_noise", "kalman_force_noise"}) {
+      if (control->has(key) && s.observer != ObserverKind::kalman)
+        control->fail(
+            key, "is a setting of observer = \"kalman\", the scenario has observer = \"" + observer + "\"");
+    }
+    observer::KalmanSettings& k = s.kalman;
+    k.road_noise = control->number_or("kalman_road_noise", k.road_noise);
+    if (!(std::isfinite(k.road_noise) && k.road_noise > 0.0))
+      control->fail("kalman_road_noise", "must be > 0 (m per step), got " + std::to_string(k.road_noise));
+    k.state_noise = control->number_or("kalman_state_noise", k.state_noise);
+    if (!(std::isfinite(k.state_noise) && k.state_noise >= 0.0))
+      control->fail("kalman_state_noise", "must be >= 0, got " + std::to_string(k.state_noise));
+    k.force_noise = control->number_or("kalman_force_noise", k.force_noise);
+    if (!(std::isfinite(k.force_noise) && k.force_noise >= 0.0))
+      control->fail("kalman_force_noise", "must be >= 0 (N), got " + std::to_string(k.force_noise));
     control->finish();
   }
 

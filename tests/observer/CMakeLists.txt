@@ -18,3 +18,5 @@ semiactive_add_test(damping_robustness_test SOURCES damping_robustness_test.cpp
                     LIBS semiactive_observer semiactive_model semiactive_io)
 semiactive_add_test(gain_schedule_test SOURCES gain_schedule_test.cpp
                     LIBS semiactive_observer semiactive_model semiactive_io)
+semiactive_add_test(kalman_observer_test SOURCES kalman_observer_test.cpp
+                    LIBS semiactive_observer semiactive_model semiactive_io semiactive_test_support)

@@ -97,6 +97,26 @@ TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
   EXPECT_EQ(again.column("command_fl"), log.column("command_fl"));
 }
 
+TEST(ClosedLoop, RunsOnTheKalmanFiltersEstimatesAndTheyBeatTheDefaultGainsOnTheBumps) {
+  // The slides' scenario (ideal damper) with noisy sensors, clipped-mpc switching the dampers: the
+  // time-varying Kalman filter's road, roll and deflection-rate errors against the default nominal gain's.
+  Scenario s = slides();
+  s.estimation = Estimation::observer;
+  s.sensors.acceleration_noise = 0.05;
+  s.sensors.position_noise = 5e-4;
+  const metrics::ClosedLoopMetrics gain =
+      metrics::closed_loop_metrics(run_closed_loop(s, "clipped-mpc"), s.vehicle, s.ts);
+  s.observer = ObserverKind::kalman;
+  const SimulationLog log = run_closed_loop(s, "clipped-mpc");
+  const metrics::ClosedLoopMetrics kalman = metrics::closed_loop_metrics(log, s.vehicle, s.ts);
+  for (double ok : log.column("estimate_ok")) ASSERT_EQ(ok, 1.0);
+  EXPECT_EQ(kalman.commands_outside_bounds, 0);
+  EXPECT_GT(kalman.road_error_rms, 0.0);
+  EXPECT_LT(kalman.road_error_rms, 0.5 * gain.road_error_rms);
+  EXPECT_LT(kalman.roll_error_rms, 0.5 * gain.roll_error_rms);
+  EXPECT_LT(kalman.deflection_rate_error_rms, 0.5 * gain.deflection_rate_error_rms);
+}
+
 TEST(ObserverGainForScenario, IsTheShippedDefaultGainWhenTheSettingsMatchElseADesign) {
   // The study's slides scenario (ER damper, noise 0.05 m/s^2 and 0.5 mm, default [observer] settings)
   // gets the shipped nominal gain as it is in the file; other noise levels get a gain designed for them.

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {
 namespace {
@@ -72,12 +73,56 @@ TEST(Scenario, RejectsBadFilesNamingFileKeyAndReason) {
       {"tracks = \"both\"", "tracks = \"middle\"", "road[0].tracks: must be"},
       {"acceleration_noise = 0.0", "acceleration_noise = -1.0", "sensors.acceleration_noise: must be >= 0"},
       {"\\[plant\\]", "[plant]\n[plant]", "TOML syntax error"},
+      {"estimation = \"true-state\"", "estimation = \"observer\"\nobserver = \"oracle\"",
+       "control.observer: must be \"gain\" or \"kalman\", got \"oracle\""},
+      {"estimation = \"true-state\"", "observer = \"kalman\"\nkalman_road_noise = 0.0",
+       "control.kalman_road_noise: must be > 0"},
+      {"estimation = \"true-state\"", "observer = \"kalman\"\nkalman_road_noise = \"big\"",
+       "control.kalman_road_noise: must be a number"},
+      {"estimation = \"true-state\"", "observer = \"kalman\"\nkalman_state_noise = -1e-3",
+       "control.kalman_state_noise: must be >= 0"},
+      {"estimation = \"true-state\"", "observer = \"kalman\"\nkalman_force_noise = -5.0",
+       "control.kalman_force_noise: must be >= 0"},
+      {"estimation = \"true-state\"", "kalman_road_noise = 1e-3",
+       "control.kalman_road_noise: is a setting of observer = \"kalman\""},
+      {"estimation = \"true-state\"", "observer = \"kalman\"\nobserver_gain = \"g.json\"",
+       "control.observer_gain: is a gain file, not used by observer = \"kalman\""},
+      {"estimation = \"true-state\"", "observer = \"kalman\"\nkalman_noise = 1e-3",
+       "control.kalman_noise: unknown key"},
   };
   for (const Case& c : cases) {
     const std::string message = load_error(c.pattern, c.replacement);
     EXPECT_THAT(message, HasSubstr("semiactive_bad_scenario.toml")) << c.expected;
     EXPECT_THAT(message, HasSubstr(c.expected)) << message;
   }
+}
+
+TEST(Scenario, ReadsTheKalmanObserverAndItsNoiseSettings) {
+  const auto file = std::filesystem::temp_directory_path() / "semiactive_kalman_scenario.toml";
+  std::string text = std::regex_replace(text_of(scenario_path("slides-bumps.toml")),
+                                        std::regex("estimation = \"true-state\""),
+                                        "estimation = \"observer\"\nobserver = \"kalman\"\n"
+                                        "kalman_road_noise = 2e-3\nkalman_state_noise = 0.0");
+  text = std::regex_replace(text, std::regex("acceleration_noise = 0.0 "), "acceleration_noise = 0.1 ");
+  std::ofstream(file) << std::regex_replace(text, std::regex("\\.\\./vehicles/sedan\\.toml"),
+                                            (io::data_directory() / "vehicles" / "sedan.toml").string());
+  const Scenario s = load_scenario(file);
+  EXPECT_EQ(s.estimation, Estimation::observer);
+  EXPECT_EQ(s.observer, ObserverKind::kalman);
+  // The filter's noise: the file's process noise, the sensors' noise where they have some, the design's
+  // defaults where they are ideal (position_noise = 0 here), the scenario's road model.
+  const observer::KalmanSettings k = scenario_kalman_settings(s);
+  EXPECT_DOUBLE_EQ(k.road_noise, 2e-3);
+  EXPECT_DOUBLE_EQ(k.state_noise, 0.0);
+  EXPECT_DOUBLE_EQ(k.noise_accel, 0.1);
+  EXPECT_DOUBLE_EQ(k.noise_position, observer::DesignSettings{}.noise_position);
+  EXPECT_DOUBLE_EQ(k.lambda, 1.0);
+  // A caller that would build the gain observer for it is stopped, not silently given another estimator.
+  const model::FullCarModel car(s.vehicle);
+  EXPECT_THROW(scenario_observer_gain(s, car), std::invalid_argument);
+  EXPECT_NE(dynamic_cast<KalmanEstimator*>(make_state_estimator(s, car).get()), nullptr);
+  // The shipped scenario keeps the gain observer.
+  EXPECT_EQ(load_scenario(scenario_path("slides-bumps.toml")).observer, ObserverKind::gain);
 }
 
 TEST(Scenario, BadVehicleIsNamedThroughTheScenario) {

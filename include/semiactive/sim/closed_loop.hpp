@@ -19,7 +19,7 @@ using EstimatorFactory =
 struct RunOptions {
   /// Called with the fraction done (0..1) about every 10 % of the run; may be empty.
   std::function<void(double)> progress;
-  /// When empty: the true state, or the extended observer (scenario_observer_gain) for Estimation::observer.
+  /// When empty: make_state_estimator (the true state, the extended observer or the Kalman filter).
   EstimatorFactory estimator;
 };
 

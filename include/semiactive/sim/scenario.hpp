@@ -6,7 +6,10 @@
 ///               start_distance (m, default 0)
 ///   [control]   ts (s, 0.005), measurements ("slides" | "production"), estimation ("true-state" |
 ///   "observer"),
-///               observer_gain (path, optional: designed at start-up when absent)
+///               observer_gain (path, optional: designed at start-up when absent),
+///               observer ("gain" | "kalman": the designed or loaded gain, or the time-varying Kalman
+///               filter with kalman_road_noise (m per step), kalman_state_noise (-) and kalman_force_noise
+///               (N), kalman_settings.hpp)
 ///   [observer]  lambda (default: 1 for slides, 0.98 for production measurements), mu, radius,
 ///               method ("lmi" | "riccati"): the design at start-up when no gain file is given
 ///   [plant]     step (s, 0.001), damper ("ideal" | "er"), [plant.er_damper] c0, k0, fc, c1, k1,
@@ -26,6 +29,7 @@
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
 #include "semiactive/observer/design_settings.hpp"
+#include "semiactive/observer/kalman_settings.hpp"
 #include "semiactive/plant/full_car_plant.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
@@ -34,6 +38,9 @@ namespace semiactive::sim {
 
 enum class DamperKind { ideal, er };
 enum class Estimation { true_state, observer };
+/// With Estimation::observer: the extended observer with a fixed or scheduled gain (designed offline or
+/// at start-up), or the time-varying Kalman filter whose gain follows the applied damping.
+enum class ObserverKind { gain, kalman };
 
 struct Scenario {
   std::string name;
@@ -48,6 +55,10 @@ struct Scenario {
   Estimation estimation = Estimation::true_state;
   std::filesystem::path observer_gain;       ///< empty: design at start-up
   observer::DesignSettings observer_design;  ///< [observer]: lambda, mu, radius, method
+  ObserverKind observer = ObserverKind::gain;
+  /// observer = "kalman": road_noise, state_noise and force_noise from [control]; the road model (lambda) and
+  /// the sensor noise are the scenario's (scenario_kalman_settings).
+  observer::KalmanSettings kalman;
   plant::PlantSettings plant;
   DamperKind damper = DamperKind::ideal;
   damper::ErDamperSettings er_damper;

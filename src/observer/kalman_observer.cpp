@@ -1,0 +1,154 @@
+#include "semiactive/observer/kalman_observer.hpp"
+
+#include <stdexcept>
+
+#include "semiactive/observer/detectability.hpp"
+#include "semiactive/observer/gain_schedule.hpp"
+
+namespace semiactive::observer {
+
+namespace {
+/// Makes M exactly symmetric (rounding in the products leaves it slightly off).
+void symmetrise(AugmentedMatrix& M) noexcept {
+  for (int i = 0; i < kAugmentedStates; ++i) {
+    for (int j = i + 1; j < kAugmentedStates; ++j) {
+      const double mean = 0.5 * (M(i, j) + M(j, i));
+      M(i, j) = mean;
+      M(j, i) = mean;
+    }
+  }
+}
+}  // namespace
+
+KalmanObserver::KalmanObserver(const model::FullCarModel& car, const model::DiscreteModel& discrete,
+                               const KalmanSettings& settings)
+    : settings_(settings) {
+  settings_.validate();
+  model_ = augment(discrete, settings_.lambda);
+  const OutputVector F = noise_levels(settings_);
+  // The filter's covariance is bounded only if every mode on or outside the unit circle is observable.
+  const DetectabilityReport report = check_detectability(model_, 0.0, 1.0, settings_.state_scale, F);
+  if (!report.detectable) throw std::invalid_argument("Kalman observer refused: " + report.message);
+
+  T_ = settings_.state_scale;
+  F_inv_ = F.cwiseInverse();
+  A_s_ = T_.cwiseInverse().asDiagonal() * model_.A * T_.asDiagonal();
+  B_s_ = T_.cwiseInverse().asDiagonal() * model_.B;
+  C_s_ = F_inv_.asDiagonal() * model_.C * T_.asDiagonal();
+  D_s_ = F_inv_.asDiagonal() * model_.D;
+  Eigen::Matrix<double, model::kCorners, kAugmentedStates> E_v =
+      Eigen::Matrix<double, model::kCorners, kAugmentedStates>::Zero();
+  E_v.middleCols<model::kPositions>(model::state::velocity) = car.deflection_map();
+  E_s_ = E_v * T_.asDiagonal();
+  c_nom_ = damping_box(car).c_nom;
+
+  // Q in scaled units: the car's states state_noise^2, the road (road_noise / its scale)^2, and the
+  // damper force error through B_s.
+  AugmentedVector q;
+  q.head<model::kStates>().setConstant(settings_.state_noise * settings_.state_noise);
+  q.tail<model::kRoadInputs>() =
+      (settings_.road_noise * T_.tail<model::kRoadInputs>().cwiseInverse()).array().square().matrix();
+  Q_ = q.asDiagonal();
+  Q_ += settings_.force_noise * settings_.force_noise * B_s_ * B_s_.transpose();
+  symmetrise(Q_);
+  prior_variance_.setConstant(settings_.initial_spread * settings_.initial_spread);
+  reset(model::StateVector::Zero(), model::CornerVector::Zero());
+}
+
+KalmanObserver::KalmanObserver(const model::FullCarModel& car, double ts, model::MeasurementSet set,
+                               const KalmanSettings& settings)
+    : KalmanObserver(car, model::discretise(car, ts, set), settings) {}
+
+void KalmanObserver::reset(const model::StateVector& x0, const model::CornerVector& w0) noexcept {
+  xa_.head<model::kStates>() = x0;
+  xa_.tail<model::kRoadInputs>() = w0;
+  xs_ = xa_.cwiseQuotient(T_);
+  xs_prior_ = xs_;
+  P_ = prior_variance_.asDiagonal();
+  P_prior_ = P_;
+  K_.setZero();
+  x_ = x0;
+  w_ = w0;
+  primed_ = false;
+  ok_ = true;
+  skipped_ = 0;
+}
+
+void KalmanObserver::update(const model::MeasurementVector& y,
+                            const model::CornerVector& damping_applied) noexcept {
+  const bool input_ok = damping_applied.allFinite();
+  if (input_ok)
+    delta_ = damping_applied - c_nom_;
+  else
+    delta_.setZero();
+  // The model at the applied damping: u = (c - c_nom) .* rho, rho = E_v xa, so A(c) = A + B diag(delta) E_v.
+  K_c_.noalias() = delta_.asDiagonal() * E_s_;
+
+  if (primed_) {
+    A_c_ = A_s_;
+    A_c_.noalias() += B_s_ * K_c_;
+    xs_prior_.noalias() = A_c_ * xs_;
+    work_.noalias() = A_c_ * P_;
+    P_prior_.noalias() = work_ * A_c_.transpose();
+    P_prior_ += Q_;
+    symmetrise(P_prior_);
+    if (!P_prior_.allFinite()) P_prior_ = prior_variance_.asDiagonal();  // never seen; start afresh
+  } else {
+    xs_prior_ = xs_;  // the prior set by reset() is xa[0|-1], P[0|-1]
+    P_prior_ = P_;
+    primed_ = true;
+  }
+
+  bool corrected = false;
+  if (y.allFinite()) {
+    // The accelerometers see the damper force at the sample instant: C(c) with the predicted rate.
+    C_c_ = C_s_;
+    C_c_.noalias() += D_s_ * K_c_;
+    innovation_ = F_inv_.cwiseProduct(y);
+    innovation_.noalias() -= C_c_ * xs_prior_;
+    PCt_.noalias() = P_prior_ * C_c_.transpose();
+    S_.noalias() = C_c_ * PCt_;
+    S_.diagonal().array() += 1.0;  // R = I in scaled units
+    S_factor_.compute(S_);
+    if (S_factor_.info() == Eigen::Success) {
+      K_transposed_ = S_factor_.solve(PCt_.transpose());
+      K_ = K_transposed_.transpose();
+      xs_ = xs_prior_;
+      xs_.noalias() += K_ * innovation_;
+      // Joseph form: symmetric and positive semidefinite for any K, whatever the rounding.
+      I_KC_.setIdentity();
+      I_KC_.noalias() -= K_ * C_c_;
+      work_.noalias() = I_KC_ * P_prior_;
+      P_.noalias() = work_ * I_KC_.transpose();
+      P_.noalias() += K_ * K_.transpose();
+      symmetrise(P_);
+      corrected = xs_.allFinite() && P_.allFinite();
+    }
+  }
+  if (!corrected) {
+    if (xs_prior_.allFinite())
+      xs_ = xs_prior_;
+    else if (!xs_.allFinite())
+      xs_.setZero();
+    P_ = P_prior_;
+    ++skipped_;
+  }
+  ok_ = corrected && input_ok;
+  xa_ = T_.cwiseProduct(xs_);
+  x_ = xa_.head<model::kStates>();
+  w_ = xa_.tail<model::kRoadInputs>();
+}
+
+AugmentedMatrix KalmanObserver::covariance() const noexcept {
+  return T_.asDiagonal() * P_ * T_.asDiagonal();
+}
+
+AugmentedMatrix KalmanObserver::prior_covariance() const noexcept {
+  return T_.asDiagonal() * P_prior_ * T_.asDiagonal();
+}
+
+GainMatrix KalmanObserver::filter_gain() const noexcept {
+  return T_.asDiagonal() * K_ * F_inv_.asDiagonal();
+}
+
+}  // namespace semiactive::observer
