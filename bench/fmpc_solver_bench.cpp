@@ -1,9 +1,24 @@
 /// FMPC solver benchmarks: badly scaled suspension-like QPs (inputs ~1e3 N, states ~1e-2 m), box bounds
-/// on u, warm started as in closed loop (the previous solution shifted by one stage, x0 moved along it).
-/// Counters: newton = iterations per solve. The *Fixed variants run a fixed sequence of 100 solves (same
-/// start points whatever the speed), for instruction counts under valgrind --tool=callgrind.
+/// on u, warm started as in closed loop.
+///
+/// The closed loop: the plant x+ = A x + B u0 + w (w: random accelerations on the velocity states, a road)
+/// is simulated once at set-up under the converged MPC (accurate mode, tolerance 1e-10), which gives a
+/// sequence of initial states and their optimal objectives. The timed solver then solves that sequence in
+/// order, each problem warm started from its own previous solution shifted by one stage, exactly as a
+/// controller does. The input ranges contain zero as a semi-active force range does (u in [-500, 1500] N
+/// on half of the inputs, [-1500, 1500] N on the others); about 9 % of the input bounds are active.
+///
+/// Counters: newton = iterations per solve; excess = mean of (f - f*) / |f*| over the solves (f: the
+/// objective of the returned trajectory, f*: the converged optimum; negative when a real-time solve returns
+/// an iterate whose dynamics do not yet hold), excess_max its largest value; p50_us, p99_us: percentiles of
+/// the single solve times (the Time column is their mean). The *Fixed variants run the
+/// first 100 problems of the sequence (the same start points whatever the speed), for instruction counts
+/// under valgrind --tool=callgrind.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -14,33 +29,85 @@ namespace {
 
 using namespace semiactive::solver;
 
+constexpr int kClosedLoopSteps = 400;
+constexpr double kRoadAcceleration = 5e-2;  // std of the velocity change per period not predicted [m/s]
+
+/// The suspension-like problem with semi-active-like input ranges, and a closed-loop sequence for it.
+struct ClosedLoop {
+  OcpQp qp;
+  std::vector<Eigen::VectorXd> x0;
+  std::vector<double> optimum;
+  OcpQpSolution before_first;  // converged solution of the problem before the first one (warm start of x0[0])
+
+  explicit ClosedLoop(const QpDimensions& d)
+      : qp(semiactive::solver::testing::suspension_like_qp(d, 1)), before_first(d) {
+    for (Eigen::Index k = 0; k < d.N; ++k)
+      for (Eigen::Index j = 0; j < d.nu; j += 2) qp.lbu[k][j] = -500.0;
+    FmpcSolver reference(d, FmpcSettings::accurate(1e-10));
+    std::mt19937 g(2);
+    std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(d.nx);
+    // Run in for 50 periods so that the sequence starts in a stationary closed loop.
+    for (int i = -50; i < kClosedLoopSteps; ++i) {
+      qp.x0 = x;
+      reference.solve(qp);
+      if (i >= 0) {
+        x0.push_back(x);
+        optimum.push_back(objective(qp, reference.solution()));
+      } else if (i == -1) {
+        before_first = reference.solution();
+      }
+      x = qp.A[0] * x + qp.B[0] * reference.solution().u[0];
+      for (Eigen::Index j = 1; j < d.nx; j += 2) x[j] += kRoadAcceleration * n(g);
+    }
+  }
+};
+
 void run(benchmark::State& state, FmpcSettings settings) {
   const QpDimensions d{state.range(0), state.range(1), 4};
-  OcpQp qp = semiactive::solver::testing::suspension_like_qp(d, 1);
+  ClosedLoop loop(d);
+  OcpQp& qp = loop.qp;
   FmpcSolver solver(d, settings);
-  solver.solve(qp);
-  OcpQpSolution warm = solver.solution();
-  // A pool of closed-loop-like start points: x0 along the previous prediction, plus a disturbance.
-  std::mt19937 g(2);
-  std::normal_distribution<double> n(0.0, 1.0);
-  double newton = 0.0, solves = 0.0, failures = 0.0;
-  Eigen::VectorXd disturbance(d.nx);
+  OcpQpSolution warm = loop.before_first;
+  double newton = 0.0, solves = 0.0, failures = 0.0, excess = 0.0, excess_max = -1e300;
+  std::size_t i = 0;
+  std::vector<double> times_us;
+  times_us.reserve(1 << 16);
   for (auto _ : state) {
-    state.PauseTiming();
-    warm = solver.solution();
-    for (Eigen::Index i = 0; i < d.nx; ++i) disturbance[i] = 2e-3 * n(g);
-    qp.x0 = warm.x[1] + disturbance;
-    if (qp.x0.lpNorm<Eigen::Infinity>() < 5e-3 || qp.x0.lpNorm<Eigen::Infinity>() > 0.1)
-      qp.x0 = 0.02 * disturbance / 2e-3;
+    if (i == loop.x0.size()) {
+      i = 0;
+      warm = loop.before_first;
+    }
+    qp.x0 = loop.x0[i];
     warm.shift();
-    state.ResumeTiming();
+    // Manual timing of the solve alone: pausing the benchmark's timers reads the process CPU clock, a
+    // system call on this VM that would add a few microseconds to every solve.
+    const auto start = std::chrono::steady_clock::now();
     const FmpcInfo info = solver.solve(qp, warm);
     benchmark::DoNotOptimize(info);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.SetIterationTime(seconds);
+    times_us.push_back(1e6 * seconds);
+    warm = solver.solution();
+    const double e = (info.objective - loop.optimum[i]) / std::abs(loop.optimum[i]);
+    excess += e;
+    excess_max = std::max(excess_max, e);
     newton += info.iterations;
     solves += 1;
     failures += info.status == SolverStatus::NumericalFailure ? 1.0 : 0.0;
+    ++i;
   }
+  // Percentiles of the single solves (the Time column is their mean).
+  std::sort(times_us.begin(), times_us.end());
+  auto percentile = [&times_us](double p) {
+    return times_us[std::min(times_us.size() - 1,
+                             static_cast<std::size_t>(p * static_cast<double>(times_us.size())))];
+  };
+  state.counters["p50_us"] = percentile(0.5);
+  state.counters["p99_us"] = percentile(0.99);
   state.counters["newton"] = newton / solves;
+  state.counters["excess"] = excess / solves;
+  state.counters["excess_max"] = excess_max;
   state.counters["failures"] = failures;
 }
 
@@ -59,11 +126,13 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_FmpcRealTime)
     ->Apply(sizes)
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_FmpcAccurate)
     ->Apply(sizes)
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
@@ -77,11 +146,13 @@ BENCHMARK(BM_FmpcRealTimeFixed)
     ->Args({10, 14})
     ->Args({10, 18})
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(100);
 BENCHMARK(BM_FmpcAccurateFixed)
     ->Args({10, 14})
     ->Args({10, 18})
     ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
     ->Iterations(100);
 
 }  // namespace

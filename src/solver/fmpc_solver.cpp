@@ -254,6 +254,7 @@ struct FmpcSolver::Workspace {
   FmpcInfo solve_realtime();
   FmpcInfo solve_accurate();
   void write_solution(const Iterate& it, bool barrier_duals);
+  double primal_residual(const Iterate& it) const;
   bool step_finite() const;
 };
 
@@ -671,7 +672,9 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   const double kappa = settings.kappa;
   evaluate(cur, kappa);
   bool cur_exact = true;
-  copy_point(cur, best, false);
+  // The best iterate (smallest residual) is kept in `best` only when it is not the current one: an accepted
+  // step decreases the residual, so the copy is needed only before a step the line search did not accept.
+  bool best_is_cur = true;
   info.status = SolverStatus::IterationLimit;
   // Sum of squares of one block of r(t) (z, dz, r, gb, Sigma of that block; shift: Delta of the stage).
   auto predicted2 = [kappa](const VectorXd& z, const VectorXd& dz, const VectorXd& res, const VectorXd& gb,
@@ -715,7 +718,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     if (cur.norm2 <= settings.realtime_tolerance && !cur_exact) {
       evaluate(cur, kappa);  // a convergence is only reported on an evaluated residual
       cur_exact = true;
-      if (cur.norm2 < best.norm2) copy_point(cur, best, false);
+      if (!best_is_cur && cur.norm2 < best.norm2) best_is_cur = true;
     }
     if (cur.norm2 <= settings.realtime_tolerance) {
       info.status = SolverStatus::Solved;
@@ -747,6 +750,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     for (std::size_t k = 1; k <= N; ++k)
       if (!x_bounded[k]) scaled2 += cur.rx[k].squaredNorm();
     double t_tried = t;
+    bool accepted = false;
     for (int ls = 0; ls < settings.max_line_search_steps; ++ls) {
       double n2 = (1.0 - t) * (1.0 - t) * scaled2;
       for (std::size_t k = 0; k < N; ++k)
@@ -755,8 +759,15 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       for (std::size_t k = 1; k <= N; ++k)
         if (x_bounded[k]) n2 += predicted2(cur.x[k], dx[k], cur.rx[k], bx[k], sx[k], lbx[k], ubx[k], 0.0, t);
       t_tried = t;
-      if (std::sqrt(n2) <= (1.0 - settings.line_search_alpha * t) * cur.norm2) break;
+      if (std::sqrt(n2) <= (1.0 - settings.line_search_alpha * t) * cur.norm2) {
+        accepted = true;
+        break;
+      }
       t *= settings.line_search_beta;
+    }
+    if (!accepted && best_is_cur) {
+      copy_point(cur, best, false);
+      best_is_cur = false;
     }
     // Move to the (last tried) point.
     t = t_tried;
@@ -784,9 +795,9 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     cur.rp_inf = rp;
     cur.rd_inf = rd;
     cur_exact = false;
-    if (cur.norm2 < best.norm2) copy_point(cur, best, false);
+    if (!best_is_cur && cur.norm2 < best.norm2) best_is_cur = true;
   }
-  if (info.status == SolverStatus::Solved) copy_point(cur, best, false);
+  if (info.status == SolverStatus::Solved || best_is_cur) copy_point(cur, best, false);
   info.iterations = it;
   // Barrier estimates of the bound multipliers: lam = kappa / slack.
   auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb,
@@ -1021,6 +1032,13 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
   return info;
 }
 
+// Largest dynamics defect in the caller's units, from the defects of the last evaluate(it) (scaled: e / dxs).
+double FmpcSolver::Workspace::primal_residual(const Iterate& it) const {
+  double v = 0.0;
+  for (std::size_t k = 0; k < N; ++k) v = std::max(v, it.e[k].cwiseAbs().cwiseProduct(dxs).maxCoeff());
+  return v;
+}
+
 void FmpcSolver::Workspace::write_solution(const Iterate& it, bool /*barrier_duals*/) {
   const double inv_cost = 1.0 / cost;
   for (std::size_t k = 0; k <= N; ++k) {
@@ -1137,7 +1155,7 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
   FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
   w.write_solution(w.best, w.settings.mode == FmpcMode::RealTime);
   result.objective = objective(problem, w.solution);
-  result.primal_residual = max_dynamics_residual(problem, w.solution);
+  result.primal_residual = w.primal_residual(w.best);  // both modes end with evaluate(best)
   result.max_bound_violation = max_bound_violation(problem, w.solution);
   if (!std::isfinite(result.objective)) {
     result.status = SolverStatus::NumericalFailure;

@@ -209,6 +209,30 @@ inline void gemv(double* y, Eigen::Index rows, const double* X, Eigen::Index ldx
   }
 }
 
+/// y(0 : n) op= X' x: dot products of the n columns of the padded block X (leading dimension ldx) with the
+/// K-vector x, which need not be padded (its tail is done element-wise). Saves storing a transposed copy.
+template <Op op>
+inline void gemv_transposed(double* y, Eigen::Index n, const double* X, Eigen::Index ldx, const double* x,
+                            Eigen::Index K) {
+  using Eigen::internal::ploadu;
+  using Eigen::internal::pmadd;
+  const Eigen::Index whole = K / kPacket * kPacket;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* c = X + j * ldx;
+    Packet acc = Eigen::internal::pset1<Packet>(0.0);
+    for (Eigen::Index i = 0; i < whole; i += kPacket)
+      acc = pmadd(ploadu<Packet>(c + i), ploadu<Packet>(x + i), acc);
+    double v = Eigen::internal::predux(acc);
+    for (Eigen::Index i = whole; i < K; ++i) v += c[i] * x[i];
+    if constexpr (op == Op::Set)
+      y[j] = v;
+    else if constexpr (op == Op::Add)
+      y[j] += v;
+    else
+      y[j] -= v;
+  }
+}
+
 /// Copy the r x c matrix m into the padded block p (padded(r) x c; padding rows left as they are: zero).
 template <typename Derived>
 inline void copy_padded(Eigen::MatrixXd& p, const Eigen::MatrixBase<Derived>& m) {

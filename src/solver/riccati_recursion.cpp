@@ -71,7 +71,6 @@ RiccatiRecursion::RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index
       L_(N, Eigen::MatrixXd::Zero(nup_, nu)),
       dinv_(N, Eigen::VectorXd::Zero(nu)),
       Kt_(N, Eigen::MatrixXd::Zero(nxp_, nu)),
-      K_(N, Eigen::MatrixXd::Zero(nup_, nx)),
       p_(N + 1, Eigen::VectorXd::Zero(nxp_)),
       kff_(N, Eigen::VectorXd::Zero(nup_)),
       shift_(Eigen::VectorXd::Zero(N)),
@@ -115,10 +114,6 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
       for (Index i = j + 1; i < nu; ++i) axpy(nxp, -L(i, j), Kt.col(i).data(), c);
       scale(nxp, dinv_[k][j], c);
     }
-    double* __restrict K = K_[k].data();
-    const double* __restrict kt = Kt.data();
-    for (Index j = 0; j < nu; ++j)
-      for (Index i = 0; i < nx; ++i) K[j + i * nup] = kt[i + j * nxp];
     // P_k = Q + sx + A'(PA) - Y'Y, both triangles (cheaper than computing one and mirroring it; P_k is
     // then symmetric to rounding only, which the products above do not mind).
     gemm<Op::Set>(PA_.data(), nxp, P, nxp, d.A[k].data(), 1, nxp, mpx, nx, nx);
@@ -152,7 +147,7 @@ void RiccatiRecursion::solve(const PaddedStageData& d, const Vectors& gx, const 
   dx[0].setZero();
   for (std::size_t k = 0; k < N; ++k) {
     du[k] = kff_[k].head(nu);
-    if (k > 0) gemv<Op::Add>(du[k].data(), nu, K_[k].data(), nup, dx[k].data(), nx);
+    if (k > 0) gemv_transposed<Op::Add>(du[k].data(), nu, Kt_[k].data(), nxp, dx[k].data(), nx);
     dx[k + 1] = e[k];
     if (k > 0) gemv<Op::Add>(dx[k + 1].data(), nx, d.A[k].data(), nxp, dx[k].data(), nx);
     gemv<Op::Add>(dx[k + 1].data(), nx, d.B[k].data(), nxp, du[k].data(), nu);

@@ -46,7 +46,6 @@ class RiccatiRecursion {
   Matrices L_;             // N of nup x nu: lower Cholesky factor of R + su + B'PB
   Vectors dinv_;           // N of nu: 1 / diag(L)
   Matrices Kt_;            // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
-  Matrices K_;             // N of nup x nx
   Vectors p_;              // N+1 of nxp
   Vectors kff_;            // N of nu
   Eigen::VectorXd shift_;  // N: regularisation added to the diagonal of R + su + B'PB
