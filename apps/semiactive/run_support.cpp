@@ -68,6 +68,8 @@ sim::EstimatorFactory estimator_factory() {
   return [cache](const sim::Scenario& s,
                  const model::FullCarModel& car) -> std::unique_ptr<sim::StateEstimator> {
     if (s.estimation == sim::Estimation::true_state) return std::make_unique<sim::TrueStateEstimator>();
+    if (s.observer == sim::ObserverKind::kalman)
+      return sim::make_state_estimator(s, car);  // no design to share
     const std::string key = s.file.string() + "|" + s.name;
     auto it = cache->find(key);
     if (it == cache->end()) it = cache->emplace(key, sim::scenario_observer_gain(s, car)).first;

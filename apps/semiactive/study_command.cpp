@@ -344,7 +344,11 @@ void run_study(const StudyOptions& o) {
     const auto [available, why] = observer_available(scenarios.front(), factory);
     if (available) {
       use_observer = true;
-      estimation_note = "extended observer of state and road, from the noisy measurements";
+      estimation_note =
+          scenarios.front().observer == sim::ObserverKind::kalman
+              ? "time-varying Kalman filter of state and road (model at the damping applied "
+                "each period), from the noisy measurements"
+              : "extended H2 observer of state and road (LMI gain), from the noisy measurements";
     } else if (config.estimation == EstimationChoice::observer) {
       throw std::runtime_error("study: estimation = \"observer\" but the observer is not available: " + why);
     } else {

@@ -123,7 +123,10 @@ Scenario load_scenario(const std::filesystem::path& file) {
     } else {
       control->fail("estimation", "must be \"true-state\" or \"observer\", got \"" + estimation + "\"");
     }
-    const std::string observer = control->string_or("observer", "gain");
+    // Default: the Kalman filter, which in the loop keeps the MPC within a point or two of its true-state
+    // indices where the fixed LMI gain loses most of them (docs/observer.md); a gain file means the gain.
+    const std::string observer =
+        control->string_or("observer", control->has("observer_gain") ? "gain" : "kalman");
     if (observer == "gain") {
       s.observer = ObserverKind::gain;
     } else if (observer == "kalman") {

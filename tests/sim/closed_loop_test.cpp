@@ -104,6 +104,7 @@ TEST(ClosedLoop, RunsOnTheKalmanFiltersEstimatesAndTheyBeatTheDefaultGainsOnTheB
   s.estimation = Estimation::observer;
   s.sensors.acceleration_noise = 0.05;
   s.sensors.position_noise = 5e-4;
+  s.observer = ObserverKind::gain;
   const metrics::ClosedLoopMetrics gain =
       metrics::closed_loop_metrics(run_closed_loop(s, "clipped-mpc"), s.vehicle, s.ts);
   s.observer = ObserverKind::kalman;
@@ -122,6 +123,7 @@ TEST(ObserverGainForScenario, IsTheShippedDefaultGainWhenTheSettingsMatchElseADe
   // gets the shipped nominal gain as it is in the file; other noise levels get a gain designed for them.
   Scenario s = load_scenario(io::data_directory() / "study" / "slides-bumps.toml");
   ASSERT_EQ(s.estimation, Estimation::observer);
+  s.observer = ObserverKind::gain;  // the default is the Kalman filter
   const model::FullCarModel car(s.vehicle);
   const observer::ObserverGain shipped =
       observer::load_gain(io::data_directory() / "observers" / "sedan_slides_lambda1.json");

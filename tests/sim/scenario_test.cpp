@@ -83,7 +83,7 @@ TEST(Scenario, RejectsBadFilesNamingFileKeyAndReason) {
        "control.kalman_state_noise: must be >= 0"},
       {"estimation = \"true-state\"", "observer = \"kalman\"\nkalman_force_noise = -5.0",
        "control.kalman_force_noise: must be >= 0"},
-      {"estimation = \"true-state\"", "kalman_road_noise = 1e-3",
+      {"estimation = \"true-state\"", "observer = \"gain\"\nkalman_road_noise = 1e-3",
        "control.kalman_road_noise: is a setting of observer = \"kalman\""},
       {"estimation = \"true-state\"", "observer = \"kalman\"\nobserver_gain = \"g.json\"",
        "control.observer_gain: is a gain file, not used by observer = \"kalman\""},
@@ -121,8 +121,14 @@ TEST(Scenario, ReadsTheKalmanObserverAndItsNoiseSettings) {
   const model::FullCarModel car(s.vehicle);
   EXPECT_THROW(scenario_observer_gain(s, car), std::invalid_argument);
   EXPECT_NE(dynamic_cast<KalmanEstimator*>(make_state_estimator(s, car).get()), nullptr);
-  // The shipped scenario keeps the gain observer.
-  EXPECT_EQ(load_scenario(scenario_path("slides-bumps.toml")).observer, ObserverKind::gain);
+  // The Kalman filter is the default; a gain file means the gain observer.
+  EXPECT_EQ(load_scenario(scenario_path("slides-bumps.toml")).observer, ObserverKind::kalman);
+  const std::string with_gain_text = std::regex_replace(
+      text_of(file), std::regex("observer = \"kalman\"\n.*\n.*\n"), "observer_gain = \"gain.json\"\n");
+  std::ofstream(file) << with_gain_text;
+  const Scenario with_gain = load_scenario(file);
+  EXPECT_EQ(with_gain.observer, ObserverKind::gain);
+  EXPECT_EQ(with_gain.observer_gain, file.parent_path() / "gain.json");
 }
 
 TEST(Scenario, BadVehicleIsNamedThroughTheScenario) {

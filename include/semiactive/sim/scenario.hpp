@@ -4,17 +4,18 @@
 ///
 ///   [scenario]  name, description, vehicle (path, relative to the scenario file), speed_kmh, duration (s),
 ///               start_distance (m, default 0)
-///   [control]   ts (s, 0.005), measurements ("slides" | "production"), estimation ("true-state" |
-///   "observer"),
-///               observer_gain (path, optional: designed at start-up when absent),
-///               observer ("gain" | "kalman": the designed or loaded gain, or the time-varying Kalman
-///               filter with kalman_road_noise (m per step), kalman_state_noise (-) and kalman_force_noise
-///               (N), kalman_settings.hpp)
+///   [control]   ts (s, 0.005), measurements ("slides" | "production"),
+///               estimation ("true-state" | "observer"),
+///               observer ("kalman" | "gain"; default "kalman", or "gain" when observer_gain is given): the
+///               time-varying Kalman filter with kalman_road_noise (m per step), kalman_state_noise (-) and
+///               kalman_force_noise (N) (kalman_settings.hpp), or the extended H2 observer with a fixed or
+///               scheduled LMI gain,
+///               observer_gain (path, optional with observer = "gain": designed at start-up when absent)
 ///   [observer]  lambda (default: 1 for slides, 0.98 for production measurements), mu, radius,
 ///               method ("lmi" | "riccati"): the design at start-up when no gain file is given
 ///   [plant]     step (s, 0.001), damper ("ideal" | "er"), [plant.er_damper] c0, k0, fc, c1, k1,
-///   reference_rate [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias,
-///   position_bias, seed
+///               reference_rate
+///   [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias, position_bias, seed
 ///   [[road]]    type = "bump" (start, length, height, tracks = "both" | "left" | "right"),
 ///               "iso" (class, start, length, seed, spacing, min_frequency, max_frequency, fade_in,
 ///               fade_out), "csv" (file, start)
@@ -55,7 +56,7 @@ struct Scenario {
   Estimation estimation = Estimation::true_state;
   std::filesystem::path observer_gain;       ///< empty: design at start-up
   observer::DesignSettings observer_design;  ///< [observer]: lambda, mu, radius, method
-  ObserverKind observer = ObserverKind::gain;
+  ObserverKind observer = ObserverKind::kalman;
   /// observer = "kalman": road_noise, state_noise and force_noise from [control]; the road model (lambda) and
   /// the sensor noise are the scenario's (scenario_kalman_settings).
   observer::KalmanSettings kalman;
