@@ -26,15 +26,22 @@ include(cmake/semiactive_helpers.cmake)
 # The real-time kernels (Riccati factorisations, Cholesky of the condensed Hessian) are small dense
 # linear algebra: wide SIMD and FMA roughly halve their time. Every translation unit must get the same
 # flag (Eigen's fixed-size types change alignment with the vector width), hence a directory-wide option.
-# An ECU build sets its own target (-mcpu=...) with SEMIACTIVE_NATIVE=OFF. AVX-512 is left out: the
-# matrices are 4 to 40 wide (8-wide packets mostly leave remainders), and GCC 12's AVX-512 headers give
-# false -Wmaybe-uninitialized warnings inside Eigen (GCC bug 105593).
+# An ECU build sets its own target (-mcpu=...) with SEMIACTIVE_NATIVE=OFF. AVX-512 is used where the
+# machine has it: measured on the 2-core Zen 5 VM (BENCHMARKS.md), it takes 13 % off an FMPC solve and
+# 30 % off the simulator against AVX2. GCC 12's AVX-512 headers then give false warnings inside Eigen,
+# silenced at their source by a force-included header (cmake/gcc12_avx512_warnings.hpp).
 if(SEMIACTIVE_NATIVE)
   add_compile_options(-march=native)
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-mno-avx512f SEMIACTIVE_HAS_MNO_AVX512F)
-  if(SEMIACTIVE_HAS_MNO_AVX512F)
-    add_compile_options(-mno-avx512f)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -march=native)
+  check_cxx_source_compiles("
+    #ifndef __AVX512F__
+    #error no AVX-512
+    #endif
+    int main() { return 0; }" SEMIACTIVE_NATIVE_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(SEMIACTIVE_NATIVE_AVX512 AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:SHELL:-include ${PROJECT_SOURCE_DIR}/cmake/gcc12_avx512_warnings.hpp>")
   endif()
 endif()
 
