@@ -70,9 +70,17 @@ inline void gemm_block(double* C, const double* C0, Index ldc, const double* X, 
     for (int p = 0; p < MP; ++p) store<op>(C + j * ldc + p * kPacket, C0 + j * ldc + p * kPacket, acc[j][p]);
 }
 
-/// Columns per block: as many as keep MP x JB accumulators, MP loads and a broadcast in 16 registers.
+/// Vector registers: 32 with AVX-512, 16 with AVX2 (and SSE on x86-64).
+#ifdef EIGEN_VECTORIZE_AVX512
+inline constexpr int kVectorRegisters = 32;
+#else
+inline constexpr int kVectorRegisters = 16;
+#endif
+
+/// Columns per block: as many as keep MP x JB accumulators, MP loads and a broadcast in the registers
+/// (at most 4 columns with 16 registers, 8 with 32).
 constexpr int columns_per_block(int mp) {
-  return std::clamp(12 / mp, 1, 4);
+  return std::clamp((kVectorRegisters - 4) / mp, 1, kVectorRegisters / 4);
 }
 
 template <int MP, Op op>
