@@ -83,14 +83,27 @@ constexpr int columns_per_block(int mp) {
   return std::clamp((kVectorRegisters - 4) / mp, 1, kVectorRegisters / 4);
 }
 
+/// One block of w columns (1 <= w <= JBMAX): the width as a compile-time constant.
+template <int MP, int JBMAX, Op op>
+inline void gemm_columns(Index w, double* C, const double* C0, Index ldc, const double* X, Index ldx,
+                         const double* Y, Index yr, Index yc, Index K) {
+  if constexpr (JBMAX > 1) {
+    if (w < JBMAX) return gemm_columns<MP, JBMAX - 1, op>(w, C, C0, ldc, X, ldx, Y, yr, yc, K);
+  }
+  gemm_block<MP, JBMAX, op>(C, C0, ldc, X, ldx, Y, yr, yc, K);
+}
+
+/// The N columns in blocks of equal width (at most columns_per_block): 18 columns as 6 + 6 + 6 and 14 as
+/// 7 + 7 rather than 8 + 8 + 1 + 1 and 8 + 1 x 6, since a narrow block loads X as often as a wide one.
 template <int MP, Op op>
 inline void gemm_panel(double* C, const double* C0, Index ldc, const double* X, Index ldx, const double* Y,
                        Index yr, Index yc, Index K, Index N) {
   constexpr int JB = columns_per_block(MP);
-  Index j = 0;
-  for (; j + JB <= N; j += JB)
-    gemm_block<MP, JB, op>(C + j * ldc, C0 + j * ldc, ldc, X, ldx, Y + j * yc, yr, yc, K);
-  for (; j < N; ++j) gemm_block<MP, 1, op>(C + j * ldc, C0 + j * ldc, ldc, X, ldx, Y + j * yc, yr, yc, K);
+  const Index blocks = (N + JB - 1) / JB;
+  const Index width = blocks > 0 ? (N + blocks - 1) / blocks : 0;
+  for (Index j = 0; j < N; j += width)
+    gemm_columns<MP, JB, op>(std::min(width, N - j), C + j * ldc, C0 + j * ldc, ldc, X, ldx, Y + j * yc, yr,
+                             yc, K);
 }
 
 template <Op op>
