@@ -13,15 +13,14 @@
 
 namespace {
 
-void observer_update(benchmark::State& state, const std::string& gain_file) {
+/// Times obs.update(y, c) with a measurement and a command that change every step, the command away from
+/// c_nom at every corner (a scheduled gain then uses all five filter gains; the Kalman filter's work does
+/// not depend on it, its numbers do).
+template <class Observer>
+void time_updates(benchmark::State& state, const semiactive::model::FullCarModel& car, Observer& obs) {
   using namespace semiactive;
-  const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
-  const observer::ObserverGain gain = observer::load_gain(io::data_directory() / "observers" / gain_file);
-  observer::ExtendedObserver obs(car, gain);
   obs.reset(model::StateVector::Zero(), model::CornerVector::Zero());
   model::MeasurementVector y = model::MeasurementVector::Constant(1e-3);
-  // A command that changes every step and is away from c_nom at every corner (the scheduled gain then
-  // uses all five filter gains).
   const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
   model::CornerVector c(c_min, c_max, 0.3 * c_min + 0.7 * c_max, 0.8 * c_min + 0.2 * c_max);
   int k = 0;
@@ -32,6 +31,13 @@ void observer_update(benchmark::State& state, const std::string& gain_file) {
     obs.update(y, c);
     benchmark::DoNotOptimize(obs.state().data());
   }
+}
+
+void observer_update(benchmark::State& state, const std::string& gain_file) {
+  using namespace semiactive;
+  const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
+  observer::ExtendedObserver obs(car, observer::load_gain(io::data_directory() / "observers" / gain_file));
+  time_updates(state, car, obs);
   state.counters["gains"] = obs.gain_count();
 }
 
@@ -41,19 +47,7 @@ void kalman_update(benchmark::State& state, semiactive::model::MeasurementSet se
   observer::KalmanSettings settings;
   settings.lambda = lambda;
   observer::KalmanObserver kf(car, model::kDefaultSamplingPeriod, set, settings);
-  kf.reset(model::StateVector::Zero(), model::CornerVector::Zero());
-  model::MeasurementVector y = model::MeasurementVector::Constant(1e-3);
-  // The same changing command as above: the filter's work does not depend on it, its numbers do.
-  const double c_min = car.parameters().damper.c_min, c_max = car.parameters().damper.c_max;
-  model::CornerVector c(c_min, c_max, 0.3 * c_min + 0.7 * c_max, 0.8 * c_min + 0.2 * c_max);
-  int k = 0;
-  for (auto _ : state) {
-    y(k % 8) += 1e-6;
-    c(k % 4) = (k & 4) != 0 ? c_max : c_min;
-    ++k;
-    kf.update(y, c);
-    benchmark::DoNotOptimize(kf.state().data());
-  }
+  time_updates(state, car, kf);
 }
 
 BENCHMARK_CAPTURE(observer_update, slides_nominal, std::string("sedan_slides_lambda1.json"));

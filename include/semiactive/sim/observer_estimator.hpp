@@ -2,6 +2,7 @@
 /// The observers in the loop: the controller sees their estimate of the state and the road. The
 /// extended H2 observer (a fixed or scheduled gain) or the time-varying Kalman filter.
 #include <memory>
+#include <utility>
 
 #include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer/kalman_observer.hpp"
@@ -10,49 +11,37 @@
 
 namespace semiactive::sim {
 
-class ObserverEstimator final : public StateEstimator {
+/// An observer of the state and the road as the loop's estimator: built from the observer's own
+/// constructor arguments, fed the measurements and the damping applied (the truth is not used).
+template <class Observer>
+class ObserverAdapter final : public StateEstimator {
  public:
-  ObserverEstimator(const model::FullCarModel& car, const observer::ObserverGain& gain)
-      : observer_(car, gain) {}
+  template <class... Args>
+  explicit ObserverAdapter(Args&&... args) : observer_(std::forward<Args>(args)...) {}
   void reset(const model::StateVector& x0, const model::CornerVector& w0) override {
     observer_.reset(x0, w0);
   }
   void update(const model::MeasurementVector& y, const model::CornerVector& damping_applied,
               const plant::FullCarPlant&) noexcept override {
-    observer_.update(y, damping_applied);  // the truth is not used
+    observer_.update(y, damping_applied);
   }
   const model::StateVector& state() const noexcept override { return observer_.state(); }
   const model::CornerVector& road() const noexcept override { return observer_.road(); }
   bool last_update_ok() const noexcept override { return observer_.last_update_ok(); }
+  const Observer& observer() const noexcept { return observer_; }
 
  private:
-  observer::ExtendedObserver observer_;
+  Observer observer_;
 };
 
-class KalmanEstimator final : public StateEstimator {
- public:
-  KalmanEstimator(const model::FullCarModel& car, const model::DiscreteModel& discrete,
-                  const observer::KalmanSettings& settings)
-      : observer_(car, discrete, settings) {}
-  void reset(const model::StateVector& x0, const model::CornerVector& w0) override {
-    observer_.reset(x0, w0);
-  }
-  void update(const model::MeasurementVector& y, const model::CornerVector& damping_applied,
-              const plant::FullCarPlant&) noexcept override {
-    observer_.update(y, damping_applied);  // the truth is not used
-  }
-  const model::StateVector& state() const noexcept override { return observer_.state(); }
-  const model::CornerVector& road() const noexcept override { return observer_.road(); }
-  bool last_update_ok() const noexcept override { return observer_.last_update_ok(); }
-  const observer::KalmanObserver& observer() const noexcept { return observer_; }
-
- private:
-  observer::KalmanObserver observer_;
-};
+/// The extended H2 observer (car, gain).
+using ObserverEstimator = ObserverAdapter<observer::ExtendedObserver>;
+/// The time-varying Kalman filter (car, discrete model, settings).
+using KalmanEstimator = ObserverAdapter<observer::KalmanObserver>;
 
 /// The Kalman filter's settings for a scenario: its [control] kalman_road_noise, kalman_state_noise and
-/// kalman_force_noise,
-/// the scenario's road model (lambda) and sensor noise (the design defaults when the sensors have none).
+/// kalman_force_noise, the scenario's road model (lambda) and sensor noise (the design defaults when the
+/// sensors have none).
 observer::KalmanSettings scenario_kalman_settings(const Scenario& scenario);
 
 /// The estimator a scenario asks for: the true state, the extended observer with
