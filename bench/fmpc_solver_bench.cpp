@@ -136,19 +136,16 @@ BENCHMARK(BM_FmpcAccurate)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
-void BM_FmpcRealTimeFixed(benchmark::State& state) {
-  run(state, FmpcSettings::real_time());
-}
-void BM_FmpcAccurateFixed(benchmark::State& state) {
-  run(state, FmpcSettings::accurate(1e-8));
-}
-BENCHMARK(BM_FmpcRealTimeFixed)
+// The same benchmarks on the fixed first 100 problems (callgrind), under their own names.
+BENCHMARK(BM_FmpcRealTime)
+    ->Name("BM_FmpcRealTimeFixed")
     ->Args({10, 14})
     ->Args({10, 18})
     ->Unit(benchmark::kMicrosecond)
     ->UseManualTime()
     ->Iterations(100);
-BENCHMARK(BM_FmpcAccurateFixed)
+BENCHMARK(BM_FmpcAccurate)
+    ->Name("BM_FmpcAccurateFixed")
     ->Args({10, 14})
     ->Args({10, 18})
     ->Unit(benchmark::kMicrosecond)

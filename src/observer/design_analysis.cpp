@@ -44,12 +44,17 @@ double h2_norm(const AugmentedModel& model, const GainMatrix& L, const OutputVec
   return std::sqrt((B.transpose() * X * B).trace());
 }
 
-DampingVertex damping_model(const AugmentedModel& model, const model::FullCarModel& car,
-                            const model::CornerVector& c) {
-  const DampingBox box = damping_box(car);
+Eigen::Matrix<double, model::kCorners, kAugmentedStates> deflection_rate_map(const model::FullCarModel& car) {
   Eigen::Matrix<double, model::kCorners, kAugmentedStates> Ev =
       Eigen::Matrix<double, model::kCorners, kAugmentedStates>::Zero();
   Ev.middleCols<model::kPositions>(model::state::velocity) = car.deflection_map();
+  return Ev;
+}
+
+DampingVertex damping_model(const AugmentedModel& model, const model::FullCarModel& car,
+                            const model::CornerVector& c) {
+  const DampingBox box = damping_box(car);
+  const Eigen::Matrix<double, model::kCorners, kAugmentedStates> Ev = deflection_rate_map(car);
   DampingVertex v;
   v.c = c;
   const Eigen::Matrix<double, model::kCorners, kAugmentedStates> K = (c - box.c_nom).asDiagonal() * Ev;

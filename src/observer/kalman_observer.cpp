@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/detectability.hpp"
 #include "semiactive/observer/gain_schedule.hpp"
 
@@ -36,10 +37,7 @@ KalmanObserver::KalmanObserver(const model::FullCarModel& car, const model::Disc
   B_s_ = T_.cwiseInverse().asDiagonal() * model_.B;
   C_s_ = F_inv_.asDiagonal() * model_.C * T_.asDiagonal();
   D_s_ = F_inv_.asDiagonal() * model_.D;
-  Eigen::Matrix<double, model::kCorners, kAugmentedStates> E_v =
-      Eigen::Matrix<double, model::kCorners, kAugmentedStates>::Zero();
-  E_v.middleCols<model::kPositions>(model::state::velocity) = car.deflection_map();
-  E_s_ = E_v * T_.asDiagonal();
+  E_s_ = deflection_rate_map(car) * T_.asDiagonal();
   c_nom_ = damping_box(car).c_nom;
 
   // Q in scaled units: the car's states state_noise^2, the road (road_noise / its scale)^2, and the

@@ -35,6 +35,9 @@ struct DampingVertex {
   AugmentedOutputMatrix C;  ///< C(c)
 };
 
+/// E_v: the map of the augmented state [x; w] to the four deflection rates (zero on the road).
+Eigen::Matrix<double, model::kCorners, kAugmentedStates> deflection_rate_map(const model::FullCarModel& car);
+
 /// The model at damping c (any c, not only a vertex).
 DampingVertex damping_model(const AugmentedModel& model, const model::FullCarModel& car,
                             const model::CornerVector& c);
