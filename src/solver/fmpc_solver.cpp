@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "condensed_riccati.hpp"
 #include "riccati_recursion.hpp"
 #include "stage_hessian_check.hpp"
 
@@ -194,6 +195,7 @@ struct FmpcSolver::Workspace {
         du2(d.nx > d.nu ? d.nx : d.nu),
         pd(d.N, d.nx, d.nu),
         riccati(d.N, d.nx, d.nu),
+        condensed(d.N, d.nx, d.nu),
         hessian_check(d.nx, d.nu),
         scaled_A(matrices(N, d.nx, d.nx)),
         scaled_B(matrices(N, d.nx, d.nu)),
@@ -228,6 +230,10 @@ struct FmpcSolver::Workspace {
   VectorXd dl, du2;             // per-stage scratch for bound multiplier steps
   detail::PaddedStageData pd;   // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
   detail::RiccatiRecursion riccati;
+  // The Newton step by partial condensing (pairs of stages) when it pays off for (nx, nu) and the states it
+  // eliminates have no bounds; condensed_current: its condensed data are those of the blocks in pd.
+  detail::CondensedRiccati condensed;
+  bool use_condensed = false, condensed_current = false;
   detail::StageHessianCheck hessian_check;
   // The caller's matrices and the scaling from which the blocks of pd were last computed.
   Matrices scaled_A, scaled_B, scaled_Q, scaled_S, scaled_R;
@@ -247,6 +253,15 @@ struct FmpcSolver::Workspace {
   void remember_hessians(const OcpQp& p);
   void scale_data(const OcpQp& p);
   void initial_point(const OcpQpSolution* warm);
+  // ---------------------------------------------------------------- the Newton step (LQ problem)
+  void choose_newton_step();
+  bool factor_newton();
+  void solve_newton(const Vectors& g_x, const Vectors& g_u, const Vectors& defects, Vectors& step_x,
+                    Vectors& step_u, Vectors& step_pi);
+  double input_shift(std::size_t k) const {
+    return use_condensed ? condensed.input_shift(static_cast<Index>(k))
+                         : riccati.input_shift(static_cast<Index>(k));
+  }
   // ---------------------------------------------------------------- iterations
   void evaluate(Iterate& it, double kappa);
   void add_bound_multipliers(Iterate& it);
@@ -419,9 +434,10 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   // loop x0 and some of A, B change; the weights and usually the scaling do not).
   const bool same_scale =
       scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) && cost == scaled_cost;
-  auto stale = [same_scale](const MatrixXd& source, MatrixXd& last) {
+  auto stale = [this, same_scale](const MatrixXd& source, MatrixXd& last) {
     if (same_scale && same_bits(source, last)) return false;
     last = source;  // same size: no allocation
+    condensed_current = false;
     return true;
   };
   dxinv = dxs.cwiseInverse();
@@ -648,6 +664,38 @@ double FmpcSolver::Workspace::complementarity(const Iterate& it) const {
   return sum / static_cast<double>(n_bounds);
 }
 
+// Partial condensing when the settings ask for it, it saves flops at these sizes and no eliminated state has
+// a bound (their barrier Hessian would change the condensed Hessian at every step).
+void FmpcSolver::Workspace::choose_newton_step() {
+  use_condensed = settings.partial_condensing && detail::CondensedRiccati::pays_off(dims.nx, dims.nu);
+  for (std::size_t k = 1; k < N && use_condensed; ++k)
+    if (x_bounded[k] && detail::CondensedRiccati::eliminated(static_cast<Index>(k), dims.N))
+      use_condensed = false;
+  if (use_condensed && !condensed_current) {
+    condensed.condense(pd);
+    condensed_current = true;
+  }
+}
+
+// Factorise for the Hessian diagonal (sx, su), regularising the reduced input Hessians only if they are not
+// numerically positive definite.
+bool FmpcSolver::Workspace::factor_newton() {
+  for (const double regularisation : {0.0, 1e-12, 1e-8}) {
+    const bool ok =
+        use_condensed ? condensed.factor(sx, su, regularisation) : riccati.factor(pd, sx, su, regularisation);
+    if (ok) return true;
+  }
+  return false;
+}
+
+void FmpcSolver::Workspace::solve_newton(const Vectors& g_x, const Vectors& g_u, const Vectors& defects,
+                                         Vectors& step_x, Vectors& step_u, Vectors& step_pi) {
+  if (use_condensed)
+    condensed.solve(pd, g_x, g_u, defects, step_x, step_u, step_pi);
+  else
+    riccati.solve(pd, g_x, g_u, defects, step_x, step_u, step_pi);
+}
+
 bool FmpcSolver::Workspace::step_finite() const {
   for (std::size_t k = 0; k < N; ++k)
     if (!finite(du[k]) || !finite(dx[k + 1]) || !finite(pin[k])) return false;
@@ -725,13 +773,12 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       break;
     }
     ++info.factorizations;
-    if (!riccati.factor(pd, sx, su) && !riccati.factor(pd, sx, su, 1e-12) &&
-        !riccati.factor(pd, sx, su, 1e-8)) {
+    if (!factor_newton()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
-    riccati.solve(pd, cur.rx, cur.ru, cur.e, dx, du, pin);  // pin: the multiplier step dpi
+    solve_newton(cur.rx, cur.ru, cur.e, dx, du, pin);  // pin: the multiplier step dpi
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Newton step not finite";
@@ -754,8 +801,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     for (int ls = 0; ls < settings.max_line_search_steps; ++ls) {
       double n2 = (1.0 - t) * (1.0 - t) * scaled2;
       for (std::size_t k = 0; k < N; ++k)
-        n2 += predicted2(cur.u[k], du[k], cur.ru[k], bu[k], su[k], lbu[k], ubu[k],
-                         riccati.input_shift(static_cast<Index>(k)), t);
+        n2 += predicted2(cur.u[k], du[k], cur.ru[k], bu[k], su[k], lbu[k], ubu[k], input_shift(k), t);
       for (std::size_t k = 1; k <= N; ++k)
         if (x_bounded[k]) n2 += predicted2(cur.x[k], dx[k], cur.rx[k], bx[k], sx[k], lbx[k], ubx[k], 0.0, t);
       t_tried = t;
@@ -773,8 +819,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     t = t_tried;
     double n2 = 0.0, rp = 0.0, rd = 0.0;
     for (std::size_t k = 0; k < N; ++k) {
-      move(cur.u[k], du[k], cur.ru[k], bu[k], su[k], lbu[k], ubu[k],
-           riccati.input_shift(static_cast<Index>(k)), t);
+      move(cur.u[k], du[k], cur.ru[k], bu[k], su[k], lbu[k], ubu[k], input_shift(k), t);
       cur.pi[k] += t * pin[k];
       cur.e[k] *= 1.0 - t;
       n2 += cur.ru[k].squaredNorm() + cur.e[k].squaredNorm();
@@ -870,8 +915,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
         sx[k].setZero();
     }
     ++info.factorizations;
-    if (!riccati.factor(pd, sx, su) && !riccati.factor(pd, sx, su, 1e-12) &&
-        !riccati.factor(pd, sx, su, 1e-8)) {
+    if (!factor_newton()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
@@ -879,7 +923,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     // Predictor (affine scaling): LQ gradient h = g + C'pi = rd + lam_l - lam_u (the step returns dpi).
     for (std::size_t k = 0; k < N; ++k) gu[k] = cur.ru[k] + cur.llu[k] - cur.luu[k];
     for (std::size_t k = 1; k <= N; ++k) gx[k] = cur.rx[k] + cur.llx[k] - cur.lux[k];
-    riccati.solve(pd, gx, gu, cur.e, dxa, dua, pin);
+    solve_newton(gx, gu, cur.e, dxa, dua, pin);
     // Step lengths of the affine direction; dlam_l = -lam_l - lam_l/s_l dz, dlam_u = -lam_u + lam_u/s_u dz.
     double alpha = 1.0;
     auto affine_steps = [&](const VectorXd& z, const VectorXd& dz, const VectorXd& lb, const VectorXd& ub,
@@ -946,7 +990,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       corrector_gradient(gu[k], cur.u[k], dua[k], lbu[k], ubu[k], cur.llu[k], cur.luu[k]);
     for (std::size_t k = 1; k <= N; ++k)
       if (x_bounded[k]) corrector_gradient(gx[k], cur.x[k], dxa[k], lbx[k], ubx[k], cur.llx[k], cur.lux[k]);
-    riccati.solve(pd, gx, gu, cur.e, dx, du, pin);
+    solve_newton(gx, gu, cur.e, dx, du, pin);
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Newton step not finite";
@@ -1002,7 +1046,7 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       trial.pi[k] = cur.pi[k] + a * pin[k];
       trial.llu[k] = cur.llu[k] + a * trial.llu[k];
       trial.luu[k] = cur.luu[k] + a * trial.luu[k];
-      const double shift = riccati.input_shift(static_cast<Index>(k));
+      const double shift = input_shift(k);
       trial.ru[k] = (1.0 - a) * cur.ru[k] - (a * shift) * du[k];
       trial.e[k] = (1.0 - a) * cur.e[k];
       rd = std::max(rd, trial.ru[k].lpNorm<Eigen::Infinity>());
@@ -1152,6 +1196,7 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
     w.remember_hessians(problem);
   }
   w.initial_point(warm);
+  w.choose_newton_step();
   FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
   w.write_solution(w.best, w.settings.mode == FmpcMode::RealTime);
   result.objective = objective(problem, w.solution);

@@ -42,13 +42,14 @@ class RiccatiRecursion {
 
  private:
   Eigen::Index N_, nx_, nu_, nxp_, nup_;
-  Matrices P_;             // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
-  Matrices L_;             // N of nup x nu: lower Cholesky factor of R + su + B'PB
-  Vectors dinv_;           // N of nu: 1 / diag(L)
-  Matrices Kt_;            // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
-  Vectors p_;              // N+1 of nxp
-  Vectors kff_;            // N of nu
-  Eigen::VectorXd shift_;  // N: regularisation added to the diagonal of R + su + B'PB
+  Matrices P_;                   // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
+  Eigen::MatrixXd L_;            // nup x nu: lower Cholesky factor of R + su + B'PB (of the stage at hand)
+  Vectors dinv_;                 // N of nu: 1 / diag(L)
+  Matrices forward_, backward_;  // N of nu x nu: the substitution coefficients of L
+  Matrices Kt_;                  // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
+  Vectors p_;                    // N+1 of nxp
+  Vectors kff_;                  // N of nu
+  Eigen::VectorXd shift_;        // N: regularisation added to the diagonal of R + su + B'PB
   Eigen::MatrixXd PA_, PB_, Yt_;
   Eigen::VectorXd w_, ru_;
 };

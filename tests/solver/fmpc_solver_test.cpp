@@ -315,6 +315,41 @@ TEST(FmpcSolver, ReusedSolverAgreesWithFreshSolverWhenDataChange) {
   }
 }
 
+TEST(FmpcSolver, PartialCondensingTakesTheSameStepsAsTheStageWiseRecursion) {
+  // Pairing the stages changes how the Newton step is computed, not what it is: both modes must follow the
+  // same iterates to rounding, with state bounds on the kept states (x_2, x_4, ...) too.
+  struct Sizes {
+    Eigen::Index N, nx, nu;
+    bool even_state_bounds;
+  };
+  unsigned seed = 40;
+  for (const Sizes& c : {Sizes{10, 14, 4, false}, Sizes{7, 18, 4, false}, Sizes{9, 8, 2, true},
+                         Sizes{1, 6, 1, false}, Sizes{4, 12, 3, true}}) {
+    const QpDimensions d{c.N, c.nx, c.nu};
+    testing::RandomQpOptions o;
+    o.state_bounds = c.even_state_bounds;
+    OcpQp qp = random_ocp_qp(d, seed++, o);
+    if (c.even_state_bounds) {
+      const OcpQp bounded = random_ocp_qp(d, seed - 1);  // same data with state bounds
+      for (Eigen::Index k = 2; k <= c.N; k += 2) {
+        qp.lbx[k] = bounded.lbx[k];
+        qp.ubx[k] = bounded.ubx[k];
+      }
+    }
+    for (FmpcSettings s : {FmpcSettings::accurate(1e-9), FmpcSettings::real_time()}) {
+      FmpcSolver condensed(d, s);
+      s.partial_condensing = false;
+      FmpcSolver stage_wise(d, s);
+      const FmpcInfo a = condensed.solve(qp), b = stage_wise.solve(qp);
+      ASSERT_EQ(a.status, b.status) << "N=" << c.N << " nx=" << c.nx;
+      EXPECT_EQ(a.iterations, b.iterations) << "N=" << c.N << " nx=" << c.nx;
+      EXPECT_LT(relative(a.objective, b.objective), 1e-9) << "N=" << c.N << " nx=" << c.nx;
+      EXPECT_LT(max_relative_difference(condensed.solution(), stage_wise.solution()), 1e-7)
+          << "N=" << c.N << " nx=" << c.nx << " " << to_string(s.mode);
+    }
+  }
+}
+
 TEST(FmpcSolver, IterationLimitReturnsBestInteriorIterate) {
   const QpDimensions d{20, 8, 3};
   const OcpQp qp = random_ocp_qp(d, 77);

@@ -41,6 +41,11 @@ struct FmpcSettings {
                                   ///< eigenvalue of Q - S'R^-1 S, relative tolerance 1e-9: rank-deficient
                                   ///< PSD Hessians pass); R_k > 0 is always checked
   bool scale = true;              ///< scale inputs, states and objective internally
+  /// Newton step by partial condensing: stages paired, the state inside each pair eliminated, the Riccati
+  /// recursion on ceil(N/2) stages of 2 nu inputs. Used when it saves flops for (nx, nu) (nu small against
+  /// nx) and the eliminated states x_1, x_3, ... have no finite bounds; otherwise the stage-wise recursion.
+  /// The same Newton step either way, to rounding.
+  bool partial_condensing = true;
 
   /// Presets (HPIPM style).
   static FmpcSettings real_time(double kappa = 1e-2, int newton_steps = 5) noexcept {
