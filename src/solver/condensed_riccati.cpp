@@ -47,8 +47,13 @@ void CondensedRiccati::condense(const PaddedStageData& d) {
   const Index nx = nx_, nu = nu_, nxp = d.nxp, mpx = nxp / kPacket;
   for (Index j = 0; j < blocks_; ++j) {
     const auto b = static_cast<std::size_t>(j), k = static_cast<std::size_t>(2 * j);
-    Eigen::MatrixXd &Ab = c_.A[b], &Bb = c_.B[b], &Qb = c_.Q[b], &Sb = c_.S[b], &Stb = c_.St[b],
-                    &Rb = c_.R[b];
+    // A pair made of the same stage data as the pair before has the same condensed stage: share its blocks.
+    if (j > 0 && paired(j) && d.same_stage(k, k - 2) && d.same_stage(k + 1, k - 1)) {
+      for (StageBlocks* m : {&c_.A, &c_.At, &c_.B, &c_.Bt, &c_.Q, &c_.S, &c_.St, &c_.R}) m->share_previous(b);
+      continue;
+    }
+    Eigen::MatrixXd &Ab = c_.A.own(b), &Bb = c_.B.own(b), &Qb = c_.Q.own(b), &Sb = c_.S.own(b),
+                    &Stb = c_.St.own(b), &Rb = c_.R.own(b);
     if (!paired(j)) {  // the single last stage, with nu dummy inputs (R = I, B = S = 0)
       Ab = d.A[k];
       Qb = d.Q[k];
@@ -63,9 +68,8 @@ void CondensedRiccati::condense(const PaddedStageData& d) {
       const Eigen::MatrixXd &A0 = d.A[k], &At0 = d.At[k], &B0 = d.B[k], &Q1 = d.Q[k + 1], &St1 = d.St[k + 1];
       gemm<Op::Set>(QA_.data(), nxp, Q1.data(), nxp, A0.data(), 1, nxp, mpx, nx, nx);
       gemm<Op::Set>(QB_.data(), nxp, Q1.data(), nxp, B0.data(), 1, nxp, mpx, nx, nu);
-      // Qb = Q_2j + A'(Q A) (not needed for the first block: x_0 is fixed).
-      if (j > 0)
-        gemm<Op::Add>(Qb.data(), d.Q[k].data(), nxp, At0.data(), nxp, QA_.data(), 1, nxp, mpx, nx, nx);
+      // Qb = Q_2j + A'(Q A): the first block's is not used (x_0 is fixed), but the next block may share it.
+      gemm<Op::Add>(Qb.data(), d.Q[k].data(), nxp, At0.data(), nxp, QA_.data(), 1, nxp, mpx, nx, nx);
       // Sb' = [S_2j' + A'(Q B), A' S_2j+1'].
       gemm<Op::Add>(Stb.data(), d.St[k].data(), nxp, At0.data(), nxp, QB_.data(), 1, nxp, mpx, nx, nu);
       gemm<Op::Set>(Stb.data() + nu * nxp, nxp, At0.data(), nxp, St1.data(), 1, nxp, mpx, nx, nu);
@@ -88,11 +92,11 @@ void CondensedRiccati::condense(const PaddedStageData& d) {
       gemm<Op::Set>(Bb.data(), nxp, d.A[k + 1].data(), nxp, B0.data(), 1, nxp, mpx, nx, nu);
       Bb.middleCols(nu, nu) = d.B[k + 1];
     }
-    transpose_into(c_.At[b], Ab, nx, nx);
-    transpose_into(c_.Bt[b], Bb, nx, 2 * nu);
+    transpose_into(c_.At.own(b), Ab, nx, nx);
+    transpose_into(c_.Bt.own(b), Bb, nx, 2 * nu);
     transpose_into(Sb, Stb, nx, 2 * nu);
   }
-  c_.Q[static_cast<std::size_t>(blocks_)] = d.Q[static_cast<std::size_t>(N_)];
+  c_.Q.own(static_cast<std::size_t>(blocks_)) = d.Q[static_cast<std::size_t>(N_)];
 }
 
 bool CondensedRiccati::factor(const Vectors& sx, const Vectors& su, double regularisation) {

@@ -430,42 +430,88 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
     cost = h > 0 && std::isfinite(1.0 / h) ? 1.0 / h : 1.0;
   }
   // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
-  // A block is only rescaled when its source or the scaling changed since it was last written (in closed
-  // loop x0 and some of A, B change; the weights and usually the scaling do not).
+  // A matrix is rewritten only when the source of some stage or the scaling changed since it was last
+  // written (in closed loop x0 and some of A, B change; the weights and usually the scaling do not), and then
+  // a stage with the same source as the one before shares its block.
   const bool same_scale =
       scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) && cost == scaled_cost;
-  auto stale = [this, same_scale](const MatrixXd& source, MatrixXd& last) {
-    if (same_scale && same_bits(source, last)) return false;
-    last = source;  // same size: no allocation
-    condensed_current = false;
-    return true;
+  auto changed = [this, same_scale](const Matrices& source, Matrices& last) {
+    bool any = !same_scale;
+    for (std::size_t k = 0; k < last.size(); ++k)
+      if (!same_bits(source[k], last[k])) {
+        last[k] = source[k];  // same size: no allocation
+        any = true;
+      }
+    if (any) condensed_current = false;
+    return any;
+  };
+  auto same_as_previous = [](const Matrices& source, std::size_t k) {
+    return k > 0 && same_bits(source[k], source[k - 1]);
   };
   dxinv = dxs.cwiseInverse();
-  for (std::size_t k = 0; k <= N; ++k) {
-    const MatrixXd& pQ = p.Q[k];
-    MatrixXd& sQ = pd.Q[k];
-    if (stale(pQ, scaled_Q[k]))
+  if (changed(p.Q, scaled_Q))
+    for (std::size_t k = 0; k <= N; ++k) {
+      if (same_as_previous(p.Q, k)) {
+        pd.Q.share_previous(k);
+        continue;
+      }
+      const MatrixXd& pQ = p.Q[k];
+      MatrixXd& sQ = pd.Q.own(k);
       for (Index j = 0; j < nx; ++j)
         for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
+    }
+  if (changed(p.A, scaled_A))
+    for (std::size_t k = 0; k < N; ++k) {
+      if (same_as_previous(p.A, k)) {
+        pd.A.share_previous(k);
+        pd.At.share_previous(k);
+        continue;
+      }
+      const MatrixXd& pA = p.A[k];
+      MatrixXd &sA = pd.A.own(k), &sAt = pd.At.own(k);
+      for (Index j = 0; j < nx; ++j)
+        for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
+    }
+  if (changed(p.B, scaled_B))
+    for (std::size_t k = 0; k < N; ++k) {
+      if (same_as_previous(p.B, k)) {
+        pd.B.share_previous(k);
+        pd.Bt.share_previous(k);
+        continue;
+      }
+      const MatrixXd& pB = p.B[k];
+      MatrixXd &sB = pd.B.own(k), &sBt = pd.Bt.own(k);
+      for (Index j = 0; j < nu; ++j)
+        for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
+    }
+  if (changed(p.S, scaled_S))
+    for (std::size_t k = 0; k < N; ++k) {
+      if (same_as_previous(p.S, k)) {
+        pd.S.share_previous(k);
+        pd.St.share_previous(k);
+        continue;
+      }
+      const MatrixXd& pS = p.S[k];
+      MatrixXd &sS = pd.S.own(k), &sSt = pd.St.own(k);
+      for (Index j = 0; j < nx; ++j)
+        for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
+    }
+  if (changed(p.R, scaled_R))
+    for (std::size_t k = 0; k < N; ++k) {
+      if (same_as_previous(p.R, k)) {
+        pd.R.share_previous(k);
+        continue;
+      }
+      const MatrixXd& pR = p.R[k];
+      MatrixXd& sR = pd.R.own(k);
+      for (Index j = 0; j < nu; ++j)
+        for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
+    }
+  for (std::size_t k = 0; k <= N; ++k) {
     q[k] = cost * dxs.cwiseProduct(p.q[k]);
     lbx[k] = p.lbx[k].cwiseQuotient(dxs);
     ubx[k] = p.ubx[k].cwiseQuotient(dxs);
     if (k == N) break;
-    const MatrixXd &pA = p.A[k], &pB = p.B[k], &pS = p.S[k], &pR = p.R[k];
-    MatrixXd &sA = pd.A[k], &sAt = pd.At[k], &sB = pd.B[k], &sBt = pd.Bt[k], &sS = pd.S[k], &sSt = pd.St[k],
-             &sR = pd.R[k];
-    if (stale(pA, scaled_A[k]))
-      for (Index j = 0; j < nx; ++j)
-        for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
-    if (stale(pB, scaled_B[k]))
-      for (Index j = 0; j < nu; ++j)
-        for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
-    if (stale(pS, scaled_S[k]))
-      for (Index j = 0; j < nx; ++j)
-        for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
-    if (stale(pR, scaled_R[k]))
-      for (Index j = 0; j < nu; ++j)
-        for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
     b[k] = p.b[k].cwiseProduct(dxinv);
     r[k] = cost * dus.cwiseProduct(p.r[k]);
     lbu[k] = p.lbu[k].cwiseQuotient(dus);
