@@ -204,9 +204,7 @@ struct FmpcSolver::Workspace {
         scaled_R(matrices(N, d.nu, d.nu)),
         scaled_dxs(d.nx),
         scaled_dus(d.nu),
-        checked_Q(matrices(N + 1, d.nx, d.nx)),
-        checked_S(matrices(N, d.nu, d.nx)),
-        checked_R(matrices(N, d.nu, d.nu)),
+        gx0(d.nx),
         solution(d) {}
 
   QpDimensions dims;
@@ -240,17 +238,19 @@ struct FmpcSolver::Workspace {
   VectorXd scaled_dxs, scaled_dus;
   double scaled_cost = 0.0;
   bool scaled_valid = false;
-  // The caller's Hessian data of the last problem found convex (with which settings.check_convexity):
-  // when a solve gets bitwise the same Q, S, R (the usual real-time case), the factorisations are skipped.
-  Matrices checked_Q, checked_S, checked_R;
+  // Which of the caller's matrices differ from those of the last scaled problem (check_data finds it out;
+  // an unchanged matrix is known finite, and its scaled blocks can stay), and whether the Hessian data were
+  // rewritten since convexity was last established (with which settings.check_convexity).
+  bool q_changed = true, a_changed = true, b_changed = true, s_changed = true, r_changed = true;
+  bool hessians_rewritten = true;
   bool checked_valid = false, checked_full = false;
+  VectorXd gx0;  // the objective gradient of x_0 (scaled_objective)
   OcpQpSolution solution;
 
   // ---------------------------------------------------------------- validation and scaling
   bool check_data(const OcpQp& p, FmpcInfo& info);
   bool check_convexity(FmpcInfo& info);
-  bool hessians_unchanged(const OcpQp& p) const;
-  void remember_hessians(const OcpQp& p);
+  double scaled_objective(const Iterate& it);
   void scale_data(const OcpQp& p);
   void initial_point(const OcpQpSolution* warm);
   // ---------------------------------------------------------------- the Newton step (LQ problem)
@@ -285,15 +285,27 @@ bool FmpcSolver::Workspace::check_data(const OcpQp& p, FmpcInfo& info) {
     return fail(SolverStatus::InvalidDimensions, "problem sizes differ from the solver's dimensions", 0) ||
            (info.stage = -1, false);
   if (!finite(p.x0)) return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
+  // The matrices that equal the last accepted problem's need no finiteness check (nor rescaling).
+  auto differ = [this](const Matrices& source, const Matrices& last) {
+    if (!scaled_valid) return true;
+    for (std::size_t k = 0; k < last.size(); ++k)
+      if (!same_bits(source[k], last[k])) return true;
+    return false;
+  };
+  q_changed = differ(p.Q, scaled_Q);
+  a_changed = differ(p.A, scaled_A);
+  b_changed = differ(p.B, scaled_B);
+  s_changed = differ(p.S, scaled_S);
+  r_changed = differ(p.R, scaled_R);
   for (std::size_t k = 0; k <= N; ++k) {
-    if (!finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
+    if (q_changed && !finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
     if (!finite(p.q[k])) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
     if (k < N) {
-      if (!finite(p.A[k])) return fail(SolverStatus::InvalidData, "A: NaN or Inf", k);
-      if (!finite(p.B[k])) return fail(SolverStatus::InvalidData, "B: NaN or Inf", k);
+      if (a_changed && !finite(p.A[k])) return fail(SolverStatus::InvalidData, "A: NaN or Inf", k);
+      if (b_changed && !finite(p.B[k])) return fail(SolverStatus::InvalidData, "B: NaN or Inf", k);
       if (!finite(p.b[k])) return fail(SolverStatus::InvalidData, "b: NaN or Inf", k);
-      if (!finite(p.S[k])) return fail(SolverStatus::InvalidData, "S: NaN or Inf", k);
-      if (!finite(p.R[k])) return fail(SolverStatus::InvalidData, "R: NaN or Inf", k);
+      if (s_changed && !finite(p.S[k])) return fail(SolverStatus::InvalidData, "S: NaN or Inf", k);
+      if (r_changed && !finite(p.R[k])) return fail(SolverStatus::InvalidData, "R: NaN or Inf", k);
       if (!finite(p.r[k])) return fail(SolverStatus::InvalidData, "r: NaN or Inf", k);
       if (!finite_or_inf_bounds(p.lbu[k]) || !finite_or_inf_bounds(p.ubu[k]))
         return fail(SolverStatus::InvalidData, "lbu/ubu: NaN", k);
@@ -334,27 +346,6 @@ bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
   if (settings.check_convexity && !hessian_check.psd(pd.Q[N].data(), pd.nxp))
     return fail("terminal Q is not positive semidefinite", N);
   return true;
-}
-
-bool FmpcSolver::Workspace::hessians_unchanged(const OcpQp& p) const {
-  if (!checked_valid || checked_full != settings.check_convexity) return false;
-  for (std::size_t k = 0; k <= N; ++k) {
-    if (!same_bits(p.Q[k], checked_Q[k])) return false;
-    if (k < N && (!same_bits(p.S[k], checked_S[k]) || !same_bits(p.R[k], checked_R[k]))) return false;
-  }
-  return true;
-}
-
-void FmpcSolver::Workspace::remember_hessians(const OcpQp& p) {
-  for (std::size_t k = 0; k <= N; ++k) {
-    checked_Q[k] = p.Q[k];
-    if (k < N) {
-      checked_S[k] = p.S[k];
-      checked_R[k] = p.R[k];
-    }
-  }
-  checked_valid = true;
-  checked_full = settings.check_convexity;
 }
 
 void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
@@ -435,21 +426,19 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   // a stage with the same source as the one before shares its block.
   const bool same_scale =
       scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) && cost == scaled_cost;
-  auto changed = [this, same_scale](const Matrices& source, Matrices& last) {
-    bool any = !same_scale;
-    for (std::size_t k = 0; k < last.size(); ++k)
-      if (!same_bits(source[k], last[k])) {
-        last[k] = source[k];  // same size: no allocation
-        any = true;
-      }
-    if (any) condensed_current = false;
-    return any;
+  auto changed = [this, same_scale](const Matrices& source, Matrices& last, bool source_changed) {
+    if (source_changed)
+      for (std::size_t k = 0; k < last.size(); ++k) last[k] = source[k];  // same sizes: no allocation
+    const bool rewrite = source_changed || !same_scale;
+    if (rewrite) condensed_current = false;
+    return rewrite;
   };
   auto same_as_previous = [](const Matrices& source, std::size_t k) {
     return k > 0 && same_bits(source[k], source[k - 1]);
   };
   dxinv = dxs.cwiseInverse();
-  if (changed(p.Q, scaled_Q))
+  hessians_rewritten = hessians_rewritten || q_changed || s_changed || r_changed || !same_scale;
+  if (changed(p.Q, scaled_Q, q_changed))
     for (std::size_t k = 0; k <= N; ++k) {
       if (same_as_previous(p.Q, k)) {
         pd.Q.share_previous(k);
@@ -460,7 +449,7 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       for (Index j = 0; j < nx; ++j)
         for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
     }
-  if (changed(p.A, scaled_A))
+  if (changed(p.A, scaled_A, a_changed))
     for (std::size_t k = 0; k < N; ++k) {
       if (same_as_previous(p.A, k)) {
         pd.A.share_previous(k);
@@ -472,7 +461,7 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       for (Index j = 0; j < nx; ++j)
         for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
     }
-  if (changed(p.B, scaled_B))
+  if (changed(p.B, scaled_B, b_changed))
     for (std::size_t k = 0; k < N; ++k) {
       if (same_as_previous(p.B, k)) {
         pd.B.share_previous(k);
@@ -484,7 +473,7 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       for (Index j = 0; j < nu; ++j)
         for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
     }
-  if (changed(p.S, scaled_S))
+  if (changed(p.S, scaled_S, s_changed))
     for (std::size_t k = 0; k < N; ++k) {
       if (same_as_previous(p.S, k)) {
         pd.S.share_previous(k);
@@ -496,7 +485,7 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
       for (Index j = 0; j < nx; ++j)
         for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
     }
-  if (changed(p.R, scaled_R))
+  if (changed(p.R, scaled_R, r_changed))
     for (std::size_t k = 0; k < N; ++k) {
       if (same_as_previous(p.R, k)) {
         pd.R.share_previous(k);
@@ -708,6 +697,22 @@ double FmpcSolver::Workspace::complementarity(const Iterate& it) const {
   for (std::size_t k = 1; k <= N; ++k)
     if (x_bounded[k]) add(it.x[k], lbx[k], ubx[k], it.llx[k], it.lux[k]);
   return sum / static_cast<double>(n_bounds);
+}
+
+// The objective at `it` from the gradients its last evaluate() formed: stage by stage 1/2 x'(g_x + q) +
+// 1/2 u'(g_u + r), g the objective's own gradient (real-time mode's evaluate() adds the barrier's to it),
+// and for the fixed x_0 its gradient Q_0 x_0 + S_0'u_0 + q_0 formed here.
+double FmpcSolver::Workspace::scaled_objective(const Iterate& it) {
+  const bool barrier = settings.mode == FmpcMode::RealTime;
+  gx0 = q[0];
+  detail::gemv<detail::Op::Add>(gx0.data(), dims.nx, pd.Q[0].data(), pd.nxp, it.x[0].data(), dims.nx);
+  detail::gemv<detail::Op::Add>(gx0.data(), dims.nx, pd.St[0].data(), pd.nxp, it.u[0].data(), dims.nu);
+  double f = 0.5 * it.x[0].dot(gx0 + q[0]);
+  for (std::size_t k = 0; k < N; ++k)
+    f += 0.5 * (barrier ? it.u[k].dot(it.gu[k] - bu[k] + r[k]) : it.u[k].dot(it.gu[k] + r[k]));
+  for (std::size_t k = 1; k <= N; ++k)
+    f += 0.5 * (barrier ? it.x[k].dot(it.gx[k] - bx[k] + q[k]) : it.x[k].dot(it.gx[k] + q[k]));
+  return f;
 }
 
 // Partial condensing when the settings ask for it, it saves flops at these sizes and no eliminated state has
@@ -1236,17 +1241,19 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
     }
   }
   w.scale_data(problem);
-  if (!w.hessians_unchanged(problem)) {
+  if (w.hessians_rewritten || !w.checked_valid || w.checked_full != w.settings.check_convexity) {
     w.checked_valid = false;
     if (!w.check_convexity(info)) return finish(info);
-    w.remember_hessians(problem);
+    w.checked_valid = true;
+    w.checked_full = w.settings.check_convexity;
+    w.hessians_rewritten = false;
   }
   w.initial_point(warm);
   w.choose_newton_step();
   FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
   w.write_solution(w.best, w.settings.mode == FmpcMode::RealTime);
-  result.objective = objective(problem, w.solution);
-  result.primal_residual = w.primal_residual(w.best);  // both modes end with evaluate(best)
+  result.objective = w.scaled_objective(w.best) / w.cost;  // both modes end with evaluate(best)
+  result.primal_residual = w.primal_residual(w.best);      // both modes end with evaluate(best)
   result.max_bound_violation = max_bound_violation(problem, w.solution);
   if (!std::isfinite(result.objective)) {
     result.status = SolverStatus::NumericalFailure;
