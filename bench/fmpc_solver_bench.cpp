@@ -8,6 +8,10 @@
 /// controller does. The input ranges contain zero as a semi-active force range does (u in [-500, 1500] N
 /// on half of the inputs, [-1500, 1500] N on the others); about 9 % of the input bounds are active.
 ///
+/// The *Scheduled variants scale every B_k by a factor that changes every period (1 + 0.2 sin(0.05 i)), as
+/// the LPV MPC's damping-rate scheduling does: the solver then rescales B and re-forms the condensed pairs at
+/// every solve, which the fixed-model variants skip.
+///
 /// Counters: newton = iterations per solve; excess = mean of (f - f*) / |f*| over the solves (f: the
 /// objective of the returned trajectory, f*: the converged optimum; negative when a real-time solve returns
 /// an iterate whose dynamics do not yet hold), excess_max its largest value; p50_us, p99_us: percentiles of
@@ -39,8 +43,11 @@ struct ClosedLoop {
   std::vector<double> optimum;
   OcpQpSolution before_first;  // converged solution of the problem before the first one (warm start of x0[0])
 
-  explicit ClosedLoop(const QpDimensions& d)
+  std::vector<Eigen::MatrixXd> B;  // B of each problem of the sequence
+
+  ClosedLoop(const QpDimensions& d, bool scheduled)
       : qp(semiactive::solver::testing::suspension_like_qp(d, 1)), before_first(d) {
+    const Eigen::MatrixXd B0 = qp.B[0];
     for (Eigen::Index k = 0; k < d.N; ++k)
       for (Eigen::Index j = 0; j < d.nu; j += 2) qp.lbu[k][j] = -500.0;
     FmpcSolver reference(d, FmpcSettings::accurate(1e-10));
@@ -49,10 +56,13 @@ struct ClosedLoop {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(d.nx);
     // Run in for 50 periods so that the sequence starts in a stationary closed loop.
     for (int i = -50; i < kClosedLoopSteps; ++i) {
+      const Eigen::MatrixXd Bi = scheduled ? Eigen::MatrixXd((1.0 + 0.2 * std::sin(0.05 * i)) * B0) : B0;
+      for (auto& b : qp.B) b = Bi;
       qp.x0 = x;
       reference.solve(qp);
       if (i >= 0) {
         x0.push_back(x);
+        B.push_back(Bi);
         optimum.push_back(objective(qp, reference.solution()));
       } else if (i == -1) {
         before_first = reference.solution();
@@ -63,9 +73,9 @@ struct ClosedLoop {
   }
 };
 
-void run(benchmark::State& state, FmpcSettings settings) {
+void run(benchmark::State& state, FmpcSettings settings, bool scheduled = false) {
   const QpDimensions d{state.range(0), state.range(1), 4};
-  ClosedLoop loop(d);
+  ClosedLoop loop(d, scheduled);
   OcpQp& qp = loop.qp;
   FmpcSolver solver(d, settings);
   OcpQpSolution warm = loop.before_first;
@@ -79,6 +89,8 @@ void run(benchmark::State& state, FmpcSettings settings) {
       warm = loop.before_first;
     }
     qp.x0 = loop.x0[i];
+    if (scheduled)
+      for (auto& b : qp.B) b = loop.B[i];  // same size: no allocation
     warm.shift();
     // Manual timing of the solve alone: pausing the benchmark's timers reads the process CPU clock, a
     // system call on this VM that would add a few microseconds to every solve.
@@ -118,6 +130,13 @@ void BM_FmpcAccurate(benchmark::State& state) {
   run(state, FmpcSettings::accurate(1e-8));
 }
 
+void BM_FmpcRealTimeScheduled(benchmark::State& state) {
+  run(state, FmpcSettings::real_time(), true);
+}
+void BM_FmpcAccurateScheduled(benchmark::State& state) {
+  run(state, FmpcSettings::accurate(1e-8), true);
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int nx : {14, 18}) b->Args({10, nx});
   for (int N : {5, 20, 40, 80}) b->Args({N, 14});
@@ -131,6 +150,21 @@ BENCHMARK(BM_FmpcRealTime)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_FmpcAccurate)
     ->Apply(sizes)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+BENCHMARK(BM_FmpcRealTimeScheduled)
+    ->Args({10, 14})
+    ->Args({10, 18})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_FmpcAccurateScheduled)
+    ->Args({10, 14})
+    ->Args({10, 18})
     ->Unit(benchmark::kMicrosecond)
     ->UseManualTime()
     ->Repetitions(5)

@@ -12,7 +12,10 @@
 ///
 /// Method. Inequalities (box bounds on u_k and x_k) are handled by a log barrier. The Newton step of
 /// the equality-constrained barrier problem (infeasible start: the dynamics need not hold at the
-/// start) is an LQ problem solved by a Riccati recursion, O(N (nx + nu)^3) per step. Real-time mode
+/// start) is an LQ problem solved by a Riccati recursion, O(N (nx + nu)^3) per step; when nu is small
+/// against nx and the odd states are unbounded, the stages are first paired (partial condensing, the
+/// recursion then runs on N/2 stages of 2 nu inputs: about a third fewer flops, still linear in N), and
+/// stages with equal matrices share one copy of them. Real-time mode
 /// keeps kappa fixed and takes at most K steps (bounded, deterministic work); accurate mode drives
 /// the barrier to zero by Mehrotra predictor-corrector steps (one factorisation, two solves each).
 /// Iterates always stay strictly inside the bounds; the dynamics hold at convergence.
