@@ -9,8 +9,8 @@
 /// pi_k = P_{k+1} dx_{k+1} + p_{k+1}, the full (not incremental) multipliers of the dynamics.
 ///
 /// All products are padded-block kernels (padded_kernels.hpp) on the data of a PaddedStageData:
-///   PB = P B, Ruu = R + su + B'(PB) = L L', Y' = (S' + A'(PB)) L^-T, K' = -Y' L^-1,
-///   P_k = Q + sx + A'(P A) - Y'Y.
+///   PB = P B, Ruu = R + su + B'(PB) = L D L' (L unit lower), G = S' + A'(PB), Z = G L^-T, W = Z D^-1,
+///   K' = -W L^-1 (= -G Ruu^-1), P_k = Q + sx + A'(P A) - W Z' (= ... - G Ruu^-1 G').
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,15 +42,16 @@ class RiccatiRecursion {
 
  private:
   Eigen::Index N_, nx_, nu_, nxp_, nup_;
-  Matrices P_;                   // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
-  Eigen::MatrixXd L_;            // nup x nu: lower Cholesky factor of R + su + B'PB (of the stage at hand)
-  Vectors dinv_;                 // N of nu: 1 / diag(L)
-  Matrices forward_, backward_;  // N of nu x nu: the substitution coefficients of L
-  Matrices Kt_;                  // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
-  Vectors p_;                    // N+1 of nxp
-  Vectors kff_;                  // N of nu
-  Eigen::VectorXd shift_;        // N: regularisation added to the diagonal of R + su + B'PB
-  Eigen::MatrixXd PA_, PB_, Yt_;
+  Matrices P_;             // N+1 of nxp x nx, symmetric to rounding (both triangles; P_0 unused)
+  Eigen::MatrixXd L_;      // nup x nu: L D L' of R + su + B'PB (of the stage at hand)
+  Vectors dinv_;           // N of nu: 1 / diag(D)
+  Matrices coefficients_;  // N of nu x nu: -L (strict lower triangle), the substitutions' coefficients
+  Eigen::VectorXd pivot_, row_scratch_;  // nu: D, and L_jl d_l of the row being factorised
+  Matrices Kt_;                          // N of nxp x nu: K' (K_0 unused: dx_0 = 0)
+  Vectors p_;                            // N+1 of nxp
+  Vectors kff_;                          // N of nu
+  Eigen::VectorXd shift_;                // N: regularisation added to the diagonal of R + su + B'PB
+  Eigen::MatrixXd PA_, PB_, Zt_, Wt_;
   Eigen::VectorXd w_, ru_;
 };
 
