@@ -139,36 +139,22 @@ void BM_FmpcAccurateScheduled(benchmark::State& state) {
 
 void sizes(benchmark::internal::Benchmark* b) {
   for (int nx : {14, 18}) b->Args({10, nx});
-  for (int N : {5, 20, 40, 80}) b->Args({N, 14});
+  for (int N : {5, 20, 40, 80}) b->Args({N, 14});  // N scaling
 }
 
-BENCHMARK(BM_FmpcRealTime)
-    ->Apply(sizes)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_FmpcAccurate)
-    ->Apply(sizes)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+/// The two N = 10 problems of the targets.
+void nominal_sizes(benchmark::internal::Benchmark* b) {
+  for (int nx : {14, 18}) b->Args({10, nx});
+}
+/// Microseconds, the solve's own time, five repetitions reported as aggregates.
+void timed(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMicrosecond)->UseManualTime()->Repetitions(5)->ReportAggregatesOnly(true);
+}
 
-BENCHMARK(BM_FmpcRealTimeScheduled)
-    ->Args({10, 14})
-    ->Args({10, 18})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_FmpcAccurateScheduled)
-    ->Args({10, 14})
-    ->Args({10, 18})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseManualTime()
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_FmpcRealTime)->Apply(sizes)->Apply(timed);
+BENCHMARK(BM_FmpcAccurate)->Apply(sizes)->Apply(timed);
+BENCHMARK(BM_FmpcRealTimeScheduled)->Apply(nominal_sizes)->Apply(timed);
+BENCHMARK(BM_FmpcAccurateScheduled)->Apply(nominal_sizes)->Apply(timed);
 
 // The same benchmarks on the fixed first 100 problems (callgrind), under their own names.
 BENCHMARK(BM_FmpcRealTime)

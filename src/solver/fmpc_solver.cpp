@@ -426,76 +426,46 @@ void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   // a stage with the same source as the one before shares its block.
   const bool same_scale =
       scaled_valid && same_bits(dxs, scaled_dxs) && same_bits(dus, scaled_dus) && cost == scaled_cost;
-  auto changed = [this, same_scale](const Matrices& source, Matrices& last, bool source_changed) {
+  // One matrix of every stage: if its source or the scaling changed, each stage either shares the block of
+  // the stage before (same source) or gets its own, written by write(k, source, block, transposed block).
+  auto rewrite = [this, same_scale](const Matrices& source, Matrices& last, bool source_changed,
+                                    detail::StageBlocks& blocks, detail::StageBlocks* transposes,
+                                    auto write) {
     if (source_changed)
       for (std::size_t k = 0; k < last.size(); ++k) last[k] = source[k];  // same sizes: no allocation
-    const bool rewrite = source_changed || !same_scale;
-    if (rewrite) condensed_current = false;
-    return rewrite;
-  };
-  auto same_as_previous = [](const Matrices& source, std::size_t k) {
-    return k > 0 && same_bits(source[k], source[k - 1]);
+    if (!source_changed && same_scale) return;
+    condensed_current = false;
+    for (std::size_t k = 0; k < source.size(); ++k) {
+      if (k > 0 && same_bits(source[k], source[k - 1])) {
+        blocks.share_previous(k);
+        if (transposes) transposes->share_previous(k);
+        continue;
+      }
+      write(source[k], blocks.own(k), transposes ? &transposes->own(k) : nullptr);
+    }
   };
   dxinv = dxs.cwiseInverse();
   hessians_rewritten = hessians_rewritten || q_changed || s_changed || r_changed || !same_scale;
-  if (changed(p.Q, scaled_Q, q_changed))
-    for (std::size_t k = 0; k <= N; ++k) {
-      if (same_as_previous(p.Q, k)) {
-        pd.Q.share_previous(k);
-        continue;
-      }
-      const MatrixXd& pQ = p.Q[k];
-      MatrixXd& sQ = pd.Q.own(k);
-      for (Index j = 0; j < nx; ++j)
-        for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
-    }
-  if (changed(p.A, scaled_A, a_changed))
-    for (std::size_t k = 0; k < N; ++k) {
-      if (same_as_previous(p.A, k)) {
-        pd.A.share_previous(k);
-        pd.At.share_previous(k);
-        continue;
-      }
-      const MatrixXd& pA = p.A[k];
-      MatrixXd &sA = pd.A.own(k), &sAt = pd.At.own(k);
-      for (Index j = 0; j < nx; ++j)
-        for (Index i = 0; i < nx; ++i) sAt(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
-    }
-  if (changed(p.B, scaled_B, b_changed))
-    for (std::size_t k = 0; k < N; ++k) {
-      if (same_as_previous(p.B, k)) {
-        pd.B.share_previous(k);
-        pd.Bt.share_previous(k);
-        continue;
-      }
-      const MatrixXd& pB = p.B[k];
-      MatrixXd &sB = pd.B.own(k), &sBt = pd.Bt.own(k);
-      for (Index j = 0; j < nu; ++j)
-        for (Index i = 0; i < nx; ++i) sBt(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
-    }
-  if (changed(p.S, scaled_S, s_changed))
-    for (std::size_t k = 0; k < N; ++k) {
-      if (same_as_previous(p.S, k)) {
-        pd.S.share_previous(k);
-        pd.St.share_previous(k);
-        continue;
-      }
-      const MatrixXd& pS = p.S[k];
-      MatrixXd &sS = pd.S.own(k), &sSt = pd.St.own(k);
-      for (Index j = 0; j < nx; ++j)
-        for (Index i = 0; i < nu; ++i) sSt(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
-    }
-  if (changed(p.R, scaled_R, r_changed))
-    for (std::size_t k = 0; k < N; ++k) {
-      if (same_as_previous(p.R, k)) {
-        pd.R.share_previous(k);
-        continue;
-      }
-      const MatrixXd& pR = p.R[k];
-      MatrixXd& sR = pd.R.own(k);
-      for (Index j = 0; j < nu; ++j)
-        for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
-    }
+  rewrite(p.Q, scaled_Q, q_changed, pd.Q, nullptr, [&](const MatrixXd& pQ, MatrixXd& sQ, MatrixXd*) {
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
+  });
+  rewrite(p.A, scaled_A, a_changed, pd.A, &pd.At, [&](const MatrixXd& pA, MatrixXd& sA, MatrixXd* sAt) {
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nx; ++i) (*sAt)(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
+  });
+  rewrite(p.B, scaled_B, b_changed, pd.B, &pd.Bt, [&](const MatrixXd& pB, MatrixXd& sB, MatrixXd* sBt) {
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nx; ++i) (*sBt)(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
+  });
+  rewrite(p.S, scaled_S, s_changed, pd.S, &pd.St, [&](const MatrixXd& pS, MatrixXd& sS, MatrixXd* sSt) {
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nu; ++i) (*sSt)(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
+  });
+  rewrite(p.R, scaled_R, r_changed, pd.R, nullptr, [&](const MatrixXd& pR, MatrixXd& sR, MatrixXd*) {
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
+  });
   for (std::size_t k = 0; k <= N; ++k) {
     q[k] = cost * dxs.cwiseProduct(p.q[k]);
     lbx[k] = p.lbx[k].cwiseQuotient(dxs);

@@ -25,6 +25,21 @@ struct Step {
       : dx(N + 1, VectorXd::Zero(nx)), du(N, VectorXd::Zero(nu)), pi(N, VectorXd::Zero(nx)) {}
 };
 
+/// The condensed Newton step of p (stage data loaded, condensed, factorised with the given regularisation).
+struct CondensedStep {
+  PaddedStageData d;
+  CondensedRiccati condensed;
+  Step s;
+  bool factored;
+  CondensedStep(const Lq& p, Index N, Index nx, Index nu, double regularisation = 0.0)
+      : d(N, nx, nu), condensed(N, nx, nu), s(N, nx, nu) {
+    d.load(p.A, p.B, p.Q, p.S, p.R);
+    condensed.condense(d);
+    factored = condensed.factor(p.sx, p.su, regularisation);
+    if (factored) condensed.solve(d, p.gx, p.gu, p.e, s.dx, s.du, s.pi);
+  }
+};
+
 void expect_agrees_with_dense(const Lq& p, const Step& s, Index N, Index nx, Index nu, double tol) {
   Vectors rdx, rdu, rpi;
   dense_solve(p, N, nx, nu, rdx, rdu, rpi);
@@ -41,14 +56,9 @@ TEST(CondensedRiccati, AgreesWithDenseKktSolveForEvenAndOddHorizons) {
         for (Index nu : {1, 2, 4}) {
           Lq p = random_lq(N, nx, nu, seed++, spread);
           clear_eliminated(p, N);
-          PaddedStageData d(N, nx, nu);
-          d.load(p.A, p.B, p.Q, p.S, p.R);
-          CondensedRiccati condensed(N, nx, nu);
-          condensed.condense(d);
-          ASSERT_TRUE(condensed.factor(p.sx, p.su));
-          Step s(N, nx, nu);
-          condensed.solve(d, p.gx, p.gu, p.e, s.dx, s.du, s.pi);
-          expect_agrees_with_dense(p, s, N, nx, nu, 1e-9);
+          const CondensedStep c(p, N, nx, nu);
+          ASSERT_TRUE(c.factored);
+          expect_agrees_with_dense(p, c.s, N, nx, nu, 1e-9);
         }
 }
 
@@ -57,21 +67,17 @@ TEST(CondensedRiccati, RegularisedStepSolvesTheShiftedProblem) {
   const Index N = 5, nx = 9, nu = 2;
   Lq p = random_lq(N, nx, nu, 21);
   clear_eliminated(p, N);
-  PaddedStageData d(N, nx, nu);
-  d.load(p.A, p.B, p.Q, p.S, p.R);
-  CondensedRiccati condensed(N, nx, nu);
-  condensed.condense(d);
-  ASSERT_TRUE(condensed.factor(p.sx, p.su));
-  for (Index k = 0; k < N; ++k) EXPECT_EQ(condensed.input_shift(k), 0.0);
-  ASSERT_TRUE(condensed.factor(p.sx, p.su, 1e-3));
-  Step s(N, nx, nu);
-  condensed.solve(d, p.gx, p.gu, p.e, s.dx, s.du, s.pi);
+  const CondensedStep exact(p, N, nx, nu);
+  ASSERT_TRUE(exact.factored);
+  for (Index k = 0; k < N; ++k) EXPECT_EQ(exact.condensed.input_shift(k), 0.0);
+  const CondensedStep c(p, N, nx, nu, 1e-3);
+  ASSERT_TRUE(c.factored);
   Lq shifted = p;
   for (Index k = 0; k < N; ++k) {
-    EXPECT_GT(condensed.input_shift(k), 1e-3);
-    shifted.su[static_cast<std::size_t>(k)].array() += condensed.input_shift(k);
+    EXPECT_GT(c.condensed.input_shift(k), 1e-3);
+    shifted.su[static_cast<std::size_t>(k)].array() += c.condensed.input_shift(k);
   }
-  expect_agrees_with_dense(shifted, s, N, nx, nu, 1e-9);
+  expect_agrees_with_dense(shifted, c.s, N, nx, nu, 1e-9);
 }
 
 TEST(CondensedRiccati, FollowsTheStageDataWhenCondensedAgain) {
@@ -109,11 +115,7 @@ TEST(CondensedRiccati, ReportsIndefiniteReducedHessian) {
   clear_eliminated(p, N);
   p.R[3] = -10.0 * MatrixXd::Identity(nu, nu);
   p.su[3].setZero();
-  PaddedStageData d(N, nx, nu);
-  d.load(p.A, p.B, p.Q, p.S, p.R);
-  CondensedRiccati condensed(N, nx, nu);
-  condensed.condense(d);
-  EXPECT_FALSE(condensed.factor(p.sx, p.su));
+  EXPECT_FALSE(CondensedStep(p, N, nx, nu).factored);
 }
 
 }  // namespace
