@@ -6,7 +6,8 @@
 ///   x_{2j+2} = Ab x_{2j} + Bb [u_2j; u_2j+1] + eb,  Ab = A_{2j+1} A_2j,  Bb = [A_{2j+1} B_2j, B_2j+1],
 /// and the Riccati recursion runs on ceil(N / 2) such stages. Each stage of the recursion costs about as much
 /// in its nx^3 products (P A, A'(P A)) whatever its number of inputs, so when nu is small against nx the
-/// factorisation takes about 40 % fewer flops (Axehill 2015, "Controlling the level of sparsity in MPC").
+/// factorisation takes 35-40 % fewer flops (37 % at nx 18, nu 4; Axehill 2015, "Controlling the level of
+/// sparsity in MPC").
 ///
 /// It applies when the eliminated states have no barrier Hessian (no finite bounds): the condensed Hessian
 ///   Qb = Q_2j + A'Q A,  Sb = [S_2j + B'Q A; S_2j+1 A],  Rb = [R_2j + B'Q B, B'S_2j+1'; S_2j+1 B, R_2j+1]
