@@ -5,8 +5,8 @@ namespace {
 
 using Eigen::Index;
 
-/// Flops of one stage of RiccatiRecursion::factor on padded blocks: P B, B'(P B), A'(P B), W Z', P A, A'(P
-/// A).
+/// Flops of one stage of RiccatiRecursion::factor on padded blocks:
+/// P B, B'(P B), A'(P B), W Z', P A and A'(P A).
 double factor_flops(Index nx, Index nu) {
   const auto nxp = static_cast<double>(padded(nx)), nup = static_cast<double>(padded(nu));
   const auto x = static_cast<double>(nx), u = static_cast<double>(nu);
