@@ -9,5 +9,6 @@ void register_simulation_commands(CLI::App& app);
 void register_observer_command(CLI::App& app);
 void register_qp_command(CLI::App& app);
 void register_study_command(CLI::App& app);
+void register_sweep_command(CLI::App& app);
 
 }  // namespace semiactive::apps

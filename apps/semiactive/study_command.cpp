@@ -38,6 +38,7 @@
 #include <variant>
 
 #include "commands.hpp"
+#include "python_support.hpp"
 #include "run_support.hpp"
 #include "semiactive/control/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
@@ -194,29 +195,8 @@ StudyConfig load_study_config(const fs::path& file) {
 
 // --- Python ---------------------------------------------------------------------------------------
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
-/// The first interpreter that imports numpy and matplotlib: $SEMIACTIVE_PYTHON, python3, /usr/bin/python3
-/// (Debian's python3-matplotlib lives with the system interpreter, which a pyenv shim may hide).
-std::optional<std::string> find_python() {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("SEMIACTIVE_PYTHON"); env != nullptr && *env != '\0')
-    candidates.push_back(env);
-  candidates.push_back("python3");
-  candidates.push_back("/usr/bin/python3");
-  for (const std::string& p : candidates) {
-    const std::string cmd = shell_quote(p) + " -c 'import numpy, matplotlib' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return p;
-  }
-  return std::nullopt;
-}
-
 fs::path report_script() {
-  return io::data_directory().parent_path() / "python" / "study_report.py";
+  return python_script("study_report.py");
 }
 
 /// The 1-minute load average of the machine (from /proc/loadavg; -1 when unknown): the step times are

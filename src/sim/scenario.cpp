@@ -85,10 +85,12 @@ std::optional<io::TomlTable> Scenario::controller_settings(std::string_view cont
   return io::TomlTable(*own, file.string(), "controllers." + std::string(controller));
 }
 
-Scenario load_scenario(const std::filesystem::path& file) {
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
   Scenario s;
   s.file = file;
-  s.document = std::make_shared<const toml::table>(io::parse_toml_file(file));
+  toml::table document = io::parse_toml_file(file);
+  apply_overrides(document, overrides, file.string());
+  s.document = std::make_shared<const toml::table>(std::move(document));
   io::TomlTable root(*s.document, file.string(), "");
   const std::filesystem::path base = file.parent_path();
 

@@ -34,6 +34,7 @@
 #include "semiactive/plant/full_car_plant.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
+#include "semiactive/sim/scenario_override.hpp"
 
 namespace semiactive::sim {
 
@@ -74,7 +75,9 @@ struct Scenario {
   long steps() const;
 };
 
-/// Reads and checks a scenario file. Throws with "file: key: reason".
-Scenario load_scenario(const std::filesystem::path& file);
+/// Reads and checks a scenario file, with `overrides` applied to the parsed document first (so an overridden
+/// value is checked as one written in the file). Throws with "file: key: reason".
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<ScenarioOverride>& overrides = {});
 
 }  // namespace semiactive::sim

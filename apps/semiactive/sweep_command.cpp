@@ -1,0 +1,93 @@
+/// `semiactive sweep`: runs a grid of scenario and controller settings (a sweep file, format in
+/// include/semiactive/sweep/sweep_spec.hpp and docs/sweep.md) on local threads, streams one row per run
+/// into DIR/results.csv, and with --plot draws the comfort/handling fronts (python/sweep_fronts.py).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "python_support.hpp"
+#include "semiactive/sweep/sweep.hpp"
+
+namespace semiactive::apps {
+
+namespace {
+
+struct SweepCommandOptions {
+  std::string config;
+  std::string out;
+  unsigned jobs = 0;
+  bool resume = false;
+  bool plot = false;
+};
+
+std::string minutes_seconds(double s) {
+  std::ostringstream t;
+  const long total = std::lround(s);
+  t << total / 60 << ":" << std::setw(2) << std::setfill('0') << total % 60;
+  return t.str();
+}
+
+void run_sweep_command(const SweepCommandOptions& o) {
+  const sweep::SweepSpec spec = sweep::load_sweep_spec(o.config);
+  // Fail before the runs, not after.
+  std::optional<std::string> python;
+  const std::filesystem::path script = python_script("sweep_fronts.py");
+  if (o.plot) {
+    python = find_python();
+    if (!python)
+      throw std::runtime_error(
+          "sweep: --plot needs python3 with numpy and matplotlib, and none was found (tried "
+          "$SEMIACTIVE_PYTHON, python3, /usr/bin/python3); on Debian: apt-get install python3-numpy "
+          "python3-matplotlib");
+    if (!std::filesystem::exists(script))
+      throw std::runtime_error("sweep: script not found: " + script.string());
+  }
+  sweep::ThreadPoolExecutor executor(o.jobs);
+  sweep::SweepOptions options;
+  options.resume = o.resume;
+  std::cerr << "sweep " << spec.name << ": setting up the runs on " << executor.concurrency() << " threads\n";
+  options.validated = [&](std::size_t runs, std::size_t skipped) {
+    std::cerr << "sweep " << spec.name << ": " << runs << " runs";
+    if (skipped > 0) std::cerr << ", " << skipped << " already in the results (--resume)";
+    std::cerr << "; " << runs - skipped << " to run on " << executor.concurrency() << " threads\n";
+  };
+  options.progress = [](const sweep::SweepProgress& p) {
+    std::cerr << "\r  " << p.done << " / " << p.total << " runs";
+    if (p.failed > 0) std::cerr << " (" << p.failed << " failed)";
+    std::cerr << ", " << minutes_seconds(p.elapsed_s) << " elapsed, ETA " << minutes_seconds(p.remaining_s)
+              << "   " << std::flush;
+  };
+  const sweep::SweepSummary s = sweep::run_sweep(spec, o.out, executor, options);
+  if (s.done > 0) std::cerr << '\n';
+  std::cout << "sweep " << spec.name << ": " << s.done << " runs in " << std::fixed << std::setprecision(1)
+            << s.wall_time_s << " s (" << s.failed << " failed, " << s.skipped << " resumed); wrote "
+            << s.results.string() << '\n';
+  if (o.plot) {
+    const std::string cmd =
+        shell_quote(*python) + " " + shell_quote(script.string()) + " " + shell_quote(o.out);
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("sweep: the plot script failed: " + cmd);
+  }
+}
+
+}  // namespace
+
+void register_sweep_command(CLI::App& app) {
+  auto options = std::make_shared<SweepCommandOptions>();
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a grid of scenario and controller settings; one row per run in DIR/results.csv");
+  sweep->add_option("--config", options->config, "Sweep file (TOML; see docs/sweep.md)")->required();
+  sweep->add_option("--out", options->out, "Output folder")->required();
+  sweep->add_option("--jobs", options->jobs, "Runs at the same time (default: the hardware concurrency)");
+  sweep->add_flag("--resume", options->resume, "Skip the runs already in DIR/results.csv");
+  sweep->add_flag("--plot", options->plot,
+                  "Draw the comfort/handling fronts into DIR/fronts.png and .svg (python/sweep_fronts.py)");
+  sweep->callback([options] { run_sweep_command(*options); });
+}
+
+}  // namespace semiactive::apps

@@ -1,0 +1,2 @@
+semiactive_add_test(sweep_spec_test SOURCES sweep_spec_test.cpp LIBS semiactive_sweep)
+semiactive_add_test(sweep_test SOURCES sweep_test.cpp LIBS semiactive_sweep)

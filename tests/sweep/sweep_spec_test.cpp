@@ -1,0 +1,123 @@
+#include "semiactive/sweep/sweep_spec.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "semiactive/sweep/sweep_run.hpp"
+#include "sweep_files.hpp"
+
+namespace semiactive::sweep {
+namespace {
+
+using ::testing::AllOf;
+using testing::fresh_folder;
+using ::testing::HasSubstr;
+using testing::write;
+
+std::string spec_error(const std::string& text) {
+  const auto dir = fresh_folder("sweep_spec_error");
+  write(dir / "sweep.toml", text);
+  try {
+    load_sweep_spec(dir / "sweep.toml");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::vector<SweepRun> runs_of(const std::string& text) {
+  const auto dir = fresh_folder("sweep_spec_runs");
+  write(dir / "sweep.toml", text);
+  return expand_runs(load_sweep_spec(dir / "sweep.toml"));
+}
+
+TEST(SweepSpec, RunsAreTheCartesianProductPerScenarioAndController) {
+  const std::vector<SweepRun> runs = runs_of(R"(
+[sweep]
+scenarios = ["a.toml", "b.toml"]
+controllers = ["passive", "lpv-mpc", "sh-add"]
+[grid]
+"sensors.seed" = [1, 2, 3]
+controllers.lpv-mpc.heave_acceleration_weight = [0.5, 1.0]
+"controllers.sh-add.alpha" = [5.0, 10.0, 20.0, 40.0]
+)");
+  // Per scenario: passive 3, lpv-mpc 3 x 2, sh-add 3 x 4.
+  EXPECT_EQ(runs.size(), 2u * (3u + 6u + 12u));
+  std::set<std::string> ids;
+  std::set<std::string> combinations;
+  for (const SweepRun& r : runs) {
+    ids.insert(r.id);
+    std::string c = r.scenario_label + r.controller;
+    for (const auto& o : r.overrides) {
+      // A controller's key varies only that controller's runs.
+      if (o.key().starts_with("controllers.")) {
+        EXPECT_THAT(o.key(), HasSubstr(r.controller));
+      }
+      c += o.key() + o.value_text();
+    }
+    combinations.insert(c);
+  }
+  EXPECT_EQ(ids.size(), runs.size());
+  EXPECT_EQ(combinations.size(), runs.size());
+  EXPECT_EQ(runs.front().overrides.size(), 1u);
+  EXPECT_EQ(runs.back().overrides.size(), 2u);
+}
+
+TEST(SweepSpec, ZipGroupsVaryTogether) {
+  const std::vector<SweepRun> runs = runs_of(R"(
+[sweep]
+scenarios = ["a.toml"]
+controllers = ["passive"]
+zip = [["sensors.seed", "road.0.seed"]]
+[grid]
+"sensors.seed" = [1, 2, 3]
+"road.0.seed" = [11, 12, 13]
+"scenario.speed_kmh" = [40, 60]
+)");
+  ASSERT_EQ(runs.size(), 3u * 2u);
+  for (const SweepRun& r : runs) {
+    std::string seed, road_seed;
+    for (const auto& o : r.overrides) {
+      if (o.key() == "sensors.seed") seed = o.value_text();
+      if (o.key() == "road.0.seed") road_seed = o.value_text();
+    }
+    EXPECT_EQ("1" + seed, road_seed);
+  }
+}
+
+TEST(SweepSpec, RunIdsDoNotDependOnOtherValues) {
+  const std::vector<SweepRun> small = runs_of(
+      "[sweep]\nscenarios = [\"a.toml\"]\ncontrollers = [\"passive\"]\n[grid]\n\"sensors.seed\" = [1, 2]\n");
+  const std::vector<SweepRun> large = runs_of(
+      "[sweep]\nscenarios = [\"a.toml\"]\ncontrollers = [\"passive\"]\n[grid]\n\"sensors.seed\" = [2, 5, "
+      "1]\n");
+  EXPECT_EQ(small[0].id, large[2].id);
+  EXPECT_EQ(small[1].id, large[0].id);
+}
+
+TEST(SweepSpec, BadSweepFilesAreRejectedWithFileKeyAndReason) {
+  const std::string head = "[sweep]\nscenarios = [\"a.toml\"]\ncontrollers = [\"passive\", \"lpv-mpc\"]\n";
+  EXPECT_THAT(spec_error(head + "[grid]\n\"sensors.seed\" = []\n"),
+              AllOf(HasSubstr("sweep.toml"), HasSubstr("sensors.seed"), HasSubstr("empty list")));
+  EXPECT_THAT(spec_error(head + "[grid]\n\"sensors.seed\" = 3\n"),
+              AllOf(HasSubstr("sensors.seed"), HasSubstr("list of values")));
+  EXPECT_THAT(spec_error(head + "[grid]\n\"controllers.sh-add.alpha\" = [1.0]\n"),
+              AllOf(HasSubstr("controllers.sh-add.alpha"), HasSubstr("does not run")));
+  EXPECT_THAT(spec_error("[sweep]\nscenarios = [\"a.toml\"]\ncontrollers = [\"lqr\"]\n"),
+              AllOf(HasSubstr("sweep.controllers"), HasSubstr("unknown controller \"lqr\"")));
+  EXPECT_THAT(spec_error("[sweep]\nscenarios = []\ncontrollers = [\"passive\"]\n"),
+              HasSubstr("sweep.scenarios"));
+  EXPECT_THAT(
+      spec_error(head + "zip = [[\"sensors.seed\", \"road.0.seed\"]]\n[grid]\n\"sensors.seed\" = [1, 2]\n"
+                        "\"road.0.seed\" = [1, 2, 3]\n"),
+      AllOf(HasSubstr("sweep.zip"), HasSubstr("different lengths")));
+  EXPECT_THAT(
+      spec_error(head + "zip = [[\"sensors.seed\", \"road.0.seed\"]]\n[grid]\n\"sensors.seed\" = [1]\n"),
+      AllOf(HasSubstr("sweep.zip"), HasSubstr("road.0.seed"), HasSubstr("not a key of [grid]")));
+  EXPECT_THAT(spec_error(head + "jobs = 3\n"), AllOf(HasSubstr("sweep.jobs"), HasSubstr("unknown key")));
+}
+
+}  // namespace
+}  // namespace semiactive::sweep

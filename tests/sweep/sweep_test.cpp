@@ -1,0 +1,190 @@
+#include "semiactive/sweep/sweep.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
+
+#include "semiactive/sweep/sweep_results.hpp"
+#include "semiactive/sweep/sweep_run.hpp"
+#include "semiactive/sweep/sweep_task.hpp"
+#include "sweep_files.hpp"
+
+namespace semiactive::sweep {
+namespace {
+
+using ::testing::AllOf;
+using testing::fresh_folder;
+using ::testing::HasSubstr;
+using testing::write;
+
+std::vector<std::string> lines_of(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// Fields of a CSV line whose fields are not quoted (the tests' rows have no error text).
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) fields.push_back(f);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+SweepSpec spec_in(const std::filesystem::path& dir, const std::string& text) {
+  testing::write_scenarios(dir);
+  write(dir / "sweep.toml", text);
+  return load_sweep_spec(dir / "sweep.toml");
+}
+
+double metric(const SweepRun& run, const std::string& key) {
+  const SweepResult r = run_sweep_task(run);
+  EXPECT_EQ(r.error, "");
+  return r.metrics.at(key).get<double>();
+}
+
+TEST(Sweep, OverridesChangeTheRun) {
+  const auto dir = fresh_folder("sweep_overrides");
+  const std::vector<SweepRun> runs = expand_runs(spec_in(dir, R"(
+[sweep]
+scenarios = ["iso.toml"]
+controllers = ["passive", "lpv-mpc"]
+[grid]
+"road.0.seed" = [3, 4]
+"controllers.lpv-mpc.heave_acceleration_weight" = [0.2, 5.0]
+)"));
+  ASSERT_EQ(runs.size(), 2u + 4u);
+  // Another road under the passive car: another ride.
+  EXPECT_NE(metric(runs[0], "heave_acceleration_wk_rms"), metric(runs[1], "heave_acceleration_wk_rms"));
+  // Another weight on the acceleration: the MPC rides differently on the same road.
+  EXPECT_NE(metric(runs[2], "heave_acceleration_rms"), metric(runs[3], "heave_acceleration_rms"));
+  // The same run twice: the same figures (the sweep is reproducible).
+  EXPECT_EQ(metric(runs[2], "heave_acceleration_rms"), metric(runs[2], "heave_acceleration_rms"));
+}
+
+TEST(Sweep, BadKeysAreRejectedBeforeAnyRun) {
+  const auto dir = fresh_folder("sweep_bad_key");
+  const SweepSpec spec = spec_in(dir, R"(
+[sweep]
+scenarios = ["bumps.toml", "iso.toml"]
+controllers = ["passive", "lpv-mpc"]
+[grid]
+"road.0.seed" = [3]
+"controllers.lpv-mpc.heave_acceleration_wieght" = [1.0]
+)");
+  ThreadPoolExecutor executor(2);
+  std::string message;
+  try {
+    run_sweep(spec, dir / "out", executor);
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  // The bump has no seed; lpv-mpc has no such key: each named with the scenario file, and nothing ran.
+  EXPECT_THAT(message, AllOf(HasSubstr((dir / "sweep.toml").string()), HasSubstr("cannot be set up"),
+                             HasSubstr("road.0.seed = 3"),
+                             HasSubstr((dir / "bumps.toml").string() + ": road[0].seed: unknown key"),
+                             HasSubstr("controllers.lpv-mpc.heave_acceleration_wieght: unknown key")));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "results.csv"));
+  const SweepSpec bad_type = spec_in(dir, R"(
+[sweep]
+scenarios = ["iso.toml"]
+controllers = ["passive"]
+[grid]
+"scenario.speed_kmh" = ["fast"]
+)");
+  EXPECT_THROW(
+      {
+        try {
+          run_sweep(bad_type, dir / "out", executor);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_THAT(e.what(), AllOf(HasSubstr("scenario.speed_kmh"), HasSubstr("must be a number")));
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
+TEST(Sweep, ResultsHaveOneRowPerRunAndResumeSkipsTheDoneRuns) {
+  const auto dir = fresh_folder("sweep_resume");
+  const SweepSpec spec = spec_in(dir, R"(
+[sweep]
+scenarios = ["bumps.toml", "iso.toml"]
+controllers = ["passive", "sh-add"]
+[grid]
+"sensors.seed" = [1, 2]
+"controllers.sh-add.alpha" = [5.0, 20.0]
+)");
+  ThreadPoolExecutor executor(2);
+  const SweepSummary first = run_sweep(spec, dir / "out", executor);
+  const std::size_t runs = 2 * (2 + 4);
+  EXPECT_EQ(first.runs, runs);
+  EXPECT_EQ(first.done, runs);
+  EXPECT_EQ(first.failed, 0u);
+  const std::filesystem::path csv = dir / "out" / "results.csv";
+  std::vector<std::string> lines = lines_of(csv);
+  ASSERT_EQ(lines.size(), 1 + runs);
+  const std::vector<std::string> header = fields_of(lines[0]);
+  EXPECT_EQ(header, result_columns(spec.varied_keys()));
+  EXPECT_THAT(lines[0], AllOf(HasSubstr(",controller,controllers.sh-add.alpha,sensors.seed,"),
+                              HasSubstr(",roll_rms,")));
+  std::set<std::string> ids;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> row = fields_of(lines[i]);
+    ASSERT_EQ(row.size(), header.size()) << lines[i];
+    ids.insert(row[1]);
+    EXPECT_EQ(row.back(), "");  // no error
+  }
+  EXPECT_EQ(ids.size(), runs);
+
+  // Without --resume an existing file is kept, not overwritten.
+  EXPECT_THROW(run_sweep(spec, dir / "out", executor), std::invalid_argument);
+
+  // An interrupted sweep: four whole rows and one cut in the middle.
+  {
+    std::string kept;
+    for (std::size_t i = 0; i < 5; ++i) kept += lines[i] + "\n";
+    kept += lines[5].substr(0, lines[5].size() / 2);
+    write(csv, kept);
+  }
+  SweepOptions resume;
+  resume.resume = true;
+  const SweepSummary second = run_sweep(spec, dir / "out", executor, resume);
+  EXPECT_EQ(second.skipped, 4u);
+  EXPECT_EQ(second.done, runs - 4);
+  lines = lines_of(csv);
+  ASSERT_EQ(lines.size(), 1 + runs);
+  std::set<std::string> resumed_ids;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    ASSERT_EQ(fields_of(lines[i]).size(), header.size()) << lines[i];
+    resumed_ids.insert(fields_of(lines[i])[1]);
+  }
+  EXPECT_EQ(resumed_ids, ids);
+}
+
+TEST(Sweep, AFailedRunIsARowWithItsError) {
+  const auto dir = fresh_folder("sweep_failed_run");
+  std::vector<SweepRun> runs = expand_runs(spec_in(dir, R"(
+[sweep]
+scenarios = ["iso.toml"]
+controllers = ["passive"]
+[grid]
+"sensors.seed" = [1, 2]
+)"));
+  runs[1].scenario_file = dir / "deleted.toml";  // gone between the set-up checks and the run
+  ThreadPoolExecutor executor(2);
+  std::vector<SweepResult> results(runs.size());
+  executor.execute(runs, [&](const SweepResult& r) { results.at(r.index) = r; });
+  EXPECT_EQ(results[0].error, "");
+  EXPECT_THAT(results[1].error, AllOf(HasSubstr("deleted.toml"), HasSubstr("not found")));
+  const std::vector<std::string> keys = {"sensors.seed"};
+  const std::string row = result_row(runs[1], results[1], keys);
+  EXPECT_THAT(row, HasSubstr("file not found"));
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), static_cast<long>(result_columns(keys).size() - 1));
+}
+
+}  // namespace
+}  // namespace semiactive::sweep
