@@ -39,6 +39,12 @@ ScenarioOverride::ScenarioOverride(std::string key, const toml::node& value) : k
 
 std::string ScenarioOverride::value_text() const {
   if (const auto* s = value().as_string()) return s->get();
+  if (const auto* f = value().as_floating_point()) {
+    // The shortest text that reads back as the same double (0.3, not 0.29999999999999999).
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, f->get()).ptr;
+    return std::string(text, end);
+  }
   std::ostringstream text;
   value().visit([&](const auto& v) { text << toml::toml_formatter{v}; });
   return text.str();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -35,12 +36,24 @@ void check_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs, unsign
   });
   if (errors.empty()) return;
   std::sort(errors.begin(), errors.end());
-  constexpr std::size_t shown = 5;
+  // One line per distinct reason (a bad value usually fails every run it is in), with its first run.
+  std::vector<std::string> reasons;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> first_and_count;
+  for (const auto& [run, reason] : errors) {
+    auto [it, fresh] = first_and_count.try_emplace(reason, run, 0);
+    ++it->second.second;
+    if (fresh) reasons.push_back(reason);
+  }
+  constexpr std::size_t shown = 8;
   std::string message = spec.file.string() + ": " + std::to_string(errors.size()) + " of " +
                         std::to_string(runs.size()) + " runs cannot be set up (nothing was run):";
-  for (std::size_t k = 0; k < std::min(shown, errors.size()); ++k)
-    message += "\n  " + describe(runs[errors[k].first]) + ": " + errors[k].second;
-  if (errors.size() > shown) message += "\n  ... and " + std::to_string(errors.size() - shown) + " more";
+  for (std::size_t k = 0; k < std::min(shown, reasons.size()); ++k) {
+    const auto [run, count] = first_and_count.at(reasons[k]);
+    message += "\n  " + reasons[k] + "\n    in " + describe(runs[run]) +
+               (count > 1 ? " and " + std::to_string(count - 1) + " other runs" : "");
+  }
+  if (reasons.size() > shown)
+    message += "\n  ... and " + std::to_string(reasons.size() - shown) + " other reasons";
   throw std::invalid_argument(message);
 }
 

@@ -66,6 +66,8 @@ TEST(ScenarioOverride, ValueTextIsWhatACsvCellShows) {
   EXPECT_EQ(set<std::string>("plant.damper", "er").value_text(), "er");
   EXPECT_EQ(set<std::int64_t>("sensors.seed", 3).value_text(), "3");
   EXPECT_EQ(set<double>("scenario.speed_kmh", 0.5).value_text(), "0.5");
+  EXPECT_EQ(set<double>("controllers.lpv-mpc.roll_weight", 0.3).value_text(), "0.3");
+  EXPECT_EQ(std::stod(set<double>("scenario.speed_kmh", 1.0 / 3.0).value_text()), 1.0 / 3.0);
 }
 
 }  // namespace

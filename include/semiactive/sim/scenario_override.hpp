@@ -19,7 +19,8 @@ class ScenarioOverride {
 
   const std::string& key() const { return key_; }
   const toml::node& value() const { return *holder_.get(0); }
-  /// The value as text: strings without quotes, numbers and arrays as TOML writes them.
+  /// The value as text: strings without quotes, numbers in the shortest form that reads back the same,
+  /// arrays as TOML writes them.
   std::string value_text() const;
 
  private:
