@@ -116,6 +116,9 @@ TEST(SweepSpec, BadSweepFilesAreRejectedWithFileKeyAndReason) {
   EXPECT_THAT(
       spec_error(head + "zip = [[\"sensors.seed\", \"road.0.seed\"]]\n[grid]\n\"sensors.seed\" = [1]\n"),
       AllOf(HasSubstr("sweep.zip"), HasSubstr("road.0.seed"), HasSubstr("not a key of [grid]")));
+  EXPECT_THAT(spec_error(head + "zip = [[\"sensors.seed\", \"controllers.lpv-mpc.roll_weight\"]]\n[grid]\n"
+                                "\"sensors.seed\" = [1]\n\"controllers.lpv-mpc.roll_weight\" = [1.0]\n"),
+              AllOf(HasSubstr("sweep.zip"), HasSubstr("another controller's table")));
   EXPECT_THAT(spec_error(head + "jobs = 3\n"), AllOf(HasSubstr("sweep.jobs"), HasSubstr("unknown key")));
 }
 
