@@ -26,6 +26,7 @@ nlohmann::json scenario_json(const sim::Scenario& s, const std::string& controll
           {"duration_s", s.duration_s},
           {"ts", s.ts},
           {"plant_step", s.plant.step},
+          {"log", s.log_rate == sim::LogRate::plant ? "plant" : "control"},
           {"damper", s.damper == sim::DamperKind::ideal ? "ideal" : "er"},
           {"measurements", std::string(model::to_string(s.sensors.set))},
           {"estimation", s.estimation == sim::Estimation::true_state ? "true-state" : "observer"},
@@ -47,19 +48,24 @@ RunOutput run_and_save(const sim::Scenario& scenario, const std::string& control
                 << static_cast<int>(fraction * 100.0) << " %" << std::flush;
     };
   }
-  const sim::SimulationLog log = sim::run_closed_loop(scenario, controller, options);
+  const sim::ClosedLoopLog log = sim::run_closed_loop(scenario, controller, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (show_progress) std::cerr << "  (" << seconds << " s)\n";
   RunOutput r;
-  r.metrics = metrics::closed_loop_metrics(log, scenario.vehicle, scenario.ts);
+  r.metrics = metrics::closed_loop_metrics(log, scenario.vehicle);
   r.csv = out / (controller + ".csv");
   r.json = out / (controller + ".json");
-  log.write_csv(r.csv);
+  write_log(scenario, log, r.csv);
   const nlohmann::json summary = {{"configuration", scenario_json(scenario, controller)},
                                   {"metrics", r.metrics.to_json()},
                                   {"wall_time_s", seconds}};
   sim::write_file_atomically(r.json, summary.dump(2));
   return r;
+}
+
+void write_log(const sim::Scenario& scenario, const sim::ClosedLoopLog& log,
+               const std::filesystem::path& csv) {
+  (scenario.log_rate == sim::LogRate::plant ? log.plant : log.control).write_csv(csv);
 }
 
 sim::EstimatorFactory estimator_factory() {

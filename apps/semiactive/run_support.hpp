@@ -20,6 +20,10 @@ nlohmann::json scenario_json(const sim::Scenario& s, const std::string& controll
 RunOutput run_and_save(const sim::Scenario& scenario, const std::string& controller,
                        const std::filesystem::path& out, bool show_progress);
 
+/// Writes the run's CSV log at the rate the scenario asks for ([plant] log).
+void write_log(const sim::Scenario& scenario, const sim::ClosedLoopLog& log,
+               const std::filesystem::path& csv);
+
 /// The estimator the scenario asks for (true state or the extended observer).
 sim::EstimatorFactory estimator_factory();
 

@@ -402,11 +402,10 @@ void run_study(const StudyOptions& o) {
             return factory(s, car);
           };
           const auto t0 = std::chrono::steady_clock::now();
-          const sim::SimulationLog log = sim::run_closed_loop(scenario, task.controller, options);
+          const sim::ClosedLoopLog log = sim::run_closed_loop(scenario, task.controller, options);
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          const metrics::ClosedLoopMetrics m =
-              metrics::closed_loop_metrics(log, scenario.vehicle, scenario.ts);
-          log.write_csv(dir / (task.controller + ".csv"));
+          const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, scenario.vehicle);
+          write_log(scenario, log, dir / (task.controller + ".csv"));
           const nlohmann::json summary = {{"configuration", scenario_json(scenario, task.controller)},
                                           {"metrics", m.to_json()},
                                           {"wall_time_s", seconds}};

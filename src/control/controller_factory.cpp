@@ -1,5 +1,6 @@
 #include "semiactive/control/controller_factory.hpp"
 
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 
@@ -12,7 +13,35 @@ namespace semiactive::control {
 
 namespace {
 
+// lpv-mpc, lpv-mpc-exact and clipped-mpc solve the same QP by default; optimal-mpc (IPOPT, far slower
+// per variable) keeps the slides' horizon.
+constexpr std::string_view kDefaultTuning = "balanced";
+
 using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
+
+/// Key `preview` of an lpv-mpc table; a look-ahead preview must reach over the horizon at the run's speed.
+RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, const MpcCostSettings& cost) {
+  const std::string kind = t != nullptr ? t->string_or("preview", "none") : "none";
+  if (kind == "none") return RoadPreviewKind::none;
+  if (kind == "wheelbase") return RoadPreviewKind::wheelbase;
+  if (kind != "look-ahead")
+    t->fail("preview", "must be \"none\", \"wheelbase\" or \"look-ahead\", got \"" + kind + "\"");
+  if (!(c.preview_distance_m > 0.0))
+    t->fail("preview",
+            "\"look-ahead\" needs a road sensor: a [preview] table with a distance in the scenario");
+  // The front wheels reach the last period's road (N - 1) Ts from now; the sensor saw it delay earlier.
+  const double needed = c.speed_mps * ((cost.horizon - 1) * c.discrete->ts + c.preview_delay_s);
+  if (c.preview_distance_m < needed - 1e-9) {
+    char text[256];
+    std::snprintf(
+        text, sizeof text,
+        "\"look-ahead\" with horizon %d at %.3g m/s needs the sensor to see %.3g m ahead of the front "
+        "axle (v ((N - 1) Ts + delay)); [preview] distance is %.3g m",
+        cost.horizon, c.speed_mps, needed, c.preview_distance_m);
+    t->fail("preview", text);
+  }
+  return RoadPreviewKind::look_ahead;
+}
 
 struct Entry {
   ControllerInfo info;
@@ -82,12 +111,12 @@ const std::vector<Entry>& registry() {
                    require_range(t, "alpha", s.alpha, 0.0, 1e4);
                    return make_sh_add(*c.car, s);
                  }});
-    // The MPC laws (issue 5); keys and defaults in mpc_settings.hpp, lpv_mpc.hpp, optimal_mpc.hpp.
+    // The MPC laws; keys and defaults in mpc_settings.hpp, lpv_mpc.hpp, optimal_mpc.hpp.
     auto lpv_mpc = [](bool accurate) {
       return [accurate](const ControllerContext& c, io::TomlTable* t) {
         LpvMpcSettings s;
         s.accurate = accurate;
-        s.cost = read_mpc_cost_settings(t, c.car->parameters());
+        s.cost = read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
         s.solver = read_mpc_solver_settings(t);
         s.dump = read_mpc_dump_settings(t);
         if (t != nullptr && !accurate) {
@@ -96,7 +125,14 @@ const std::vector<Entry>& registry() {
             t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
           s.condensed = f == "condensed";
         }
-        return make_lpv_mpc(*c.car, *c.discrete, s);
+        s.preview = read_road_preview(t, c, s.cost);
+        try {
+          return make_lpv_mpc(*c.car, *c.discrete, s);
+        } catch (const std::invalid_argument& error) {
+          if (t != nullptr && std::string_view(error.what()).starts_with("formulation"))
+            t->fail("formulation", error.what());
+          throw;
+        }
       };
     };
     e.push_back({{"lpv-mpc", "LPV MPC, FMPC real-time mode (the product's controller)"}, lpv_mpc(false)});
@@ -105,12 +141,17 @@ const std::vector<Entry>& registry() {
     e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
                  [](const ControllerContext& c, io::TomlTable* t) {
                    return make_clipped_mpc(*c.car, *c.discrete,
-                                           read_mpc_cost_settings(t, c.car->parameters()));
+                                           read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
                  }});
     e.push_back({{"optimal-mpc", "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"},
                  [](const ControllerContext& c, io::TomlTable* t) {
                    OptimalMpcSettings s;
-                   s.cost = read_mpc_cost_settings(t, c.car->parameters());
+                   s.cost = read_mpc_cost_settings(t, c.car->parameters(), "slides");
+                   if (s.cost.input_blocks != 0 && s.cost.input_blocks < s.cost.horizon) {
+                     const char* reason = "optimal-mpc has one move per period: input_blocks must be 0";
+                     if (t != nullptr) t->fail("input_blocks", reason);
+                     throw std::invalid_argument(reason);
+                   }
                    read_optimal_mpc_settings(t, s);
                    return make_optimal_mpc(*c.car, *c.discrete, s);
                  }});

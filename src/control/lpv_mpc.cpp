@@ -34,7 +34,28 @@ CondensedBarrierSettings condensed_settings(const LpvMpcSettings& s) {
   c.kappa = s.solver.kappa;
   c.newton_steps = s.solver.newton_steps;
   c.gap_fraction = s.solver.gap_fraction;
+  if (s.accurate) {  // each barrier problem of the path solved to convergence
+    c.newton_steps = 100;
+    c.gap_fraction = 0.0;
+    c.tolerance = 1e-13;
+  }
   return c;
+}
+
+// The barrier path of the accurate condensed mode: kappa = 1e-2, 1e-3, ..., 1e-10.
+constexpr double kPathStart = 1e-2, kPathEnd = 1e-10;
+
+// Linear interpolation in a ring buffer of columns: the value `back` periods before the newest one.
+template <typename Ring>
+Eigen::Vector2d ring_at(const Ring& ring, std::int64_t count, double back) noexcept {
+  const double b = std::fmin(std::fmax(back, 0.0), static_cast<double>(count - 1));
+  const auto i0 = static_cast<std::int64_t>(std::floor(b));
+  const std::int64_t i1 = std::min<std::int64_t>(i0 + 1, count - 1);
+  const double f = b - static_cast<double>(i0);
+  auto column = [&](std::int64_t back_index) {
+    return ring.col(static_cast<Eigen::Index>((count - 1 - back_index) % ring.cols()));
+  };
+  return (1.0 - f) * column(i0) + f * column(i1);
 }
 
 }  // namespace
@@ -45,11 +66,17 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       qp_(prediction_.make_qp()),
       solver_(qp_.dims, fmpc_settings(settings_)),
       warm_(qp_.dims),
-      condensed_(repeat(prediction_.lower(), prediction_.horizon()),
-                 repeat(prediction_.upper(), prediction_.horizon()), condensed_settings(settings_)),
+      condensed_(repeat(prediction_.lower(), prediction_.blocks()),
+                 repeat(prediction_.upper(), prediction_.blocks()), condensed_settings(settings_)),
       h_(Eigen::MatrixXd::Zero(prediction_.variables(), prediction_.variables())),
       g_(Eigen::VectorXd::Zero(prediction_.variables())),
-      u_(Eigen::VectorXd::Zero(prediction_.variables())) {
+      u_(Eigen::VectorXd::Zero(prediction_.variables())),
+      road_(RoadSequence::Zero(4, prediction_.horizon())),
+      front_history_(Eigen::Matrix<double, 2, kWheelbaseHistory>::Zero()) {
+  if (prediction_.blocked() && !settings_.accurate && !settings_.condensed)
+    throw std::invalid_argument(
+        "formulation: \"stagewise\" has one move per period; input blocking (input_blocks < horizon) needs "
+        "\"condensed\"");
   std::vector<std::int64_t> steps = settings_.dump.steps;
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
@@ -70,6 +97,7 @@ void LpvMpc::reset() {
   has_warm_ = false;
   u_.setZero();
   step_ = 0;
+  history_count_ = 0;
 }
 
 void LpvMpc::write_dumps() {
@@ -103,33 +131,81 @@ DampingCommand LpvMpc::compute(const ControllerInput& input) noexcept {
   const model::StateVector& x = *input.state;
   const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
   if (!w.allFinite() || !prediction_.scheduling(x, rho_)) return fail(command);
-  const bool ok = condensed() ? solve_condensed(x, w, command) : solve_stagewise(x, w, command);
+  predict_road(input, w);
+  const bool ok = condensed() ? solve_condensed(x, command) : solve_stagewise(x, command);
   if (!ok) return fail(command);
   command.damping = prediction_.bounds().nominal + u_.head<4>();
   if (!command.damping.allFinite()) return fail(command);
   prediction_.bounds().clamp(command.damping);
   has_warm_ = true;
-  capture(step, x, w);
+  capture(step, x);
   return command;
 }
 
-bool LpvMpc::solve_condensed(const model::StateVector& x, const model::CornerVector& w,
-                             DampingCommand& command) noexcept {
-  prediction_.condense(x, w, rho_, h_, g_);
-  const Eigen::Index n = u_.size();
-  if (has_warm_) {  // shift by one stage, last repeated
-    for (Eigen::Index i = 0; i + 4 < n; ++i) u_(i) = u_(i + 4);
+void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept {
+  road_.colwise() = w;
+  const int n = prediction_.horizon();
+  switch (settings_.preview) {
+    case RoadPreviewKind::none:
+      return;
+    case RoadPreviewKind::wheelbase: {
+      front_history_.col(static_cast<Eigen::Index>(history_count_ % kWheelbaseHistory)) = w.head<2>();
+      ++history_count_;
+      const double v = input.speed_mps;
+      if (!(std::isfinite(v) && v > 0.0)) return;
+      // The rear wheels reach the road the front ones are on now after L / v: delay in periods.
+      const double delay = prediction_.car().parameters().wheelbase() / (v * prediction_.discrete().ts);
+      // Not driven far enough yet, or slower than the history reaches.
+      if (delay >= static_cast<double>(std::min<std::int64_t>(history_count_, kWheelbaseHistory - 1))) return;
+      const Eigen::Vector2d at_rear_now = ring_at(front_history_, history_count_, delay);
+      for (int j = 1; j < n; ++j) {
+        const double back = delay - j;  // periods before now when the front was where the rear is at j
+        const Eigen::Vector2d front_then =
+            back > 0.0 ? ring_at(front_history_, history_count_, back) : w.head<2>();
+        road_.col(j).tail<2>() = w.tail<2>() + (front_then - at_rear_now);
+      }
+      return;
+    }
+    case RoadPreviewKind::look_ahead: {
+      const RoadPreview* p = input.preview;
+      if (p == nullptr || p->periods < n || !p->heights.leftCols(n).allFinite()) return;
+      for (int j = 1; j < n; ++j) road_.col(j) = w + (p->heights.col(j) - p->heights.col(0));
+      return;
+    }
+  }
+}
+
+bool LpvMpc::solve_condensed(const model::StateVector& x, DampingCommand& command) noexcept {
+  prediction_.condense(x, road_, rho_, h_, g_);
+  const std::vector<int>& lengths = prediction_.block_lengths();
+  if (has_warm_) {
+    // Shift by one period: a one-period block takes the next block's move; a longer block, which the
+    // next period still mostly covers, keeps its own.
+    for (std::size_t b = 0; b + 1 < lengths.size(); ++b) {
+      if (lengths[b] == 1)
+        u_.segment<4>(4 * static_cast<Eigen::Index>(b)) = u_.segment<4>(4 * static_cast<Eigen::Index>(b + 1));
+    }
   } else {
     u_.setZero();  // nominal damping (inside the box: c_min < c_nom < c_max)
   }
-  condensed_info_ = condensed_.solve(h_, g_, u_);
-  command.solver_iterations = condensed_info_.iterations;
+  if (!settings_.accurate) {
+    condensed_info_ = condensed_.solve(h_, g_, u_);
+    command.solver_iterations = condensed_info_.iterations;
+    return condensed_info_.ok;
+  }
+  int iterations = 0;
+  for (double kappa = kPathStart; kappa >= 0.5 * kPathEnd; kappa *= 0.1) {
+    condensed_info_ = condensed_.solve(h_, g_, u_, kappa);
+    iterations += condensed_info_.iterations;
+    if (!condensed_info_.ok) break;
+  }
+  condensed_info_.iterations = iterations;
+  command.solver_iterations = iterations;
   return condensed_info_.ok;
 }
 
-bool LpvMpc::solve_stagewise(const model::StateVector& x, const model::CornerVector& w,
-                             DampingCommand& command) noexcept {
-  prediction_.update(qp_, x, w, rho_);
+bool LpvMpc::solve_stagewise(const model::StateVector& x, DampingCommand& command) noexcept {
+  prediction_.update(qp_, x, road_, rho_);
   // Accurate mode starts cold: warm-starting FMPC's primal-dual mode with the shifted duals ends at
   // the iteration limit (reported to the solver's owner); the real-time mode warm starts.
   info_ = has_warm_ && !settings_.accurate ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
@@ -143,14 +219,17 @@ bool LpvMpc::solve_stagewise(const model::StateVector& x, const model::CornerVec
   return true;
 }
 
-void LpvMpc::capture(std::int64_t step, const model::StateVector& x, const model::CornerVector& w) noexcept {
+void LpvMpc::capture(std::int64_t step, const model::StateVector& x) noexcept {
   for (Dump& d : dumps_) {
     if (d.step != step || d.captured) continue;
     if (condensed()) {  // the stage-wise form of the QP just solved, and the plan simulated through it
-      prediction_.update(qp_, x, w, rho_);
+      prediction_.update(qp_, x, road_, rho_);
       d.solution.x[0] = qp_.x0;
-      for (int k = 0; k < prediction_.horizon(); ++k) {
-        d.solution.u[k] = u_.segment<4>(4 * k);
+      const std::vector<int>& lengths = prediction_.block_lengths();
+      for (int k = 0, b = 0, left = lengths[0]; k < prediction_.horizon(); ++k) {
+        if (left == 0) left = lengths[static_cast<std::size_t>(++b)];
+        --left;
+        d.solution.u[k] = u_.segment<4>(4 * b);
         d.solution.x[k + 1].noalias() = qp_.A[k] * d.solution.x[k];
         d.solution.x[k + 1].noalias() += qp_.B[k] * d.solution.u[k];
         d.solution.x[k + 1] += qp_.b[k];

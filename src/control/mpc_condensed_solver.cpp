@@ -57,14 +57,14 @@ bool CondensedBarrierSolver::factorise_and_solve() noexcept {
 }
 
 CondensedBarrierInfo CondensedBarrierSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                                                   Eigen::VectorXd& u) noexcept {
+                                                   Eigen::VectorXd& u, double kappa) noexcept {
   CondensedBarrierInfo info;
   const Eigen::Index n = size();
   // U = lb + W z:  Hz = W H W,  gz = W (g + H lb).
   hz_ = width_.asDiagonal() * H * width_.asDiagonal();
   hzz_.noalias() = H * lb_;
   gz_ = width_.cwiseProduct(g + hzz_);
-  const double k = s_.kappa * hz_.diagonal().mean();
+  const double k = kappa * hz_.diagonal().mean();
   if (!(std::isfinite(k) && k > 0.0) || !gz_.allFinite()) return info;
   info.duality_gap = 2.0 * static_cast<double>(n) * k;
   for (Eigen::Index i = 0; i < n; ++i) {

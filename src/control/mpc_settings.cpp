@@ -1,5 +1,6 @@
 #include "semiactive/control/mpc_settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,10 +37,52 @@ int integer_in(io::TomlTable* t, std::string_view key, int fallback, int lo, int
 
 }  // namespace
 
-MpcCostSettings read_mpc_cost_settings(io::TomlTable* t, const model::VehicleParameters& vehicle) {
+MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParameters& vehicle) {
   MpcCostSettings s;
   if (vehicle.damper.travel_limit > 0.0) s.travel_max = vehicle.damper.travel_limit;
-  s.horizon = integer_in(t, "horizon", s.horizon, 1, 200);
+  if (name == "slides") return s;
+  // The three presets share the horizon that sees the body (0.5 s in 10 blocks) and the integrated
+  // comfort term; they differ in the weight of the attitude and wheel terms (docs/mpc.md, "Presets").
+  s.horizon = 100;
+  s.input_blocks = 10;
+  if (name == "comfort") {
+    s.roll_weight = 0.1;
+  } else if (name == "balanced") {
+    s.roll_weight = 1.0;
+  } else if (name == "handling") {
+    s.roll_weight = 10.0;
+  } else {
+    throw std::invalid_argument("must be \"comfort\", \"balanced\", \"handling\" or \"slides\", got \"" +
+                                std::string(name) + "\"");
+  }
+  return s;
+}
+
+MpcCostSettings read_mpc_cost_settings(io::TomlTable* t, const model::VehicleParameters& vehicle,
+                                       std::string_view default_preset) {
+  const std::string preset =
+      t != nullptr ? t->string_or("tuning", std::string(default_preset)) : std::string(default_preset);
+  MpcCostSettings s;
+  try {
+    s = tuning_preset(preset, vehicle);
+  } catch (const std::invalid_argument& e) {
+    reject(t, "tuning", e.what());
+  }
+  s.horizon = integer_in(t, "horizon", s.horizon, 1, kMaxHorizon);
+  s.input_blocks = integer_in(t, "input_blocks", std::min(s.input_blocks, s.horizon), 0, s.horizon);
+  if (t != nullptr && t->has("acceleration_cost")) {
+    const std::string cost = t->string_or("acceleration_cost", "integrated");
+    if (cost == "integrated") {
+      s.acceleration_cost = AccelerationCost::integrated;
+    } else if (cost == "sampled") {
+      s.acceleration_cost = AccelerationCost::sampled;
+    } else {
+      reject(t, "acceleration_cost",
+             "must be \"integrated\" (mean square over the period) or \"sampled\" (at the period's start), "
+             "got \"" +
+                 cost + "\"");
+    }
+  }
   s.heave_acceleration_weight = non_negative(t, "heave_acceleration_weight", s.heave_acceleration_weight);
   s.roll_weight = non_negative(t, "roll_weight", s.roll_weight);
   s.heave_weight = non_negative(t, "heave_weight", s.heave_weight);
@@ -83,7 +126,8 @@ void validate(const MpcCostSettings& s) {
   auto require = [](bool ok, const char* field) {
     if (!ok) throw std::invalid_argument(std::string("MPC settings: ") + field + " out of range");
   };
-  require(s.horizon >= 1 && s.horizon <= 200, "horizon");
+  require(s.horizon >= 1 && s.horizon <= kMaxHorizon, "horizon");
+  require(s.input_blocks >= 0 && s.input_blocks <= s.horizon, "input_blocks (0..horizon)");
   require(s.heave_acceleration_weight >= 0.0 && s.roll_weight >= 0.0 && s.heave_weight >= 0.0 &&
               s.pitch_weight >= 0.0 && s.travel_weight >= 0.0,
           "weights (xi >= 0)");

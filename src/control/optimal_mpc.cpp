@@ -15,6 +15,7 @@
 #pragma GCC diagnostic pop
 
 #include "semiactive/control/damping_bounds.hpp"
+#include "semiactive/model/sampled_data_cost.hpp"
 
 namespace semiactive::control {
 
@@ -195,10 +196,23 @@ OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteMode
   m.b1d0 = bd.leftCols(4);
   m.b2d0 = bd.rightCols(4);
 
+  // Comfort term of a period on z = [x; F; w] (total damper forces F): rows G with G'G = the weighted
+  // mean square of the heave acceleration over the period (integrated) or at its start (sampled).
   const int hv = model::state::velocity + model::state::heave;
-  const double sa = std::sqrt(s.heave_acceleration_weight) / s.heave_acceleration_max;
-  const Eigen::RowVectorXd ca = sa * car.undamped_A().row(hv), da = sa * car.B2().row(hv),
-                           dw = sa * car.B1().row(hv);
+  Eigen::RowVectorXd h(model::kStates + 8);
+  h << car.undamped_A().row(hv), car.B2().row(hv), car.B1().row(hv);
+  Eigen::MatrixXd comfort;
+  if (s.acceleration_cost == AccelerationCost::integrated) {
+    Eigen::MatrixXd held(model::kStates, 8);
+    held << car.B2(), car.B1();
+    comfort = model::period_mean_square(car.undamped_A(), held, h, discrete.ts);
+  } else {
+    comfort = h.transpose() * h;
+  }
+  const Eigen::MatrixXd g =
+      std::sqrt(s.heave_acceleration_weight) / s.heave_acceleration_max * model::psd_factor(comfort);
+  const int nc = static_cast<int>(g.rows());
+  const auto ca = g.leftCols(model::kStates), da = g.middleCols(model::kStates, 4), dw = g.rightCols(4);
   Eigen::Matrix<double, 7, model::kStates> p = Eigen::Matrix<double, 7, model::kStates>::Zero();
   p(0, model::state::roll) = std::sqrt(s.roll_weight) / s.roll_max;
   p(1, model::state::heave) = std::sqrt(s.heave_weight) / s.heave_max;
@@ -210,7 +224,7 @@ OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteMode
   const double range = m.bounds.c_max - m.bounds.c_min;
   const double su = std::sqrt(s.input_weight) / range / settings.reference_deflection_rate;
 
-  const int rows = 12 * N;
+  const int per_stage = nc + 11, rows = per_stage * N;
   Eigen::MatrixXd zx = Eigen::MatrixXd::Zero(rows, model::kStates), zf = Eigen::MatrixXd::Zero(rows, n),
                   zw = Eigen::MatrixXd::Zero(rows, 4), L = Eigen::MatrixXd::Zero(n, n);
   m.r0x.setZero(n, model::kStates);
@@ -219,30 +233,30 @@ OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteMode
                   xf = Eigen::MatrixXd::Zero(model::kStates, n),
                   xw = Eigen::MatrixXd::Zero(model::kStates, 4);
   for (int j = 0; j < N; ++j) {
-    const int r = 12 * j;
+    const int r = per_stage * j;
     // deflection rates at j
     m.r0x.middleRows(4 * j, 4) = ev * xx;
     m.r0w.middleRows(4 * j, 4) = ev * xw;
     L.middleRows(4 * j, 4) = ev * xf;
     // heave acceleration over j -> j+1
-    zx.row(r) = ca * xx;
-    zf.row(r) = ca * xf;
-    zf.block(r, 4 * j, 1, 4) += da;
-    zw.row(r) = ca * xw + dw;
+    zx.middleRows(r, nc) = ca * xx;
+    zf.middleRows(r, nc) = ca * xf;
+    zf.block(r, 4 * j, nc, 4) += da;
+    zw.middleRows(r, nc) = ca * xw + dw;
     // input term su (F_j - c_nom rho_j)
     const Eigen::Matrix4d cn = m.bounds.nominal.asDiagonal();
-    zx.middleRows(r + 1, 4) = -su * cn * m.r0x.middleRows(4 * j, 4);
-    zw.middleRows(r + 1, 4) = -su * cn * m.r0w.middleRows(4 * j, 4);
-    zf.middleRows(r + 1, 4) = -su * cn * L.middleRows(4 * j, 4);
-    zf.block(r + 1, 4 * j, 4, 4) += su * Eigen::Matrix4d::Identity();
+    zx.middleRows(r + nc, 4) = -su * cn * m.r0x.middleRows(4 * j, 4);
+    zw.middleRows(r + nc, 4) = -su * cn * m.r0w.middleRows(4 * j, 4);
+    zf.middleRows(r + nc, 4) = -su * cn * L.middleRows(4 * j, 4);
+    zf.block(r + nc, 4 * j, 4, 4) += su * Eigen::Matrix4d::Identity();
     // propagate, then the positions at j+1
     xx = m.ad0 * xx;
     xf = m.ad0 * xf;
     xf.middleCols(4 * j, 4) += m.b2d0;
     xw = m.ad0 * xw + m.b1d0;
-    zx.middleRows(r + 5, 7) = p * xx;
-    zf.middleRows(r + 5, 7) = p * xf;
-    zw.middleRows(r + 5, 7) = p * xw;
+    zx.middleRows(r + nc + 4, 7) = p * xx;
+    zf.middleRows(r + nc + 4, 7) = p * xf;
+    zw.middleRows(r + nc + 4, 7) = p * xw;
   }
   m.gx = 2.0 * zf.transpose() * zx;
   m.gw = 2.0 * zf.transpose() * zw;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "semiactive/metrics/iso2631_weighting.hpp"
 #include "semiactive/metrics/percentiles.hpp"
@@ -23,15 +24,23 @@ double rms_error(const sim::SimulationLog& log, const std::string& a, const std:
 }
 }  // namespace
 
-ClosedLoopMetrics closed_loop_metrics(const sim::SimulationLog& log, const model::VehicleParameters& vehicle,
-                                      double ts) {
+ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run,
+                                      const model::VehicleParameters& vehicle) {
+  const sim::SimulationLog& log = run.plant;
+  const sim::SimulationLog& periods = run.control;
+  if (log.rows() == 0 || periods.rows() == 0)
+    throw std::invalid_argument(
+        "closed-loop metrics: the run has no steps (duration shorter than one period)");
+  if (!(run.plant_step > 0.0 && run.ts >= run.plant_step))
+    throw std::invalid_argument("closed-loop metrics: plant step and control period must be > 0");
   ClosedLoopMetrics m;
-  m.steps = static_cast<long>(log.rows());
-  m.sampling_period_us = ts * 1e6;
+  m.steps = static_cast<long>(periods.rows());
+  m.sampling_period_us = run.ts * 1e6;
+  m.plant_rate_hz = 1.0 / run.plant_step;
   const std::vector<double> heave = log.column("heave_acceleration");
   m.heave_acceleration_rms = rms(heave);
   m.heave_acceleration_peak = peak(heave);
-  m.heave_acceleration_wk_rms = weighted_rms(heave, 1.0 / ts);
+  m.heave_acceleration_wk_rms = weighted_rms(heave, m.plant_rate_hz);
   const std::vector<double> roll = log.column("theta"), pitch = log.column("phi");
   m.roll_rms = rms(roll);
   m.roll_peak = peak(roll);
@@ -45,20 +54,20 @@ ClosedLoopMetrics closed_loop_metrics(const sim::SimulationLog& log, const model
     m.deflection_peak = std::max(m.deflection_peak, peak(d));
     m.tyre_load_rms_ratio = std::max(m.tyre_load_rms_ratio,
                                      rms(log.column(corner_column("dynamic_tyre_load", c))) / static_load[c]);
-    road_sq += std::pow(rms_error(log, corner_column("z_r", c), corner_column("z_r_hat", c)), 2);
+    road_sq += std::pow(rms_error(periods, corner_column("z_r", c), corner_column("z_r_hat", c)), 2);
     rate_sq += std::pow(
-        rms_error(log, corner_column("deflection_rate", c), corner_column("deflection_rate_hat", c)), 2);
+        rms_error(periods, corner_column("deflection_rate", c), corner_column("deflection_rate_hat", c)), 2);
   }
   m.travel_limit_exceeded = m.deflection_peak > vehicle.damper.travel_limit;
   m.road_error_rms = std::sqrt(road_sq / 4.0);
   m.deflection_rate_error_rms = std::sqrt(rate_sq / 4.0);
-  m.roll_error_rms = rms_error(log, "theta", "theta_hat");
-  m.pitch_error_rms = rms_error(log, "phi", "phi_hat");
+  m.roll_error_rms = rms_error(periods, "theta", "theta_hat");
+  m.pitch_error_rms = rms_error(periods, "phi", "phi_hat");
   const std::vector<double> energy = log.column("dissipated_energy");
   m.dissipated_energy = energy.empty() ? 0.0 : energy.back();
-  for (double v : log.column("commands_outside")) m.commands_outside_bounds += std::lround(v);
-  for (double v : log.column("fallback")) m.fallback_steps += std::lround(v);
-  const std::vector<double> time = log.column("controller_time_us");
+  for (double v : periods.column("commands_outside")) m.commands_outside_bounds += std::lround(v);
+  for (double v : periods.column("fallback")) m.fallback_steps += std::lround(v);
+  const std::vector<double> time = periods.column("controller_time_us");
   m.controller_time_mean_us = mean(time);
   const Percentiles p = percentiles(time);
   m.controller_time_p50_us = p.p50;
@@ -88,6 +97,7 @@ nlohmann::json ClosedLoopMetrics::to_json() const {
           {"controller_time_max_us", controller_time_max_us},
           {"sampling_period_us", sampling_period_us},
           {"steps", steps},
+          {"plant_rate_hz", plant_rate_hz},
           {"road_error_rms", road_error_rms},
           {"roll_error_rms", roll_error_rms},
           {"pitch_error_rms", pitch_error_rms},

@@ -51,7 +51,8 @@ FullCarPlant::Extended FullCarPlant::rate(double t, const Extended& s) const {
   return d;
 }
 
-int FullCarPlant::advance(double duration, const model::CornerVector& damping_command) {
+int FullCarPlant::advance(double duration, const model::CornerVector& damping_command,
+                          const StepObserver& after_step) {
   const int outside = damper_->command(damping_command);
   const double ratio = duration / settings_.step;
   const long steps = std::lround(ratio);
@@ -72,6 +73,7 @@ int FullCarPlant::advance(double duration, const model::CornerVector& damping_co
     road_work_ = s(model::kStates + 1);
     time_ += h;
     damper_->advance(h);
+    if (after_step) after_step(*this);
   }
   return outside;
 }

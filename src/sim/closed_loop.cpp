@@ -1,9 +1,11 @@
 #include "semiactive/sim/closed_loop.hpp"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 
 #include "semiactive/control/controller_factory.hpp"
+#include "semiactive/control/mpc_settings.hpp"
 #include "semiactive/damper/er_damper.hpp"
 #include "semiactive/damper/ideal_damper.hpp"
 #include "semiactive/model/damping_bounds.hpp"
@@ -35,7 +37,55 @@ std::vector<std::string> log_columns() {
   return c;
 }
 
-SimulationLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
+namespace {
+
+/// What the log records of the controller side of one period: held over the period's plant steps.
+struct PeriodRecord {
+  const StateEstimator* estimator = nullptr;
+  control::DampingCommand command;
+  double controller_time_us = 0.0;
+};
+
+/// Fills one log row (log_columns() order) from the plant now and the period's record.
+void fill_row(std::vector<double>& row, const model::FullCarModel& car, const plant::FullCarPlant& plant,
+              const PeriodRecord& period) {
+  const model::StateVector& x = plant.state();
+  const model::StateVector xdot = plant.derivative();
+  const model::CornerVector w = plant.road();
+  const StateEstimator& estimator = *period.estimator;
+  std::size_t j = 0;
+  row[j++] = plant.time();
+  for (int i = 0; i < model::kStates; ++i) row[j++] = x(i);
+  for (int i = 0; i < model::kStates; ++i) row[j++] = estimator.state()(i);
+  row[j++] = xdot(model::state::velocity + model::state::heave);
+  model::CornerVector load;
+  for (int c = 0; c < 4; ++c)
+    load(c) = car.parameters().axle(c).tyre_stiffness * (w(c) - x(model::state::wheel_fl + c));
+  const model::CornerVector per_corner[] = {w,
+                                            estimator.road(),
+                                            car.deflection(x),
+                                            car.deflection_rate(x),
+                                            car.deflection_rate(estimator.state()),
+                                            load,
+                                            period.command.damping,
+                                            plant.damping(),
+                                            plant.damper_force()};
+  for (const model::CornerVector& v : per_corner) {
+    for (int c = 0; c < model::kCorners; ++c) row[j++] = v(c);
+  }
+  row[j++] = period.controller_time_us;
+  row[j++] = period.command.fallback ? 1.0 : 0.0;
+  row[j++] = period.command.solver_iterations;
+  row[j++] = 0.0;  // commands_outside: set once the damper has taken the command
+  row[j++] = plant.dissipated_energy();
+  row[j++] = plant.road_work();
+  row[j++] = plant.energy();
+  row[j++] = estimator.last_update_ok() ? 1.0 : 0.0;
+}
+
+}  // namespace
+
+ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
                               const RunOptions& options) {
   const model::FullCarModel car(scenario.vehicle);
   const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
@@ -52,11 +102,22 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
   }
   plant::FullCarPlant plant(car, std::move(damper_model), road, scenario.plant);
   plant::Sensors sensors(scenario.sensors);
+  std::optional<RoadPreviewSensor> preview_sensor;
+  control::RoadPreview preview;
+  if (scenario.preview.distance_m > 0.0) {
+    preview_sensor.emplace(road, scenario.preview, scenario.ts, control::kMaxHorizon);
+    preview_sensor->measure(0.0, preview);  // sizes the buffer before the loop
+  }
 
-  control::ControllerContext context{&car, &discrete};
-  std::optional<io::TomlTable> settings = scenario.controller_settings(controller_name);
-  std::unique_ptr<control::Controller> controller =
-      control::make_controller(controller_name, context, settings ? &*settings : nullptr);
+  std::unique_ptr<control::Controller> controller;
+  if (options.controller) {
+    controller = options.controller(scenario, car, discrete);
+  } else {
+    control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
+                                       scenario.preview.delay_s};
+    std::optional<io::TomlTable> settings = scenario.controller_settings(controller_name);
+    controller = control::make_controller(controller_name, context, settings ? &*settings : nullptr);
+  }
 
   std::unique_ptr<StateEstimator> estimator =
       options.estimator ? options.estimator(scenario, car) : make_state_estimator(scenario, car);
@@ -67,14 +128,25 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
   controller->reset();
 
   const long steps = scenario.steps();
+  const long substeps = std::lround(scenario.ts / scenario.plant.step);
   const std::vector<std::string> columns = log_columns();
-  SimulationLog log(columns, static_cast<std::size_t>(steps));
+  ClosedLoopLog out{SimulationLog(columns, static_cast<std::size_t>(steps)),
+                    SimulationLog(columns, static_cast<std::size_t>(steps * substeps)), scenario.ts,
+                    scenario.plant.step};
   std::vector<double> row(columns.size());
   model::CornerVector applied = plant.damping();
   long next_report = steps / 10;
+  PeriodRecord period;
+  period.estimator = estimator.get();
+  const plant::FullCarPlant::StepObserver record_plant_step = [&](const plant::FullCarPlant& p) {
+    fill_row(row, car, p, period);
+    out.plant.append(row);
+  };
+  const std::size_t outside_column = out.control.index("commands_outside");
 
   for (long k = 0; k < steps; ++k) {
     const model::MeasurementVector y = sensors.measure(plant);
+    if (preview_sensor) preview_sensor->measure(plant.time(), preview);
     // The timed control step is what an ECU runs each period: the observer update, then the law.
     const auto start = std::chrono::steady_clock::now();
     estimator->update(y, applied, plant);
@@ -83,57 +155,28 @@ SimulationLog run_closed_loop(const Scenario& scenario, std::string_view control
     input.measurement = &y;
     input.state = &estimator->state();
     input.road = &estimator->road();
+    input.speed_mps = scenario.speed_mps;
+    if (preview_sensor) input.preview = &preview;
 
-    const control::DampingCommand command = controller->compute(input);
+    period.command = controller->compute(input);
     const auto stop = std::chrono::steady_clock::now();
-    const double elapsed_us = std::chrono::duration<double, std::micro>(stop - start).count();
+    period.controller_time_us = std::chrono::duration<double, std::micro>(stop - start).count();
 
-    // Log the state at t_k with the forces in effect before the new command.
-    const model::StateVector& x = plant.state();
-    const model::StateVector xdot = plant.derivative();
-    const model::CornerVector w = plant.road();
-    const model::CornerVector force = plant.damper_force();
-    std::size_t j = 0;
-    row[j++] = plant.time();
-    for (int i = 0; i < model::kStates; ++i) row[j++] = x(i);
-    for (int i = 0; i < model::kStates; ++i) row[j++] = estimator->state()(i);
-    row[j++] = xdot(model::state::velocity + model::state::heave);
-    const model::CornerVector per_corner[] = {w,
-                                              estimator->road(),
-                                              car.deflection(x),
-                                              car.deflection_rate(x),
-                                              car.deflection_rate(estimator->state()),
-                                              [&] {
-                                                model::CornerVector load;
-                                                for (int c = 0; c < 4; ++c)
-                                                  load(c) = car.parameters().axle(c).tyre_stiffness *
-                                                            (w(c) - x(model::state::wheel_fl + c));
-                                                return load;
-                                              }(),
-                                              command.damping,
-                                              plant.damping(),
-                                              force};
-    for (const model::CornerVector& v : per_corner) {
-      for (int c = 0; c < model::kCorners; ++c) row[j++] = v(c);
-    }
-    row[j++] = elapsed_us;
-    row[j++] = command.fallback ? 1.0 : 0.0;
-    row[j++] = command.solver_iterations;
-    const std::size_t outside_column = j++;
-    row[j++] = plant.dissipated_energy();
-    row[j++] = plant.road_work();
-    row[j++] = plant.energy();
-    row[j++] = estimator->last_update_ok() ? 1.0 : 0.0;
-
-    row[outside_column] = plant.advance(scenario.ts, command.damping);
+    // The control row: the state at t_k with the forces in effect before the new command.
+    fill_row(row, car, plant, period);
+    out.control.append(row);
+    const std::size_t first_plant_row = out.plant.rows();
+    const int outside = plant.advance(scenario.ts, period.command.damping, record_plant_step);
+    // Known once the damper has taken the command: on the period's control row and first plant row.
+    out.control.set(out.control.rows() - 1, outside_column, outside);
+    out.plant.set(first_plant_row, outside_column, outside);
     applied = plant.damping();
-    log.append(row);
     if (options.progress && k + 1 >= next_report) {
       options.progress(static_cast<double>(k + 1) / static_cast<double>(steps));
       next_report += std::max(1L, steps / 10);
     }
   }
-  return log;
+  return out;
 }
 
 }  // namespace semiactive::sim

@@ -185,6 +185,17 @@ Scenario load_scenario(const std::filesystem::path& file) {
     } else {
       plant->fail("damper", "must be \"ideal\" or \"er\", got \"" + damper + "\"");
     }
+    const std::string log_rate = plant->string_or("log", "control");
+    if (log_rate == "control") {
+      s.log_rate = LogRate::control;
+    } else if (log_rate == "plant") {
+      s.log_rate = LogRate::plant;
+    } else {
+      plant->fail(
+          "log",
+          "must be \"control\" (a row per control period) or \"plant\" (a row per plant step), got \"" +
+              log_rate + "\"");
+    }
     if (auto er = plant->optional_table("er_damper")) {
       damper::ErDamperSettings& e = s.er_damper;
       e.c0 = er->number_or("c0", e.c0);
@@ -214,6 +225,27 @@ Scenario load_scenario(const std::filesystem::path& file) {
     if (n.acceleration_noise < 0.0) sensors->fail("acceleration_noise", "must be >= 0");
     if (n.position_noise < 0.0) sensors->fail("position_noise", "must be >= 0");
     sensors->finish();
+  }
+
+  if (auto preview = root.optional_table("preview")) {
+    RoadPreviewSettings& p = s.preview;
+    p.distance_m = preview->number_or("distance", 0.0);
+    p.noise_m = preview->number_or("noise", p.noise_m);
+    p.delay_s = preview->number_or("delay", p.delay_s);
+    p.spacing_m = preview->number_or("spacing", p.spacing_m);
+    const std::int64_t seed = preview->integer_or("seed", static_cast<std::int64_t>(s.sensors.seed));
+    if (seed < 0) preview->fail("seed", "must be >= 0");
+    p.seed = static_cast<std::uint64_t>(seed);
+    if (!(std::isfinite(p.distance_m) && p.distance_m > 0.0))
+      preview->fail("distance",
+                    "must be a finite number > 0 m (how far ahead of the front axle the sensor sees)");
+    if (!(std::isfinite(p.noise_m) && p.noise_m >= 0.0))
+      preview->fail("noise", "must be a finite number >= 0 m");
+    if (!(std::isfinite(p.delay_s) && p.delay_s >= 0.0))
+      preview->fail("delay", "must be a finite number >= 0 s");
+    if (!(std::isfinite(p.spacing_m) && p.spacing_m > 0.0 && p.spacing_m <= 1.0))
+      preview->fail("spacing", "must lie in (0, 1] m");
+    preview->finish();
   }
 
   if (root.has("road")) {

@@ -162,8 +162,10 @@ TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
     auto J = [&](const Eigen::VectorXd& U) { return 0.5 * U.dot(H * U) + g.dot(U); };
     // The solver's tolerance on the cost: the barrier problem's duality gap 2 n kappa' (both converged).
     EXPECT_NEAR(J(warm.plan()), J(cold.plan()), cold.condensed_info().duality_gap) << k;
+    // Forces: measured at most 0.024 N apart (the integrated cost, at the transient's start), against
+    // damper forces of hundreds of newtons.
     const model::CornerVector df = (a.damping - b.damping).cwiseProduct(warm.scheduling());
-    EXPECT_LT(df.cwiseAbs().maxCoeff(), 1e-3) << k;  // [N]
+    EXPECT_LT(df.cwiseAbs().maxCoeff(), 0.05) << k;  // [N]
   }
 }
 
@@ -193,11 +195,11 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
     worst_sw = std::max(worst_sw, (plan_objective(ex.qp(), sw.plan()) - optimum) / scale);
     EXPECT_GE(plan_objective(ex.qp(), rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
   }
-  // Measured (kappa 1e-3, 5 Newton steps, early stop at 1 % of the gap): mean 0.73 %, worst 20 % at the
-  // very first steps of the transient, where the optimal cost is small and the warm start is far
-  // (docs/mpc.md); recorded as test properties.
-  EXPECT_LT(mean_rt, 0.02) << "condensed real-time mode: mean relative excess cost";
-  EXPECT_LT(worst_rt, 0.3) << "condensed real-time mode: worst relative excess cost";
+  // Measured (kappa 1e-3, 5 Newton steps, early stop at 1 % of the gap, integrated cost): mean 2.1 %,
+  // worst 37 % at the very first steps of the transient, where the optimal cost is small and the warm
+  // start is far (the sampled cost gave 0.73 % and 20 %; docs/mpc.md); recorded as test properties.
+  EXPECT_LT(mean_rt, 0.03) << "condensed real-time mode: mean relative excess cost";
+  EXPECT_LT(worst_rt, 0.45) << "condensed real-time mode: worst relative excess cost";
   RecordProperty("stagewise_worst_excess", std::to_string(worst_sw));
   RecordProperty("condensed_mean_excess", std::to_string(mean_rt));
   RecordProperty("condensed_worst_excess", std::to_string(worst_rt));

@@ -17,6 +17,7 @@ using Eigen::VectorXd;
 
 MpcCostSettings small_case() {
   MpcCostSettings s;
+  s.acceleration_cost = AccelerationCost::sampled;  // the definition below samples the acceleration
   s.horizon = 3;
   s.pitch_weight = 0.3;  // every optional term on, so each is checked
   s.travel_weight = 0.2;
@@ -128,18 +129,158 @@ TEST(MpcPredictionModel, CurrentInputAccelerationGivesCrossTermAndInputHessian) 
   const MpcPredictionModel m(c.f.car, c.f.discrete, MpcCostSettings{});
   solver::OcpQp qp = m.make_qp();
   m.update(qp, c.x, c.w, c.rho);
-  const Eigen::RowVector4d db = m.acceleration_force_row().cwiseProduct(c.rho.transpose());
-  ASSERT_GT(db.norm(), 0.0);
+  const MatrixXd& M = m.acceleration_weight();  // on [x; v; w]
+  const Eigen::Matrix4d D = c.rho.asDiagonal();
+  const Eigen::Matrix4d mvv = M.block<4, 4>(model::kStates, model::kStates);
+  const Eigen::Matrix<double, 4, model::kStates> mvx = M.block<4, model::kStates>(model::kStates, 0);
+  ASSERT_GT(mvv.norm(), 0.0);
   for (int k = 0; k < m.horizon(); ++k) {
-    EXPECT_TRUE(qp.S[k].isApprox(2.0 * db.transpose() * m.acceleration_state_row()));
-    const Eigen::Matrix4d r = 2.0 * db.transpose() * db;
-    EXPECT_TRUE((qp.R[k] - r).isApprox(2.0 * Eigen::Matrix4d(m.input_weight().asDiagonal())));
+    EXPECT_TRUE(qp.S[k].isApprox(2.0 * D * mvx));
+    EXPECT_TRUE((qp.R[k] - 2.0 * D * mvv * D).isApprox(2.0 * Eigen::Matrix4d(m.input_weight().asDiagonal())));
     EXPECT_TRUE(qp.B[k].isApprox(c.f.discrete.B2d * c.rho.asDiagonal()));
     EXPECT_TRUE(qp.A[k].isApprox(c.f.discrete.Ad));
     EXPECT_TRUE(qp.lbu[k].isApprox(m.lower()));
     EXPECT_TRUE(qp.ubu[k].isApprox(m.upper()));
   }
   EXPECT_TRUE(qp.x0.isApprox(c.x));
+}
+
+/// The integrated cost written from its definition: the continuous car simulated by RK4 at Ts / 400
+/// with the held forces and road, the squared heave acceleration integrated by Simpson's rule over
+/// every period; positions at the period ends from the same simulation. No matrix of the controller.
+double integrated_cost_by_definition(const model::FullCarModel& car, const MpcCostSettings& s, double ts,
+                                     const model::StateVector& x0, const RoadSequence& road,
+                                     const model::CornerVector& rho, const VectorXd& U) {
+  const model::OutputMap z = car.performance_outputs();
+  const int a = z.row("heave_acceleration");
+  const double range = car.parameters().damper.c_max - car.parameters().damper.c_min;
+  constexpr int kIntervals = 400;
+  const double dt = ts / kIntervals;
+  model::StateVector x = x0;
+  double J = 0.0;
+  for (int j = 0; j < s.horizon; ++j) {
+    const model::CornerVector dc = U.segment<4>(4 * j), v = rho.cwiseProduct(dc);
+    const model::CornerVector w = road.col(j);
+    auto f = [&](const model::StateVector& xs) -> model::StateVector {
+      return car.A() * xs + car.B2() * v + car.B1() * w;
+    };
+    auto acc = [&](const model::StateVector& xs) {
+      return (z.C.row(a) * xs + z.D2.row(a) * v + z.D1.row(a) * w)(0);
+    };
+    double sum = 0.0;
+    for (int i = 0; i <= kIntervals; ++i) {
+      const double weight = (i == 0 || i == kIntervals) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
+      sum += weight * std::pow(acc(x), 2);
+      if (i == kIntervals) break;
+      const model::StateVector k1 = f(x), k2 = f(x + dt / 2 * k1), k3 = f(x + dt / 2 * k2),
+                               k4 = f(x + dt * k3);
+      x += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    const double mean_square = sum * dt / 3.0 / ts;
+    const model::CornerVector def = car.deflection(x);
+    J += s.heave_acceleration_weight * mean_square / std::pow(s.heave_acceleration_max, 2) +
+         s.roll_weight * std::pow(x(model::state::roll) / s.roll_max, 2) +
+         s.heave_weight * std::pow(x(model::state::heave) / s.heave_max, 2) +
+         s.pitch_weight * std::pow(x(model::state::pitch) / s.pitch_max, 2) +
+         s.travel_weight * (def / s.travel_max).squaredNorm() + s.input_weight * (dc / range).squaredNorm();
+  }
+  return J;
+}
+
+TEST(MpcPredictionModel, IntegratedCostEqualsTheQuadratureOfTheContinuousAccelerationWithARoadSequence) {
+  Case c;
+  MpcCostSettings s = small_case();
+  s.acceleration_cost = AccelerationCost::integrated;
+  const MpcPredictionModel m(c.f.car, c.f.discrete, s);
+  RoadSequence road(4, s.horizon);
+  for (int j = 0; j < s.horizon; ++j)
+    road.col(j) = c.w * (1.0 + 0.5 * j) + model::CornerVector(0.0, 0.002 * j, -0.001, 0.0);
+  solver::OcpQp qp = m.make_qp();
+  m.update(qp, c.x, road, c.rho);
+  const int n = m.variables();
+  MatrixXd h_def, h_qp, h_cond(n, n);
+  VectorXd g_def, g_qp, g_cond(n);
+  const double step = 100.0;
+  identify_quadratic(
+      [&](const VectorXd& U) {
+        return integrated_cost_by_definition(c.f.car, s, c.f.discrete.ts, c.x, road, c.rho, U);
+      },
+      n, step, h_def, g_def);
+  identify_quadratic([&](const VectorXd& U) { return qp_objective(qp, U); }, n, step, h_qp, g_qp);
+  m.condense(c.x, road, c.rho, h_cond, g_cond);
+  const double hs = h_def.cwiseAbs().maxCoeff(), gs = g_def.cwiseAbs().maxCoeff();
+  ASSERT_GT(hs, 0.0);
+  ASSERT_GT(gs, 0.0);
+  EXPECT_LT((h_qp - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
+  EXPECT_LT((g_qp - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+  EXPECT_LT((h_cond - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
+  EXPECT_LT((g_cond - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+  // The sampled cost is a different function: its Hessian differs from the integrated one.
+  MpcCostSettings sampled = s;
+  sampled.acceleration_cost = AccelerationCost::sampled;
+  const MpcPredictionModel ms(c.f.car, c.f.discrete, sampled);
+  MatrixXd h_s(n, n);
+  VectorXd g_s(n);
+  ms.condense(c.x, road, c.rho, h_s, g_s);
+  EXPECT_GT((h_s - h_def).cwiseAbs().maxCoeff(), 1e-3 * hs);
+}
+
+TEST(MpcPredictionModel, BlockedMovesAreTheUnblockedProblemWithHeldInputs) {
+  // With B blocks, the condensed QP is the unblocked one restricted to U_full = E U: H_b = E'HE, g_b = E'g.
+  Case c;
+  MpcCostSettings s = small_case();
+  s.horizon = 12;
+  const MpcPredictionModel full(c.f.car, c.f.discrete, s);
+  s.input_blocks = 4;
+  const MpcPredictionModel blocked(c.f.car, c.f.discrete, s);
+  ASSERT_TRUE(blocked.blocked());
+  const std::vector<int>& lengths = blocked.block_lengths();
+  ASSERT_EQ(lengths.size(), 4u);
+  EXPECT_EQ(lengths.front(), 1);
+  MatrixXd E = MatrixXd::Zero(full.variables(), blocked.variables());
+  for (int k = 0, b = 0, left = lengths[0]; k < s.horizon; ++k) {
+    if (left == 0) left = lengths[static_cast<std::size_t>(++b)];
+    --left;
+    E.block<4, 4>(4 * k, 4 * b).setIdentity();
+  }
+  RoadSequence road = RoadSequence::Zero(4, s.horizon);
+  for (int j = 0; j < s.horizon; ++j) road.col(j) = c.w * std::cos(0.3 * j);
+  MatrixXd hf(full.variables(), full.variables()), hb(blocked.variables(), blocked.variables());
+  VectorXd gf(full.variables()), gb(blocked.variables());
+  full.condense(c.x, road, c.rho, hf, gf);
+  blocked.condense(c.x, road, c.rho, hb, gb);
+  const MatrixXd expected = E.transpose() * hf * E;
+  EXPECT_LT((hb - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
+  EXPECT_LT((gb - E.transpose() * gf).cwiseAbs().maxCoeff(), 1e-9 * gf.cwiseAbs().maxCoeff());
+  // A held road is the sequence of equal columns.
+  RoadSequence held(4, s.horizon);
+  held.colwise() = c.w;
+  VectorXd g_held(blocked.variables()), g_seq(blocked.variables());
+  blocked.condense(c.x, c.w, c.rho, hb, g_held);
+  blocked.condense(c.x, held, c.rho, hb, g_seq);
+  EXPECT_LT((g_held - g_seq).cwiseAbs().maxCoeff(), 1e-9 * g_seq.cwiseAbs().maxCoeff());
+}
+
+TEST(InputBlockLengths, CoverTheHorizonWithAOnePeriodFirstBlockAndGrowingOnes) {
+  for (int n : {1, 5, 10, 40, 100, 200}) {
+    for (int b : {1, 2, 5, 10, 20}) {
+      const std::vector<int> l = input_block_lengths(n, b);
+      ASSERT_EQ(static_cast<int>(l.size()), std::min(n, b)) << n << " " << b;
+      int sum = 0;
+      for (std::size_t i = 0; i < l.size(); ++i) {
+        ASSERT_GE(l[i], 1);
+        if (i > 0 && b < n) {
+          ASSERT_GE(l[i], l[i - 1]) << n << " " << b;
+        }
+        sum += l[i];
+      }
+      EXPECT_EQ(sum, n);
+      if (b > 1) {
+        EXPECT_EQ(l.front(), 1) << n << " " << b;
+      }
+    }
+  }
+  EXPECT_THROW(input_block_lengths(0, 3), std::invalid_argument);
 }
 
 TEST(MpcPredictionModel, BoundsAreTheDampingRangeAroundNominal) {

@@ -1,3 +1,4 @@
 semiactive_add_test(full_car_model_test SOURCES full_car_model_test.cpp LIBS semiactive_model semiactive_io)
 semiactive_add_test(discretisation_test SOURCES discretisation_test.cpp LIBS semiactive_model semiactive_io)
 semiactive_add_test(modal_analysis_test SOURCES modal_analysis_test.cpp LIBS semiactive_model semiactive_io)
+semiactive_add_test(sampled_data_cost_test SOURCES sampled_data_cost_test.cpp LIBS semiactive_model semiactive_io)

@@ -9,6 +9,7 @@
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/metrics/iso2631_weighting.hpp"
+#include "semiactive/metrics/signal_statistics.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/gain_file.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
@@ -23,7 +24,7 @@ Scenario slides() {
 TEST(ClosedLoop, LogHoldsOneRowPerStepAndTheRoadReachesTheRearAfterTheWheelbase) {
   Scenario s = slides();
   s.duration_s = 2.0;
-  const SimulationLog log = run_closed_loop(s, "passive");
+  const SimulationLog log = run_closed_loop(s, "passive").control;
   ASSERT_EQ(log.rows(), 400u);
   EXPECT_EQ(log.columns(), log_columns());
   const std::vector<double> t = log.column("time"), front = log.column("z_r_fl"), rear = log.column("z_r_rl");
@@ -38,26 +39,29 @@ TEST(ClosedLoop, LogHoldsOneRowPerStepAndTheRoadReachesTheRearAfterTheWheelbase)
 
 TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
   for (const char* controller : {"skyhook", "groundhook", "add", "sh-add", "hybrid", "skyhook-continuous"}) {
-    const SimulationLog log = run_closed_loop(slides(), controller);
+    const ClosedLoopLog run = run_closed_loop(slides(), controller);
     const model::VehicleParameters& p = slides().vehicle;
-    for (int c = 0; c < 4; ++c) {
-      const std::string corner(model::kCornerNames[c]);
-      const auto command = log.column("command_" + corner), force = log.column("damper_force_" + corner),
-                 rate = log.column("deflection_rate_" + corner);
-      for (std::size_t i = 0; i < command.size(); ++i) {
-        ASSERT_GE(command[i], p.damper.c_min) << controller;
-        ASSERT_LE(command[i], p.damper.c_max) << controller;
-        ASSERT_GE(force[i] * rate[i], 0.0) << controller;
+    // Between control instants too: the plant-rate log sees every integration step.
+    for (const SimulationLog* log : {&run.control, &run.plant}) {
+      for (int c = 0; c < 4; ++c) {
+        const std::string corner(model::kCornerNames[c]);
+        const auto command = log->column("command_" + corner), force = log->column("damper_force_" + corner),
+                   rate = log->column("deflection_rate_" + corner);
+        for (std::size_t i = 0; i < command.size(); ++i) {
+          ASSERT_GE(command[i], p.damper.c_min) << controller;
+          ASSERT_LE(command[i], p.damper.c_max) << controller;
+          ASSERT_GE(force[i] * rate[i], 0.0) << controller;
+        }
       }
     }
-    const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, p, 0.005);
+    const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, p);
     EXPECT_EQ(m.commands_outside_bounds, 0) << controller;
     EXPECT_EQ(m.fallback_steps, 0) << controller;
   }
 }
 
 TEST(ClosedLoop, EnergyBalanceHoldsOverTheRun) {
-  const SimulationLog log = run_closed_loop(slides(), "skyhook");
+  const SimulationLog log = run_closed_loop(slides(), "skyhook").plant;
   const std::size_t last = log.rows() - 1;
   const double work = log.at(last, log.index("road_work"));
   const double stored = log.at(last, log.index("energy")) - log.at(0, log.index("energy"));
@@ -70,8 +74,7 @@ TEST(ClosedLoop, SkyhookReducesRollAndSoftDampingRaisesIt) {
   // The field's expectations on the lateral bump: the sky-hook law damps the body's roll better than
   // the passive car, soft damping worse.
   auto roll = [](const char* controller) {
-    const SimulationLog log = run_closed_loop(slides(), controller);
-    return metrics::closed_loop_metrics(log, slides().vehicle, 0.005).roll_rms;
+    return metrics::closed_loop_metrics(run_closed_loop(slides(), controller), slides().vehicle).roll_rms;
   };
   const double passive = roll("passive");
   EXPECT_LT(roll("skyhook"), passive);
@@ -83,8 +86,9 @@ TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
   s.estimation = Estimation::observer;
   s.sensors.acceleration_noise = 0.05;
   s.sensors.position_noise = 5e-4;
-  const SimulationLog log = run_closed_loop(s, "sh-add");
-  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, s.vehicle, s.ts);
+  const ClosedLoopLog run = run_closed_loop(s, "sh-add");
+  const SimulationLog& log = run.control;
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
   for (double ok : log.column("estimate_ok")) ASSERT_EQ(ok, 1.0);
   EXPECT_EQ(m.commands_outside_bounds, 0);
   // The estimate follows the road: its error is well below the 5 cm bumps, and the estimated roll
@@ -93,7 +97,7 @@ TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
   EXPECT_GT(m.road_error_rms, 0.0);
   EXPECT_LT(m.roll_error_rms, m.roll_peak);
   // Same seed, same run.
-  const SimulationLog again = run_closed_loop(s, "sh-add");
+  const SimulationLog again = run_closed_loop(s, "sh-add").control;
   EXPECT_EQ(again.column("command_fl"), log.column("command_fl"));
 }
 
@@ -106,10 +110,11 @@ TEST(ClosedLoop, RunsOnTheKalmanFiltersEstimatesAndTheyBeatTheDefaultGainsOnTheB
   s.sensors.position_noise = 5e-4;
   s.observer = ObserverKind::gain;
   const metrics::ClosedLoopMetrics gain =
-      metrics::closed_loop_metrics(run_closed_loop(s, "clipped-mpc"), s.vehicle, s.ts);
+      metrics::closed_loop_metrics(run_closed_loop(s, "clipped-mpc"), s.vehicle);
   s.observer = ObserverKind::kalman;
-  const SimulationLog log = run_closed_loop(s, "clipped-mpc");
-  const metrics::ClosedLoopMetrics kalman = metrics::closed_loop_metrics(log, s.vehicle, s.ts);
+  const ClosedLoopLog run = run_closed_loop(s, "clipped-mpc");
+  const SimulationLog& log = run.control;
+  const metrics::ClosedLoopMetrics kalman = metrics::closed_loop_metrics(run, s.vehicle);
   for (double ok : log.column("estimate_ok")) ASSERT_EQ(ok, 1.0);
   EXPECT_EQ(kalman.commands_outside_bounds, 0);
   EXPECT_GT(kalman.road_error_rms, 0.0);
@@ -139,22 +144,27 @@ TEST(ObserverGainForScenario, IsTheShippedDefaultGainWhenTheSettingsMatchElseADe
 }
 
 TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
-  // A synthetic log: heave acceleration a sine of amplitude 2 m/s^2 at 5 Hz (sampled on its crests), roll 1
-  // mrad constant.
-  std::vector<std::string> columns = log_columns();
-  SimulationLog log(columns, 2000);
+  // Synthetic logs of 10 s: heave acceleration a sine of amplitude 2 m/s^2 at 5 Hz at the plant rate (1 kHz),
+  // roll 1 mrad constant; one control row per 5 ms with the controller's time.
+  const std::vector<std::string> columns = log_columns();
+  ClosedLoopLog run{SimulationLog(columns, 2000), SimulationLog(columns, 10000), 0.005, 0.001};
   std::vector<double> row(columns.size(), 0.0);
-  const std::size_t time = log.index("time"), heave = log.index("heave_acceleration"),
-                    roll = log.index("theta"), step_time = log.index("controller_time_us");
+  const std::size_t time = run.plant.index("time"), heave = run.plant.index("heave_acceleration"),
+                    roll = run.plant.index("theta"), step_time = run.plant.index("controller_time_us");
+  for (int i = 1; i <= 10000; ++i) {
+    row[time] = i * 0.001;
+    row[heave] = 2.0 * std::sin(2 * M_PI * 5.0 * i * 0.001);
+    row[roll] = 1e-3;
+    run.plant.append(row);
+  }
   for (int k = 0; k < 2000; ++k) {
     row[time] = k * 0.005;
-    row[heave] = 2.0 * std::sin(2 * M_PI * 5.0 * k * 0.005);
-    row[roll] = 1e-3;
+    row[heave] = 1e3;  // the control log's samples are not what the comfort indices read
     row[step_time] = k % 100 == 0 ? 50.0 : 5.0;
-    log.append(row);
+    run.control.append(row);
   }
   const model::VehicleParameters p = io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml");
-  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(log, p, 0.005);
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, p);
   EXPECT_NEAR(m.heave_acceleration_rms, 2.0 / std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(m.heave_acceleration_peak, 2.0, 1e-9);
   // The weighted RMS is the weighting's gain at 5 Hz times the RMS (the filter settles in the first second).
@@ -162,7 +172,84 @@ TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
   EXPECT_NEAR(m.roll_rms, 1e-3, 1e-15);
   EXPECT_NEAR(m.controller_time_max_us, 50.0, 1e-12);
   EXPECT_NEAR(m.controller_time_p50_us, 5.0, 1e-12);
+  EXPECT_EQ(m.steps, 2000);
+  EXPECT_DOUBLE_EQ(m.plant_rate_hz, 1000.0);
   EXPECT_FALSE(m.travel_limit_exceeded);
+  ClosedLoopLog empty{SimulationLog(columns), SimulationLog(columns), 0.005, 0.001};
+  EXPECT_THROW(metrics::closed_loop_metrics(empty, p), std::invalid_argument);
+}
+
+TEST(ClosedLoop, PlantLogHoldsEveryIntegrationStepAndMeetsTheControlLogAtTheInstants) {
+  Scenario s = slides();
+  s.duration_s = 1.5;
+  const ClosedLoopLog run = run_closed_loop(s, "sh-add");
+  const long substeps = std::lround(s.ts / s.plant.step);
+  ASSERT_EQ(run.plant.rows(), run.control.rows() * static_cast<std::size_t>(substeps));
+  EXPECT_EQ(run.plant.columns(), run.control.columns());
+  const std::size_t time = run.plant.index("time"), zs = run.plant.index("z_s"),
+                    command = run.plant.index("command_rr"), outside = run.plant.index("commands_outside");
+  double outside_plant = 0.0, outside_control = 0.0;
+  for (std::size_t i = 0; i < run.plant.rows(); ++i) outside_plant += run.plant.at(i, outside);
+  for (std::size_t k = 0; k < run.control.rows(); ++k) outside_control += run.control.at(k, outside);
+  EXPECT_EQ(outside_plant, outside_control);
+  for (std::size_t k = 1; k < run.control.rows(); ++k) {
+    // The last plant step of period k-1 ends at t_k, where the control row of period k is taken.
+    const std::size_t i = k * static_cast<std::size_t>(substeps) - 1;
+    ASSERT_NEAR(run.plant.at(i, time), run.control.at(k, time), 1e-12);
+    ASSERT_EQ(run.plant.at(i, zs), run.control.at(k, zs));
+    // Rows of a period carry that period's command.
+    ASSERT_EQ(run.plant.at(i, command), run.control.at(k - 1, command));
+  }
+}
+
+/// Replays a recorded command sequence, one command per control period.
+class ReplayController final : public control::Controller {
+ public:
+  explicit ReplayController(std::vector<model::CornerVector> commands) : commands_(std::move(commands)) {}
+  std::string_view name() const override { return "replay"; }
+  void reset() override { k_ = 0; }
+  control::DampingCommand compute(const control::ControllerInput&) noexcept override {
+    control::DampingCommand c;
+    c.damping = commands_[std::min(k_++, commands_.size() - 1)];
+    return c;
+  }
+
+ private:
+  std::vector<model::CornerVector> commands_;
+  std::size_t k_ = 0;
+};
+
+TEST(ClosedLoopMetrics, ComfortOfASwitchingLawIsTheContinuousSignalsNotASampleAPeriod) {
+  // Switching laws on a damper without lag: the heave acceleration jumps at every
+  // command, so a sample a period (taken just before the next command) is biased. The same command
+  // sequence replayed on a plant integrated four times finer is the independent measure of the continuous
+  // signal's RMS: the plant-rate metric must agree with it, the per-period sample must not.
+  Scenario s = slides();
+  s.duration_s = 5.5;
+  s.vehicle.damper.time_constant = 0.0;
+  for (const char* law : {"skyhook", "add", "clipped-mpc", "lpv-mpc"}) {
+    const ClosedLoopLog run = run_closed_loop(s, law);
+    std::vector<model::CornerVector> commands;
+    for (std::size_t k = 0; k < run.control.rows(); ++k) {
+      model::CornerVector c;
+      for (int i = 0; i < 4; ++i)
+        c(i) = run.control.at(k, run.control.index("command_" + std::string(model::kCornerNames[i])));
+      commands.push_back(c);
+    }
+    Scenario fine = s;
+    fine.plant.step = s.plant.step / 4.0;
+    RunOptions replay;
+    replay.controller = [&](const Scenario&, const model::FullCarModel&, const model::DiscreteModel&) {
+      return std::make_unique<ReplayController>(commands);
+    };
+    const ClosedLoopLog reference = run_closed_loop(fine, "replay", replay);
+    const double continuous = metrics::rms(reference.plant.column("heave_acceleration"));
+    const double plant_rate = metrics::closed_loop_metrics(run, s.vehicle).heave_acceleration_rms;
+    const double sampled = metrics::rms(run.control.column("heave_acceleration"));
+    // Measured: the plant-rate RMS is 0.1-1.3 % from the continuous one, the sample a period 0.8-7 %.
+    EXPECT_NEAR(plant_rate, continuous, 0.02 * continuous) << law;
+    EXPECT_LT(std::fabs(plant_rate - continuous), 0.25 * std::fabs(sampled - continuous)) << law;
+  }
 }
 
 TEST(SimulationLog, CsvIsWrittenWholeOrNotAtAll) {

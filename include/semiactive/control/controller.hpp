@@ -8,9 +8,18 @@
 /// safe command and sets `fallback`. The caller times compute(), so every law is timed the same way.
 #include <string_view>
 
+#include <Eigen/Dense>
+
 #include "semiactive/model/full_car_model.hpp"
 
 namespace semiactive::control {
+
+/// What a road sensor ahead of the front axle (camera, lidar) tells of the coming periods.
+struct RoadPreview {
+  /// Column j: the road height under fl, fr, rl, rr at t + j Ts [m] as the sensor saw it; 4 x capacity.
+  Eigen::Matrix<double, 4, Eigen::Dynamic> heights;
+  int periods = 0;  ///< columns that hold a measurement (the sensor's reach at the current speed)
+};
 
 /// What a law sees at step k. References stay valid only during compute().
 struct ControllerInput {
@@ -18,6 +27,8 @@ struct ControllerInput {
   const model::MeasurementVector* measurement = nullptr;  ///< y[k] (8), see model::MeasurementSet
   const model::StateVector* state = nullptr;              ///< x[k] estimate (14)
   const model::CornerVector* road = nullptr;              ///< road heights under the wheels, estimate [m]
+  double speed_mps = 0.0;                                 ///< vehicle speed [m/s] (0: unknown)
+  const RoadPreview* preview = nullptr;                   ///< look-ahead road sensor, when the car has one
 };
 
 struct DampingCommand {

@@ -15,6 +15,11 @@ namespace semiactive::control {
 struct ControllerContext {
   const model::FullCarModel* car = nullptr;
   const model::DiscreteModel* discrete = nullptr;  ///< at Ts, with the scenario's measurement set
+  double speed_mps = 0.0;                          ///< the run's vehicle speed [m/s] (0: unknown)
+  /// The look-ahead road sensor of the car: distance ahead of the front axle [m] (0: none) and the
+  /// delay of its readings [s]. A law that previews the road checks that it reaches far enough.
+  double preview_distance_m = 0.0;
+  double preview_delay_s = 0.0;
 };
 
 /// Throws std::invalid_argument for an unknown name (listing the known ones) or a bad setting

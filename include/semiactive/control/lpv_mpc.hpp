@@ -7,7 +7,22 @@
 ///                      one, docs/mpc.md); `formulation = "stagewise"`: the OcpQp in FMPC real-time mode;
 ///   - `lpv-mpc-exact`: the same QP, stage-wise, FMPC accurate mode (primal-dual interior point to
 ///                      `tolerance`).
-/// Command c = c_nom + delta_c[0]; the next period is warm started with the solution shifted by one stage.
+/// Command c = c_nom + delta_c[0]; the next period is warm started with the solution shifted by one period
+/// (with input blocking: the one-period blocks shift, the longer ones are kept).
+///
+/// With input blocking (`input_blocks` < `horizon`) both modes solve the condensed QP: lpv-mpc-exact then
+/// follows the barrier path (kappa divided by 10 from 1e-2 down to 1e-10, each barrier problem solved to
+/// convergence), a primal interior-point method, instead of FMPC's stage-wise primal-dual one.
+///
+/// Road over the horizon (`preview`):
+///   - "none": held at the current estimate (the slides);
+///   - "wheelbase": the rear wheels meet the road the front wheels met L / v earlier, so the rear road
+///     over the horizon is the history of the front estimates (no extra sensor); the front is held;
+///   - "look-ahead": a road sensor ahead of the front axle (ControllerInput::preview) gives the road of
+///     every wheel over the horizon.
+/// A previewed profile is used for its changes only, added to the current estimate of each wheel's road,
+/// so an offset between the sensor (or the front wheels' estimate) and the estimator does not bias the
+/// prediction. Without the speed, or a sensor reading too short for the horizon, the road is held.
 ///
 /// Fallback (nominal damping, fallback = true, next solve cold): no state, NaN/Inf in the state or road
 /// estimate, a solver error (bad data, numerical failure), or a non-finite first move.
@@ -30,13 +45,21 @@
 
 namespace semiactive::control {
 
+/// Where the road over the horizon comes from (key `preview`).
+enum class RoadPreviewKind { none, wheelbase, look_ahead };
+
 struct LpvMpcSettings {
   MpcCostSettings cost;
   MpcSolverSettings solver;
   MpcDumpSettings dump;
   bool accurate = false;  ///< false: lpv-mpc (real time); true: lpv-mpc-exact
   bool condensed = true;  ///< real-time mode only: key `formulation`, "condensed" (true) or "stagewise"
+  RoadPreviewKind preview = RoadPreviewKind::none;  ///< key `preview`
 };
+
+/// The periods of front-road history kept for the wheelbase preview: L / v up to this many periods
+/// (5.12 s at Ts = 5 ms: down to about 0.5 m/s for a 2.7 m wheelbase).
+inline constexpr int kWheelbaseHistory = 1024;
 
 class LpvMpc final : public Controller {
  public:
@@ -61,7 +84,11 @@ class LpvMpc final : public Controller {
   const solver::OcpQp& qp() const noexcept { return qp_; }
   /// The first move's plan U (4N, delta_c [N s/m]) of the last compute(), whichever the formulation.
   const Eigen::VectorXd& plan() const noexcept { return u_; }
-  bool condensed() const noexcept { return !settings_.accurate && settings_.condensed; }
+  bool condensed() const noexcept {
+    return prediction_.blocked() || (!settings_.accurate && settings_.condensed);
+  }
+  /// The road sequence of the last compute() (4 x N) [m].
+  const RoadSequence& road_sequence() const noexcept { return road_; }
   const solver::FmpcInfo& info() const noexcept { return info_; }  ///< stage-wise solves
   const CondensedBarrierInfo& condensed_info() const noexcept { return condensed_info_; }
   const solver::FmpcSolver& solver() const noexcept { return solver_; }
@@ -70,9 +97,10 @@ class LpvMpc final : public Controller {
 
  private:
   DampingCommand fail(DampingCommand command) noexcept;
-  bool solve_condensed(const model::StateVector& x, const model::CornerVector& w, DampingCommand& c) noexcept;
-  bool solve_stagewise(const model::StateVector& x, const model::CornerVector& w, DampingCommand& c) noexcept;
-  void capture(std::int64_t step, const model::StateVector& x, const model::CornerVector& w) noexcept;
+  void predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept;
+  bool solve_condensed(const model::StateVector& x, DampingCommand& c) noexcept;
+  bool solve_stagewise(const model::StateVector& x, DampingCommand& c) noexcept;
+  void capture(std::int64_t step, const model::StateVector& x) noexcept;
 
   LpvMpcSettings settings_;
   MpcPredictionModel prediction_;
@@ -85,6 +113,9 @@ class LpvMpc final : public Controller {
   Eigen::MatrixXd h_;
   Eigen::VectorXd g_, u_;
   model::CornerVector rho_ = model::CornerVector::Zero();
+  RoadSequence road_;
+  Eigen::Matrix<double, 2, kWheelbaseHistory> front_history_;  // (fl, fr) estimates, ring buffer
+  std::int64_t history_count_ = 0;                             // estimates pushed since reset()
   bool has_warm_ = false;
   std::int64_t step_ = 0;
   struct Dump {

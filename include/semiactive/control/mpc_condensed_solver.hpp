@@ -41,7 +41,14 @@ class CondensedBarrierSolver {
 
   /// Solves from `u` (warm start, projected inside the box; pass the box centre for a cold start) and
   /// overwrites `u` with the result, strictly inside the box. No allocation.
-  CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd& u) noexcept;
+  CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+                             Eigen::VectorXd& u) noexcept {
+    return solve(H, g, u, s_.kappa);
+  }
+  /// The same with the barrier weight `kappa` (> 0, relative as settings().kappa) instead of the
+  /// settings' one: a barrier path follows decreasing weights from the previous solution.
+  CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd& u,
+                             double kappa) noexcept;
 
   const CondensedBarrierSettings& settings() const noexcept { return s_; }
   Eigen::Index size() const noexcept { return lb_.size(); }

@@ -6,10 +6,13 @@
 ///                    + xi4 (phi_j / phi_max)^2 + xi5 sum_c (z_def_c,j / z_def_max)^2 ]
 ///     + sum_{j=0..N-1} qu sum_c (delta_c_c,j / (c_max - c_min))^2,
 ///
-/// where zs_dd_j is the heave acceleration over step j-1 -> j (it uses the input u_{j-1}, the current one
-/// included). Qu of the slides is qu / (c_max - c_min)^2 times the identity [1 / (N s/m)^2].
+/// where (zs_dd_j / zs_dd_max)^2 is the comfort term of period j-1 -> j (it uses the input u_{j-1}, the
+/// current one included): the mean square of the heave acceleration over the period ("integrated", the
+/// default) or its value at the period's start ("sampled"); see mpc_prediction_model.hpp. Qu of the
+/// slides is qu / (c_max - c_min)^2 times the identity [1 / (N s/m)^2].
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "semiactive/io/toml_table.hpp"
@@ -17,8 +20,19 @@
 
 namespace semiactive::control {
 
+/// The comfort term of a period: the mean square of the continuous heave acceleration over it, or the
+/// acceleration at one instant.
+enum class AccelerationCost { integrated, sampled };
+
+/// The longest horizon a controller table may ask for [periods].
+inline constexpr int kMaxHorizon = 200;
+
 struct MpcCostSettings {
-  int horizon = 10;                        ///< Np = Nc [steps], key `horizon`
+  int horizon = 10;  ///< Np [periods], key `horizon`, 1..kMaxHorizon
+  /// Distinct moves over the horizon (input blocking, mpc_prediction_model.hpp), key `input_blocks`;
+  /// 0: one per period (Nc = Np, the slides).
+  int input_blocks = 0;
+  AccelerationCost acceleration_cost = AccelerationCost::integrated;  ///< key `acceleration_cost`
   double heave_acceleration_weight = 1.0;  ///< xi1, key `heave_acceleration_weight`
   double roll_weight = 1.0;                ///< xi2, key `roll_weight`
   double heave_weight = 0.1;               ///< xi3, key `heave_weight`
@@ -50,9 +64,15 @@ struct MpcDumpSettings {
   std::string directory = ".";      ///< key `dump_dir`
 };
 
-/// Reads the cost keys from `table` (null: defaults), validating each (file + key in the message).
-/// The default travel_max is the vehicle's damper travel limit.
-MpcCostSettings read_mpc_cost_settings(io::TomlTable* table, const model::VehicleParameters& vehicle);
+/// The cost of a tuning preset: "slides" (the source study: horizon 10, no blocking, the weights above),
+/// "comfort", "balanced", "handling" (docs/mpc.md, "Presets"). travel_max is the vehicle's travel limit.
+/// @throws std::invalid_argument for an unknown name.
+MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParameters& vehicle);
+
+/// Reads the cost keys from `table` (null: defaults), validating each (file + key in the message): the
+/// preset of key `tuning` (default `default_preset`), then every explicit key over it.
+MpcCostSettings read_mpc_cost_settings(io::TomlTable* table, const model::VehicleParameters& vehicle,
+                                       std::string_view default_preset = "slides");
 MpcSolverSettings read_mpc_solver_settings(io::TomlTable* table);
 MpcDumpSettings read_mpc_dump_settings(io::TomlTable* table);
 

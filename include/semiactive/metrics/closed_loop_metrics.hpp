@@ -1,8 +1,14 @@
 #pragma once
-/// The indices the suspension field judges a run by, read from a simulation log:
+/// The indices the suspension field judges a run by, read from the logs of a run:
 /// comfort (heave acceleration, ISO 2631-1 W_k weighted), attitude (roll, pitch), suspension travel,
 /// road holding (dynamic tyre load over static load), energy, admissibility of the commands, the
 /// controller's computation time against the sampling period, and the estimation errors.
+///
+/// What the passengers feel and what the tyres carry are read from the plant-rate log (every
+/// integration step, 1 kHz by default; W_k designed at that rate): the held damper command acts over
+/// the whole period, and a switching law makes the acceleration jump at every command, so one sample per
+/// period would be biased. The controller's figures (time, fallbacks, iterations, clamped commands)
+/// and the estimation errors are per control period: they are read from the control-rate log.
 #include <string>
 #include <vector>
 
@@ -29,7 +35,8 @@ struct ClosedLoopMetrics {
   double controller_time_mean_us = 0.0, controller_time_p50_us = 0.0, controller_time_p99_us = 0.0,
          controller_time_max_us = 0.0;
   double sampling_period_us = 0.0;  ///< the budget
-  long steps = 0;
+  long steps = 0;                   ///< control periods
+  double plant_rate_hz = 0.0;       ///< sampling rate of the comfort and handling indices
   // Estimation errors (zero with the true state).
   double road_error_rms = 0.0;                         ///< over the four wheels [m]
   double roll_error_rms = 0.0, pitch_error_rms = 0.0;  ///< [rad]
@@ -38,9 +45,9 @@ struct ClosedLoopMetrics {
   nlohmann::json to_json() const;
 };
 
-/// Computes the indices of a log written by sim::run_closed_loop.
-ClosedLoopMetrics closed_loop_metrics(const sim::SimulationLog& log, const model::VehicleParameters& vehicle,
-                                      double ts);
+/// Computes the indices of the logs written by sim::run_closed_loop.
+/// @throws std::invalid_argument if either log is empty.
+ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run, const model::VehicleParameters& vehicle);
 
 /// One row of a comparison table: a metric's label, unit, and accessor.
 struct MetricColumn {

@@ -4,6 +4,7 @@
 /// (zero-order hold). Energy is accounted alongside: the work done by the road through the tyres and
 /// the energy the dampers dissipate are integrated with the state, so that
 ///   road_work() = energy() - initial energy + dissipated_energy()   (to the integration error).
+#include <functional>
 #include <memory>
 
 #include "semiactive/damper/damper_model.hpp"
@@ -26,9 +27,15 @@ class FullCarPlant {
   void reset(double t0 = 0.0);
   /// Time t0 and a given state (deviation from static equilibrium over a flat road).
   void reset(double t0, const model::StateVector& x0);
+  /// Called after every integration step, with the plant at the end of that step.
+  using StepObserver = std::function<void(const FullCarPlant&)>;
+
   /// Holds the damping command for `duration` [s] (a whole number of steps). Returns how many corners
   /// of the command lay outside [c_min, c_max] (or were not finite) before the damper clamped them.
-  int advance(double duration, const model::CornerVector& damping_command);
+  /// `after_step`, when set, sees the plant after each integration step (the signal between control
+  /// instants, where a held command acts).
+  int advance(double duration, const model::CornerVector& damping_command,
+              const StepObserver& after_step = {});
 
   double time() const { return time_; }
   const model::StateVector& state() const { return x_; }

@@ -1,11 +1,17 @@
 #pragma once
 /// One closed-loop run: scenario -> road -> plant -> sensors -> estimator -> controller -> damper -> plant,
-/// every Ts, the plant integrated at its fine step in between; a log row per control step.
+/// every Ts, the plant integrated at its fine step in between. Two logs of the same columns come out:
+/// one row per control period (the state at t_k, before the new command) and one row per plant
+/// integration step (the signal between control instants, where the held command acts). The metrics
+/// read the plant-rate log: a switching damper makes the heave acceleration jump at every command, so
+/// one sample per period is not the ride the passengers feel.
 #include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 
+#include "semiactive/control/controller.hpp"
+#include "semiactive/model/discretisation.hpp"
 #include "semiactive/sim/scenario.hpp"
 #include "semiactive/sim/simulation_log.hpp"
 #include "semiactive/sim/state_estimator.hpp"
@@ -15,19 +21,24 @@ namespace semiactive::sim {
 /// Builds the estimator a scenario asks for (true state, or an observer).
 using EstimatorFactory =
     std::function<std::unique_ptr<StateEstimator>(const Scenario&, const model::FullCarModel&)>;
+/// Builds the control law of a run (the car and its discrete model at Ts outlive the controller).
+using ControllerFactory = std::function<std::unique_ptr<control::Controller>(
+    const Scenario&, const model::FullCarModel&, const model::DiscreteModel&)>;
 
 struct RunOptions {
   /// Called with the fraction done (0..1) about every 10 % of the run; may be empty.
   std::function<void(double)> progress;
   /// When empty: make_state_estimator (the true state, the extended observer or the Kalman filter).
   EstimatorFactory estimator;
+  /// When empty: control::make_controller with the scenario's [controllers.<name>] table.
+  ControllerFactory controller;
 };
 
 /// Runs the scenario with the named controller (settings from the scenario's [controllers.<name>]).
-SimulationLog run_closed_loop(const Scenario& scenario, std::string_view controller,
+ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller,
                               const RunOptions& options = {});
 
-/// The column names of the log, in order.
+/// The column names of the logs, in order.
 std::vector<std::string> log_columns();
 
 }  // namespace semiactive::sim

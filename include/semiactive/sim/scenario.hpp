@@ -13,9 +13,12 @@
 ///               observer_gain (path, optional with observer = "gain": designed at start-up when absent)
 ///   [observer]  lambda (default: 1 for slides, 0.98 for production measurements), mu, radius,
 ///               method ("lmi" | "riccati"): the design at start-up when no gain file is given
-///   [plant]     step (s, 0.001), damper ("ideal" | "er"), [plant.er_damper] c0, k0, fc, c1, k1,
+///   [plant]     step (s, 0.001), damper ("ideal" | "er"), log ("control": a CSV row per control period,
+///               the default; "plant": a row per plant step), [plant.er_damper] c0, k0, fc, c1, k1,
 ///               reference_rate
 ///   [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias, position_bias, seed
+///   [preview]   distance (m), noise (m), delay (s), spacing (m), seed: a look-ahead road sensor
+///               (road_preview_sensor.hpp), for the laws that preview the road
 ///   [[road]]    type = "bump" (start, length, height, tracks = "both" | "left" | "right"),
 ///               "iso" (class, start, length, seed, spacing, min_frequency, max_frequency, fade_in,
 ///               fade_out), "csv" (file, start)
@@ -34,10 +37,14 @@
 #include "semiactive/plant/full_car_plant.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
+#include "semiactive/sim/road_preview_sensor.hpp"
 
 namespace semiactive::sim {
 
 enum class DamperKind { ideal, er };
+/// The rows of a run's CSV log: one per control period, or one per plant integration step (the
+/// metrics always read the plant-rate signals).
+enum class LogRate { control, plant };
 enum class Estimation { true_state, observer };
 /// With Estimation::observer: the extended observer with a fixed or scheduled gain (designed offline or
 /// at start-up), or the time-varying Kalman filter whose gain follows the applied damping.
@@ -62,8 +69,10 @@ struct Scenario {
   observer::KalmanSettings kalman;
   plant::PlantSettings plant;
   DamperKind damper = DamperKind::ideal;
+  LogRate log_rate = LogRate::control;  ///< [plant] log
   damper::ErDamperSettings er_damper;
   plant::SensorSettings sensors;
+  RoadPreviewSettings preview;  ///< distance 0: the car has no look-ahead road sensor
   std::vector<road::RoadSegment> road;
   /// The parsed file, for the controllers' own settings tables.
   std::shared_ptr<const toml::table> document;

@@ -1,6 +1,6 @@
 #pragma once
-/// The time series of one closed-loop run, one row per control step, named columns (SI units; the
-/// controller time in microseconds). Written as CSV; read by the metrics.
+/// The time series of one closed-loop run, named columns (SI units; the controller time in
+/// microseconds), one row per control period or per plant step. Written as CSV; read by the metrics.
 #include <filesystem>
 #include <span>
 #include <string>
@@ -24,6 +24,10 @@ class SimulationLog {
   /// A copy of one column.
   std::vector<double> column(std::string_view column) const;
   double at(std::size_t row, std::size_t column) const { return values_[row * columns_.size() + column]; }
+  /// Overwrites one value of a row already appended.
+  void set(std::size_t row, std::size_t column, double value) {
+    values_.at(row * columns_.size() + column) = value;
+  }
 
   /// Writes CSV (header line then rows, full precision) atomically: to a temporary file renamed
   /// over the target, so a reader never sees a half-written log.
@@ -32,6 +36,19 @@ class SimulationLog {
  private:
   std::vector<std::string> columns_;
   std::vector<double> values_;  ///< row-major
+};
+
+/// The two logs of a run (columns of log_columns(), SI units, controller time in us).
+///  - `control`: one row per control period k, at t_k, with the forces in effect before the command of
+///    step k and that command;
+///  - `plant`: one row per plant integration step, at the end of the step (t_k + h, ..., t_k + Ts), with
+///    the estimate, command and controller figures of the period it belongs to; `commands_outside` is
+///    on the period's first row only, so that its column sums to the same count in both logs.
+struct ClosedLoopLog {
+  SimulationLog control;
+  SimulationLog plant;
+  double ts = 0.0;          ///< control period [s]
+  double plant_step = 0.0;  ///< plant integration step [s]
 };
 
 /// Writes text to a file atomically (temporary file in the same folder, then rename); creates folders.

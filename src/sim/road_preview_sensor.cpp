@@ -1,0 +1,82 @@
+#include "semiactive/sim/road_preview_sensor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace semiactive::sim {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) noexcept {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// A standard normal number that depends only on (seed, track, point): Box-Muller on two hashed uniforms.
+double point_noise(std::uint64_t seed, int track, std::int64_t point) noexcept {
+  const std::uint64_t key = splitmix64(seed ^ splitmix64(static_cast<std::uint64_t>(point) * 2 + track));
+  const double u1 = (static_cast<double>(key >> 11) + 0.5) * 0x1.0p-53;
+  const double u2 = (static_cast<double>(splitmix64(key) >> 11) + 0.5) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+void require(bool ok, const char* key, const std::string& reason) {
+  if (!ok) throw std::invalid_argument(std::string("preview.") + key + ": " + reason);
+}
+
+}  // namespace
+
+RoadPreviewSensor::RoadPreviewSensor(const road::WheelRoad& road, const RoadPreviewSettings& settings,
+                                     double ts, int periods)
+    : road_(&road), s_(settings), ts_(ts), periods_(periods) {
+  require(std::isfinite(s_.distance_m) && s_.distance_m > 0.0, "distance",
+          "must be a finite number > 0 m, got " + std::to_string(s_.distance_m));
+  require(std::isfinite(s_.noise_m) && s_.noise_m >= 0.0, "noise",
+          "must be a finite number >= 0 m, got " + std::to_string(s_.noise_m));
+  require(std::isfinite(s_.delay_s) && s_.delay_s >= 0.0, "delay",
+          "must be a finite number >= 0 s, got " + std::to_string(s_.delay_s));
+  require(std::isfinite(s_.spacing_m) && s_.spacing_m > 0.0 && s_.spacing_m <= 1.0, "spacing",
+          "must lie in (0, 1] m, got " + std::to_string(s_.spacing_m));
+  if (!(ts > 0.0) || periods < 1) throw std::invalid_argument("road preview: ts > 0 and periods >= 1 needed");
+  const double v = road.speed_mps();
+  const double ahead = s_.distance_m - v * s_.delay_s;  // of the front axle, already measured
+  if (v <= 0.0) {
+    reach_ = periods_;
+  } else {
+    reach_ = ahead < 0.0
+                 ? 0
+                 : static_cast<int>(std::min<double>(std::floor(ahead / (v * ts) + 1e-9) + 1, periods_));
+  }
+}
+
+double RoadPreviewSensor::profile_height(road::Track track, double x) const noexcept {
+  const double h = road_->profile().height(track, x);
+  if (s_.noise_m == 0.0) return h;
+  const double p = x / s_.spacing_m;
+  const auto i = static_cast<std::int64_t>(std::floor(p));
+  const double f = p - static_cast<double>(i);
+  const int t = static_cast<int>(track);
+  return h + s_.noise_m * ((1.0 - f) * point_noise(s_.seed, t, i) + f * point_noise(s_.seed, t, i + 1));
+}
+
+void RoadPreviewSensor::measure(double time_s, control::RoadPreview& out) const {
+  if (out.heights.cols() != periods_) out.heights.setZero(4, periods_);
+  const double v = road_->speed_mps(), front = road_->front_axle_distance(time_s),
+               rear = front - road_->wheelbase_m();
+  for (int j = 0; j < reach_; ++j) {
+    const double travel = v * ts_ * j;
+    out.heights(0, j) = profile_height(road::Track::left, front + travel);
+    out.heights(1, j) = profile_height(road::Track::right, front + travel);
+    out.heights(2, j) = profile_height(road::Track::left, rear + travel);
+    out.heights(3, j) = profile_height(road::Track::right, rear + travel);
+  }
+  for (int j = reach_; j < periods_; ++j)
+    out.heights.col(j).setConstant(std::numeric_limits<double>::quiet_NaN());
+  out.periods = reach_;
+}
+
+}  // namespace semiactive::sim

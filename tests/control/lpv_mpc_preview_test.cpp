@@ -1,0 +1,135 @@
+// The road over the horizon of lpv-mpc: held, the wheelbase preview from the front wheels' history,
+// and the look-ahead sensor; and the set-up checks of the preview settings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "../support/allocation_counter.hpp"
+#include "mpc_test_support.hpp"
+#include "semiactive/control/lpv_mpc.hpp"
+
+namespace semiactive::control {
+namespace {
+
+using testing::SedanFixture;
+
+constexpr double kSpeed = 20.0;  // m/s: the rear meets the front's road L / v = 27 periods later
+
+/// Front road estimate of a bump under the left track, as a function of the period k.
+model::CornerVector front_road(int k) {
+  const double z = 0.03 * std::exp(-std::pow((k - 60) / 8.0, 2));
+  return model::CornerVector(z, 0.2 * z, 0.001, 0.001);  // the rear wheels' estimate has an offset
+}
+
+TEST(LpvMpcPreview, WheelbasePreviewGivesTheRearWheelsTheFrontsHistory) {
+  SedanFixture f;
+  LpvMpcSettings s;
+  s.cost.horizon = 40;
+  s.cost.input_blocks = 8;
+  s.preview = RoadPreviewKind::wheelbase;
+  LpvMpc mpc(f.car, f.discrete, s);
+  const model::StateVector x = f.passive_state_after_step(30);
+  const double delay = f.car.parameters().wheelbase() / (kSpeed * f.discrete.ts);
+  for (int k = 0; k < 70; ++k) {
+    const model::CornerVector w = front_road(k);
+    ControllerInput in{k * f.discrete.ts, nullptr, &x, &w, kSpeed, nullptr};
+    const DampingCommand c = mpc.compute(in);
+    ASSERT_FALSE(c.fallback);
+    const RoadSequence& r = mpc.road_sequence();
+    ASSERT_TRUE(r.col(0).isApprox(w));  // now: the estimate itself
+    ASSERT_TRUE(r.topRows<2>().isApprox(w.head<2>().replicate(1, s.cost.horizon)));  // the front held
+    if (k < delay + 1) continue;
+    // Rear at j: the front's road of (delay - j) periods ago, moved to the rear's estimated level.
+    auto front_at = [&](double periods_ago) -> Eigen::Vector2d {
+      const double kk = k - periods_ago;
+      const auto i = static_cast<int>(std::floor(kk));
+      return (1.0 - (kk - i)) * front_road(i).head<2>() + (kk - i) * front_road(i + 1).head<2>();
+    };
+    for (int j = 1; j < s.cost.horizon; ++j) {
+      const Eigen::Vector2d expected =
+          w.tail<2>() + (j < delay ? front_at(delay - j) : Eigen::Vector2d(w.head<2>())) - front_at(delay);
+      ASSERT_LT((r.col(j).tail<2>() - expected).cwiseAbs().maxCoeff(), 1e-12) << k << " " << j;
+    }
+  }
+}
+
+TEST(LpvMpcPreview, LookAheadPreviewAddsTheSensorsChangesToTheEstimate) {
+  SedanFixture f;
+  LpvMpcSettings s;
+  s.cost.horizon = 20;
+  s.preview = RoadPreviewKind::look_ahead;
+  LpvMpc mpc(f.car, f.discrete, s);
+  const model::StateVector x = f.passive_state_after_step(30);
+  const model::CornerVector w = f.step_road();
+  RoadPreview p;
+  p.heights.setZero(4, 50);
+  for (int j = 0; j < 50; ++j) p.heights.col(j).setConstant(0.5 + 0.001 * j);  // sensor with an offset
+  p.periods = 30;
+  ControllerInput in{0.0, nullptr, &x, &w, kSpeed, &p};
+  EXPECT_FALSE(mpc.compute(in).fallback);
+  for (int j = 0; j < s.cost.horizon; ++j)
+    EXPECT_LT((mpc.road_sequence().col(j) - (w.array() + 0.001 * j).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  // A reading that does not reach over the horizon is not used: the road is held.
+  p.periods = 10;
+  EXPECT_FALSE(mpc.compute(in).fallback);
+  EXPECT_TRUE(mpc.road_sequence().isApprox(w.replicate(1, s.cost.horizon)));
+}
+
+TEST(LpvMpcPreview, ComputeDoesNotAllocateWithPreview) {
+  SedanFixture f;
+  for (RoadPreviewKind kind : {RoadPreviewKind::wheelbase, RoadPreviewKind::look_ahead}) {
+    LpvMpcSettings s;
+    s.cost.horizon = 100;
+    s.cost.input_blocks = 10;
+    s.preview = kind;
+    LpvMpc mpc(f.car, f.discrete, s);
+    const model::StateVector x = f.passive_state_after_step(30);
+    RoadPreview p;
+    p.heights.setConstant(4, 120, 0.01);
+    p.periods = 120;
+    for (int k = 0; k < 50; ++k) {
+      const model::CornerVector w = front_road(k);
+      ControllerInput in{k * f.discrete.ts, nullptr, &x, &w, kSpeed, &p};
+      const testing::AllocationCounter counter;
+      const DampingCommand c = mpc.compute(in);
+      ASSERT_EQ(counter.allocations(), 0u) << k;
+      ASSERT_FALSE(c.fallback);
+    }
+  }
+}
+
+TEST(LpvMpcPreview, FactoryChecksTheSensorReachesOverTheHorizon) {
+  SedanFixture f;
+  auto message = [&](const ControllerContext& context, const std::string& text) -> std::string {
+    testing::ParsedSettings t(text);
+    try {
+      make_controller("lpv-mpc", context, &t.table);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ControllerContext c = f.context;
+  c.speed_mps = kSpeed;
+  std::string what = message(c, "preview = \"look-ahead\"\nhorizon = 40\n");
+  EXPECT_NE(what.find("preview"), std::string::npos) << what;
+  EXPECT_NE(what.find("[preview]"), std::string::npos) << what;
+  c.preview_distance_m = 2.0;  // 40 periods at 20 m/s need 3.9 m
+  what = message(c, "preview = \"look-ahead\"\nhorizon = 40\n");
+  EXPECT_NE(what.find("settings.toml"), std::string::npos) << what;
+  EXPECT_NE(what.find("3.9 m"), std::string::npos) << what;
+  c.preview_distance_m = 4.0;
+  EXPECT_EQ(message(c, "preview = \"look-ahead\"\nhorizon = 40\n"), "");
+  what = message(c, "preview = \"radar\"\n");
+  EXPECT_NE(what.find("preview"), std::string::npos) << what;
+  what = message(c, "horizon = 201\n");
+  EXPECT_NE(what.find("horizon"), std::string::npos) << what;
+  what = message(c, "horizon = 40\ninput_blocks = 8\nformulation = \"stagewise\"\n");
+  EXPECT_NE(what.find("formulation"), std::string::npos) << what;
+  what = message(c, "acceleration_cost = \"peak\"\n");
+  EXPECT_NE(what.find("acceleration_cost"), std::string::npos) << what;
+}
+
+}  // namespace
+}  // namespace semiactive::control
