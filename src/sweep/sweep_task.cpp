@@ -26,8 +26,7 @@ std::unique_lock<std::mutex> exclusive_if_needed(const std::string& controller) 
 /// The one place the sweep calls the simulator and the metrics.
 metrics::ClosedLoopMetrics simulate(const sim::Scenario& scenario, const std::string& controller) {
   const std::unique_lock<std::mutex> lock = exclusive_if_needed(controller);
-  return metrics::closed_loop_metrics(sim::run_closed_loop(scenario, controller), scenario.vehicle,
-                                      scenario.ts);
+  return metrics::closed_loop_metrics(sim::run_closed_loop(scenario, controller), scenario.vehicle);
 }
 
 }  // namespace
@@ -38,7 +37,9 @@ std::string check_sweep_run(const SweepRun& run) {
   const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
   (void)road::make_road_profile(scenario.road);
   (void)sim::make_state_estimator(scenario, car);
-  const control::ControllerContext context{&car, &discrete};
+  // As run_closed_loop builds it: a law that previews the road checks the speed and the sensor's reach.
+  const control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
+                                           scenario.preview.delay_s};
   std::optional<io::TomlTable> settings = scenario.controller_settings(run.controller);
   const std::unique_lock<std::mutex> lock = exclusive_if_needed(run.controller);
   (void)control::make_controller(run.controller, context, settings ? &*settings : nullptr);
