@@ -129,7 +129,8 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
 
 }  // namespace
 
-// The default: the "balanced" preset (horizon 100 periods = 0.5 s in 10 input blocks, integrated cost).
+// The default: the "balanced" preset (horizon 40 periods = 0.2 s in 10 input blocks, integrated cost,
+// kappa 1e-4, at most 10 Newton steps).
 BENCHMARK_CAPTURE(step_bench, lpv_mpc, "lpv-mpc")->Iterations(14000)->Unit(benchmark::kMicrosecond);
 // The horizon against the step time (docs/mpc.md, "Horizon"): condensed, 10 blocks unless N is smaller.
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_N10, "lpv-mpc", "horizon = 10\n")
@@ -144,15 +145,15 @@ BENCHMARK_CAPTURE(step_bench, lpv_mpc_N50_B10, "lpv-mpc", "horizon = 50\n")
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_N200_B10, "lpv-mpc", "horizon = 200\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_B20, "lpv-mpc", "input_blocks = 20\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_B20, "lpv-mpc", "horizon = 100\ninput_blocks = 20\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
 // Without blocking at N = 100: 400 condensed variables, or FMPC's Riccati over 100 stages.
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_unblocked, "lpv-mpc", "input_blocks = 0\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_unblocked, "lpv-mpc", "horizon = 100\ninput_blocks = 0\n")
     ->Iterations(1400)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_stagewise, "lpv-mpc",
-                  "input_blocks = 0\nformulation = \"stagewise\"\n")
+                  "horizon = 100\ninput_blocks = 0\nformulation = \"stagewise\"\n")
     ->Iterations(1400)
     ->Unit(benchmark::kMicrosecond);
 // The slides' controller (horizon 10, no blocking), condensed and stage-wise (FMPC real-time mode).
@@ -163,8 +164,8 @@ BENCHMARK_CAPTURE(step_bench, lpv_mpc_slides_stagewise, "lpv-mpc",
                   "tuning = \"slides\"\nformulation = \"stagewise\"\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-// The more precise real-time setting (closer to lpv-mpc-exact, more Newton steps).
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_kappa3e - 4_8steps, "lpv-mpc", "kappa = 3e-4\nnewton_steps = 8\n")
+// The coarser real-time setting of the seed (kappa 1e-3, at most 5 Newton steps).
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_kappa1e - 3_5steps, "lpv-mpc", "kappa = 1e-3\nnewton_steps = 5\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_exact, "lpv-mpc-exact")

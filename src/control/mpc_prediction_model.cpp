@@ -62,12 +62,24 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   Eigen::RowVectorXd h(kComfort);
   h << z.C.row(a), z.D2.row(a), z.D1.row(a);
   const double wa = s.heave_acceleration_weight / (s.heave_acceleration_max * s.heave_acceleration_max);
-  if (s.acceleration_cost == AccelerationCost::integrated) {
-    Eigen::MatrixXd held(model::kStates, 8);
-    held << car.B2(), car.B1();
-    m_ = wa * model::period_mean_square(car.A(), held, h, discrete.ts);
-  } else {
-    m_ = wa * h.transpose() * h;
+  Eigen::MatrixXd held(model::kStates, 8);
+  held << car.B2(), car.B1();
+  auto period_weight = [&](const Eigen::RowVectorXd& row) -> Eigen::MatrixXd {
+    if (s.acceleration_cost == AccelerationCost::integrated)
+      return model::period_mean_square(car.A(), held, row, discrete.ts);
+    return row.transpose() * row;
+  };
+  m_ = wa * period_weight(h);
+  // Road holding: the dynamic tyre load kt (z_r - z_us) of each corner over its static load.
+  if (s.tyre_load_weight > 0.0) {
+    const model::CornerValues load = car.parameters().static_tyre_load();
+    for (int c = 0; c < 4; ++c) {
+      const double kt = car.parameters().axle(c).tyre_stiffness / load[static_cast<std::size_t>(c)];
+      Eigen::RowVectorXd tyre = Eigen::RowVectorXd::Zero(kComfort);
+      tyre(model::state::wheel_fl + c) = -kt;
+      tyre(model::kStates + 4 + c) = kt;
+      m_ += s.tyre_load_weight * period_weight(tyre);
+    }
   }
   mxx_ = m_.topLeftCorner<model::kStates, model::kStates>();
   mvx_ = m_.block<4, model::kStates>(model::kStates, 0);

@@ -41,16 +41,22 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
   MpcCostSettings s;
   if (vehicle.damper.travel_limit > 0.0) s.travel_max = vehicle.damper.travel_limit;
   if (name == "slides") return s;
-  // The three presets share the horizon that sees the body (0.5 s in 10 blocks) and the integrated
-  // comfort term; they differ in the weight of the attitude and wheel terms (docs/mpc.md, "Presets").
-  s.horizon = 100;
+  // The three presets share a horizon of 40 periods (0.2 s) in 10 input blocks, as cheap to solve as
+  // the slides' 10 periods, and the integrated comfort term with the attitude terms small; they differ
+  // in the road-holding weight (dynamic tyre loads) and, for handling, the roll weight. Chosen from the
+  // Pareto sweep of docs/tuning.md.
+  s.horizon = 40;
   s.input_blocks = 10;
+  s.roll_weight = 0.01;
+  s.heave_weight = 0.01;
   if (name == "comfort") {
-    s.roll_weight = 0.1;
+    s.tyre_load_weight = 0.0;
   } else if (name == "balanced") {
-    s.roll_weight = 1.0;
+    s.tyre_load_weight = 0.3;
   } else if (name == "handling") {
-    s.roll_weight = 10.0;
+    s.roll_weight = 1.0;
+    s.heave_weight = 0.1;
+    s.tyre_load_weight = 3.0;
   } else {
     throw std::invalid_argument("must be \"comfort\", \"balanced\", \"handling\" or \"slides\", got \"" +
                                 std::string(name) + "\"");
@@ -88,6 +94,7 @@ MpcCostSettings read_mpc_cost_settings(io::TomlTable* t, const model::VehiclePar
   s.heave_weight = non_negative(t, "heave_weight", s.heave_weight);
   s.pitch_weight = non_negative(t, "pitch_weight", s.pitch_weight);
   s.travel_weight = non_negative(t, "travel_weight", s.travel_weight);
+  s.tyre_load_weight = non_negative(t, "tyre_load_weight", s.tyre_load_weight);
   s.heave_acceleration_max = positive(t, "heave_acceleration_max", s.heave_acceleration_max);
   s.roll_max = positive(t, "roll_max", s.roll_max);
   s.heave_max = positive(t, "heave_max", s.heave_max);
@@ -129,7 +136,7 @@ void validate(const MpcCostSettings& s) {
   require(s.horizon >= 1 && s.horizon <= kMaxHorizon, "horizon");
   require(s.input_blocks >= 0 && s.input_blocks <= s.horizon, "input_blocks (0..horizon)");
   require(s.heave_acceleration_weight >= 0.0 && s.roll_weight >= 0.0 && s.heave_weight >= 0.0 &&
-              s.pitch_weight >= 0.0 && s.travel_weight >= 0.0,
+              s.pitch_weight >= 0.0 && s.travel_weight >= 0.0 && s.tyre_load_weight >= 0.0,
           "weights (xi >= 0)");
   require(s.heave_acceleration_max > 0.0 && s.roll_max > 0.0 && s.heave_max > 0.0 && s.pitch_max > 0.0 &&
               s.travel_max > 0.0,

@@ -195,11 +195,12 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
     worst_sw = std::max(worst_sw, (plan_objective(ex.qp(), sw.plan()) - optimum) / scale);
     EXPECT_GE(plan_objective(ex.qp(), rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
   }
-  // Measured (kappa 1e-3, 5 Newton steps, early stop at 1 % of the gap, integrated cost): mean 2.1 %,
-  // worst 37 % at the very first steps of the transient, where the optimal cost is small and the warm
-  // start is far (the sampled cost gave 0.73 % and 20 %; docs/mpc.md); recorded as test properties.
-  EXPECT_LT(mean_rt, 0.03) << "condensed real-time mode: mean relative excess cost";
-  EXPECT_LT(worst_rt, 0.45) << "condensed real-time mode: worst relative excess cost";
+  // Measured (the defaults: kappa 1e-4, at most 10 Newton steps, early stop at 1 % of the gap, integrated
+  // cost): mean 0.41 %, worst 11 % at the very first steps of the transient, where the optimal cost is
+  // small and the warm start is far (kappa 1e-3 with 5 steps: 2.1 % and 37 %; docs/mpc.md); recorded as
+  // test properties.
+  EXPECT_LT(mean_rt, 0.01) << "condensed real-time mode: mean relative excess cost";
+  EXPECT_LT(worst_rt, 0.2) << "condensed real-time mode: worst relative excess cost";
   RecordProperty("stagewise_worst_excess", std::to_string(worst_sw));
   RecordProperty("condensed_mean_excess", std::to_string(mean_rt));
   RecordProperty("condensed_worst_excess", std::to_string(worst_rt));

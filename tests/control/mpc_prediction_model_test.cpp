@@ -154,6 +154,7 @@ double integrated_cost_by_definition(const model::FullCarModel& car, const MpcCo
   const model::OutputMap z = car.performance_outputs();
   const int a = z.row("heave_acceleration");
   const double range = car.parameters().damper.c_max - car.parameters().damper.c_min;
+  const model::CornerValues static_load = car.parameters().static_tyre_load();
   constexpr int kIntervals = 400;
   const double dt = ts / kIntervals;
   model::StateVector x = x0;
@@ -167,18 +168,25 @@ double integrated_cost_by_definition(const model::FullCarModel& car, const MpcCo
     auto acc = [&](const model::StateVector& xs) {
       return (z.C.row(a) * xs + z.D2.row(a) * v + z.D1.row(a) * w)(0);
     };
-    double sum = 0.0;
+    double sum = 0.0, tyre_sum = 0.0;
     for (int i = 0; i <= kIntervals; ++i) {
       const double weight = (i == 0 || i == kIntervals) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
       sum += weight * std::pow(acc(x), 2);
+      for (int k = 0; k < 4; ++k)
+        tyre_sum += weight * std::pow(car.parameters().axle(k).tyre_stiffness *
+                                          (w(k) - x(model::state::wheel_fl + k)) /
+                                          static_load[static_cast<std::size_t>(k)],
+                                      2);
       if (i == kIntervals) break;
       const model::StateVector k1 = f(x), k2 = f(x + dt / 2 * k1), k3 = f(x + dt / 2 * k2),
                                k4 = f(x + dt * k3);
       x += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     const double mean_square = sum * dt / 3.0 / ts;
+    const double tyre_mean_square = tyre_sum * dt / 3.0 / ts;
     const model::CornerVector def = car.deflection(x);
     J += s.heave_acceleration_weight * mean_square / std::pow(s.heave_acceleration_max, 2) +
+         s.tyre_load_weight * tyre_mean_square +
          s.roll_weight * std::pow(x(model::state::roll) / s.roll_max, 2) +
          s.heave_weight * std::pow(x(model::state::heave) / s.heave_max, 2) +
          s.pitch_weight * std::pow(x(model::state::pitch) / s.pitch_max, 2) +
@@ -191,6 +199,7 @@ TEST(MpcPredictionModel, IntegratedCostEqualsTheQuadratureOfTheContinuousAcceler
   Case c;
   MpcCostSettings s = small_case();
   s.acceleration_cost = AccelerationCost::integrated;
+  s.tyre_load_weight = 0.5;  // the road-holding term on, integrated too
   const MpcPredictionModel m(c.f.car, c.f.discrete, s);
   RoadSequence road(4, s.horizon);
   for (int j = 0; j < s.horizon; ++j)

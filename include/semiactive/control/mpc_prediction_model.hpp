@@ -18,7 +18,8 @@
 ///   - "integrated" (default): the mean square of the continuous heave acceleration over the period,
 ///     z_j' M z_j, M of model/sampled_data_cost.hpp (exact, the held force and road included);
 ///   - "sampled": the acceleration at the start of the period with the new force, z_j' h'h z_j.
-/// Both use the current input (the feedthrough of technical-notes section 4). The position terms (roll,
+/// Both use the current input (the feedthrough of technical-notes section 4). The optional road-holding
+/// term (dynamic tyre loads) is weighted over the period in the same way. The position terms (roll,
 /// heave, pitch, travel) are counted at j = 1..N. See mpc_settings.hpp for the weights.
 ///
 /// Everything that depends on neither rho, the state nor the road is computed once in the constructor:
@@ -67,7 +68,8 @@ class MpcPredictionModel {
   /// Qu diagonal (4) [1 / (N s/m)^2], per period.
   const model::CornerVector& input_weight() const noexcept { return qu_; }
 
-  /// The weighted comfort matrix of one period, xi1 / a_max^2 M (22 x 22, on [x; v; w]).
+  /// The weighted period matrix of the comfort and road-holding terms (22 x 22, on [x; v; w]):
+  /// xi1 / a_max^2 M_a + xi6 sum_c M_t,c.
   const Eigen::MatrixXd& acceleration_weight() const noexcept { return m_; }
   const PositionRows& position_rows() const noexcept { return p_; }
 

@@ -38,6 +38,10 @@ struct MpcCostSettings {
   double heave_weight = 0.1;               ///< xi3, key `heave_weight`
   double pitch_weight = 0.0;               ///< xi4 (optional term), key `pitch_weight`
   double travel_weight = 0.0;              ///< xi5 (optional term), key `travel_weight`
+  /// xi6 (optional road-holding term), key `tyre_load_weight`: sum over the corners of the mean square
+  /// over the period of the dynamic tyre load kt (z_r - z_us) over the static load (integrated or sampled
+  /// as the comfort term).
+  double tyre_load_weight = 0.0;
   double heave_acceleration_max = 2.0;     ///< zs_dd_max [m/s^2], key `heave_acceleration_max`
   double roll_max = 0.01;                  ///< theta_max [rad], key `roll_max`
   double heave_max = 0.02;                 ///< z_s_max [m], key `heave_max`
@@ -49,8 +53,10 @@ struct MpcCostSettings {
 
 /// Real-time and accurate solver settings of lpv-mpc / lpv-mpc-exact.
 struct MpcSolverSettings {
-  double kappa = 1e-3;   ///< barrier weight of the real-time mode (scaled units), key `kappa`
-  int newton_steps = 5;  ///< Newton steps per period in real-time mode, key `newton_steps`
+  /// Barrier weight of the real-time mode (scaled units), key `kappa`. 1e-4 with up to 10 Newton steps
+  /// is 3 % lower W_k than 1e-3 with 5 on the study's ISO C road (docs/mpc.md, "Real-time accuracy").
+  double kappa = 1e-4;
+  int newton_steps = 10;  ///< Newton steps per period in real-time mode, key `newton_steps`
   /// Real-time mode stops early once the Newton decrement is below this fraction of the barrier's
   /// duality gap (see CondensedBarrierSettings), key `gap_fraction`; 0: always `newton_steps`
   /// unless converged to rounding level.
