@@ -63,6 +63,15 @@ HANDLING_LABEL = {
     "pitch_rms": ("RMS pitch", 1e3, "mrad"),
     "tyre_load_rms_ratio": ("RMS tyre load / static", 1.0, "-"),
 }
+# The laws of each family of the fronts figure (a sweep varies the parameter of its continuous member).
+LAW_FAMILIES = [
+    ("passive / soft / hard", ["passive", "soft", "hard"]),
+    ("Skyhook", ["skyhook", "skyhook-continuous"]),
+    ("Groundhook", ["groundhook", "groundhook-continuous"]),
+    ("hybrid", ["hybrid"]),
+    ("ADD / SH-ADD", ["add", "sh-add"]),
+    ("LPV MPC", ["lpv-mpc"]),
+]
 
 
 def fmt_value(v):
@@ -364,6 +373,43 @@ class Figures:
         self.save(fig, "comfort_handling", "Comfort (ISO 2631-1 W_k-weighted RMS heave acceleration) against handling "
                   "(the handling index of each scenario) for every controller.")
 
+    def fronts(self):
+        """The comfort/handling fronts of each law family from the study's front sweeps (study.json "fronts")."""
+        sweeps = self.s.manifest.get("fronts") or []
+        if not sweeps:
+            return
+        from sweep_fronts import pareto_mask, read_results
+        panels = []  # (scenario name, handling key, rows)
+        for sw in sweeps:
+            folder = os.path.join(self.s.out, sw["dir"])
+            with open(os.path.join(folder, "sweep.json")) as f:
+                meta = json.load(f)
+            rows = [r for r in read_results(folder) if not r["error"]]
+            for sc in meta["scenarios"]:
+                panels.append((sc["name"], sc["handling"], [r for r in rows if r["scenario_file"] == sc["label"]]))
+        fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels), 4.2), squeeze=False)
+        for ax, (name, hk, rows) in zip(axes[0], panels):
+            label, scale, unit = HANDLING_LABEL[hk]
+            for i, (family, members) in enumerate(LAW_FAMILIES):
+                mine = [r for r in rows if r["controller"] in members]
+                if not mine:
+                    continue
+                pts = np.array([[float(r["heave_acceleration_wk_rms"]), scale * float(r[hk])] for r in mine])
+                col = plt.cm.tab10(i % 10)
+                ax.scatter(pts[:, 0], pts[:, 1], s=10, alpha=0.35, color=col)
+                front = pts[pareto_mask(pts)]
+                front = front[np.argsort(front[:, 0])]
+                ax.plot(front[:, 0], front[:, 1], "-o", ms=3, lw=1.3, color=col, label="%s (%d)" % (family, len(mine)))
+            ax.set_xlabel("W_k RMS heave acceleration [m/s^2]")
+            ax.set_ylabel("%s [%s]" % (label, unit))
+            ax.set_title(name)
+            ax.legend(fontsize=7)
+        fig.suptitle("Comfort/handling fronts of each law family (parameter sweeps; lower-left is better)")
+        self.save(fig, "fronts", "Pareto fronts of each family of laws along its parameters (the sweep files of "
+                  "the study's `fronts` key, run with the study): every run a dot, each family's non-dominated "
+                  "runs joined. lpv-mpc's points are its presets (with and without road preview) and its "
+                  "attitude and road-holding weights.")
+
     def all(self):
         self.road_estimate()
         self.chassis()
@@ -372,6 +418,7 @@ class Figures:
         self.timing()
         self.psd()
         self.comfort_handling()
+        self.fronts()
 
 
 def welch(x, fs, seconds=2.5):

@@ -16,6 +16,8 @@
 ///   road_estimate_controller     whose run shows the road estimate (default lpv-mpc)
 ///   time_series_scenario         scenario of the time plots (default: the first)
 ///   psd_scenario                 scenario of the PSD figure (default: the first with an ISO road)
+///   fronts = [...]               sweep files (relative to the study file) run after the scenarios into
+///                                <out>/fronts/<sweep name>/: the comfort/handling fronts of the report
 ///   [[scenario]]
 ///   file                         scenario TOML, relative to the study file
 ///   duration                     [s], overrides the file's (to keep the study short)
@@ -44,6 +46,9 @@
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/sim/simulation_log.hpp"
+#include "semiactive/sweep/sweep.hpp"
+#include "semiactive/sweep/sweep_executor.hpp"
+#include "semiactive/sweep/sweep_spec.hpp"
 
 namespace semiactive::apps {
 
@@ -73,6 +78,7 @@ struct StudyConfig {
   std::string road_estimate_controller = "lpv-mpc";
   std::string time_series_scenario;
   std::string psd_scenario;
+  std::vector<fs::path> fronts;
   std::vector<StudyScenario> scenarios;
 };
 
@@ -166,6 +172,8 @@ StudyConfig load_study_config(const fs::path& file) {
   c.road_estimate_controller = study.string("road_estimate_controller").value_or(c.road_estimate_controller);
   c.time_series_scenario = study.string("time_series_scenario").value_or("");
   c.psd_scenario = study.string("psd_scenario").value_or("");
+  for (const std::string& f : study.strings("fronts").value_or(std::vector<std::string>{}))
+    c.fronts.push_back(fs::path(f).is_relative() ? file.parent_path() / f : fs::path(f));
   study.finish();
 
   const toml::node* scenarios = root.get("scenario");
@@ -275,6 +283,33 @@ std::pair<bool, std::string> observer_available(const sim::Scenario& scenario,
   }
 }
 
+/// Runs the study's front sweeps (already loaded and checked) into <out>/fronts/<name>; their folders for
+/// the manifest. A sweep that was already complete in that folder is resumed, so nothing is rerun.
+nlohmann::json run_fronts(const StudyConfig& config, const std::vector<sweep::SweepSpec>& fronts,
+                          const fs::path& out) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < fronts.size(); ++i) {
+    const sweep::SweepSpec& spec = fronts[i];
+    const fs::path dir = out / "fronts" / spec.name;
+    fs::remove_all(dir);
+    sweep::ThreadPoolExecutor executor(static_cast<unsigned>(config.jobs));
+    sweep::SweepOptions options;
+    options.progress = [&](const sweep::SweepProgress& p) {
+      if (p.done == p.total || p.done % 10 == 0)
+        std::fprintf(stderr, "study: fronts %s: %zu / %zu runs\n", spec.name.c_str(), p.done, p.total);
+    };
+    const sweep::SweepSummary summary = sweep::run_sweep(spec, dir, executor, options);
+    std::fprintf(stderr, "study: fronts %s: %zu runs in %.1f s (%zu failed)\n", spec.name.c_str(),
+                 summary.done, summary.wall_time_s, summary.failed);
+    list.push_back({{"name", spec.name},
+                    {"file", config.fronts[i].string()},
+                    {"dir", (fs::path("fronts") / spec.name).string()},
+                    {"runs", summary.runs},
+                    {"failed", summary.failed}});
+  }
+  return list;
+}
+
 void run_study(const StudyOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const double load_start = load_average();
@@ -306,6 +341,11 @@ void run_study(const StudyOptions& o) {
     std::cerr << "study: controller '" << c << "' is not in this program (see `semiactive list`): skipped\n";
   }
   if (controllers.empty()) throw std::runtime_error("study: none of the requested controllers is available");
+
+  // The front sweeps' files are read now: a bad key fails the study before it runs (their runs are set up,
+  // and checked, by run_sweep before any of them runs).
+  std::vector<sweep::SweepSpec> fronts;
+  for (const fs::path& f : config.fronts) fronts.push_back(sweep::load_sweep_spec(f));
 
   std::vector<sim::Scenario> scenarios;
   for (const StudyScenario& s : config.scenarios) {
@@ -488,6 +528,7 @@ void run_study(const StudyOptions& o) {
                     b["controller"].template get_ref<const std::string&>());
   });
   manifest["runs"] = runs;
+  manifest["fronts"] = run_fronts(config, fronts, out);
   sim::write_file_atomically(out / "study.json", manifest.dump(2));
   std::cerr << "study: simulations done in " << sim_seconds << " s; wrote " << (out / "study.json").string()
             << '\n';
