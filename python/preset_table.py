@@ -85,6 +85,13 @@ def main(folders):
                             and classic[c] != presets[("balanced", p)]]
             print(f"- preview {p}: matched or beaten by a preset on both: " + "; ".join(verdicts) +
                   f". Balanced dominated by: {', '.join(dominated_by) if dominated_by else 'none'}.")
+        gains = []
+        for t in PRESETS:
+            if (t, "none") in presets and (t, "look-ahead") in presets:
+                (w0, h0), (w1, h1) = presets[(t, "none")], presets[(t, "look-ahead")]
+                gains.append(f"{t} W_k {100 * (w1 / w0 - 1):+.1f} %, {handling} {100 * (h1 / h0 - 1):+.1f} %")
+        if gains:
+            print("- look-ahead preview against none: " + "; ".join(gains) + ".")
         print()
 
 
