@@ -66,6 +66,18 @@ void identify_quadratic(const std::function<double(const VectorXd&)>& f, int n, 
   }
 }
 
+/// The Hessian and gradient of the definition, of the stage-wise QP and of the condensed QP agree to 1e-6.
+void expect_same_quadratic(const MatrixXd& h_def, const VectorXd& g_def, const MatrixXd& h_qp,
+                           const VectorXd& g_qp, const MatrixXd& h_cond, const VectorXd& g_cond) {
+  const double hs = h_def.cwiseAbs().maxCoeff(), gs = g_def.cwiseAbs().maxCoeff();
+  ASSERT_GT(hs, 0.0);
+  ASSERT_GT(gs, 0.0);
+  EXPECT_LT((h_qp - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
+  EXPECT_LT((g_qp - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+  EXPECT_LT((h_cond - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
+  EXPECT_LT((g_cond - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+}
+
 /// Objective of the OcpQp at U with the states simulated through its own dynamics.
 double qp_objective(const solver::OcpQp& qp, const VectorXd& U) {
   solver::OcpQpSolution s(qp.dims);
@@ -103,13 +115,7 @@ TEST(MpcPredictionModel, QpEqualsHandCondensedCostOnASmallCase) {
   m.condense(c.x, c.w, c.rho, h_cond, g_cond);
 
   // J = 1/2 U'HU + g'U + const in all three.
-  const double hs = h_def.cwiseAbs().maxCoeff(), gs = g_def.cwiseAbs().maxCoeff();
-  ASSERT_GT(hs, 0.0);
-  ASSERT_GT(gs, 0.0);
-  EXPECT_LT((h_qp - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
-  EXPECT_LT((g_qp - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
-  EXPECT_LT((h_cond - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
-  EXPECT_LT((g_cond - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+  expect_same_quadratic(h_def, g_def, h_qp, g_qp, h_cond, g_cond);
 
   // And the objective differs from the definition only by a constant (terms in x0 and w alone).
   std::mt19937 gen(3);
@@ -217,13 +223,8 @@ TEST(MpcPredictionModel, IntegratedCostEqualsTheQuadratureOfTheContinuousAcceler
       n, step, h_def, g_def);
   identify_quadratic([&](const VectorXd& U) { return qp_objective(qp, U); }, n, step, h_qp, g_qp);
   m.condense(c.x, road, c.rho, h_cond, g_cond);
-  const double hs = h_def.cwiseAbs().maxCoeff(), gs = g_def.cwiseAbs().maxCoeff();
-  ASSERT_GT(hs, 0.0);
-  ASSERT_GT(gs, 0.0);
-  EXPECT_LT((h_qp - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
-  EXPECT_LT((g_qp - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
-  EXPECT_LT((h_cond - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
-  EXPECT_LT((g_cond - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
+  expect_same_quadratic(h_def, g_def, h_qp, g_qp, h_cond, g_cond);
+  const double hs = h_def.cwiseAbs().maxCoeff();
   // The sampled cost is a different function: its Hessian differs from the integrated one.
   MpcCostSettings sampled = s;
   sampled.acceleration_cost = AccelerationCost::sampled;
