@@ -1,6 +1,8 @@
 /// `semiactive qp solve FILE.json [--mode realtime|accurate] [--kappa K] [--iterations N] [--repeat R]`:
 /// solves an ocp-qp/1 problem with the FMPC solver and prints one JSON object (status, iterations,
-/// objective, u, x, max_bound_violation, solve_time_us = median over R solves from the same start).
+/// objective, u, x, residuals and gap, solve_time_us = median over R solves from the same start).
+/// Exit status: 0 solved (or approximate in real-time mode), 2 any other status of a solve (the JSON is
+/// printed), 1 bad input (unreadable or malformed file, or data the checks before solving reject).
 #include <algorithm>
 #include <iostream>
 #include <memory>
@@ -49,9 +51,16 @@ void run_qp_solve(const QpSolveOptions& o) {
   out["mode"] = std::string(to_string(settings.mode));
   out["solve_time_us"] = times[times.size() / 2];
   std::cout << out.dump() << '\n';
-  if (!has_solution(info.status))
-    throw std::runtime_error("qp solve: " + std::string(to_string(info.status)) + ": " +
-                             std::string(info.detail));
+  const std::string what = "qp solve: " + std::string(to_string(info.status)) +
+                           (info.detail.empty() ? "" : ": " + std::string(info.detail));
+  if (!has_solution(info.status)) throw std::runtime_error(what);  // the data checks refused the problem
+  const bool usable = info.status == SolverStatus::Solved ||
+                      (info.status == SolverStatus::Approximate && settings.mode == FmpcMode::RealTime);
+  if (!usable) {
+    std::cout.flush();
+    std::cerr << "semiactive: " << what << '\n';
+    throw CLI::RuntimeError(2);  // exit status 2, nothing more printed
+  }
 }
 
 }  // namespace
@@ -60,8 +69,12 @@ void register_qp_command(CLI::App& app) {
   auto* qp = app.add_subcommand("qp", "Linear MPC QPs in the ocp-qp/1 format");
   qp->require_subcommand(1);
   auto options = std::make_shared<QpSolveOptions>();
-  auto* solve =
-      qp->add_subcommand("solve", "Solve an ocp-qp/1 file with the FMPC solver, print one JSON object");
+  auto* solve = qp->add_subcommand(
+      "solve",
+      "Solve an ocp-qp/1 file with the FMPC solver, print one JSON object (see docs/qp.md).\n"
+      "Exit status: 0 status solved, or approximate in realtime mode; 2 any other status of a solve\n"
+      "(iteration_limit, numerical_failure, primal_infeasible; the JSON is printed); 1 bad input\n"
+      "(unreadable or malformed file, or invalid_data / non_convex / empty_bound_interval).");
   solve->add_option("file", options->file, "ocp-qp/1 JSON file")->required()->check(CLI::ExistingFile);
   solve->add_option("--mode", options->mode, "realtime (fixed kappa, K Newton steps) or accurate")
       ->check(CLI::IsMember({"realtime", "accurate"}))
@@ -73,7 +86,9 @@ void register_qp_command(CLI::App& app) {
       ->add_option("--iterations", options->iterations,
                    "Newton steps (realtime, default 5) or iteration limit (accurate, default 100)")
       ->check(CLI::PositiveNumber);
-  solve->add_option("--tolerance", options->tolerance, "accurate mode tolerance (scaled)")
+  solve
+      ->add_option("--tolerance", options->tolerance,
+                   "accurate mode: relative tolerance of the KKT conditions")
       ->check(CLI::PositiveNumber);
   solve->add_option("--repeat", options->repeat, "solves to time (median reported), set-up excluded")
       ->check(CLI::PositiveNumber)

@@ -134,7 +134,8 @@ bool LpvMpc::solve_stagewise(const model::StateVector& x, const model::CornerVec
   // the iteration limit (reported to the solver's owner); the real-time mode warm starts.
   info_ = has_warm_ && !settings_.accurate ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
   command.solver_iterations = info_.iterations;
-  if (info_.status != solver::SolverStatus::Solved && info_.status != solver::SolverStatus::IterationLimit)
+  if (info_.status != solver::SolverStatus::Solved && info_.status != solver::SolverStatus::Approximate &&
+      info_.status != solver::SolverStatus::IterationLimit)
     return false;
   const solver::OcpQpSolution& solution = solver_.solution();
   for (int k = 0; k < prediction_.horizon(); ++k) u_.segment<4>(4 * k) = solution.u[k].head<4>();

@@ -11,6 +11,7 @@
 
 #include "condensed_riccati.hpp"
 #include "riccati_recursion.hpp"
+#include "ruiz_equilibration.hpp"
 #include "stage_hessian_check.hpp"
 
 #ifdef EIGEN_RUNTIME_NO_MALLOC
@@ -173,9 +174,6 @@ struct FmpcSolver::Workspace {
         dxs(VectorXd::Ones(d.nx)),
         dus(VectorXd::Ones(d.nu)),
         dxinv(VectorXd::Ones(d.nx)),
-        reach(d.nx),
-        reach_next(d.nx),
-        xdef(d.nx),
         cur(N, d.nx, d.nu),
         trial(N, d.nx, d.nu),
         best(N, d.nx, d.nu),
@@ -191,12 +189,11 @@ struct FmpcSolver::Workspace {
         bx(vectors(N + 1, d.nx)),
         bu(vectors(N, d.nu)),
         x_bounded(N + 1, false),
-        dl(d.nx > d.nu ? d.nx : d.nu),
-        du2(d.nx > d.nu ? d.nx : d.nu),
         pd(d.N, d.nx, d.nu),
         riccati(d.N, d.nx, d.nu),
         condensed(d.N, d.nx, d.nu),
         hessian_check(d.nx, d.nu),
+        equilibration(d.nx, d.nu),
         scaled_A(matrices(N, d.nx, d.nx)),
         scaled_B(matrices(N, d.nx, d.nu)),
         scaled_Q(matrices(N + 1, d.nx, d.nx)),
@@ -205,6 +202,11 @@ struct FmpcSolver::Workspace {
         scaled_dxs(d.nx),
         scaled_dus(d.nu),
         gx0(d.nx),
+        ax0(d.nx),
+        bound_scratch_x(d.nx),
+        grad_scratch_x(d.nx),
+        bound_scratch_u(d.nu),
+        grad_scratch_u(d.nu),
         solution(d) {}
 
   QpDimensions dims;
@@ -215,7 +217,6 @@ struct FmpcSolver::Workspace {
   VectorXd x0;
   VectorXd dxs, dus, dxinv;
   double cost = 1.0;
-  VectorXd reach, reach_next, xdef;
   Index n_bounds = 0;
   // Iterates.
   Iterate cur, trial, best;
@@ -225,7 +226,6 @@ struct FmpcSolver::Workspace {
   Vectors gx, gu;               // LQ gradient (accurate mode)
   Vectors bx, bu;               // barrier gradient at the point last evaluated (real-time mode; with sx, su)
   std::vector<bool> x_bounded;  // x_k has some finite bound
-  VectorXd dl, du2;             // per-stage scratch for bound multiplier steps
   detail::PaddedStageData pd;   // A, B, Q, S, R again as padded blocks, with transposes (the kernels' input)
   detail::RiccatiRecursion riccati;
   // The Newton step by partial condensing (pairs of stages) when it pays off for (nx, nu) and the states it
@@ -233,6 +233,8 @@ struct FmpcSolver::Workspace {
   detail::CondensedRiccati condensed;
   bool use_condensed = false, condensed_current = false;
   detail::StageHessianCheck hessian_check;
+  detail::RuizEquilibration equilibration;
+  bool scaled_with_scaling = true;  // settings.scale when the equilibration was last computed
   // The caller's matrices and the scaling from which the blocks of pd were last computed.
   Matrices scaled_A, scaled_B, scaled_Q, scaled_S, scaled_R;
   VectorXd scaled_dxs, scaled_dus;
@@ -245,6 +247,8 @@ struct FmpcSolver::Workspace {
   bool hessians_rewritten = true;
   bool checked_valid = false, checked_full = false;
   VectorXd gx0;  // the objective gradient of x_0 (scaled_objective)
+  VectorXd ax0;  // A_0 x_0 (primal_infeasibility_certificate)
+  VectorXd bound_scratch_x, grad_scratch_x, bound_scratch_u, grad_scratch_u;  // unscaled_kkt
   OcpQpSolution solution;
 
   // ---------------------------------------------------------------- validation and scaling
@@ -269,7 +273,15 @@ struct FmpcSolver::Workspace {
   FmpcInfo solve_realtime();
   FmpcInfo solve_accurate();
   void write_solution(const Iterate& it, bool barrier_duals);
-  double primal_residual(const Iterate& it) const;
+  // ---------------------------------------------------------------- termination, caller's units
+  struct Kkt {
+    double primal = 0.0, dual = 0.0, gap = 0.0;              // absolute, caller's units
+    double rel_primal = 0.0, rel_dual = 0.0, rel_gap = 0.0;  // relative to the data's size
+    bool met(double tol) const { return rel_primal <= tol && rel_dual <= tol && rel_gap <= tol; }
+  };
+  Kkt unscaled_kkt(const Iterate& it, bool barrier);
+  bool primal_infeasibility_certificate(const Iterate& it);
+  void report(FmpcInfo& info, const Kkt& kkt) const;
   bool step_finite() const;
 };
 
@@ -350,76 +362,19 @@ bool FmpcSolver::Workspace::check_convexity(FmpcInfo& info) {
 
 void FmpcSolver::Workspace::scale_data(const OcpQp& p) {
   const Index nx = dims.nx, nu = dims.nu;
-  dxs.setOnes();
-  dus.setOnes();
-  if (settings.scale) {
-    // Inputs: by the largest finite bound magnitude, else by 1/sqrt(R_ii).
-    for (Index j = 0; j < nu; ++j) {
-      double m = 0.0, rmax = 0.0;
-      for (std::size_t k = 0; k < N; ++k) {
-        if (std::isfinite(p.lbu[k][j])) m = std::max(m, std::abs(p.lbu[k][j]));
-        if (std::isfinite(p.ubu[k][j])) m = std::max(m, std::abs(p.ubu[k][j]));
-        rmax = std::max(rmax, p.R[k](j, j));
-      }
-      dus[j] = m > 0 ? m : (rmax > 0 ? 1.0 / std::sqrt(rmax) : 1.0);
-    }
-    // States: by their bounds, else by 1/sqrt(Q_ii) (the size at which a state costs as much as an input
-    // at its scale), else by the reach of the dynamics from x0 under inputs of size dus (only computed
-    // when some state needs it).
-    // Input cost at scale: max_j R_jj dus_j^2; a state of size 1/sqrt(Q_ii / that) costs the same.
-    double input_cost = 0.0;
-    for (std::size_t k = 0; k < N; ++k)
-      for (Index j = 0; j < nu; ++j) input_cost = std::max(input_cost, p.R[k](j, j) * dus[j] * dus[j]);
-    bool need_reach = false;
-    for (Index i = 0; i < nx; ++i) {
-      double m = 0.0, qmax = 0.0;
-      for (std::size_t k = 1; k <= N; ++k) {
-        if (std::isfinite(p.lbx[k][i])) m = std::max(m, std::abs(p.lbx[k][i]));
-        if (std::isfinite(p.ubx[k][i])) m = std::max(m, std::abs(p.ubx[k][i]));
-        qmax = std::max(qmax, p.Q[k](i, i));
-      }
-      if (m > 0) {
-        xdef[i] = m;
-      } else if (qmax > 0 && input_cost > 0) {
-        xdef[i] = std::sqrt(input_cost / qmax);
-      } else {
-        xdef[i] = -1.0;  // by the reach
-        need_reach = true;
-      }
-    }
-    VectorXd& xmag = dxs;
-    if (need_reach) {
-      reach = p.x0.cwiseAbs();
-      xmag = reach;
-      for (std::size_t k = 0; k < N; ++k) {
-        reach_next = p.b[k].cwiseAbs();
-        for (Index j = 0; j < nx; ++j) reach_next += p.A[k].col(j).cwiseAbs() * reach[j];
-        for (Index j = 0; j < nu; ++j) reach_next += p.B[k].col(j).cwiseAbs() * dus[j];
-        reach.swap(reach_next);
-        xmag = xmag.cwiseMax(reach);
-      }
-    }
-    for (Index i = 0; i < nx; ++i)
-      if (xdef[i] >= 0) xmag[i] = xdef[i];
-    double big = 0.0;
-    for (Index i = 0; i < nx; ++i)
-      if (std::isfinite(xmag[i])) big = std::max(big, xmag[i]);
-    if (!(big > 0) || big > 1e100) big = 1.0;
-    for (Index i = 0; i < nx; ++i)
-      xmag[i] = std::clamp(std::isfinite(xmag[i]) ? xmag[i] : big, 1e-8 * big, big);
+  // The scales depend on the matrices only: recomputed when one of them (or the setting) changed.
+  const bool matrices_changed = q_changed || a_changed || b_changed || s_changed || r_changed;
+  const bool bounds_rescaled = settings.scale && equilibration.update_bound_scales(p);
+  if (!scaled_valid || matrices_changed || bounds_rescaled || settings.scale != scaled_with_scaling) {
+    if (settings.scale)
+      equilibration.compute(p);
+    else
+      equilibration.set_identity();
+    scaled_with_scaling = settings.scale;
   }
-  // Objective scale: the largest scaled Hessian diagonal entry becomes 1.
-  cost = 1.0;
-  if (settings.scale) {
-    double h = 0.0;
-    for (std::size_t k = 0; k <= N; ++k) {
-      if (k >= 1)
-        for (Index i = 0; i < nx; ++i) h = std::max(h, std::abs(p.Q[k](i, i)) * dxs[i] * dxs[i]);
-      if (k < N)
-        for (Index j = 0; j < nu; ++j) h = std::max(h, std::abs(p.R[k](j, j)) * dus[j] * dus[j]);
-    }
-    cost = h > 0 && std::isfinite(1.0 / h) ? 1.0 / h : 1.0;
-  }
+  dxs = equilibration.state_scale();
+  dus = equilibration.input_scale();
+  cost = equilibration.cost_scale();
   // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
   // A matrix is rewritten only when the source of some stage or the scaling changed since it was last
   // written (in closed loop x0 and some of A, B change; the weights and usually the scaling do not), and then
@@ -744,7 +699,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   // The best iterate (smallest residual) is kept in `best` only when it is not the current one: an accepted
   // step decreases the residual, so the copy is needed only before a step the line search did not accept.
   bool best_is_cur = true;
-  info.status = SolverStatus::IterationLimit;
+  info.status = SolverStatus::Approximate;
   // Sum of squares of one block of r(t) (z, dz, r, gb, Sigma of that block; shift: Delta of the stage).
   auto predicted2 = [kappa](const VectorXd& z, const VectorXd& dz, const VectorXd& res, const VectorXd& gb,
                             const VectorXd& h, const VectorXd& lb, const VectorXd& ub, double shift,
@@ -789,10 +744,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
       cur_exact = true;
       if (!best_is_cur && cur.norm2 < best.norm2) best_is_cur = true;
     }
-    if (cur.norm2 <= settings.realtime_tolerance) {
-      info.status = SolverStatus::Solved;
-      break;
-    }
+    if (cur.norm2 <= settings.realtime_tolerance) break;  // the barrier problem is solved
     ++info.factorizations;
     if (!factor_newton()) {
       info.status = SolverStatus::NumericalFailure;
@@ -863,7 +815,7 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
     cur_exact = false;
     if (!best_is_cur && cur.norm2 < best.norm2) best_is_cur = true;
   }
-  if (info.status == SolverStatus::Solved || best_is_cur) copy_point(cur, best, false);
+  if (best_is_cur) copy_point(cur, best, false);
   info.iterations = it;
   // Barrier estimates of the bound multipliers: lam = kappa / slack.
   auto barrier_lam = [kappa](VectorXd& ll, VectorXd& lu, const VectorXd& z, const VectorXd& lb,
@@ -877,8 +829,12 @@ FmpcInfo FmpcSolver::Workspace::solve_realtime() {
   for (std::size_t k = 1; k <= N; ++k) barrier_lam(best.llx[k], best.lux[k], best.x[k], lbx[k], ubx[k]);
   // The returned residuals are evaluated (the bound multipliers do not enter the barrier residual).
   evaluate(best, kappa);
-  info.dual_residual = best.rd_inf;
-  info.duality_gap = static_cast<double>(n_bounds) * kappa / cost;
+  const Kkt kkt = unscaled_kkt(best, true);
+  report(info, kkt);
+  // Without bounds the barrier problem is the QP itself, and a converged iterate may meet the accurate
+  // criteria; with bounds its gap m kappa keeps it Approximate.
+  if (info.status == SolverStatus::Approximate && kkt.met(settings.tolerance))
+    info.status = SolverStatus::Solved;
   info.best_iterate_returned = info.status == SolverStatus::NumericalFailure;
   return info;
 }
@@ -898,7 +854,18 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
   const double tau = settings.fraction_to_boundary;
   info.status = SolverStatus::IterationLimit;
   auto merit = [](const Iterate& it) { return std::max({it.rd_inf, it.rp_inf, it.mu}); };
-  auto converged = [tol](const Iterate& i) { return i.rd_inf <= tol && i.rp_inf <= tol && i.mu <= tol; };
+  // The iterations stop on the scaled residuals; Solved needs the caller's KKT conditions (unscaled_kkt).
+  // When the scaled ones are met first, the scaled tolerance of each condition the caller's miss is tightened
+  // by the ratio they miss it by (the two differ by the scaling, a linear map), and the iterations go on.
+  double tol_rd = tol, tol_rp = tol, tol_mu = tol;
+  auto converged = [&](const Iterate& i) {
+    return i.rd_inf <= tol_rd && i.rp_inf <= tol_rp && i.mu <= tol_mu;
+  };
+  int first_tightening = -1;
+  constexpr int kIterationsAfterTightening = 8;
+  auto tighten = [tol](double& scaled_tol, double scaled, double relative) {
+    if (relative > tol) scaled_tol = std::min(scaled_tol, 0.5 * scaled * tol / relative);
+  };
   evaluate(cur, 0.0);
   add_bound_multipliers(cur);
   bool cur_exact = true;
@@ -912,7 +879,21 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
       if (merit(cur) < merit(best)) copy_point(cur, best);
     }
     if (converged(cur)) {
-      info.status = SolverStatus::Solved;
+      const Kkt kkt = unscaled_kkt(cur, false);
+      if (kkt.met(tol)) {
+        info.status = SolverStatus::Solved;
+        break;
+      }
+      tighten(tol_rd, cur.rd_inf, kkt.rel_dual);
+      tighten(tol_rp, cur.rp_inf, kkt.rel_primal);
+      tighten(tol_mu, cur.mu, kkt.rel_gap);
+      if (first_tightening < 0) first_tightening = it;
+    }
+    // Tightened tolerances that a few more iterations do not reach are below what the Newton steps can
+    // resolve on these data (their accuracy is bounded by the conditioning): stop rather than circle.
+    if (first_tightening >= 0 && it - first_tightening >= kIterationsAfterTightening) {
+      info.status = SolverStatus::NumericalFailure;
+      info.detail = "the KKT conditions in the caller's units stay above the tolerance (accuracy limit)";
       break;
     }
     if (it == settings.max_iterations) break;
@@ -989,7 +970,10 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
     if (n_bounds > 0 && mu > 0) {
       mu_aff /= static_cast<double>(n_bounds);
       const double ratio = std::clamp(mu_aff / mu, 0.0, 1.0);
-      target = ratio * ratio * ratio * mu;
+      // Not below a tenth of the complementarity tolerance: once it is met, a collapse of mu to rounding
+      // would only make the Newton steps inaccurate (barrier Hessians of 1e20) while the other residuals
+      // still have to go.
+      target = std::max(ratio * ratio * ratio * mu, std::min(mu, 0.1 * tol_mu));
     }
     // Corrector: complementarity targets c = target - ds_aff dlam_aff; LQ gradient h - c_l/s_l + c_u/s_u.
     auto corrector_gradient = [&](VectorXd& g, const VectorXd& z, const VectorXd& dz, const VectorXd& lb,
@@ -1089,19 +1073,128 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
   }
   if (info.status == SolverStatus::Solved) copy_point(cur, best);
   info.iterations = it;
+  if (info.status != SolverStatus::Solved) {
+    // The last iterate carries the largest multipliers: the certificate, if any, is there.
+    evaluate(cur, 0.0);
+    add_bound_multipliers(cur);
+    if (primal_infeasibility_certificate(cur)) {
+      info.status = SolverStatus::PrimalInfeasible;
+      info.detail = "dynamics and bounds admit no solution (multipliers form an infeasibility certificate)";
+    }
+  }
   evaluate(best, 0.0);
   add_bound_multipliers(best);
-  info.dual_residual = best.rd_inf;
-  info.duality_gap = static_cast<double>(n_bounds) * best.mu / cost;
+  const Kkt kkt = unscaled_kkt(best, false);
+  report(info, kkt);
+  // A failure near the optimum (a factorisation at slacks of rounding size, say) may leave a best iterate
+  // that meets the criteria: it is then what Solved means.
+  if (info.status != SolverStatus::Solved && info.status != SolverStatus::PrimalInfeasible && kkt.met(tol)) {
+    info.status = SolverStatus::Solved;
+    info.detail = {};
+  }
   info.best_iterate_returned = info.status != SolverStatus::Solved;
   return info;
 }
 
-// Largest dynamics defect in the caller's units, from the defects of the last evaluate(it) (scaled: e / dxs).
-double FmpcSolver::Workspace::primal_residual(const Iterate& it) const {
-  double v = 0.0;
-  for (std::size_t k = 0; k < N; ++k) v = std::max(v, it.e[k].cwiseAbs().cwiseProduct(dxs).maxCoeff());
-  return v;
+// The KKT conditions in the caller's units at an evaluated iterate (evaluate(), and in accurate mode
+// add_bound_multipliers(), of `it`; barrier: real-time mode, whose gradient carries the barrier's and whose
+// bound multipliers are kappa / slack). A scaled variable zs = z / d has the scaled residual cost * d * r, so
+// the caller's stationarity residual is rs / (cost d) and the dynamics defect d * es.
+FmpcSolver::Workspace::Kkt FmpcSolver::Workspace::unscaled_kkt(const Iterate& it, bool barrier) {
+  Kkt kkt;
+  double x_size = dxs.cwiseProduct(it.x[0]).lpNorm<Eigen::Infinity>(), b_size = 0.0;
+  for (std::size_t k = 0; k < N; ++k) {
+    kkt.primal = std::max(kkt.primal, it.e[k].cwiseAbs().cwiseProduct(dxs).maxCoeff());
+    x_size = std::max(x_size, it.x[k + 1].cwiseAbs().cwiseProduct(dxs).maxCoeff());
+    b_size = std::max(b_size, b[k].cwiseAbs().cwiseProduct(dxs).maxCoeff());
+  }
+  // Stationarity r = g + C'pi + (bound terms), g = H z + q the objective's own gradient. Its size is that of
+  // the largest of its terms (H z, q, the multiplier terms B'pi, A'pi, pi and the bound multipliers), as OSQP
+  // measures it: a residual at the rounding of its terms is then small, whatever cancels in their sum.
+  double term_size = 0.0, zg = 0.0;
+  auto stationarity = [&](const VectorXd& z, const VectorXd& res, const VectorXd& grad, const VectorXd& lin,
+                          const VectorXd& bound_term, const VectorXd* previous_pi, const VectorXd& d) {
+    for (Index i = 0; i < z.size(); ++i) {
+      const double to_caller = 1.0 / (cost * d[i]);
+      // r = g + (B'pi or A'pi - pi_prev) + bound term: the dynamics term is what is left.
+      const double dyn = res[i] - grad[i] - bound_term[i];
+      const double prev = previous_pi ? std::abs((*previous_pi)[i]) : 0.0;
+      kkt.dual = std::max(kkt.dual, std::abs(res[i]) * to_caller);
+      term_size = std::max({term_size, std::abs(grad[i] - lin[i]) * to_caller, std::abs(lin[i]) * to_caller,
+                            std::abs(bound_term[i]) * to_caller, (std::abs(dyn) + prev) * to_caller});
+      zg += z[i] * grad[i];
+    }
+  };
+  for (std::size_t k = 0; k < N; ++k) {
+    // The bound term of the stationarity: lam_u - lam_l (accurate mode), the barrier gradient (real time).
+    if (barrier) {
+      bound_scratch_u = bu[k];
+      grad_scratch_u = it.gu[k] - bu[k];
+    } else {
+      bound_scratch_u = it.luu[k] - it.llu[k];
+      grad_scratch_u = it.gu[k];
+    }
+    stationarity(it.u[k], it.ru[k], grad_scratch_u, r[k], bound_scratch_u, nullptr, dus);
+  }
+  for (std::size_t k = 1; k <= N; ++k) {
+    if (barrier) {
+      bound_scratch_x = bx[k];
+      grad_scratch_x = it.gx[k] - bx[k];
+    } else {
+      bound_scratch_x = it.lux[k] - it.llx[k];
+      grad_scratch_x = it.gx[k];
+    }
+    stationarity(it.x[k], it.rx[k], grad_scratch_x, q[k], bound_scratch_x, &it.pi[k - 1], dxs);
+  }
+  kkt.gap = static_cast<double>(n_bounds) * complementarity(it) / cost;
+  const double f = scaled_objective(it) / cost;
+  auto relative = [](double v, double of) { return v == 0.0 ? 0.0 : v / std::max(of, 1e-300); };
+  kkt.rel_primal = relative(kkt.primal, std::max(x_size, b_size));
+  kkt.rel_dual = relative(kkt.dual, term_size);
+  kkt.rel_gap = relative(kkt.gap, std::max(std::abs(f), std::abs(zg / cost)));
+  return kkt;
+}
+
+// Farkas: with multipliers y = (pi, lam_l, lam_u >= 0) of the (scaled) constraints C z + c = 0, lb <= z <=
+// ub, every feasible z has 0 >= D + z'(C'pi - lam_l + lam_u), D = pi'c + lam_l'lb - lam_u'ub. So D > ||z||_1
+// *
+// ||C'pi - lam_l + lam_u||_inf rules out every feasible z of that size; an interior-point method on an
+// infeasible problem drives y there (its multipliers grow without bound while C'pi - lam stays near -g). The
+// size allowed is 1e6 times the data's (scaled, of order one), so only a problem whose every solution would
+// be a million times larger than its data is called infeasible. `it` is evaluated (with its multipliers).
+bool FmpcSolver::Workspace::primal_infeasibility_certificate(const Iterate& it) {
+  double D = 0.0, H = 0.0, size = x0.lpNorm<Eigen::Infinity>();
+  Index n = 0;
+  auto bounds = [&](const VectorXd& lb, const VectorXd& ub, const VectorXd& ll, const VectorXd& lu,
+                    const VectorXd& res, const VectorXd& grad) {
+    for (Index i = 0; i < lb.size(); ++i) {
+      if (std::isfinite(lb[i])) D += ll[i] * lb[i], size = std::max(size, std::abs(lb[i]));
+      if (std::isfinite(ub[i])) D -= lu[i] * ub[i], size = std::max(size, std::abs(ub[i]));
+      H = std::max(H, std::abs(res[i] - grad[i]));
+    }
+    n += lb.size();
+  };
+  for (std::size_t k = 0; k < N; ++k) {
+    // c_k: b_k, and A_0 x_0 for the first stage (x_0 is fixed).
+    D += it.pi[k].dot(b[k]);
+    size = std::max(size, b[k].lpNorm<Eigen::Infinity>());
+    bounds(lbu[k], ubu[k], it.llu[k], it.luu[k], it.ru[k], it.gu[k]);
+    bounds(lbx[k + 1], ubx[k + 1], it.llx[k + 1], it.lux[k + 1], it.rx[k + 1], it.gx[k + 1]);
+  }
+  ax0.setZero();
+  detail::gemv<detail::Op::Add>(ax0.data(), dims.nx, pd.A[0].data(), pd.nxp, it.x[0].data(), dims.nx);
+  D += it.pi[0].dot(ax0);
+  const double z_max = 1e6 * std::max(1.0, size);
+  return D > 0 && D > static_cast<double>(n) * z_max * H;
+}
+
+void FmpcSolver::Workspace::report(FmpcInfo& info, const Kkt& kkt) const {
+  info.primal_residual = kkt.primal;
+  info.dual_residual = kkt.dual;
+  info.duality_gap = kkt.gap;
+  info.relative_primal_residual = kkt.rel_primal;
+  info.relative_dual_residual = kkt.rel_dual;
+  info.relative_duality_gap = kkt.rel_gap;
 }
 
 void FmpcSolver::Workspace::write_solution(const Iterate& it, bool /*barrier_duals*/) {
@@ -1223,7 +1316,6 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm)
   FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
   w.write_solution(w.best, w.settings.mode == FmpcMode::RealTime);
   result.objective = w.scaled_objective(w.best) / w.cost;  // both modes end with evaluate(best)
-  result.primal_residual = w.primal_residual(w.best);      // both modes end with evaluate(best)
   result.max_bound_violation = max_bound_violation(problem, w.solution);
   if (!std::isfinite(result.objective)) {
     result.status = SolverStatus::NumericalFailure;

@@ -124,10 +124,14 @@ std::string_view to_string(SolverStatus status) noexcept {
   switch (status) {
     case SolverStatus::Solved:
       return "solved";
+    case SolverStatus::Approximate:
+      return "approximate";
     case SolverStatus::IterationLimit:
       return "iteration_limit";
     case SolverStatus::NumericalFailure:
       return "numerical_failure";
+    case SolverStatus::PrimalInfeasible:
+      return "primal_infeasible";
     case SolverStatus::InvalidDimensions:
       return "invalid_dimensions";
     case SolverStatus::InvalidData:

@@ -270,6 +270,9 @@ json solution_to_json(const OcpQp& problem, const OcpQpSolution& s, const FmpcIn
   j["primal_residual"] = ok ? json(info.primal_residual) : json(nullptr);
   j["dual_residual"] = ok ? json(info.dual_residual) : json(nullptr);
   j["duality_gap"] = ok ? json(info.duality_gap) : json(nullptr);
+  j["relative_primal_residual"] = ok ? json(info.relative_primal_residual) : json(nullptr);
+  j["relative_dual_residual"] = ok ? json(info.relative_dual_residual) : json(nullptr);
+  j["relative_duality_gap"] = ok ? json(info.relative_duality_gap) : json(nullptr);
   return j;
 }
 

@@ -72,7 +72,7 @@ TEST(FmpcSolver, AccurateModeSatisfiesKktConditions) {
     o.input_bounds = c.ubounds;
     o.state_bounds = c.xbounds;
     const OcpQp qp = random_ocp_qp(d, seed++, o);
-    FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
+    FmpcSolver solver(d, FmpcSettings::accurate(1e-9));
     const FmpcInfo info = solver.solve(qp);
     ASSERT_EQ(info.status, SolverStatus::Solved);
     const auto kkt = kkt_residuals(qp, solver.solution());
@@ -90,11 +90,41 @@ TEST(FmpcSolver, BadlyScaledProblemMatchesIpopt) {
     const OcpQp qp = testing::suspension_like_qp(d, 7);
     const auto ref = solve_with_ipopt(qp);
     ASSERT_TRUE(ref.success);
-    FmpcSolver solver(d, FmpcSettings::accurate(1e-10));
+    FmpcSolver solver(d, FmpcSettings::accurate(1e-12));
     const FmpcInfo info = solver.solve(qp);
     ASSERT_EQ(info.status, SolverStatus::Solved);
     EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
     EXPECT_LT(max_relative_difference(solver.solution(), ref.solution), 1e-6);
+  }
+}
+
+TEST(FmpcSolver, RoundingLevelEntriesAndInputUnitsDoNotChangeTheAnswer) {
+  // As another tool writes the problem: rank-2 output weights with rounding-level entries (1e-34 of the
+  // largest) where zeros would be, inputs in units of 1e-4 and 1e3 of the original ones. Every variant has
+  // the optimum IPOPT finds, and the real-time mode (warm started) stays within its barrier gap of it.
+  Eigen::VectorXd unit(4);
+  unit << 1e-4, 1e3, 1.0, 1e-4;
+  for (Eigen::Index nx : {14, 18}) {
+    const QpDimensions d{10, nx, 4};
+    const OcpQp base = testing::output_weighted_qp(d, 3);
+    for (const OcpQp& qp : {base, testing::in_input_units(base, unit)}) {
+      const auto ref = solve_with_ipopt(qp);
+      ASSERT_TRUE(ref.success);
+      FmpcSolver accurate(d, FmpcSettings::accurate());
+      const FmpcInfo info = accurate.solve(qp);
+      EXPECT_EQ(info.status, SolverStatus::Solved) << "nx=" << nx << " " << to_string(info.status);
+      EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
+      EXPECT_LT(info.duality_gap, 1e-6 * std::max(1.0, std::abs(ref.objective)));
+      // Real time as in closed loop: warm started, five Newton steps.
+      FmpcSolver rt(d, FmpcSettings::real_time());
+      rt.solve(qp, accurate.solution());
+      const OcpQpSolution warm = rt.solution();
+      const FmpcInfo rti = rt.solve(qp, warm);
+      EXPECT_EQ(rti.status, SolverStatus::Approximate);
+      EXPECT_EQ(rti.max_bound_violation, 0.0);
+      EXPECT_LE(rti.objective - ref.objective, 2.0 * rti.duality_gap + 1e-6 * std::abs(ref.objective));
+      EXPECT_LT(rti.duality_gap, 0.05 * std::abs(ref.objective)) << "nx=" << nx;
+    }
   }
 }
 
@@ -125,7 +155,7 @@ TEST(FmpcSolver, RealTimeObjectiveWithinBarrierGap) {
     const double fstar = objective(qp, accurate.solution());
     FmpcSolver rt(d, FmpcSettings::real_time(1e-2, 100));
     const FmpcInfo info = rt.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx;
+    ASSERT_EQ(info.status, SolverStatus::Approximate) << "N=" << c.N << " nx=" << c.nx;
     EXPECT_EQ(info.max_bound_violation, 0.0);
     EXPECT_LT(info.primal_residual, 1e-7);
     EXPECT_GE(info.objective - fstar, -1e-9 * std::max(1.0, std::abs(fstar)));
@@ -146,8 +176,9 @@ TEST(FmpcSolver, RealTimePredictedResidualsMatchEvaluatedOnes) {
     const OcpQp qp = random_ocp_qp(d, seed++, o);
     FmpcSolver rt(d, FmpcSettings::real_time(1e-2, 100));
     const FmpcInfo info = rt.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx;
-    EXPECT_LE(info.dual_residual, 1e-8);
+    ASSERT_EQ(info.status, SolverStatus::Approximate) << "N=" << c.N << " nx=" << c.nx;
+    EXPECT_LE(info.iterations, 99);  // stopped on the barrier residual, not the step budget
+    EXPECT_LE(info.relative_dual_residual, 1e-8);
     EXPECT_LT(info.primal_residual, 1e-7);
     EXPECT_EQ(info.max_bound_violation, 0.0);
   }
@@ -174,10 +205,10 @@ TEST(FmpcSolver, WarmStartFromExactSolutionConvergesInOneOrTwoSteps) {
   const OcpQp qp = random_ocp_qp(d, 42);
   FmpcSettings rts = FmpcSettings::real_time(1e-2, 100);
   FmpcSolver rt(d, rts);
-  ASSERT_EQ(rt.solve(qp).status, SolverStatus::Solved);
+  ASSERT_EQ(rt.solve(qp).status, SolverStatus::Approximate);
   const OcpQpSolution exact_rt = rt.solution();
   const FmpcInfo again = rt.solve(qp, exact_rt);
-  EXPECT_EQ(again.status, SolverStatus::Solved);
+  EXPECT_EQ(again.status, SolverStatus::Approximate);
   EXPECT_LE(again.iterations, 2);
 
   FmpcSettings as = FmpcSettings::accurate();

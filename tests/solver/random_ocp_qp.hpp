@@ -1,5 +1,6 @@
 #pragma once
 /// Test problems for the solver tests: random well-posed OCP QPs and a badly scaled suspension-like one.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -110,6 +111,75 @@ inline OcpQp suspension_like_qp(const QpDimensions& d, unsigned seed) {
   }
   qp.Q[d.N] = 10.0 * Q;
   qp.x0 = 0.02 * random_matrix(g, d.nx, 1);
+  return qp;
+}
+
+/// The same problem with the inputs in other units: u_new_j = u_j / unit_j (unit_j: size of one new unit in
+/// the old ones), so B, S, R, r and the input bounds change and the optimum (in old units) does not.
+inline OcpQp in_input_units(const OcpQp& p, const Eigen::VectorXd& unit) {
+  OcpQp qp = p;
+  const auto D = unit.asDiagonal();
+  for (Eigen::Index k = 0; k < p.dims.N; ++k) {
+    qp.B[k] = p.B[k] * D;
+    qp.S[k] = D * p.S[k];
+    qp.R[k] = D * p.R[k] * D;
+    qp.r[k] = D * p.r[k];
+    qp.lbu[k] = p.lbu[k].cwiseQuotient(unit);
+    qp.ubu[k] = p.ubu[k].cwiseQuotient(unit);
+  }
+  return qp;
+}
+
+/// The same problem with the states in other units: x_new_i = x_i / unit_i.
+inline OcpQp in_state_units(const OcpQp& p, const Eigen::VectorXd& unit) {
+  OcpQp qp = p;
+  const auto D = unit.asDiagonal();
+  const auto Dinv = unit.cwiseInverse().asDiagonal();
+  qp.x0 = p.x0.cwiseQuotient(unit);
+  for (Eigen::Index k = 0; k <= p.dims.N; ++k) {
+    qp.Q[k] = D * p.Q[k] * D;
+    qp.q[k] = D * p.q[k];
+    qp.lbx[k] = p.lbx[k].cwiseQuotient(unit);
+    qp.ubx[k] = p.ubx[k].cwiseQuotient(unit);
+    if (k == p.dims.N) break;
+    qp.A[k] = Dinv * p.A[k] * D;
+    qp.B[k] = Dinv * p.B[k];
+    qp.b[k] = p.b[k].cwiseQuotient(unit);
+    qp.S[k] = p.S[k] * D;
+  }
+  return qp;
+}
+
+/// Rounding-level entries where a matrix product leaves them instead of zeros: every exact zero of
+/// A, B, Q, S, R becomes +-1e-34 .. 1e-30 times its matrix's largest entry (Q, R kept symmetric).
+inline void add_rounding_level_entries(OcpQp& qp, std::mt19937& g) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  auto fill = [&](Eigen::MatrixXd& m, bool symmetric) {
+    const double big = std::max(m.cwiseAbs().maxCoeff(), 1.0);
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = symmetric ? j : 0; i < m.rows(); ++i)
+        if (m(i, j) == 0.0) {
+          m(i, j) = big * std::pow(10.0, -34.0 + 4.0 * std::abs(uni(g))) * (uni(g) < 0 ? -1.0 : 1.0);
+          if (symmetric) m(j, i) = m(i, j);
+        }
+  };
+  for (auto& m : qp.A) fill(m, false);
+  for (auto& m : qp.B) fill(m, false);
+  for (auto& m : qp.S) fill(m, false);
+  for (auto& m : qp.Q) fill(m, true);
+  for (auto& m : qp.R) fill(m, true);
+}
+
+/// A suspension-like problem as another tool writes it: output weights (Q of rank 2 with exact zero rows
+/// for the states no output sees, then rounding-level entries in place of the zeros), input bounds only.
+inline OcpQp output_weighted_qp(const QpDimensions& d, unsigned seed) {
+  OcpQp qp = suspension_like_qp(d, seed);
+  std::mt19937 g(seed + 1000);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2, d.nx);
+  C.leftCols(std::min<Eigen::Index>(4, d.nx)) = random_matrix(g, 2, std::min<Eigen::Index>(4, d.nx));
+  const Eigen::MatrixXd Q = 1e4 * C.transpose() * C;
+  for (Eigen::Index k = 0; k <= d.N; ++k) qp.Q[k] = k == d.N ? Eigen::MatrixXd(10.0 * Q) : Q;
+  add_rounding_level_entries(qp, g);
   return qp;
 }
 

@@ -14,8 +14,18 @@ struct FmpcInfo {
   int factorizations = 0;        ///< Riccati factorisations (one per iteration)
   double objective = 0.0;        ///< objective at the returned iterate, caller's units
   double primal_residual = 0.0;  ///< max dynamics defect, caller's units of the states
-  double dual_residual = 0.0;    ///< ||stationarity of the (barrier) Lagrangian||_inf, scaled
-  double duality_gap = 0.0;      ///< bound on f - f*: m*kappa (real time) or m*mu (accurate), caller's units
+  /// ||gradient of the Lagrangian||_inf (bound multipliers: the iterate's, or kappa / slack in real-time
+  /// mode), caller's units of the objective per unit of each variable
+  double dual_residual = 0.0;
+  /// sum over finite bounds of multiplier x slack, caller's units of the objective: a bound on f - f* at a
+  /// point satisfying the dynamics (m kappa / objective scale in real-time mode)
+  double duality_gap = 0.0;
+  /// What Solved is judged on (each <= the tolerance): primal_residual / max(||x||_inf, ||b||_inf),
+  /// dual_residual / (largest of the terms of the gradient of the Lagrangian: H z, q, B'pi, A'pi, pi, lam),
+  /// duality_gap / max(|objective|, |z' objective gradient|), all in the caller's units.
+  double relative_primal_residual = 0.0;
+  double relative_dual_residual = 0.0;
+  double relative_duality_gap = 0.0;
   double max_bound_violation = 0.0;    ///< of the returned iterate (0: strictly inside), caller's units
   bool best_iterate_returned = false;  ///< true when a failure made the solver return its best iterate
   double solve_time_us = 0.0;          ///< wall time of solve(), microseconds

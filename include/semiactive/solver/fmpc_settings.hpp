@@ -1,7 +1,7 @@
 #pragma once
 /// Settings of the FMPC solver. All quantities marked "scaled" refer to the internally scaled
-/// problem (inputs and states of order 1, objective Hessian diagonal of order 1), so that the
-/// defaults fit any problem whatever its units.
+/// problem (Ruiz equilibration: the columns and rows of its KKT matrix have norms of order one), so that
+/// the defaults fit any problem whatever its units.
 #include <string_view>
 
 namespace semiactive::solver {
@@ -25,8 +25,11 @@ struct FmpcSettings {
   int max_line_search_steps = 30;    ///< backtracking steps per Newton step
 
   // Accurate mode (primal-dual interior point).
-  double tolerance = 1e-8;   ///< on scaled stationarity, dynamics residual and mean complementarity
-  int max_iterations = 100;  ///< interior-point iterations; >= 1
+  /// Relative tolerance of the KKT conditions in the caller's units (see SolverStatus::Solved and the
+  /// FmpcInfo::relative_* fields); the iterations first stop on the scaled residuals at this tolerance and
+  /// go on, tightening them, until the caller's conditions hold. Both modes report Solved only then.
+  double tolerance = 1e-8;
+  int max_iterations = 100;             ///< interior-point iterations; >= 1
   double fraction_to_boundary = 0.995;  ///< step kept at least this fraction inside the bounds; the fraction
                                         ///< used is max(this, 1 - mu) (mu: scaled mean complementarity), so
                                         ///< steps near the solution go closer to the boundary

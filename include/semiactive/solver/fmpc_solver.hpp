@@ -20,9 +20,10 @@
 /// the barrier to zero by Mehrotra predictor-corrector steps (one factorisation, two solves each).
 /// Iterates always stay strictly inside the bounds; the dynamics hold at convergence.
 ///
-/// Scaling. At each solve the data are scaled (inputs by their bounds or R, states by the reach of
-/// the dynamics or their bounds, objective by its Hessian diagonal), so kappa and the tolerances
-/// are in units of order one whatever the caller's units; results are returned unscaled.
+/// Scaling. The data are equilibrated (Ruiz: rows and columns of the KKT matrix brought to norms of order
+/// one, one scale per state, per input and for the objective, recomputed when a matrix changes), so kappa and
+/// the scaled tolerances are in units of order one whatever the caller's units; results are returned
+/// unscaled, and Solved is only reported when the KKT conditions hold in the caller's units.
 ///
 /// Real-time discipline. All memory is allocated by the constructor; solve() does not allocate,
 /// does not throw, and never returns NaN or Inf: bad data are reported by a status before any work

@@ -39,8 +39,9 @@ OcpQp read_ocp_qp(const std::filesystem::path& file);
 nlohmann::json to_json(const OcpQp& problem);
 void write_ocp_qp(const OcpQp& problem, const std::filesystem::path& file);
 
-/// A solve result as JSON: status, iterations, objective, u (N x nu), x ((N+1) x nx),
-/// max_bound_violation, primal_residual, duality_gap.
+/// A solve result as JSON: status, detail, iterations, objective, u (N x nu), x ((N+1) x nx),
+/// max_bound_violation, primal_residual, dual_residual, duality_gap and their relative_* forms (null when
+/// the status has no solution).
 nlohmann::json solution_to_json(const OcpQp& problem, const OcpQpSolution& solution, const FmpcInfo& info);
 
 }  // namespace semiactive::solver

@@ -5,9 +5,20 @@
 namespace semiactive::solver {
 
 enum class SolverStatus {
-  Solved,              ///< tolerances met (accurate mode) or barrier residual below tolerance (real time)
-  IterationLimit,      ///< iteration budget used up (normal in real-time mode); best iterate returned
-  NumericalFailure,    ///< factorisation failed or a step was not finite; best iterate returned
+  /// The KKT conditions of the problem hold in the caller's units, relative to the data's size: dynamics
+  /// defects, stationarity and the duality gap (sum of multiplier x slack) all within the tolerance
+  /// (FmpcInfo::relative_*). The only status that certifies an optimum.
+  Solved,
+  /// Real-time mode: its Newton steps are done (or its barrier residual is below its tolerance) but the
+  /// iterate does not meet the criteria of Solved: an interior point within about duality_gap of the optimum
+  /// (the barrier gap m kappa), dynamics defects as reported. Usable as a command, not an optimum.
+  Approximate,
+  IterationLimit,    ///< accurate mode: iteration budget used up before Solved; best iterate returned
+  NumericalFailure,  ///< factorisation failed, a step was not finite, or progress stalled; best iterate
+                     ///< returned
+  /// Accurate mode: no iterate satisfies the dynamics and the bounds, and the multipliers grew into a
+  /// certificate of it (y >= 0 with C'y ~ 0 and a positive dual objective); best iterate returned.
+  PrimalInfeasible,
   InvalidDimensions,   ///< problem or warm start sizes differ from the solver's; nothing done
   InvalidData,         ///< NaN or Inf in the data or the warm start; nothing done
   NonConvex,           ///< R_k not positive definite or a stage Hessian not PSD; nothing done
@@ -17,10 +28,12 @@ enum class SolverStatus {
 /// "solved", "iteration_limit", ... (snake case, as in the JSON output).
 std::string_view to_string(SolverStatus status) noexcept;
 
-/// True for Solved and IterationLimit: the returned iterate is usable (strictly inside the bounds).
+/// True when the solver returned an iterate (strictly inside the bounds, finite): every status after the
+/// data checks. Only Solved certifies an optimum; Approximate is the real-time mode's normal end.
 constexpr bool has_solution(SolverStatus status) noexcept {
-  return status == SolverStatus::Solved || status == SolverStatus::IterationLimit ||
-         status == SolverStatus::NumericalFailure;
+  return status == SolverStatus::Solved || status == SolverStatus::Approximate ||
+         status == SolverStatus::IterationLimit || status == SolverStatus::NumericalFailure ||
+         status == SolverStatus::PrimalInfeasible;
 }
 
 }  // namespace semiactive::solver
