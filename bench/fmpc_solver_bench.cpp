@@ -12,6 +12,11 @@
 /// the LPV MPC's damping-rate scheduling does: the solver then rescales B and re-forms the condensed pairs at
 /// every solve, which the fixed-model variants skip.
 ///
+/// BM_FmpcCorpusAccurate: accurate mode, cold start, on the first kCorpusProblems problems of the generated
+/// corpus (tests/solver/ocp_qp_corpus.hpp: N 1..100, nx 1..20, nu 1..6, bad units, rounding-level entries,
+/// some infeasible); each problem solved three times, its time the fastest; counters median_us and worst_us
+/// over the problems, solved = fraction with status solved.
+///
 /// Counters: newton = iterations per solve; excess = mean of (f - f*) / |f*| over the solves (f: the
 /// objective of the returned trajectory, f*: the converged optimum; negative when a real-time solve returns
 /// an iterate whose dynamics do not yet hold), excess_max its largest value; p50_us, p99_us: percentiles of
@@ -26,6 +31,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../tests/solver/ocp_qp_corpus.hpp"
 #include "../tests/solver/random_ocp_qp.hpp"  // the same badly scaled problem the tests solve
 #include "semiactive/solver/fmpc_solver.hpp"
 
@@ -137,6 +143,36 @@ void BM_FmpcAccurateScheduled(benchmark::State& state) {
   run(state, FmpcSettings::accurate(1e-8), true);
 }
 
+constexpr unsigned kCorpusProblems = 300;
+constexpr int kCorpusRepeats = 3;
+
+void BM_FmpcCorpusAccurate(benchmark::State& state) {
+  std::vector<semiactive::solver::testing::CorpusProblem> problems;
+  std::vector<FmpcSolver> solvers;
+  for (unsigned i = 0; i < kCorpusProblems; ++i) {
+    problems.push_back(semiactive::solver::testing::corpus_problem(i));
+    solvers.emplace_back(problems.back().qp.dims, FmpcSettings::accurate());
+  }
+  std::vector<double> fastest(kCorpusProblems, 1e300);
+  double solved = 0.0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t p = i % kCorpusProblems;
+    const auto start = std::chrono::steady_clock::now();
+    const FmpcInfo info = solvers[p].solve(problems[p].qp);
+    benchmark::DoNotOptimize(info);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.SetIterationTime(seconds);
+    fastest[p] = std::min(fastest[p], 1e6 * seconds);
+    if (i < kCorpusProblems) solved += info.status == SolverStatus::Solved ? 1.0 : 0.0;
+    ++i;
+  }
+  std::sort(fastest.begin(), fastest.end());
+  state.counters["median_us"] = fastest[fastest.size() / 2];
+  state.counters["worst_us"] = fastest.back();
+  state.counters["solved"] = solved / kCorpusProblems;
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int nx : {14, 18}) b->Args({10, nx});
   for (int N : {5, 20, 40, 80}) b->Args({N, 14});  // N scaling
@@ -155,6 +191,11 @@ BENCHMARK(BM_FmpcRealTime)->Apply(sizes)->Apply(timed);
 BENCHMARK(BM_FmpcAccurate)->Apply(sizes)->Apply(timed);
 BENCHMARK(BM_FmpcRealTimeScheduled)->Apply(nominal_sizes)->Apply(timed);
 BENCHMARK(BM_FmpcAccurateScheduled)->Apply(nominal_sizes)->Apply(timed);
+
+BENCHMARK(BM_FmpcCorpusAccurate)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseManualTime()
+    ->Iterations(kCorpusProblems* kCorpusRepeats);
 
 // The same benchmarks on the fixed first 100 problems (callgrind), under their own names.
 BENCHMARK(BM_FmpcRealTime)

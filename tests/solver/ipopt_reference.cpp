@@ -149,6 +149,7 @@ class OcpNlp : public Ipopt::TNLP {
                          const Number* zu, Index, const Number*, const Number* lambda, Number f,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     res_.success = status == Ipopt::SUCCESS;
+    res_.infeasible = status == Ipopt::LOCAL_INFEASIBILITY;
     res_.objective = f;
     auto& s = res_.solution;
     for (long k = 0; k <= N(); ++k)

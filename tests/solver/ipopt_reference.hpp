@@ -8,6 +8,7 @@ namespace semiactive::solver::testing {
 
 struct IpoptResult {
   bool success = false;
+  bool infeasible = false;  ///< IPOPT converged to a point of locally minimal infeasibility
   double objective = 0.0;
   OcpQpSolution solution;
   explicit IpoptResult(const QpDimensions& d) : solution(d) {}
