@@ -863,13 +863,22 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
   };
   int first_tightening = -1;
   constexpr int kIterationsAfterTightening = 8;
-  auto tighten = [tol](double& scaled_tol, double scaled, double relative) {
-    if (relative > tol) scaled_tol = std::min(scaled_tol, 0.5 * scaled * tol / relative);
+  // margin < 1 aims below the caller's tolerance (after a miss); 1 at the start, where the sizes are estimates.
+  auto tighten = [tol](double& scaled_tol, double scaled, double relative, double margin = 0.5) {
+    if (relative > tol) scaled_tol = std::min(scaled_tol, margin * scaled * tol / relative);
   };
   evaluate(cur, 0.0);
   add_bound_multipliers(cur);
   bool cur_exact = true;
   copy_point(cur, best);
+  // The scaled tolerances that match the caller's conditions at the start point (the sizes they are relative
+  // to change little from a warm start to the solution), so that the steps aim at them from the start.
+  {
+    const Kkt start = unscaled_kkt(cur, false);
+    tighten(tol_rd, cur.rd_inf, start.rel_dual, 1.0);
+    tighten(tol_rp, cur.rp_inf, start.rel_primal, 1.0);
+    tighten(tol_mu, cur.mu, start.rel_gap, 1.0);
+  }
   int it = 0;
   for (; it <= settings.max_iterations; ++it) {
     if (!cur_exact && converged(cur)) {
