@@ -75,7 +75,9 @@ void register_qp_command(CLI::App& app) {
       "Exit status: 0 status solved, or approximate in realtime mode; 2 any other status of a solve\n"
       "(iteration_limit, numerical_failure, primal_infeasible; the JSON is printed); 1 bad input\n"
       "(unreadable or malformed file, or invalid_data / non_convex / empty_bound_interval).");
-  solve->add_option("file", options->file, "ocp-qp/1 JSON file")->required()->check(CLI::ExistingFile);
+  // No CLI::ExistingFile check: a missing file is bad input (exit 1, named by read_ocp_qp), like a malformed
+  // one.
+  solve->add_option("file", options->file, "ocp-qp/1 JSON file")->required();
   solve->add_option("--mode", options->mode, "realtime (fixed kappa, K Newton steps) or accurate")
       ->check(CLI::IsMember({"realtime", "accurate"}))
       ->capture_default_str();
