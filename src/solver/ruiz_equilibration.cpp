@@ -151,6 +151,15 @@ void RuizEquilibration::compute(const OcpQp& p) noexcept {
     if (balanced) break;
   }
   passes_ = std::min(passes_, kMaxPasses);
+  // Balance leaves one degree of freedom (dx, du times t, e over t, cost over t^2). Held bound scales fix
+  // it; without any, cost = 1 fixes it, so that the scales follow a change of units (the objective's units
+  // do not change with those of the variables).
+  if (bound_x_.maxCoeff() <= 0 && bound_u_.maxCoeff() <= 0) {
+    const double t = std::sqrt(cost_);
+    dx_ *= t;
+    du_ *= t;
+    cost_ = 1.0;
+  }
   for (Index i = 0; i < nx; ++i) dx_[i] = nearest_power_of_two(dx_[i]);
   for (Index j = 0; j < nu; ++j) du_[j] = nearest_power_of_two(du_[j]);
   cost_ = nearest_power_of_two(cost_);

@@ -17,6 +17,9 @@
 /// mode's fixed kappa is then a barrier of known strength), and a bound is the caller's own statement of the
 /// variable's size. Bounds of magnitude 1e15 or more count as infinite here.
 ///
+/// Balanced scales are only defined up to a common factor t (dx, du times t, objective scale over t^2): the
+/// bound scales fix it, or, when no variable is bounded on both sides, an objective scale of one.
+///
 /// Stage-invariant scales make the largest entry over the stages the one that counts, so each pass works on
 /// the element-wise largest magnitudes over the stages of each matrix, formed once per compute(). The
 /// dynamics' row scale e only serves the equilibration: the solver keeps x_{k+1} with coefficient one (the
