@@ -863,7 +863,8 @@ FmpcInfo FmpcSolver::Workspace::solve_accurate() {
   };
   int first_tightening = -1;
   constexpr int kIterationsAfterTightening = 8;
-  // margin < 1 aims below the caller's tolerance (after a miss); 1 at the start, where the sizes are estimates.
+  // margin < 1 aims below the caller's tolerance (after a miss); 1 at the start, where the sizes are
+  // estimates.
   auto tighten = [tol](double& scaled_tol, double scaled, double relative, double margin = 0.5) {
     if (relative > tol) scaled_tol = std::min(scaled_tol, margin * scaled * tol / relative);
   };
@@ -1134,25 +1135,24 @@ FmpcSolver::Workspace::Kkt FmpcSolver::Workspace::unscaled_kkt(const Iterate& it
       zg += z[i] * grad[i];
     }
   };
-  for (std::size_t k = 0; k < N; ++k) {
-    // The bound term of the stationarity: lam_u - lam_l (accurate mode), the barrier gradient (real time).
+  // The bound term of the stationarity, lam_u - lam_l (accurate mode) or the barrier gradient (real time,
+  // whose evaluated gradient includes it), and the objective's own gradient.
+  auto split = [barrier](VectorXd& bound_term, VectorXd& grad, const VectorXd& evaluated, const VectorXd& bar,
+                         const VectorXd& ll, const VectorXd& lu) {
     if (barrier) {
-      bound_scratch_u = bu[k];
-      grad_scratch_u = it.gu[k] - bu[k];
+      bound_term = bar;
+      grad = evaluated - bar;
     } else {
-      bound_scratch_u = it.luu[k] - it.llu[k];
-      grad_scratch_u = it.gu[k];
+      bound_term = lu - ll;
+      grad = evaluated;
     }
+  };
+  for (std::size_t k = 0; k < N; ++k) {
+    split(bound_scratch_u, grad_scratch_u, it.gu[k], bu[k], it.llu[k], it.luu[k]);
     stationarity(it.u[k], it.ru[k], grad_scratch_u, r[k], bound_scratch_u, nullptr, dus);
   }
   for (std::size_t k = 1; k <= N; ++k) {
-    if (barrier) {
-      bound_scratch_x = bx[k];
-      grad_scratch_x = it.gx[k] - bx[k];
-    } else {
-      bound_scratch_x = it.lux[k] - it.llx[k];
-      grad_scratch_x = it.gx[k];
-    }
+    split(bound_scratch_x, grad_scratch_x, it.gx[k], bx[k], it.llx[k], it.lux[k]);
     stationarity(it.x[k], it.rx[k], grad_scratch_x, q[k], bound_scratch_x, &it.pi[k - 1], dxs);
   }
   kkt.gap = static_cast<double>(n_bounds) * complementarity(it) / cost;
