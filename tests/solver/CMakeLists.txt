@@ -4,6 +4,8 @@ target_link_libraries(semiactive_solver_test_reference PUBLIC semiactive_options
 
 semiactive_add_test(fmpc_solver_test SOURCES fmpc_solver_test.cpp
                     LIBS semiactive_solver semiactive_solver_test_reference)
+semiactive_add_test(fmpc_corpus_test SOURCES fmpc_corpus_test.cpp
+                    LIBS semiactive_solver semiactive_solver_test_reference)
 semiactive_add_test(ocp_qp_json_test SOURCES ocp_qp_json_test.cpp LIBS semiactive_solver)
 
 # The allocation test compiles the solver sources itself with Eigen's run-time no-malloc check (asserts on),
@@ -20,5 +22,7 @@ semiactive_add_test(riccati_recursion_test SOURCES riccati_recursion_test.cpp LI
 target_include_directories(riccati_recursion_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
 semiactive_add_test(stage_hessian_check_test SOURCES stage_hessian_check_test.cpp LIBS semiactive_solver)
 target_include_directories(stage_hessian_check_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
+semiactive_add_test(ruiz_equilibration_test SOURCES ruiz_equilibration_test.cpp LIBS semiactive_solver)
+target_include_directories(ruiz_equilibration_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
 semiactive_add_test(condensed_riccati_test SOURCES condensed_riccati_test.cpp LIBS semiactive_solver)
 target_include_directories(condensed_riccati_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
