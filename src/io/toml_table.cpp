@@ -29,6 +29,9 @@ std::string type_name(const toml::node& node) {
 
 toml::table parse_toml_file(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw std::runtime_error(file.string() + ": file not found");
+  // A directory or a device would read as an empty document ("missing key"): say what it is instead.
+  if (!std::filesystem::is_regular_file(file))
+    throw std::runtime_error(file.string() + ": not a regular file (a directory or a device)");
   try {
     return toml::parse_file(file.string());
   } catch (const toml::parse_error& e) {
@@ -52,6 +55,12 @@ void TomlTable::fail(std::string_view key, std::string_view reason) const {
 
 bool TomlTable::has(std::string_view key) const {
   return table_->contains(key);
+}
+
+std::vector<std::string> TomlTable::keys() const {
+  std::vector<std::string> k;
+  for (const auto& [key, node] : *table_) k.emplace_back(key.str());
+  return k;
 }
 
 const toml::node& TomlTable::require(std::string_view key) {

@@ -47,6 +47,11 @@ model::VehicleParameters load_vehicle(const std::filesystem::path& file) {
   p.damper.time_constant = damper.number("time_constant");
   p.damper.travel_limit = damper.number("travel_limit");
   damper.finish();
+  if (auto stops = root.optional_table("stops")) {
+    p.stops.stiffness = stops->number_or("stiffness", p.stops.stiffness);
+    p.stops.progression = stops->number_or("progression", p.stops.progression);
+    stops->finish();
+  }
   root.finish();
 
   model::validate(p, file.string());

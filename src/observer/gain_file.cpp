@@ -1,6 +1,7 @@
 #include "semiactive/observer/gain_file.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
@@ -246,8 +247,11 @@ void save_gain(const ObserverGain& gain, const std::filesystem::path& file) {
 }
 
 ObserverGain load_gain(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) throw std::runtime_error(file.string() + ": file not found");
+  if (!std::filesystem::is_regular_file(file))
+    throw std::runtime_error(file.string() + ": not a regular file (a directory or a device)");
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": file not found");
+  if (!in) throw std::runtime_error(file.string() + ": cannot open the file");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);

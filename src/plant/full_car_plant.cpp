@@ -18,7 +18,14 @@ FullCarPlant::FullCarPlant(const model::FullCarModel& car, std::unique_ptr<dampe
     throw std::invalid_argument("plant.step: must lie in (0, 0.01] s, got " + std::to_string(settings.step));
   }
   if (!damper_) throw std::invalid_argument("plant: no damper model");
-  for (int c = 0; c < model::kCorners; ++c) tyre_stiffness_(c) = car.parameters().axle(c).tyre_stiffness;
+  const model::CornerValues load = car.parameters().static_tyre_load();
+  for (int c = 0; c < model::kCorners; ++c) {
+    tyres_[static_cast<std::size_t>(c)] = {car.parameters().axle(c).tyre_stiffness, load[c],
+                                           settings.tyre_contact};
+    unsprung_mass_(c) = car.parameters().axle(c).unsprung_mass;
+  }
+  stop_ = BumpStop::of(car.parameters());
+  if (!settings.bump_stops) stop_.stiffness = 0.0;
   reset(0.0);
 }
 
@@ -42,11 +49,20 @@ FullCarPlant::Extended FullCarPlant::rate(double t, const Extended& s) const {
   const model::CornerVector w_rate = corner_vector(road_->rates(t));
   const model::CornerVector deflection = car_->deflection(x), deflection_rate = car_->deflection_rate(x);
   const model::CornerVector force = damper_->force(deflection, deflection_rate);
+  model::CornerVector suspension = force, contact;
+  for (int c = 0; c < model::kCorners; ++c) {
+    suspension(c) += stop_.force(deflection(c));
+    contact(c) = tyres_[static_cast<std::size_t>(c)].force(w(c) - x(model::state::wheel_fl + c));
+  }
   Extended d;
-  d.head<model::kStates>() = car_->undamped_A() * x + car_->B1() * w + car_->B2() * force;
+  // The linear model holds the linear tyre kt (z_r - z_us); a lifted wheel loses what it would pull.
+  d.head<model::kStates>() = car_->undamped_A() * x + car_->B1() * w + car_->B2() * suspension;
+  for (int c = 0; c < model::kCorners; ++c) {
+    const double linear = car_->parameters().axle(c).tyre_stiffness * (w(c) - x(model::state::wheel_fl + c));
+    d(model::state::velocity + model::state::wheel_fl + c) += (contact(c) - linear) / unsprung_mass_(c);
+  }
   d(model::kStates) = force.dot(deflection_rate);
-  // Power of the road on the tyres: contact force kt (z_r - z_us) times the road's vertical speed.
-  const model::CornerVector contact = tyre_stiffness_.cwiseProduct(w - x.segment<4>(model::state::wheel_fl));
+  // Power of the road on the tyres: the contact force (beyond the static load) times the road's speed.
   d(model::kStates + 1) = contact.dot(w_rate);
   return d;
 }
@@ -82,6 +98,21 @@ model::StateVector FullCarPlant::derivative() const {
   return rate(time_, s).head<model::kStates>();
 }
 
+model::CornerVector FullCarPlant::tyre_force() const {
+  const model::CornerVector w = road();
+  model::CornerVector f;
+  for (int c = 0; c < model::kCorners; ++c)
+    f(c) = tyres_[static_cast<std::size_t>(c)].total_force(w(c) - x_(model::state::wheel_fl + c));
+  return f;
+}
+
+model::CornerVector FullCarPlant::stop_force() const {
+  const model::CornerVector deflection = car_->deflection(x_);
+  model::CornerVector f;
+  for (int c = 0; c < model::kCorners; ++c) f(c) = stop_.force(deflection(c));
+  return f;
+}
+
 model::CornerVector FullCarPlant::road() const {
   return corner_vector(road_->heights(time_));
 }
@@ -98,8 +129,9 @@ double FullCarPlant::energy() const {
   const model::CornerVector deflection = car_->deflection(x_);
   for (int c = 0; c < model::kCorners; ++c) {
     const double k = car_->parameters().axle(c).spring_stiffness;
-    const double tyre = q(model::state::wheel_fl + c) - w(c);
-    e += 0.5 * k * deflection(c) * deflection(c) + 0.5 * tyre_stiffness_(c) * tyre * tyre;
+    const double compression = w(c) - q(model::state::wheel_fl + c);
+    e += 0.5 * k * deflection(c) * deflection(c) + stop_.energy(deflection(c)) +
+         tyres_[static_cast<std::size_t>(c)].energy(compression);
   }
   return e;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string_view>
 
@@ -67,6 +68,9 @@ CsvRoad::CsvRoad(std::vector<double> distance_m, std::vector<double> left_m, std
 }
 
 CsvRoad CsvRoad::from_file(const std::filesystem::path& path, double offset_m) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
+    throw RoadFileError(path.string(), 0, "not a regular file (a directory or a device)");
   std::ifstream input(path);
   if (!input) throw RoadFileError(path.string(), 0, "cannot open the file");
   return parse(input, path.string(), offset_m);

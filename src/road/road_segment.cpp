@@ -44,6 +44,8 @@ void validate_segment(const IsoSegment& s) {
   const int road_class = static_cast<int>(s.road_class);
   if (road_class < 0 || road_class > 7) fail("iso", "road_class", "A..H", road_class);
   check_positive("iso", "spacing_m", s.spacing_m);
+  // The profile is sampled in memory at the spacing: a stated limit instead of an exhausted memory.
+  if (!(s.length_m / s.spacing_m <= 1e7)) fail("iso", "length_m", "at most 1e7 spacings", s.length_m);
   check_positive("iso", "min_frequency", s.min_frequency);
   check_positive("iso", "max_frequency", s.max_frequency);
   if (!(s.max_frequency > s.min_frequency)) fail("iso", "max_frequency", "> min_frequency", s.max_frequency);

@@ -12,6 +12,8 @@
 
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/observer/design_analysis.hpp"
+#include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer/gain_file.hpp"
 #include "semiactive/observer/observer_design.hpp"
 
@@ -70,6 +72,45 @@ std::optional<observer::ObserverGain> shipped_gain(const model::FullCarModel& ca
   return std::nullopt;
 }
 
+/// A gain file is only valid for the vehicle (name and parameters), measurement set, sampling period and
+/// damping range it was designed for; another one would run without a word and estimate two to three times
+/// worse. Throws "scenario: control.observer_gain: gain file: reason".
+void check_gain_matches(const Scenario& scenario, const model::FullCarModel& car,
+                        const observer::ObserverGain& g) {
+  const std::string where =
+      scenario.file.string() + ": control.observer_gain: " + scenario.observer_gain.string() + ": ";
+  const model::VehicleParameters& p = car.parameters();
+  if (g.vehicle != p.name)
+    throw std::invalid_argument(where + "designed for vehicle '" + g.vehicle + "', the scenario's is '" +
+                                p.name + "'");
+  if (g.set != scenario.sensors.set)
+    throw std::invalid_argument(where + "designed for measurements '" + std::string(model::to_string(g.set)) +
+                                "', the scenario has '" +
+                                std::string(model::to_string(scenario.sensors.set)) + "'");
+  if (std::abs(g.ts - scenario.ts) > 1e-12 * scenario.ts) {
+    std::ostringstream m;
+    m << where << "designed for Ts = " << g.ts << " s, the scenario has control.ts = " << scenario.ts << " s";
+    throw std::invalid_argument(m.str());
+  }
+  const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
+  try {
+    observer::ExtendedObserver check(car, discrete, g);  // damping box, filter gains, stability
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(where + e.what());
+  }
+  // The same name with other parameters: the error poles with this car are not the file's.
+  double radius = 0.0;
+  for (const auto& z : observer::error_poles(observer::augment(discrete, g.lambda), g.L))
+    radius = std::max(radius, std::abs(z));
+  if (std::abs(radius - g.pole_radius) > 1e-6 * g.pole_radius) {
+    std::ostringstream m;
+    m << where << "designed for other parameters of vehicle '" << p.name << "' ("
+      << scenario.vehicle_file.string() << "): the error poles' radius is " << radius << " with this car, "
+      << g.pole_radius << " in the file";
+    throw std::invalid_argument(m.str());
+  }
+}
+
 }  // namespace
 
 observer::KalmanSettings scenario_kalman_settings(const Scenario& scenario) {
@@ -100,7 +141,11 @@ observer::ObserverGain scenario_observer_gain(const Scenario& scenario, const mo
                                 ": control.observer: \"kalman\" has no observer gain; the estimator must be "
                                 "built with sim::make_state_estimator");
   }
-  if (!scenario.observer_gain.empty()) return observer::load_gain(scenario.observer_gain);
+  if (!scenario.observer_gain.empty()) {
+    observer::ObserverGain gain = observer::load_gain(scenario.observer_gain);
+    check_gain_matches(scenario, car, gain);
+    return gain;
+  }
   observer::DesignSettings settings = scenario.observer_design;
   // Design for the sensors the scenario has (their noise, when it has any).
   if (scenario.sensors.acceleration_noise > 0.0) settings.noise_accel = scenario.sensors.acceleration_noise;

@@ -1,8 +1,11 @@
 #include "semiactive/sim/scenario.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
+#include "semiactive/control/controller_factory.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/observer/augmented_model.hpp"
 
@@ -16,6 +19,18 @@ road::TrackSelection parse_tracks(io::TomlTable& t) {
   if (tracks == "left") return road::TrackSelection::left;
   if (tracks == "right") return road::TrackSelection::right;
   t.fail("tracks", "must be \"both\", \"left\" or \"right\", got \"" + tracks + "\"");
+}
+
+/// The file key of the field a road::validate message names ("road segment 'bump': length_m must be ..."):
+/// the settings' names carry their unit (length_m), the file's keys do not (length).
+std::string segment_key(const std::string& message) {
+  const std::size_t colon = message.find("': ");
+  if (colon == std::string::npos) return "type";
+  std::string field = message.substr(colon + 3, message.find(' ', colon + 3) - colon - 3);
+  if (field == "road_class") return "class";
+  if (field == "path") return "file";
+  if (field.size() > 2 && field.ends_with("_m")) field.resize(field.size() - 2);
+  return field;
 }
 
 road::RoadSegment parse_segment(io::TomlTable t, const std::filesystem::path& base) {
@@ -60,7 +75,7 @@ road::RoadSegment parse_segment(io::TomlTable t, const std::filesystem::path& ba
   try {
     road::validate(segment);
   } catch (const std::exception& e) {
-    t.fail("type", e.what());
+    t.fail(segment_key(e.what()), e.what());
   }
   return segment;
 }
@@ -68,6 +83,36 @@ road::RoadSegment parse_segment(io::TomlTable t, const std::filesystem::path& ba
 double positive(io::TomlTable& t, std::string_view key, double value) {
   if (!(value > 0.0)) t.fail(key, "must be > 0, got " + std::to_string(value));
   return value;
+}
+
+/// A scenario's name names its output folder: letters, digits, '-', '_' and '.', not starting with '.'
+/// (so never "..", a path separator or a hidden folder).
+void check_name(io::TomlTable& t, const std::string& name) {
+  const bool safe = !name.empty() && name.size() <= 100 && name.front() != '.' &&
+                    std::all_of(name.begin(), name.end(), [](char c) {
+                      return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+                    });
+  if (!safe)
+    t.fail("name",
+           "must be 1 to 100 letters, digits, '-', '_' or '.' not starting with '.' (it names the output "
+           "folder), got \"" +
+               name + "\"");
+}
+
+/// Every [controllers.<name>] table must name a law make_controller knows: a misspelt table would
+/// otherwise be ignored and the law run with its defaults.
+void check_controller_tables(io::TomlTable controllers) {
+  std::string known;
+  std::vector<std::string> names;
+  for (const control::ControllerInfo& c : control::controller_catalogue()) {
+    names.push_back(c.name);
+    known += (known.empty() ? "" : ", ") + c.name;
+  }
+  for (const std::string& key : controllers.keys()) {
+    if (std::find(names.begin(), names.end(), key) == names.end())
+      controllers.fail(key, "no controller of this name (known: " + known + ")");
+    controllers.table(key);
+  }
 }
 
 }  // namespace
@@ -94,11 +139,15 @@ Scenario load_scenario(const std::filesystem::path& file) {
 
   io::TomlTable head = root.table("scenario");
   s.name = head.string("name");
+  check_name(head, s.name);
   s.description = head.string_or("description", "");
   const std::filesystem::path vehicle = head.string("vehicle");
   s.vehicle_file = vehicle.is_relative() ? base / vehicle : vehicle;
   s.speed_mps = positive(head, "speed_kmh", head.number("speed_kmh")) / 3.6;
   s.duration_s = positive(head, "duration", head.number("duration"));
+  if (s.duration_s > kMaxDurationS)
+    head.fail("duration", "must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s, got " +
+                              std::to_string(s.duration_s));
   s.start_distance_m = head.number_or("start_distance", 0.0);
   head.finish();
   try {
@@ -168,15 +217,26 @@ Scenario load_scenario(const std::filesystem::path& file) {
     const std::string method = design->string_or("method", std::string(observer::to_string(d.method)));
     try {
       d.method = observer::parse_design_method(method);
-      d.validate();
     } catch (const std::exception& e) {
       design->fail("method", e.what());
+    }
+    try {
+      d.validate();
+    } catch (const std::exception& e) {
+      // The message names the setting it is about; the disk's condition is about mu and radius.
+      const std::string why = e.what();
+      design->fail(why.find("lambda must") != std::string::npos ? "lambda"
+                   : why.find("mu must") != std::string::npos   ? "mu"
+                                                                : "radius",
+                   why);
     }
     design->finish();
   }
 
   if (auto plant = root.optional_table("plant")) {
     s.plant.step = positive(*plant, "step", plant->number_or("step", s.plant.step));
+    s.plant.tyre_contact = plant->boolean_or("tyre_contact", s.plant.tyre_contact);
+    s.plant.bump_stops = plant->boolean_or("bump_stops", s.plant.bump_stops);
     const std::string damper = plant->string_or("damper", "ideal");
     if (damper == "ideal") {
       s.damper = DamperKind::ideal;
@@ -201,6 +261,11 @@ Scenario load_scenario(const std::filesystem::path& file) {
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1.0) {
     throw std::invalid_argument(file.string() + ": control.ts: must be a whole multiple of plant.step");
   }
+  if (s.steps() < 1 || s.steps() > kMaxControlSteps) {
+    throw std::invalid_argument(file.string() + ": scenario.duration: gives " + std::to_string(s.steps()) +
+                                " control steps of control.ts = " + std::to_string(s.ts) +
+                                " s, must give 1 to " + std::to_string(kMaxControlSteps));
+  }
 
   if (auto sensors = root.optional_table("sensors")) {
     plant::SensorSettings& n = s.sensors;
@@ -220,7 +285,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
     for (io::TomlTable& segment : root.tables("road")) s.road.push_back(parse_segment(segment, base));
   }
   // Controllers' tables are read by the laws themselves (make_controller finishes them).
-  if (root.has("controllers")) root.table("controllers");
+  if (root.has("controllers")) check_controller_tables(root.table("controllers"));
   root.finish();
   return s;
 }

@@ -1,6 +1,7 @@
 #include "semiactive/solver/ocp_qp_json.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -198,6 +199,9 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
 }
 
 OcpQp read_ocp_qp(const std::filesystem::path& file) {
+  std::error_code error;
+  if (std::filesystem::exists(file, error) && !std::filesystem::is_regular_file(file, error))
+    throw OcpQpFormatError(file.string() + ": not a regular file (a directory or a device)");
   std::ifstream in(file);
   if (!in) throw OcpQpFormatError(file.string() + ": cannot open file");
   json doc;

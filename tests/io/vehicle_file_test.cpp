@@ -65,6 +65,48 @@ TEST(VehicleFile, RejectsEachKindOfError) {
   }
 }
 
+TEST(VehicleFile, RejectsNonPhysicalVehicles) {
+  // Values orders of magnitude off (a unit or typing error) and values that put a natural frequency outside
+  // the bands of road vehicles are errors naming the key, not NaN states later.
+  struct Case {
+    std::string pattern, replacement, expected;
+  };
+  const Case cases[] = {
+      {"spring_stiffness = 19960.0", "spring_stiffness = 1e300",
+       "front.spring_stiffness: must lie in the plausible"},
+      {"sprung_mass = 1380.0", "sprung_mass = 1e-300", "body.sprung_mass: must lie in the plausible range"},
+      {"roll_inertia = 450.0", "roll_inertia = 4.5e7", "body.roll_inertia: must lie in the plausible range"},
+      {"tyre_stiffness = 175500.0   # kt_f", "tyre_stiffness = 1e12   #",
+       "front.tyre_stiffness: must lie in"},
+      {"travel_limit = 0.08", "travel_limit = 80.0", "damper.travel_limit: must lie in the plausible range"},
+      // In range one by one, but a body mode at 0.2 Hz (a soft spring under a heavy body) ...
+      {"spring_stiffness = 17500.0", "spring_stiffness = 1500.0",
+       "rear.spring_stiffness: gives a body natural"},
+      // ... or a wheel hop at 2 Hz (a heavy wheel on soft springs and tyres).
+      {"unsprung_mass = 40.0", "unsprung_mass = 1500.0", "front.unsprung_mass: gives a wheel-hop frequency"},
+      {"stiffness = 1.0e5", "stiffness = -1.0", "stops.stiffness: must be a finite number > 0"},
+      {"progression = 0.01", "progression = 1e-9", "stops.progression: must lie in the plausible range"},
+      {"progression = 0.01", "progression = 0.01\nclearance = 0.1", "stops.clearance: unknown key"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = load_error(c.pattern, c.replacement);
+    EXPECT_THAT(message, HasSubstr("semiactive_bad_vehicle.toml")) << c.expected;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << message;
+  }
+}
+
+TEST(VehicleFile, StopsAreOptionalWithDefaults) {
+  const model::VehicleParameters shipped = load_vehicle(data_directory() / "vehicles" / "sedan.toml");
+  EXPECT_DOUBLE_EQ(shipped.stops.stiffness, 1.0e5);
+  const std::string text = std::regex_replace(sedan_text(), std::regex("\\[stops\\][\\s\\S]*$"), "");
+  ASSERT_EQ(text.find("[stops]"), std::string::npos);
+  const auto file = std::filesystem::temp_directory_path() / "semiactive_vehicle_without_stops.toml";
+  std::ofstream(file) << text;
+  const model::VehicleParameters p = load_vehicle(file);
+  EXPECT_DOUBLE_EQ(p.stops.stiffness, model::StopParameters{}.stiffness);
+  EXPECT_DOUBLE_EQ(p.stops.progression, model::StopParameters{}.progression);
+}
+
 TEST(VehicleFile, MissingFileIsNamed) {
   try {
     load_vehicle("no/such/car.toml");

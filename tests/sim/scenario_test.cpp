@@ -69,7 +69,7 @@ TEST(Scenario, RejectsBadFilesNamingFileKeyAndReason) {
       {"damper = \"ideal\"", "damper = \"hydraulic\"", "plant.damper: must be \"ideal\" or \"er\""},
       {"step = 0.001", "step = 0.003", "control.ts: must be a whole multiple of plant.step"},
       {"type = \"bump\"", "type = \"pothole\"", "road[0].type: must be \"bump\", \"iso\" or \"csv\""},
-      {"length = 5.0", "length = -5.0", "road[0].type: road segment 'bump': length_m"},
+      {"length = 5.0", "length = -5.0", "road[0].length: road segment 'bump': length_m"},
       {"tracks = \"both\"", "tracks = \"middle\"", "road[0].tracks: must be"},
       {"acceleration_noise = 0.0", "acceleration_noise = -1.0", "sensors.acceleration_noise: must be >= 0"},
       {"\\[plant\\]", "[plant]\n[plant]", "TOML syntax error"},
@@ -95,6 +95,107 @@ TEST(Scenario, RejectsBadFilesNamingFileKeyAndReason) {
     EXPECT_THAT(message, HasSubstr("semiactive_bad_scenario.toml")) << c.expected;
     EXPECT_THAT(message, HasSubstr(c.expected)) << message;
   }
+}
+
+TEST(Scenario, RejectsWhatWouldSlipThroughNamingTheRightKey) {
+  struct Case {
+    std::string pattern, replacement, expected;
+  };
+  const Case cases[] = {
+      // The name is the output folder: no way out of it.
+      {"name = \"slides-bumps\"", "name = \"../../escape\"", "scenario.name: must be 1 to 100 letters"},
+      {"name = \"slides-bumps\"", "name = \"a/b\"", "scenario.name: must be 1 to 100 letters"},
+      {"name = \"slides-bumps\"", "name = \"\"", "scenario.name: must be 1 to 100 letters"},
+      // A misspelt controller table would run the law with its defaults.
+      {"\\[sensors\\]", "[controllers.lpv_mpc]\nhorizon = 5\n[sensors]",
+       "controllers.lpv_mpc: no controller of this name (known: passive"},
+      // The observer's settings each name their own key.
+      {"estimation = \"true-state\"", "estimation = \"true-state\"\n[observer]\nlambda = 2.0",
+       "observer.lambda: observer design: lambda must be in (0, 1]"},
+      {"estimation = \"true-state\"", "estimation = \"true-state\"\n[observer]\nradius = 0.5\nmu = 0.6",
+       "observer.radius: observer design: the disk"},
+      {"estimation = \"true-state\"", "estimation = \"true-state\"\n[observer]\nmethod = \"guess\"",
+       "observer.method:"},
+      // Sizes against a stated limit, not std::bad_alloc or an empty signal later.
+      {"duration = 7.0", "duration = 1e7", "scenario.duration: must be at most 3600 s"},
+      {"duration = 7.0", "duration = 0.001", "scenario.duration: gives 0 control steps"},
+      {"type = \"bump\"\nstart = 20.0 .*\nlength = 5.0 .*\nheight = 0.05 .*\ntracks = \"both\"",
+       "type = \"iso\"\nclass = \"C\"\nlength = 1e12\n", "road[0].length: road segment 'iso': length_m"},
+      {"damper = \"ideal\"", "damper = \"ideal\"\ntyre_contact = 1",
+       "plant.tyre_contact: must be true or false"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = load_error(c.pattern, c.replacement);
+    EXPECT_THAT(message, HasSubstr("semiactive_bad_scenario.toml")) << c.expected;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << message;
+  }
+}
+
+TEST(Scenario, DirectoriesAndDevicesAreNotReadAsEmptyFiles) {
+  for (const std::filesystem::path& p :
+       {std::filesystem::temp_directory_path(), std::filesystem::path("/dev/null")}) {
+    try {
+      load_scenario(p);
+      FAIL() << p;
+    } catch (const std::exception& e) {
+      EXPECT_THAT(std::string(e.what()), HasSubstr("not a regular file")) << e.what();
+    }
+  }
+  const std::string message = load_error("vehicle = \"[^\"]*\"", "vehicle = \"/dev/null\"");
+  EXPECT_THAT(message, HasSubstr("scenario.vehicle: /dev/null: not a regular file")) << message;
+}
+
+TEST(Scenario, SwitchesThePlantsNonlinearities) {
+  EXPECT_TRUE(load_scenario(scenario_path("slides-bumps.toml")).plant.tyre_contact);
+  EXPECT_TRUE(load_scenario(scenario_path("slides-bumps.toml")).plant.bump_stops);
+  const auto file = std::filesystem::temp_directory_path() / "semiactive_linear_plant.toml";
+  std::ofstream(file) << std::regex_replace(
+      std::regex_replace(text_of(scenario_path("slides-bumps.toml")), std::regex("damper = \"ideal\""),
+                         "damper = \"ideal\"\ntyre_contact = false\nbump_stops = false"),
+      std::regex("\\.\\./vehicles/sedan\\.toml"),
+      (io::data_directory() / "vehicles" / "sedan.toml").string());
+  const Scenario s = load_scenario(file);
+  EXPECT_FALSE(s.plant.tyre_contact);
+  EXPECT_FALSE(s.plant.bump_stops);
+}
+
+/// The slides' scenario with the gain observer on a gain file, ts and vehicle as given.
+Scenario gain_scenario(const std::string& gain, double ts = 0.005, const std::string& vehicle_change = "") {
+  const auto folder = std::filesystem::temp_directory_path();
+  std::string car = text_of(io::data_directory() / "vehicles" / "sedan.toml");
+  if (!vehicle_change.empty())
+    car = std::regex_replace(car, std::regex("spring_stiffness = 19960.0"), vehicle_change);
+  std::ofstream(folder / "semiactive_gain_vehicle.toml") << car;
+  std::string text = text_of(scenario_path("slides-bumps.toml"));
+  text = std::regex_replace(text, std::regex("\\.\\./vehicles/sedan\\.toml"), "semiactive_gain_vehicle.toml");
+  text = std::regex_replace(text, std::regex("estimation = \"true-state\""),
+                            "estimation = \"observer\"\nobserver_gain = \"" +
+                                (io::data_directory() / "observers" / gain).string() + "\"");
+  text = std::regex_replace(text, std::regex("ts = 0.005 "), "ts = " + std::to_string(ts) + " ");
+  const auto file = folder / "semiactive_gain_scenario.toml";
+  std::ofstream(file) << text;
+  return load_scenario(file);
+}
+
+std::string gain_error(const Scenario& s) {
+  try {
+    scenario_observer_gain(s, model::FullCarModel(s.vehicle));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Scenario, AGainFileMustMatchTheVehicleMeasurementsAndSamplingPeriod) {
+  EXPECT_EQ(gain_error(gain_scenario("sedan_slides_lambda1.json")), "no error");
+  EXPECT_THAT(gain_error(gain_scenario("sedan_production_lambda098.json")),
+              HasSubstr("control.observer_gain: " + (io::data_directory() / "observers").string() +
+                        "/sedan_production_lambda098.json: designed for measurements 'production'"));
+  EXPECT_THAT(gain_error(gain_scenario("sedan_slides_lambda1.json", 0.01)),
+              HasSubstr("designed for Ts = 0.005 s, the scenario has control.ts = 0.01 s"));
+  // Same name, a 20 % softer front spring: another car for the observer.
+  EXPECT_THAT(gain_error(gain_scenario("sedan_slides_lambda1.json", 0.005, "spring_stiffness = 16000.0")),
+              HasSubstr("designed for other parameters of vehicle 'sedan'"));
 }
 
 TEST(Scenario, ReadsTheKalmanObserverAndItsNoiseSettings) {

@@ -25,7 +25,8 @@ class TomlTable {
   TomlTable(const toml::table& table, std::string file, std::string path);
 
   bool has(std::string_view key) const;
-  double number(std::string_view key);  ///< integer or float
+  std::vector<std::string> keys() const;  ///< the table's keys, in file order
+  double number(std::string_view key);    ///< integer or float
   double number_or(std::string_view key, double fallback);
   std::int64_t integer(std::string_view key);
   std::int64_t integer_or(std::string_view key, std::int64_t fallback);

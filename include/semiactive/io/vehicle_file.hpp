@@ -4,8 +4,9 @@
 ///   [body]    sprung_mass, roll_inertia, pitch_inertia, cog_to_front_axle, cog_to_rear_axle,
 ///             front_half_track, rear_half_track
 ///   [front], [rear]  unsprung_mass, spring_stiffness, nominal_damping, tyre_stiffness
-///   [damper]  c_min, c_max, time_constant, travel_limit
-/// Every key is required; unknown keys, wrong types and non-physical values are errors naming the
+///   [damper]  c_min, c_max, time_constant, travel_limit (also the clearance of the stops)
+///   [stops]   stiffness (N/m, 1e5), progression (m, 0.01): optional, the elastic bump/rebound stops
+/// Every key is required unless a default is given; unknown keys, wrong types and non-physical values are errors naming the
 /// file, the key and the reason.
 #include <filesystem>
 

@@ -22,6 +22,14 @@ struct DamperParameters {
   double travel_limit = 0.0;   ///< admissible suspension deflection, +/- [m]
 };
 
+/// Elastic bump (compression) and rebound (extension) stops at both ends of the suspension travel, the
+/// same at the four corners. Beyond the clearance damper.travel_limit, by a penetration e > 0, a stop
+/// pushes back with the progressive force F = k e (1 + e / e_p) [N] (stiffness k (1 + 2 e / e_p)).
+struct StopParameters {
+  double stiffness = 1.0e5;   ///< k, stiffness at first contact [N/m]
+  double progression = 0.01;  ///< e_p, penetration at which the force is twice k e [m]
+};
+
 struct VehicleParameters {
   std::string name;            ///< short name, e.g. "sedan"
   std::string source;          ///< where the numbers come from
@@ -35,6 +43,7 @@ struct VehicleParameters {
   AxleParameters front;
   AxleParameters rear;
   DamperParameters damper;
+  StopParameters stops;
 
   double wheelbase() const { return lf + lr; }
   const AxleParameters& axle(int corner) const { return is_front(corner) ? front : rear; }
@@ -46,7 +55,10 @@ struct VehicleParameters {
   CornerValues static_tyre_load(double gravity = 9.81) const;
 };
 
-/// Throws std::invalid_argument naming the field and the reason when a value is not physical.
+/// Throws std::invalid_argument naming the field and the reason when a value is not physical: not finite
+/// or not positive, orders of magnitude away from a road vehicle's (masses, stiffnesses, lengths, radii of
+/// gyration, damping, travel: each has a stated range), or giving an axle's quarter-car body frequency
+/// outside [0.5, 5] Hz or its wheel-hop frequency outside [3, 50] Hz.
 /// `origin` (a file name) prefixes the message.
 void validate(const VehicleParameters& p, const std::string& origin = "vehicle");
 

@@ -1,19 +1,26 @@
 #pragma once
-/// The "true" car of the simulator: the full-car dynamics with the nonlinear damper forces,
-/// integrated by classical RK4 at a fine step; the damper command is held between control steps
-/// (zero-order hold). Energy is accounted alongside: the work done by the road through the tyres and
-/// the energy the dampers dissipate are integrated with the state, so that
+/// The "true" car of the simulator: the full-car dynamics with the nonlinear damper forces, tyres that
+/// leave the road and land again (tyre_contact.hpp) and elastic bump/rebound stops beyond the travel
+/// limit (bump_stop.hpp), integrated by classical RK4 at a fine step; the damper command is held between
+/// control steps (zero-order hold). Energy is accounted alongside: the work done by the road through the
+/// tyres and the energy the dampers dissipate are integrated with the state, so that
 ///   road_work() = energy() - initial energy + dissipated_energy()   (to the integration error).
+/// With both nonlinearities switched off the plant is the linear model with the damper's force law.
+#include <array>
 #include <memory>
 
 #include "semiactive/damper/damper_model.hpp"
 #include "semiactive/model/full_car_model.hpp"
+#include "semiactive/plant/bump_stop.hpp"
+#include "semiactive/plant/tyre_contact.hpp"
 #include "semiactive/road/wheel_road.hpp"
 
 namespace semiactive::plant {
 
 struct PlantSettings {
-  double step = 0.001;  ///< RK4 step [s] (1 kHz default); the control period must be a multiple
+  double step = 0.001;       ///< RK4 step [s] (1 kHz default); the control period must be a multiple
+  bool tyre_contact = true;  ///< tyres can leave the road (false: linear tyres that also pull)
+  bool bump_stops = true;    ///< elastic stops beyond the travel limit (false: unlimited travel)
 };
 
 class FullCarPlant {
@@ -36,6 +43,10 @@ class FullCarPlant {
   model::StateVector derivative() const;
   model::CornerVector road() const;          ///< road heights under the wheels [m]
   model::CornerVector damper_force() const;  ///< on the wheel side [N] (the body feels -F)
+  /// Total vertical force of the road on each tyre [N], static load included (>= 0 with tyre contact).
+  model::CornerVector tyre_force() const;
+  /// Force of the bump/rebound stops [N], on the wheel side like the damper's (0 inside the clearance).
+  model::CornerVector stop_force() const;
   model::CornerVector damping() const { return damper_->damping(); }  ///< in force [N s/m]
   double dissipated_energy() const { return dissipated_; }            ///< by the four dampers since reset [J]
   double road_work() const { return road_work_; }  ///< done by the road on the car since reset [J]
@@ -51,7 +62,9 @@ class FullCarPlant {
   std::unique_ptr<damper::DamperModel> damper_;
   const road::WheelRoad* road_;
   PlantSettings settings_;
-  model::CornerVector tyre_stiffness_;
+  std::array<TyreContact, model::kCorners> tyres_;
+  BumpStop stop_;
+  model::CornerVector unsprung_mass_;
   double time_ = 0.0;
   model::StateVector x_ = model::StateVector::Zero();
   double dissipated_ = 0.0, road_work_ = 0.0;

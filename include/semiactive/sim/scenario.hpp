@@ -13,14 +13,17 @@
 ///               observer_gain (path, optional with observer = "gain": designed at start-up when absent)
 ///   [observer]  lambda (default: 1 for slides, 0.98 for production measurements), mu, radius,
 ///               method ("lmi" | "riccati"): the design at start-up when no gain file is given
-///   [plant]     step (s, 0.001), damper ("ideal" | "er"), [plant.er_damper] c0, k0, fc, c1, k1,
-///               reference_rate
+///   [plant]     step (s, 0.001), damper ("ideal" | "er"), tyre_contact (true: wheels can leave the road),
+///               bump_stops (true: elastic stops beyond the travel limit), [plant.er_damper] c0, k0, fc, c1,
+///               k1, reference_rate
 ///   [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias, position_bias, seed
 ///   [[road]]    type = "bump" (start, length, height, tracks = "both" | "left" | "right"),
 ///               "iso" (class, start, length, seed, spacing, min_frequency, max_frequency, fade_in,
 ///               fade_out), "csv" (file, start)
 ///   [controllers.<name>]  that law's settings (see each law)
-/// Unknown keys, wrong types and bad values are errors naming the file, the key and the reason.
+/// Unknown keys, wrong types and bad values are errors naming the file, the key and the reason; so are a
+/// name that is not a plain folder name, a [controllers.<name>] table of no known law, and a run longer
+/// than the stated limits (kMaxDurationS, kMaxControlSteps).
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -42,6 +45,11 @@ enum class Estimation { true_state, observer };
 /// With Estimation::observer: the extended observer with a fixed or scheduled gain (designed offline or
 /// at start-up), or the time-varying Kalman filter whose gain follows the applied damping.
 enum class ObserverKind { gain, kalman };
+
+/// Limits on the size of a run, so that a typing error is an error, not an exhausted memory: the log
+/// holds about 1 kB per control step.
+inline constexpr double kMaxDurationS = 3600.0;      ///< scenario.duration [s]
+inline constexpr long kMaxControlSteps = 1'000'000;  ///< duration / control.ts
 
 struct Scenario {
   std::string name;
