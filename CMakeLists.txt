@@ -13,6 +13,12 @@ option(SEMIACTIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEMIACTIVE_NATIVE "Compile for the CPU of the build machine (-march=native: AVX2/FMA where it has them); OFF for a portable binary" ON)
 option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
+# The libFuzzer harnesses of the readers (fuzz/): clang only; the readers' sources are instrumented for
+# coverage with AddressSanitizer and UBSan (fuzz/CMakeLists.txt). `make fuzz` configures its own build folder.
+option(SEMIACTIVE_FUZZ "Build the libFuzzer programs (clang)" OFF)
+if(SEMIACTIVE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SEMIACTIVE_FUZZ needs clang (libFuzzer), the compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -69,6 +75,7 @@ if(SEMIACTIVE_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
 
 if(SEMIACTIVE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,11 +1,12 @@
 # The two commands of the README, for a fresh Debian 12 machine as root:
 #   make demo   installs what is missing, builds in Release, runs the reference study
 #   make test   installs what is missing, builds, runs the whole test suite (ctest)
+#   make fuzz   builds the readers' libFuzzer harnesses with clang, runs each for FUZZ_SECONDS
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/study
 
-.PHONY: all deps configure build demo test bench format clean
+.PHONY: all deps configure build demo test bench fuzz format clean
 
 all: build
 
@@ -26,6 +27,11 @@ test: build
 
 bench: build
 	./scripts/run-benchmarks.sh $(BUILD_DIR)
+
+# libFuzzer runs of the readers (clang): FUZZ_SECONDS per harness, in build-fuzz/.
+FUZZ_SECONDS ?= 6
+fuzz: deps
+	./scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

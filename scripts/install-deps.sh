@@ -14,6 +14,7 @@ packages=(
   libsdp-dev               # CSDP, the SDP solver of the observer's LMIs
   coinor-libipopt-dev      # IPOPT, the non-convex optimal MPC
   python3 python3-numpy python3-matplotlib # figures of the report
+  clang libclang-rt-14-dev # libFuzzer harnesses of the readers (make fuzz)
 )
 
 missing=()

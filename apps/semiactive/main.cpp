@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"semiactive: real-time LPV MPC of the semi-active dampers of a full car"};
@@ -18,6 +19,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const semiactive::apps::CommandInterrupted& e) {
+    std::cerr << "semiactive: " << e.what() << '\n';
+    return e.code();
   } catch (const std::exception& e) {
     std::cerr << "semiactive: error: " << e.what() << '\n';
     return 1;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "argument_checks.hpp"
 #include "commands.hpp"
 #include "run_support.hpp"
 #include "semiactive/control/controller_factory.hpp"
@@ -23,23 +24,42 @@ struct SimulateOptions {
 
 struct CompareOptions {
   std::string scenario;
-  std::vector<std::string> controllers;
+  std::string controllers_text;  ///< comma-separated
   std::string out;
 };
 
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    names.push_back(text.substr(start, comma - start));
+    if (comma == std::string::npos) return names;
+    start = comma + 1;
+  }
+}
+
 void run_simulate(const SimulateOptions& o) {
+  check_controller_names({o.controller}, "--controller");
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
+  check_output_folder(out, "--out");
   const RunOutput run = run_and_save(scenario, o.controller, out, true);
   std::cout << "wrote " << run.csv.string() << " and " << run.json.string() << '\n';
+  require_finite_results(run.metrics.to_json(), scenario.name + " / " + o.controller);
 }
 
 void run_compare(const CompareOptions& o) {
+  // Every argument is checked before the first run: an unknown name must not surface after the
+  // earlier runs were written.
+  const std::vector<std::string> requested = split_names(o.controllers_text);
+  check_controller_names(requested, "--controllers");
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
-  std::vector<std::string> names = o.controllers;
+  check_output_folder(out, "--out");
+  std::vector<std::string> names = requested;
   // The change against passive needs a passive run.
   if (std::find(names.begin(), names.end(), "passive") == names.end()) names.insert(names.begin(), "passive");
   metrics::NamedMetrics runs;
@@ -59,6 +79,7 @@ void run_compare(const CompareOptions& o) {
             << table << "\nwrote " << (out / "comparison.md").string() << ", "
             << (out / "comparison.json").string() << " and the CSV/JSON of each run in " << out.string()
             << '\n';
+  require_finite_results(all, scenario.name);
 }
 
 void run_list() {
@@ -107,9 +128,9 @@ void register_simulation_commands(CLI::App& app) {
   CLI::App* compare =
       app.add_subcommand("compare", "Run several controllers on a scenario; print the metrics table");
   compare->add_option("--scenario", cmp_options->scenario, "Scenario file (TOML)")->required();
-  compare->add_option("--controllers", cmp_options->controllers, "Comma-separated controller names")
-      ->required()
-      ->delimiter(',');
+  // One argument, split here: a list option would take "--controllers ,,," and the options after it.
+  compare->add_option("--controllers", cmp_options->controllers_text, "Comma-separated controller names")
+      ->required();
   compare->add_option("--out", cmp_options->out, "Output folder (default out/<scenario name>)");
   compare->callback([cmp_options] { run_compare(*cmp_options); });
 

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
@@ -37,7 +38,9 @@
 #include <thread>
 #include <variant>
 
+#include "child_process.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "run_support.hpp"
 #include "semiactive/control/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
@@ -194,23 +197,23 @@ StudyConfig load_study_config(const fs::path& file) {
 
 // --- Python ---------------------------------------------------------------------------------------
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
 /// The first interpreter that imports numpy and matplotlib: $SEMIACTIVE_PYTHON, python3, /usr/bin/python3
 /// (Debian's python3-matplotlib lives with the system interpreter, which a pyenv shim may hide).
-std::optional<std::string> find_python() {
+/// `tried` says what each candidate did: not found, or found without the packages.
+std::optional<std::string> find_python(std::string& tried) {
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("SEMIACTIVE_PYTHON"); env != nullptr && *env != '\0')
     candidates.push_back(env);
   candidates.push_back("python3");
   candidates.push_back("/usr/bin/python3");
   for (const std::string& p : candidates) {
-    const std::string cmd = shell_quote(p) + " -c 'import numpy, matplotlib' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return p;
+    const ChildResult r = run_child({p, "-c", "import numpy, matplotlib"}, true);
+    if (r.succeeded()) return p;
+    if (interrupted()) throw CommandInterrupted("study: stopped by the user (Ctrl-C) before any run");
+    tried += "\n  " + p + ": " +
+             (r.outcome == ChildResult::Outcome::not_started
+                  ? "not found"
+                  : "cannot import numpy and matplotlib (" + r.describe() + ")");
   }
   return std::nullopt;
 }
@@ -296,6 +299,9 @@ std::pair<bool, std::string> observer_available(const sim::Scenario& scenario,
 }
 
 void run_study(const StudyOptions& o) {
+  // Ctrl-C from here on sets a flag: the runs under way finish, the rest are not started, the manifest says
+  // so, and the command exits 130 without a report.
+  const InterruptScope interrupt_scope;
   const auto start = std::chrono::steady_clock::now();
   const double load_start = load_average();
   const fs::path config_file =
@@ -307,13 +313,15 @@ void run_study(const StudyOptions& o) {
   std::optional<std::string> python;
   const fs::path script = report_script();
   if (!o.no_report) {
-    python = find_python();
+    std::string tried;
+    python = find_python(tried);
     if (!python) {
       throw std::runtime_error(
-          "study: the figures and the report need python3 with numpy and matplotlib, and none was found "
-          "(tried $SEMIACTIVE_PYTHON, python3, /usr/bin/python3). On Debian: apt-get install python3-numpy "
-          "python3-matplotlib (scripts/install-deps.sh does it), or run with --no-report for the simulations "
-          "only");
+          "study: the figures and the report need python3 with numpy and matplotlib, and none was found:" +
+          tried +
+          "\nOn Debian: apt-get install python3-numpy python3-matplotlib (scripts/install-deps.sh does it), "
+          "or "
+          "run with --no-report for the simulations only");
     }
     if (!fs::exists(script)) throw std::runtime_error("study: report script not found: " + script.string());
   }
@@ -393,6 +401,7 @@ void run_study(const StudyOptions& o) {
   auto worker = [&] {
     for (std::size_t ci = next_chain++; ci < chains.size(); ci = next_chain++) {
       for (const Task& task : chains[ci]) {
+        if (interrupted()) return;  // Ctrl-C: the runs under way finish, no new one starts
         const sim::Scenario& scenario = scenarios[task.scenario];
         const fs::path dir = out / scenario.name;
         try {
@@ -509,7 +518,18 @@ void run_study(const StudyOptions& o) {
                     b["controller"].template get_ref<const std::string&>());
   });
   manifest["runs"] = runs;
+  const bool stopped = interrupted();
+  if (stopped) {
+    manifest["interrupted"] = "stopped by the user (Ctrl-C) after " + std::to_string(runs.size()) + " of " +
+                              std::to_string(total) +
+                              " runs: the results are incomplete and there is no report";
+  }
   sim::write_file_atomically(out / "study.json", manifest.dump(2));
+  if (stopped) {
+    throw CommandInterrupted("study: stopped by the user (Ctrl-C) after " + std::to_string(runs.size()) +
+                             " of " + std::to_string(total) + " runs; " + (out / "study.json").string() +
+                             " says so, no report was made");
+  }
   std::cerr << "study: simulations done in " << sim_seconds << " s; wrote " << (out / "study.json").string()
             << '\n';
 
@@ -518,9 +538,21 @@ void run_study(const StudyOptions& o) {
     return;
   }
   std::cerr << "study: figures and report (" << *python << " " << script.string() << ")\n";
-  const std::string cmd =
-      shell_quote(*python) + " " + shell_quote(script.string()) + " " + shell_quote(out.string());
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("study: the report script failed: " + cmd);
+  const ChildResult report = run_child({*python, script.string(), out.string()});
+  if (!report.succeeded()) {
+    if (interrupted() || (report.outcome == ChildResult::Outcome::signalled && report.code == SIGINT)) {
+      manifest["interrupted"] =
+          "stopped by the user (Ctrl-C) during the report: the runs are complete, "
+          "the figures and report.html are not";
+      sim::write_file_atomically(out / "study.json", manifest.dump(2));
+      throw CommandInterrupted("study: stopped by the user (Ctrl-C) during the report; the runs and " +
+                               (out / "study.json").string() + " are written, the report is not");
+    }
+    if (report.outcome == ChildResult::Outcome::not_started)
+      throw std::runtime_error("study: the interpreter " + *python + " " + report.describe());
+    throw std::runtime_error("study: the report script " + script.string() + " failed: it " +
+                             report.describe());
+  }
   std::ifstream summary(out / "summary.md");
   if (!summary)
     throw std::runtime_error("study: the report script wrote no " + (out / "summary.md").string());

@@ -4,3 +4,14 @@ target_compile_definitions(semiactive_cli_runner INTERFACE SEMIACTIVE_CLI="$<TAR
 semiactive_add_test(model_command_test SOURCES model_command_test.cpp
                     LIBS semiactive_io semiactive_model semiactive_cli_runner nlohmann_json::nlohmann_json)
 add_dependencies(model_command_test semiactive_cli)
+semiactive_add_test(simulation_commands_test SOURCES simulation_commands_test.cpp
+                    LIBS semiactive_io semiactive_cli_runner)
+add_dependencies(simulation_commands_test semiactive_cli)
+semiactive_add_test(argument_checks_test
+                    SOURCES argument_checks_test.cpp ${PROJECT_SOURCE_DIR}/apps/semiactive/argument_checks.cpp
+                    LIBS semiactive_control nlohmann_json::nlohmann_json)
+semiactive_add_test(child_process_test
+                    SOURCES child_process_test.cpp ${PROJECT_SOURCE_DIR}/apps/semiactive/child_process.cpp)
+semiactive_add_test(study_command_test SOURCES study_command_test.cpp
+                    LIBS semiactive_io semiactive_cli_runner nlohmann_json::nlohmann_json)
+add_dependencies(study_command_test semiactive_cli)
