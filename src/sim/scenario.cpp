@@ -284,6 +284,9 @@ Scenario load_scenario(const std::filesystem::path& file) {
   if (root.has("road")) {
     for (io::TomlTable& segment : root.tables("road")) s.road.push_back(parse_segment(segment, base));
   }
+  if (root.has("fault")) {
+    for (io::TomlTable& fault : root.tables("fault")) s.faults.push_back(parse_fault(fault, s.duration_s));
+  }
   // Controllers' tables are read by the laws themselves (make_controller finishes them).
   if (root.has("controllers")) check_controller_tables(root.table("controllers"));
   root.finish();

@@ -1,2 +1,3 @@
 semiactive_add_test(scenario_test SOURCES scenario_test.cpp LIBS semiactive_sim)
 semiactive_add_test(closed_loop_test SOURCES closed_loop_test.cpp LIBS semiactive_sim semiactive_metrics)
+semiactive_add_test(fault_test SOURCES fault_test.cpp LIBS semiactive_sim)

@@ -123,6 +123,18 @@ TEST(Scenario, RejectsWhatWouldSlipThroughNamingTheRightKey) {
        "type = \"iso\"\nclass = \"C\"\nlength = 1e12\n", "road[0].length: road segment 'iso': length_m"},
       {"damper = \"ideal\"", "damper = \"ideal\"\ntyre_contact = 1",
        "plant.tyre_contact: must be true or false"},
+      // Faults: each key checked.
+      {"\\[sensors\\]", "[[fault]]\ntype = \"gremlin\"\n[sensors]", "fault[0].type: must be one of"},
+      {"\\[sensors\\]", "[[fault]]\ntype = \"damper-stuck\"\ncorner = \"fm\"\nat = \"c_max\"\n[sensors]",
+       "fault[0].corner: must be \"fl\""},
+      {"\\[sensors\\]", "[[fault]]\ntype = \"sensor-dropout\"\nsensor = 9\n[sensors]",
+       "fault[0].sensor: must be 0 to 7"},
+      {"\\[sensors\\]", "[[fault]]\ntype = \"sensor-stuck\"\nstart = 3.0\nend = 2.0\n[sensors]",
+       "fault[0].end: must be after start"},
+      {"\\[sensors\\]", "[[fault]]\ntype = \"payload\"\nmass_change = 0.3\nstart = 1.0\n[sensors]",
+       "fault[0].start: a payload is the plant's car for the whole run"},
+      {"\\[sensors\\]", "[[fault]]\ntype = \"delay\"\nperiods = 2\n[sensors]",
+       "fault[0].periods: unknown key"},
   };
   for (const Case& c : cases) {
     const std::string message = load_error(c.pattern, c.replacement);

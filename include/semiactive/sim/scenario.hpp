@@ -20,6 +20,7 @@
 ///   [[road]]    type = "bump" (start, length, height, tracks = "both" | "left" | "right"),
 ///               "iso" (class, start, length, seed, spacing, min_frequency, max_frequency, fade_in,
 ///               fade_out), "csv" (file, start)
+///   [[fault]]   type, start, end (s) and the fault's own keys (fault.hpp)
 ///   [controllers.<name>]  that law's settings (see each law)
 /// Unknown keys, wrong types and bad values are errors naming the file, the key and the reason; so are a
 /// name that is not a plain folder name, a [controllers.<name>] table of no known law, and a run longer
@@ -37,6 +38,7 @@
 #include "semiactive/plant/full_car_plant.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
+#include "semiactive/sim/fault.hpp"
 
 namespace semiactive::sim {
 
@@ -73,6 +75,7 @@ struct Scenario {
   damper::ErDamperSettings er_damper;
   plant::SensorSettings sensors;
   std::vector<road::RoadSegment> road;
+  std::vector<Fault> faults;  ///< [[fault]] (fault.hpp)
   /// The parsed file, for the controllers' own settings tables.
   std::shared_ptr<const toml::table> document;
 
