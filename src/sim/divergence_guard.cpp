@@ -16,8 +16,8 @@ DivergenceGuard::DivergenceGuard(std::unique_ptr<StateEstimator> inner, const mo
   if (!inner_) throw std::invalid_argument("DivergenceGuard: no estimator");
   if (!(noise.array() > 0.0).all() || !noise.allFinite())
     throw std::invalid_argument("DivergenceGuard: the noise levels must be finite and > 0");
-  if (!(settings.threshold > 0.0) || settings.window < 1)
-    throw std::invalid_argument("DivergenceGuard: threshold must be > 0 and window >= 1");
+  if (!(settings.threshold > 0.0) || !(settings.share > 0.0 && settings.share <= 1.0) || settings.window < 1)
+    throw std::invalid_argument("DivergenceGuard: threshold must be > 0, share in (0, 1], window >= 1");
   inverse_noise_ = noise.cwiseInverse();
   const model::CornerValues c = car.parameters().nominal_damping();
   c_nom_ << c[0], c[1], c[2], c[3];
@@ -27,7 +27,7 @@ void DivergenceGuard::reset(const model::StateVector& x0, const model::CornerVec
   inner_->reset(x0, w0);
   history_.setZero();
   next_ = filled_ = quiet_ = resets_ = 0;
-  sum_ = mean_ = 0.0;
+  sum_ = share_ = 0.0;
   reset_now_ = false;
 }
 
@@ -44,28 +44,23 @@ void DivergenceGuard::update(const model::MeasurementVector& y, const model::Cor
     const model::CornerVector u = (damping_applied - c_nom_).cwiseProduct(rate);
     const model::MeasurementVector r =
         (y - map_.C * x - map_.D1 * w - map_.D2 * u).cwiseProduct(inverse_noise_);
-    double square = 0.0;
-    int channels = 0;
-    for (int i = 0; i < model::kMeasurements; ++i) {
-      if (std::isfinite(r(i))) {
-        square += r(i) * r(i);
-        ++channels;
-      }
-    }
-    const double step = channels > 0 ? square / channels : 0.0;
-    sum_ += step - history_(next_);
-    history_(next_) = step;
+    double largest = 0.0;
+    for (int i = 0; i < model::kMeasurements; ++i)
+      if (std::isfinite(r(i))) largest = std::max(largest, std::fabs(r(i)));
+    const double outlier = largest > settings_.threshold ? 1.0 : 0.0;
+    sum_ += outlier - history_(next_);
+    history_(next_) = outlier;
     next_ = (next_ + 1) % static_cast<int>(history_.size());
     filled_ = std::min(filled_ + 1, static_cast<int>(history_.size()));
-    mean_ = sum_ / filled_;
+    share_ = sum_ / static_cast<double>(history_.size());
     if (quiet_ > 0) --quiet_;
-    diverged = quiet_ == 0 && filled_ == static_cast<int>(history_.size()) && mean_ > settings_.threshold;
+    diverged = quiet_ == 0 && filled_ == static_cast<int>(history_.size()) && share_ >= settings_.share;
   }
   if (diverged) {
     inner_->reset(model::StateVector::Zero(), model::CornerVector::Zero());
     history_.setZero();
     next_ = filled_ = 0;
-    sum_ = mean_ = 0.0;
+    sum_ = share_ = 0.0;
     quiet_ = settings_.window;
     ++resets_;
     reset_now_ = true;

@@ -7,8 +7,10 @@
 
 #include "semiactive/damper/ideal_damper.hpp"
 #include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
+#include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/divergence_guard.hpp"
 
 namespace semiactive::sim {
@@ -139,7 +141,7 @@ TEST(DivergenceGuard, ResetsADivergedEstimateAndLeavesAGoodOneAlone) {
     plant.advance(kTs, b.nominal);
   }
   EXPECT_EQ(guard.resets(), 0);
-  EXPECT_LT(guard.statistic(), 1e-6);
+  EXPECT_EQ(guard.statistic(), 0.0);
   // A sensor drifting to a thousand sigmas: the estimate no longer explains the measurements.
   for (int k = 0; k < 200; ++k) {
     model::MeasurementVector y = plant::Sensors::exact(plant, model::MeasurementSet::slides);
@@ -149,6 +151,100 @@ TEST(DivergenceGuard, ResetsADivergedEstimateAndLeavesAGoodOneAlone) {
   }
   EXPECT_GE(guard.resets(), 1);
   EXPECT_LE(guard.resets(), 200 / DivergenceSettings{}.window);  // not every step: a pause after each
+}
+
+Scenario slides_with_observer() {
+  Scenario s = load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
+  s.estimation = Estimation::observer;
+  s.observer = ObserverKind::kalman;
+  s.sensors.acceleration_noise = 0.05;
+  s.sensors.position_noise = 5e-4;
+  return s;
+}
+
+TEST(ClosedLoopFaults, EveryFaultAtOnceLeavesTheCommandsFiniteAndAdmissible) {
+  Scenario s = slides_with_observer();
+  Fault nan = fault(FaultKind::sensor_dropout, 1.0, 1.5);  // every sensor: the estimate cannot be corrected
+  Fault spikes = fault(FaultKind::sensor_spikes, 2.0, 5.0);
+  spikes.sensor = 1;
+  spikes.amplitude = 50.0;
+  spikes.rate = 20.0;
+  Fault drift = fault(FaultKind::sensor_drift, 2.0, 6.0);
+  drift.sensor = 5;
+  drift.drift = 0.05;
+  Fault stuck = fault(FaultKind::damper_stuck, 0.5, 6.0);
+  stuck.corner = 0;
+  stuck.stuck_at_max = true;
+  Fault payload = fault(FaultKind::payload, 0.0, s.duration_s);
+  payload.mass_change = 0.3;
+  s.faults = {nan, spikes, drift, stuck, payload, fault(FaultKind::delay, 3.0, 4.0)};
+  for (const char* controller : {"lpv-mpc", "skyhook", "add"}) {
+    const ClosedLoopLog run = run_closed_loop(s, controller);
+    const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
+    EXPECT_EQ(m.commands_outside_bounds, 0) << controller;
+    const std::vector<double> time = run.control.column("time"), fallback = run.control.column("fallback");
+    for (int c = 0; c < model::kCorners; ++c) {
+      for (double v : run.control.column("command_" + std::string(model::kCornerNames[c]))) {
+        ASSERT_TRUE(std::isfinite(v)) << controller;
+        ASSERT_GE(v, 300.0);
+        ASSERT_LE(v, 4000.0);
+      }
+    }
+    // The damper stuck at c_max whatever the command; nominal damping while no sensor answers.
+    const std::vector<double> damping = run.plant.column("damping_fl"), plant_time = run.plant.column("time");
+    for (std::size_t k = 0; k < damping.size(); ++k) {
+      if (plant_time[k] > 1.0 && plant_time[k] < 6.0) {
+        ASSERT_NEAR(damping[k], 4000.0, 1.0) << controller << " at " << plant_time[k];
+      }
+    }
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      if (time[k] > 1.0 && time[k] < 1.5) {
+        ASSERT_EQ(fallback[k], 1.0) << controller << " at " << time[k];
+      }
+    }
+    EXPECT_GE(m.fallback_steps, 99) << controller;
+    // The plant carried the payload: at rest before the bumps the tyres carry the heavier car's weight.
+    const double weight = 9.81 * (1.3 * s.vehicle.sprung_mass + 2 * s.vehicle.front.unsprung_mass +
+                                  2 * s.vehicle.rear.unsprung_mass);
+    double first = 0.0;
+    for (const char* c : {"fl", "fr", "rl", "rr"})
+      first += run.plant.column(std::string("tyre_force_") + c).front();
+    EXPECT_NEAR(first, weight, 1e-6 * weight);
+  }
+}
+
+TEST(ClosedLoopFaults, ADivergedEstimateIsResetAndCounted) {
+  Scenario s = slides_with_observer();
+  Fault drift = fault(FaultKind::sensor_drift, 1.0, 7.0);  // an accelerometer's bias growing 5 m/s^2 a second
+  drift.sensor = 0;
+  drift.drift = 5.0;
+  s.faults = {drift};
+  const ClosedLoopLog run = run_closed_loop(s, "skyhook");
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
+  EXPECT_GE(m.estimator_resets, 1);
+  EXPECT_EQ(m.commands_outside_bounds, 0);
+  s.faults.clear();
+  EXPECT_EQ(metrics::closed_loop_metrics(run_closed_loop(s, "skyhook"), s.vehicle).estimator_resets, 0);
+}
+
+TEST(ClosedLoopMetrics, CountLiftOffAndStopContactsOnASteepBump) {
+  Scenario s = load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
+  road::BumpSegment steep;
+  steep.start_m = 20.0;
+  steep.length_m = 1.0;
+  steep.height_m = 0.12;
+  s.road = {steep};
+  s.duration_s = 3.0;
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run_closed_loop(s, "passive"), s.vehicle);
+  EXPECT_GT(m.tyre_lift_off_fraction, 0.0);
+  EXPECT_LT(m.tyre_lift_off_fraction, 0.1);
+  EXPECT_GE(m.bump_stop_contacts, 4);  // each wheel hits its stop at least once
+  // The slides' own bumps: on the road, inside the travel.
+  const Scenario slides = load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
+  const metrics::ClosedLoopMetrics gentle =
+      metrics::closed_loop_metrics(run_closed_loop(slides, "passive"), slides.vehicle);
+  EXPECT_EQ(gentle.tyre_lift_off_fraction, 0.0);
+  EXPECT_EQ(gentle.bump_stop_contacts, 0);
 }
 
 }  // namespace

@@ -1,8 +1,14 @@
 #pragma once
-/// The indices the suspension field judges a run by, read from a simulation log:
+/// The indices the suspension field judges a run by, read from the logs of a run:
 /// comfort (heave acceleration, ISO 2631-1 W_k weighted), attitude (roll, pitch), suspension travel,
 /// road holding (dynamic tyre load over static load), energy, admissibility of the commands, the
 /// controller's computation time against the sampling period, and the estimation errors.
+///
+/// What the passengers feel and what the tyres carry are read from the plant-rate log (every
+/// integration step, 1 kHz by default; W_k designed at that rate): the held damper command acts over
+/// the whole period, and a switching law makes the acceleration jump at every command, so one sample per
+/// period would be biased. The controller's figures (time, fallbacks, iterations, clamped commands)
+/// and the estimation errors are per control period: they are read from the control-rate log.
 #include <string>
 #include <vector>
 
@@ -23,13 +29,17 @@ struct ClosedLoopMetrics {
   double deflection_peak = 0.0;              ///< largest over the corners [m]
   bool travel_limit_exceeded = false;        ///< |deflection| > the vehicle's travel limit somewhere
   double tyre_load_rms_ratio = 0.0;          ///< largest over corners of RMS(dynamic load) / static load
-  double dissipated_energy = 0.0;            ///< by the dampers over the run [J]
-  long commands_outside_bounds = 0;          ///< corner-steps the plant had to clamp
-  long fallback_steps = 0;                   ///< steps where the controller fell back
+  double tyre_lift_off_fraction = 0.0;  ///< largest over corners of the time share a wheel is off the road
+  long bump_stop_contacts = 0;          ///< times a corner entered its bump or rebound stop (all corners)
+  double dissipated_energy = 0.0;       ///< by the dampers over the run [J]
+  long commands_outside_bounds = 0;     ///< corner-steps the plant had to clamp
+  long fallback_steps = 0;              ///< steps where the controller fell back (or nominal was imposed)
+  long estimator_resets = 0;            ///< times the divergence test reset the estimate
   double controller_time_mean_us = 0.0, controller_time_p50_us = 0.0, controller_time_p99_us = 0.0,
          controller_time_max_us = 0.0;
   double sampling_period_us = 0.0;  ///< the budget
-  long steps = 0;
+  long steps = 0;                   ///< control periods
+  double plant_rate_hz = 0.0;       ///< sampling rate of the comfort and handling indices
   // Estimation errors (zero with the true state).
   double road_error_rms = 0.0;                         ///< over the four wheels [m]
   double roll_error_rms = 0.0, pitch_error_rms = 0.0;  ///< [rad]
@@ -38,9 +48,9 @@ struct ClosedLoopMetrics {
   nlohmann::json to_json() const;
 };
 
-/// Computes the indices of a log written by sim::run_closed_loop.
-ClosedLoopMetrics closed_loop_metrics(const sim::SimulationLog& log, const model::VehicleParameters& vehicle,
-                                      double ts);
+/// Computes the indices of the logs written by sim::run_closed_loop.
+/// @throws std::invalid_argument if either log is empty.
+ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run, const model::VehicleParameters& vehicle);
 
 /// One row of a comparison table: a metric's label, unit, and accessor.
 struct MetricColumn {

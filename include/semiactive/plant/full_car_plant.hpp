@@ -7,6 +7,7 @@
 ///   road_work() = energy() - initial energy + dissipated_energy()   (to the integration error).
 /// With both nonlinearities switched off the plant is the linear model with the damper's force law.
 #include <array>
+#include <functional>
 #include <memory>
 
 #include "semiactive/damper/damper_model.hpp"
@@ -33,9 +34,15 @@ class FullCarPlant {
   void reset(double t0 = 0.0);
   /// Time t0 and a given state (deviation from static equilibrium over a flat road).
   void reset(double t0, const model::StateVector& x0);
+  /// Called after every integration step, with the plant at the end of that step.
+  using StepObserver = std::function<void(const FullCarPlant&)>;
+
   /// Holds the damping command for `duration` [s] (a whole number of steps). Returns how many corners
   /// of the command lay outside [c_min, c_max] (or were not finite) before the damper clamped them.
-  int advance(double duration, const model::CornerVector& damping_command);
+  /// `after_step`, when set, sees the plant after each integration step (the signal between control
+  /// instants, where a held command acts).
+  int advance(double duration, const model::CornerVector& damping_command,
+              const StepObserver& after_step = {});
 
   double time() const { return time_; }
   const model::StateVector& state() const { return x_; }

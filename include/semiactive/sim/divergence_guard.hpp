@@ -1,9 +1,10 @@
 #pragma once
 /// An innovation test around an observer in the loop: the measurements it could not explain. After each
-/// update the residual r = y - (C x_hat + D1 w_hat + D2 u_hat) of the finite channels, each divided by its
-/// sensor's noise level, is averaged in square over a sliding window; when that mean stays above the
-/// threshold (or the estimate is no longer finite), the estimate has diverged: it is reset to the car at rest
-/// on a level road, and the reset counted. Sized at construction; update neither allocates nor throws.
+/// update the residual r = y - (C x_hat + D1 w_hat + D2 u_hat) of the finite channels is divided by each
+/// sensor's noise level; a period is an outlier when one channel lies beyond `threshold` of them. When most
+/// periods of a sliding window are outliers (a spike is one period, a diverged estimate all of them), or the
+/// estimate is no longer finite, the estimate is reset to the car at rest on a level road and the reset
+/// counted. Sized at construction; update neither allocates nor throws.
 #include <memory>
 
 #include "semiactive/model/damping_bounds.hpp"
@@ -12,8 +13,9 @@
 namespace semiactive::sim {
 
 struct DivergenceSettings {
-  double threshold = 400.0;  ///< mean square normalised residual (a 20-sigma rms error) that means divergence
-  int window = 40;  ///< steps averaged (0.2 s at Ts = 5 ms); also the steps after a reset before the next
+  double threshold = 20.0;  ///< residual, in sensor noise levels, that makes a period an outlier
+  double share = 0.75;      ///< share of outliers in the window that means divergence
+  int window = 40;          ///< periods (0.2 s at Ts = 5 ms); also the periods after a reset before the next
 };
 
 class DivergenceGuard final : public StateEstimator {
@@ -32,8 +34,8 @@ class DivergenceGuard final : public StateEstimator {
   int resets() const noexcept { return resets_; }
   /// True when the last update ended in a reset.
   bool reset_in_last_update() const noexcept { return reset_now_; }
-  /// The windowed mean square normalised residual after the last update.
-  double statistic() const noexcept { return mean_; }
+  /// The share of outliers in the window after the last update.
+  double statistic() const noexcept { return share_; }
 
  private:
   std::unique_ptr<StateEstimator> inner_;
@@ -42,9 +44,9 @@ class DivergenceGuard final : public StateEstimator {
   model::CornerVector c_nom_;
   model::MeasurementVector inverse_noise_;
   DivergenceSettings settings_;
-  Eigen::VectorXd history_;  ///< window: per-step mean square normalised residual
+  Eigen::VectorXd history_;  ///< window: 1 for an outlier period, else 0
   int next_ = 0, filled_ = 0, quiet_ = 0, resets_ = 0;
-  double sum_ = 0.0, mean_ = 0.0;
+  double sum_ = 0.0, share_ = 0.0;
   bool reset_now_ = false;
 };
 
