@@ -15,8 +15,8 @@
 namespace semiactive::fuzz {
 
 /// Writes the input to <private folder>/<subfolder>/<name> and returns that path.
-inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t size, const std::string& subfolder,
-                                        const std::string& name) {
+inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t size,
+                                        const std::string& subfolder, const std::string& name) {
   static const std::filesystem::path root = [] {
     const std::filesystem::path r =
         std::filesystem::temp_directory_path() / ("semiactive-fuzz-" + std::to_string(::getpid()));
@@ -31,8 +31,8 @@ inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t si
   const std::filesystem::path folder = root / subfolder;
   std::filesystem::create_directories(folder);
   const std::filesystem::path file = folder / name;
-  std::ofstream(file, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                static_cast<std::streamsize>(size));
+  std::ofstream(file, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return file;
 }
 

@@ -420,7 +420,8 @@ void run_study(const StudyOptions& o) {
                                           {"metrics", m.to_json()},
                                           {"wall_time_s", seconds}};
           sim::write_file_atomically(dir / (task.controller + ".json"), summary.dump(2));
-          require_finite_results(summary["metrics"], scenario.name + " / " + task.controller);  // a failed run
+          require_finite_results(summary["metrics"],
+                                 scenario.name + " / " + task.controller);  // a failed run
           std::lock_guard lock(mutex);
           ++done;
           std::fprintf(stderr,

@@ -6,8 +6,8 @@
 ///   [front], [rear]  unsprung_mass, spring_stiffness, nominal_damping, tyre_stiffness
 ///   [damper]  c_min, c_max, time_constant, travel_limit (also the clearance of the stops)
 ///   [stops]   stiffness (N/m, 1e5), progression (m, 0.01): optional, the elastic bump/rebound stops
-/// Every key is required unless a default is given; unknown keys, wrong types and non-physical values are errors naming the
-/// file, the key and the reason.
+/// Every key is required unless a default is given; unknown keys, wrong types and non-physical values are
+/// errors naming the file, the key and the reason.
 #include <filesystem>
 
 #include "semiactive/model/vehicle_parameters.hpp"

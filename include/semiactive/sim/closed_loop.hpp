@@ -5,6 +5,9 @@
 /// integration step (the signal between control instants, where the held command acts). The metrics
 /// read the plant-rate log: a switching damper makes the heave acceleration jump at every command, so
 /// one sample per period is not the ride the passengers feel.
+/// The scenario's [[fault]] tables act on the plant's car (payload), on the measurements and on the commands
+/// the dampers receive (fault.hpp); an observer runs behind the divergence test (divergence_guard.hpp), and
+/// the loop commands nominal damping (a fallback) while the estimate could not be corrected or was reset.
 #include <functional>
 #include <memory>
 #include <string>
