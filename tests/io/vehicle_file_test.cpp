@@ -21,7 +21,11 @@ std::string sedan_text() {
 // Writes the sedan with one textual replacement and returns the error message of loading it.
 std::string load_error(const std::string& pattern, const std::string& replacement) {
   const std::string text = std::regex_replace(sedan_text(), std::regex(pattern), replacement);
-  const auto file = std::filesystem::temp_directory_path() / "semiactive_bad_vehicle.toml";
+  // A folder per test: ctest runs the tests of this file in parallel.
+  const auto folder = std::filesystem::temp_directory_path() /
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::create_directories(folder);
+  const auto file = folder / "semiactive_bad_vehicle.toml";
   std::ofstream(file) << text;
   try {
     load_vehicle(file);

@@ -32,7 +32,11 @@ std::string load_error(const std::string& pattern, const std::string& replacemen
   const std::string text =
       std::regex_replace(text_of(scenario_path("slides-bumps.toml")), std::regex(pattern), replacement,
                          std::regex_constants::format_first_only);
-  const auto file = std::filesystem::temp_directory_path() / "semiactive_bad_scenario.toml";
+  // A folder per test: ctest runs the tests of this file in parallel.
+  const auto folder = std::filesystem::temp_directory_path() /
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::create_directories(folder);
+  const auto file = folder / "semiactive_bad_scenario.toml";
   std::ofstream(file) << std::regex_replace(text, std::regex("\\.\\./vehicles/sedan\\.toml"),
                                             (io::data_directory() / "vehicles" / "sedan.toml").string());
   try {
