@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include "child_process.hpp"
+#include "interrupt.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
 namespace semiactive::apps {
@@ -13,17 +15,27 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-std::optional<std::string> find_python() {
+std::optional<std::string> find_python(std::string& tried) {
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("SEMIACTIVE_PYTHON"); env != nullptr && *env != '\0')
     candidates.push_back(env);
   candidates.push_back("python3");
   candidates.push_back("/usr/bin/python3");
   for (const std::string& p : candidates) {
-    const std::string cmd = shell_quote(p) + " -c 'import numpy, matplotlib' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return p;
+    const ChildResult r = run_child({p, "-c", "import numpy, matplotlib"}, true);
+    if (r.succeeded()) return p;
+    if (interrupted()) throw CommandInterrupted("study: stopped by the user (Ctrl-C) before any run");
+    tried += "\n  " + p + ": " +
+             (r.outcome == ChildResult::Outcome::not_started
+                  ? "not found"
+                  : "cannot import numpy and matplotlib (" + r.describe() + ")");
   }
   return std::nullopt;
+}
+
+std::optional<std::string> find_python() {
+  std::string tried;
+  return find_python(tried);
 }
 
 std::filesystem::path python_script(const std::string& name) {

@@ -11,6 +11,9 @@ std::string shell_quote(const std::string& s);
 
 /// The first interpreter that imports numpy and matplotlib: $SEMIACTIVE_PYTHON, python3, /usr/bin/python3
 /// (Debian's python3-matplotlib lives with the system interpreter, which a pyenv shim may hide).
+/// `tried` says what each candidate did: not found, or found without the packages.
+/// @throws CommandInterrupted (interrupt.hpp) when Ctrl-C lands during the search.
+std::optional<std::string> find_python(std::string& tried);
 std::optional<std::string> find_python();
 
 /// python/<name> of the source tree.

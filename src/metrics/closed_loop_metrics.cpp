@@ -52,6 +52,17 @@ ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run,
     const std::vector<double> d = log.column(corner_column("deflection", c));
     m.deflection_rms = std::max(m.deflection_rms, rms(d));
     m.deflection_peak = std::max(m.deflection_peak, peak(d));
+    // A contact starts where the deflection leaves the clearance (damper.travel_limit) of the stops.
+    bool in_stop = false;
+    for (double v : d) {
+      const bool beyond = std::fabs(v) > vehicle.damper.travel_limit;
+      m.bump_stop_contacts += beyond && !in_stop;
+      in_stop = beyond;
+    }
+    long airborne = 0;
+    for (double f : log.column(corner_column("tyre_force", c))) airborne += f <= 0.0;
+    m.tyre_lift_off_fraction =
+        std::max(m.tyre_lift_off_fraction, static_cast<double>(airborne) / static_cast<double>(d.size()));
     m.tyre_load_rms_ratio = std::max(m.tyre_load_rms_ratio,
                                      rms(log.column(corner_column("dynamic_tyre_load", c))) / static_load[c]);
     road_sq += std::pow(rms_error(periods, corner_column("z_r", c), corner_column("z_r_hat", c)), 2);
@@ -67,6 +78,7 @@ ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run,
   m.dissipated_energy = energy.empty() ? 0.0 : energy.back();
   for (double v : periods.column("commands_outside")) m.commands_outside_bounds += std::lround(v);
   for (double v : periods.column("fallback")) m.fallback_steps += std::lround(v);
+  for (double v : periods.column("estimator_reset")) m.estimator_resets += std::lround(v);
   const std::vector<double> time = periods.column("controller_time_us");
   m.controller_time_mean_us = mean(time);
   const Percentiles p = percentiles(time);
@@ -88,9 +100,12 @@ nlohmann::json ClosedLoopMetrics::to_json() const {
           {"deflection_peak", deflection_peak},
           {"travel_limit_exceeded", travel_limit_exceeded},
           {"tyre_load_rms_ratio", tyre_load_rms_ratio},
+          {"tyre_lift_off_fraction", tyre_lift_off_fraction},
+          {"bump_stop_contacts", bump_stop_contacts},
           {"dissipated_energy", dissipated_energy},
           {"commands_outside_bounds", commands_outside_bounds},
           {"fallback_steps", fallback_steps},
+          {"estimator_resets", estimator_resets},
           {"controller_time_mean_us", controller_time_mean_us},
           {"controller_time_p50_us", controller_time_p50_us},
           {"controller_time_p99_us", controller_time_p99_us},

@@ -1,6 +1,7 @@
 #include "semiactive/sim/closed_loop.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 
@@ -12,14 +13,16 @@
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/wheel_road.hpp"
+#include "semiactive/sim/divergence_guard.hpp"
+#include "semiactive/sim/fault.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {
 
 namespace {
 const std::vector<std::string> kPerCorner = {
-    "z_r",     "z_r_hat", "deflection",  "deflection_rate", "deflection_rate_hat", "dynamic_tyre_load",
-    "command", "damping", "damper_force"};
+    "z_r",     "z_r_hat", "deflection",   "deflection_rate", "deflection_rate_hat", "dynamic_tyre_load",
+    "command", "damping", "damper_force", "tyre_force"};
 }  // namespace
 
 std::vector<std::string> log_columns() {
@@ -31,7 +34,7 @@ std::vector<std::string> log_columns() {
     for (auto corner : model::kCornerNames) c.push_back(base + "_" + std::string(corner));
   }
   for (const char* s : {"controller_time_us", "fallback", "solver_iterations", "commands_outside",
-                        "dissipated_energy", "road_work", "energy", "estimate_ok"}) {
+                        "dissipated_energy", "road_work", "energy", "estimate_ok", "estimator_reset"}) {
     c.push_back(s);
   }
   return c;
@@ -44,11 +47,33 @@ struct PeriodRecord {
   const StateEstimator* estimator = nullptr;
   control::DampingCommand command;
   double controller_time_us = 0.0;
+  bool estimator_reset = false;  ///< the divergence test reset the estimate this period
 };
 
-/// Fills one log row (log_columns() order) from the plant now and the period's record.
+/// Corners of a command that are not finite or lie outside [c_min, c_max].
+int outside_bounds(const model::CornerVector& c, const model::DampingBounds& b) {
+  int n = 0;
+  for (int i = 0; i < model::kCorners; ++i) n += !(std::isfinite(c(i)) && c(i) >= b.c_min && c(i) <= b.c_max);
+  return n;
+}
+
+/// The measurement noise levels of the divergence test: the sensors' own, the observer design's where the
+/// sensors are ideal.
+model::MeasurementVector noise_levels(const Scenario& s) {
+  const double accel =
+      s.sensors.acceleration_noise > 0.0 ? s.sensors.acceleration_noise : s.observer_design.noise_accel;
+  const double position =
+      s.sensors.position_noise > 0.0 ? s.sensors.position_noise : s.observer_design.noise_position;
+  model::MeasurementVector n;
+  n << accel, accel, accel, accel, position, position, position, position;
+  return n;
+}
+
+/// Fills one log row (log_columns() order) from the plant now and the period's record. `car` is the
+/// controller's model (its estimate's deflection rates), plant.car() the true car.
 void fill_row(std::vector<double>& row, const model::FullCarModel& car, const plant::FullCarPlant& plant,
               const PeriodRecord& period) {
+  const model::FullCarModel& truth = plant.car();
   const model::StateVector& x = plant.state();
   const model::StateVector xdot = plant.derivative();
   const model::CornerVector w = plant.road();
@@ -58,18 +83,22 @@ void fill_row(std::vector<double>& row, const model::FullCarModel& car, const pl
   for (int i = 0; i < model::kStates; ++i) row[j++] = x(i);
   for (int i = 0; i < model::kStates; ++i) row[j++] = estimator.state()(i);
   row[j++] = xdot(model::state::velocity + model::state::heave);
+  // The dynamic tyre load is the total contact force beyond the static load: -static when the wheel is off
+  // the road, kt (z_r - z_us) while it is on it.
+  const model::CornerVector tyre = plant.tyre_force();
+  const model::CornerValues static_load = truth.parameters().static_tyre_load();
   model::CornerVector load;
-  for (int c = 0; c < 4; ++c)
-    load(c) = car.parameters().axle(c).tyre_stiffness * (w(c) - x(model::state::wheel_fl + c));
+  for (int c = 0; c < 4; ++c) load(c) = tyre(c) - static_load[c];
   const model::CornerVector per_corner[] = {w,
                                             estimator.road(),
-                                            car.deflection(x),
-                                            car.deflection_rate(x),
+                                            truth.deflection(x),
+                                            truth.deflection_rate(x),
                                             car.deflection_rate(estimator.state()),
                                             load,
                                             period.command.damping,
                                             plant.damping(),
-                                            plant.damper_force()};
+                                            plant.damper_force(),
+                                            tyre};
   for (const model::CornerVector& v : per_corner) {
     for (int c = 0; c < model::kCorners; ++c) row[j++] = v(c);
   }
@@ -81,6 +110,7 @@ void fill_row(std::vector<double>& row, const model::FullCarModel& car, const pl
   row[j++] = plant.road_work();
   row[j++] = plant.energy();
   row[j++] = estimator.last_update_ok() ? 1.0 : 0.0;
+  row[j++] = period.estimator_reset ? 1.0 : 0.0;
 }
 
 }  // namespace
@@ -100,7 +130,11 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
     damper_model =
         std::make_unique<damper::ErDamper>(bounds, scenario.vehicle.damper.time_constant, scenario.er_damper);
   }
-  plant::FullCarPlant plant(car, std::move(damper_model), road, scenario.plant);
+  // The plant's car may carry a payload the controller's model does not know of.
+  const model::FullCarModel plant_car(faulty_vehicle(scenario.vehicle, scenario.faults));
+  plant::FullCarPlant plant(plant_car, std::move(damper_model), road, scenario.plant);
+  FaultInjector faults(scenario.faults, scenario.ts, bounds.c_min, bounds.c_max,
+                       scenario.vehicle.damper.time_constant);
   plant::Sensors sensors(scenario.sensors);
   std::optional<RoadPreviewSensor> preview_sensor;
   control::RoadPreview preview;
@@ -121,6 +155,13 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
 
   std::unique_ptr<StateEstimator> estimator =
       options.estimator ? options.estimator(scenario, car) : make_state_estimator(scenario, car);
+  DivergenceGuard* guard = nullptr;
+  if (scenario.estimation == Estimation::observer) {
+    auto guarded = std::make_unique<DivergenceGuard>(std::move(estimator), car, scenario.sensors.set,
+                                                     noise_levels(scenario));
+    guard = guarded.get();
+    estimator = std::move(guarded);
+  }
 
   plant.reset(0.0);
   // The estimator starts from the car at rest on a level road, as an ECU would.
@@ -145,7 +186,8 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
   const std::size_t outside_column = out.control.index("commands_outside");
 
   for (long k = 0; k < steps; ++k) {
-    const model::MeasurementVector y = sensors.measure(plant);
+    model::MeasurementVector y = sensors.measure(plant);
+    faults.measure(plant.time(), y);
     if (preview_sensor) preview_sensor->measure(plant.time(), preview);
     // The timed control step is what an ECU runs each period: the observer update, then the law.
     const auto start = std::chrono::steady_clock::now();
@@ -159,6 +201,13 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
     if (preview_sensor) input.preview = &preview;
 
     period.command = controller->compute(input);
+    period.estimator_reset = guard != nullptr && guard->reset_in_last_update();
+    // An estimate the observer could not correct (a measurement missing) or just reset is no ground for a
+    // command: nominal damping until it is.
+    if (!estimator->last_update_ok()) {
+      period.command.damping = bounds.nominal;
+      period.command.fallback = true;
+    }
     const auto stop = std::chrono::steady_clock::now();
     period.controller_time_us = std::chrono::duration<double, std::micro>(stop - start).count();
 
@@ -166,7 +215,11 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
     fill_row(row, car, plant, period);
     out.control.append(row);
     const std::size_t first_plant_row = out.plant.rows();
-    const int outside = plant.advance(scenario.ts, period.command.damping, record_plant_step);
+    // Counted on the controller's command; the faulty actuators (stuck, slow, delayed) stay in the bounds.
+    const int outside = outside_bounds(period.command.damping, bounds);
+    model::CornerVector actuated = period.command.damping;
+    faults.actuate(plant.time(), actuated);
+    plant.advance(scenario.ts, actuated, record_plant_step);
     // Known once the damper has taken the command: on the period's control row and first plant row.
     out.control.set(out.control.rows() - 1, outside_column, outside);
     out.plant.set(first_plant_row, outside_column, outside);

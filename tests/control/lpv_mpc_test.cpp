@@ -25,9 +25,12 @@ void expect_admissible(const DampingCommand& c, const DampingBounds& b) {
   }
 }
 
+/// lpv-mpc-exact solved to 1e-10: where rho ~ 0 the cost is so flat in the damping that 1e-8 (the
+/// default) leaves the minimiser 3e-3 N s/m from the closed form.
 LpvMpcSettings exact() {
   LpvMpcSettings s;
   s.accurate = true;
+  s.solver.tolerance = 1e-10;
   return s;
 }
 

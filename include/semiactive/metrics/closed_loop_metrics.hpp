@@ -29,9 +29,12 @@ struct ClosedLoopMetrics {
   double deflection_peak = 0.0;              ///< largest over the corners [m]
   bool travel_limit_exceeded = false;        ///< |deflection| > the vehicle's travel limit somewhere
   double tyre_load_rms_ratio = 0.0;          ///< largest over corners of RMS(dynamic load) / static load
-  double dissipated_energy = 0.0;            ///< by the dampers over the run [J]
-  long commands_outside_bounds = 0;          ///< corner-steps the plant had to clamp
-  long fallback_steps = 0;                   ///< steps where the controller fell back
+  double tyre_lift_off_fraction = 0.0;  ///< largest over corners of the time share a wheel is off the road
+  long bump_stop_contacts = 0;          ///< times a corner entered its bump or rebound stop (all corners)
+  double dissipated_energy = 0.0;       ///< by the dampers over the run [J]
+  long commands_outside_bounds = 0;     ///< corner-steps the plant had to clamp
+  long fallback_steps = 0;              ///< steps where the controller fell back (or nominal was imposed)
+  long estimator_resets = 0;            ///< times the divergence test reset the estimate
   double controller_time_mean_us = 0.0, controller_time_p50_us = 0.0, controller_time_p99_us = 0.0,
          controller_time_max_us = 0.0;
   double sampling_period_us = 0.0;  ///< the budget
