@@ -52,7 +52,7 @@ target_include_directories(semiactive_options INTERFACE ${PROJECT_SOURCE_DIR}/in
 target_compile_definitions(semiactive_options INTERFACE SEMIACTIVE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # One library per component (src/<component>/CMakeLists.txt), the pipeline in data-flow order.
-set(SEMIACTIVE_COMPONENTS model io road damper plant solver observer control sim metrics report)
+set(SEMIACTIVE_COMPONENTS model io road damper plant solver observer control sim metrics ecu capi report)
 add_library(semiactive INTERFACE)
 foreach(component IN LISTS SEMIACTIVE_COMPONENTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${component}/CMakeLists.txt)
@@ -69,6 +69,7 @@ if(SEMIACTIVE_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+add_subdirectory(examples)
 
 if(SEMIACTIVE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -86,9 +86,13 @@ std::optional<io::TomlTable> Scenario::controller_settings(std::string_view cont
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
+  return parse_scenario(std::make_shared<const toml::table>(io::parse_toml_file(file)), file);
+}
+
+Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::filesystem::path& file) {
   Scenario s;
   s.file = file;
-  s.document = std::make_shared<const toml::table>(io::parse_toml_file(file));
+  s.document = std::move(document);
   io::TomlTable root(*s.document, file.string(), "");
   const std::filesystem::path base = file.parent_path();
 

@@ -76,5 +76,8 @@ struct Scenario {
 
 /// Reads and checks a scenario file. Throws with "file: key: reason".
 Scenario load_scenario(const std::filesystem::path& file);
+/// The same for a document parsed elsewhere (a settings text, say); `file` names it in errors and is the
+/// folder relative paths start from.
+Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::filesystem::path& file);
 
 }  // namespace semiactive::sim

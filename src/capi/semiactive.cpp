@@ -1,0 +1,249 @@
+/// The C interface (include/semiactive/semiactive.h) over ecu::ControlUnit. Every entry catches
+/// everything: no exception crosses into C.
+#include "semiactive/semiactive.h"
+
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <new>
+#include <string>
+#include <string_view>
+
+#include "semiactive/ecu/control_unit.hpp"
+#include "semiactive/io/toml_table.hpp"
+#include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/observer/augmented_model.hpp"
+
+struct semiactive_controller {
+  std::unique_ptr<semiactive::ecu::ControlUnit> unit;
+  semiactive_measurements measurements = SEMIACTIVE_MEASUREMENTS_SLIDES;
+};
+
+namespace {
+
+using semiactive::ecu::ControlUnit;
+namespace model = semiactive::model;
+namespace sim = semiactive::sim;
+
+// Fixed storage: recording an error in the step must not allocate.
+thread_local char last_error[1024] = "";
+
+semiactive_status fail(semiactive_status status, const char* text) noexcept {
+  std::strncpy(last_error, text, sizeof(last_error) - 1);
+  last_error[sizeof(last_error) - 1] = '\0';
+  return status;
+}
+
+/// Runs a set-up function, turning its exceptions into a status and the error text.
+template <class F>
+semiactive_status guarded(const char* what, F&& f) noexcept {
+  try {
+    return f();
+  } catch (const std::bad_alloc&) {
+    return fail(SEMIACTIVE_INTERNAL_ERROR, "out of memory");
+  } catch (const std::exception& e) {
+    try {
+      return fail(SEMIACTIVE_CONFIGURATION_ERROR, (std::string(what) + ": " + e.what()).c_str());
+    } catch (...) {
+      return fail(SEMIACTIVE_CONFIGURATION_ERROR, e.what());
+    }
+  } catch (...) {
+    return fail(SEMIACTIVE_INTERNAL_ERROR, "unknown exception");
+  }
+}
+
+semiactive_status adopt(const sim::Scenario& scenario, const char* controller, semiactive_controller** out) {
+  auto handle = std::make_unique<semiactive_controller>();
+  handle->unit = std::make_unique<ControlUnit>(scenario, controller);
+  handle->measurements = scenario.sensors.set == model::MeasurementSet::production
+                             ? SEMIACTIVE_MEASUREMENTS_PRODUCTION
+                             : SEMIACTIVE_MEASUREMENTS_SLIDES;
+  *out = handle.release();
+  last_error[0] = '\0';
+  return SEMIACTIVE_OK;
+}
+
+void write_nominal(const semiactive_controller* c, double* damping_out) noexcept {
+  if (damping_out == nullptr) return;
+  for (int i = 0; i < SEMIACTIVE_CORNERS; ++i) damping_out[i] = c ? c->unit->bounds().nominal(i) : 0.0;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* semiactive_last_error(void) {
+  return last_error;
+}
+
+void semiactive_default_config(semiactive_config* config) {
+  if (config == nullptr) return;
+  *config = semiactive_config{};
+  config->ts = 0.005;
+  config->measurements = SEMIACTIVE_MEASUREMENTS_SLIDES;
+  config->observer = SEMIACTIVE_OBSERVER_KALMAN;
+}
+
+semiactive_status semiactive_create(const char* vehicle_file, const char* settings_toml,
+                                    const char* controller, semiactive_controller** out) {
+  if (out == nullptr) return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create: out is NULL");
+  *out = nullptr;
+  if (vehicle_file == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create: vehicle_file is NULL");
+  if (controller == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create: controller is NULL");
+  return guarded("semiactive_create", [&] {
+    auto document = std::make_shared<toml::table>();
+    if (settings_toml != nullptr && *settings_toml != '\0') {
+      try {
+        *document = toml::parse(std::string_view(settings_toml), std::string_view("settings text"));
+      } catch (const toml::parse_error& e) {
+        throw std::invalid_argument("settings text: line " + std::to_string(e.source().begin.line) + ": " +
+                                    std::string(e.description()));
+      }
+    }
+    if (document->contains("scenario"))
+      throw std::invalid_argument(
+          "settings text: scenario: not a setting (the vehicle is the vehicle_file argument)");
+    // The scenario reader needs the car and a duration; the ECU runs as long as it is called.
+    document->insert("scenario", toml::table{{"name", "ecu"},
+                                             {"vehicle", std::filesystem::absolute(vehicle_file).string()},
+                                             {"speed_kmh", 1.0},
+                                             {"duration", 1.0}});
+    // An ECU estimates: "observer" unless the text says otherwise (and is then told why not).
+    if (!document->contains("control")) document->insert("control", toml::table{});
+    toml::table& control = *(*document)["control"].as_table();
+    if (!control.contains("estimation")) control.insert("estimation", "observer");
+    const sim::Scenario scenario = sim::parse_scenario(std::move(document), "settings text");
+    return adopt(scenario, controller, out);
+  });
+}
+
+semiactive_status semiactive_create_from_config(const semiactive_config* config,
+                                                semiactive_controller** out) {
+  if (out == nullptr) return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: out is NULL");
+  *out = nullptr;
+  if (config == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config is NULL");
+  if (config->vehicle_file == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config.vehicle_file is NULL");
+  if (config->controller == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config.controller is NULL");
+  if (!(std::isfinite(config->ts) && config->ts > 0.0))
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config.ts: must be > 0 [s]");
+  if (!(config->acceleration_noise >= 0.0) || !(config->position_noise >= 0.0))
+    return fail(SEMIACTIVE_INVALID_ARGUMENT,
+                "semiactive_create_from_config: config noise levels must be >= 0");
+  if (config->measurements != SEMIACTIVE_MEASUREMENTS_SLIDES &&
+      config->measurements != SEMIACTIVE_MEASUREMENTS_PRODUCTION)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT,
+                "semiactive_create_from_config: config.measurements: unknown set");
+  if (config->observer != SEMIACTIVE_OBSERVER_KALMAN && config->observer != SEMIACTIVE_OBSERVER_GAIN)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config.observer: unknown kind");
+  if (config->observer == SEMIACTIVE_OBSERVER_KALMAN && config->observer_gain_file != nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT,
+                "semiactive_create_from_config: config.observer_gain_file: a gain file, not used by the "
+                "Kalman filter");
+  return guarded("semiactive_create_from_config", [&] {
+    sim::Scenario s;
+    s.name = "ecu";
+    s.file = "config";
+    s.vehicle_file = config->vehicle_file;
+    s.vehicle = semiactive::io::load_vehicle(s.vehicle_file);
+    s.ts = config->ts;
+    s.sensors.set = config->measurements == SEMIACTIVE_MEASUREMENTS_PRODUCTION
+                        ? model::MeasurementSet::production
+                        : model::MeasurementSet::slides;
+    s.sensors.acceleration_noise = config->acceleration_noise;
+    s.sensors.position_noise = config->position_noise;
+    s.estimation = sim::Estimation::observer;
+    s.observer =
+        config->observer == SEMIACTIVE_OBSERVER_GAIN ? sim::ObserverKind::gain : sim::ObserverKind::kalman;
+    if (config->observer_gain_file != nullptr) s.observer_gain = config->observer_gain_file;
+    s.observer_design.lambda = semiactive::observer::default_lambda(s.sensors.set);
+    if (config->controller_settings != nullptr) {
+      toml::table law;
+      try {
+        law = toml::parse(std::string_view(config->controller_settings),
+                          std::string_view("controller_settings"));
+      } catch (const toml::parse_error& e) {
+        throw std::invalid_argument("config.controller_settings: line " +
+                                    std::to_string(e.source().begin.line) + ": " +
+                                    std::string(e.description()));
+      }
+      s.document = std::make_shared<const toml::table>(
+          toml::table{{"controllers", toml::table{{config->controller, std::move(law)}}}});
+    }
+    return adopt(s, config->controller, out);
+  });
+}
+
+semiactive_status semiactive_step_measured(semiactive_controller* c,
+                                           const double measurement[SEMIACTIVE_MEASUREMENTS],
+                                           const double damping_in_force[SEMIACTIVE_CORNERS], double time,
+                                           double damping_out[SEMIACTIVE_CORNERS]) {
+  if (c == nullptr || damping_out == nullptr || measurement == nullptr) {
+    write_nominal(c, damping_out);
+    return fail(SEMIACTIVE_INVALID_ARGUMENT,
+                "semiactive_step: a NULL controller, measurement or damping_out");
+  }
+  if (!std::isfinite(time)) {
+    write_nominal(c, damping_out);
+    return fail(SEMIACTIVE_INVALID_ARGUMENT,
+                "semiactive_step: time is not finite (nominal damping returned)");
+  }
+  const Eigen::Map<const model::MeasurementVector> y(measurement);
+  const semiactive::control::DampingCommand& command =
+      damping_in_force ? c->unit->step(y, Eigen::Map<const model::CornerVector>(damping_in_force), time)
+                       : c->unit->step(y, time);
+  for (int i = 0; i < SEMIACTIVE_CORNERS; ++i) damping_out[i] = command.damping(i);
+  return SEMIACTIVE_OK;
+}
+
+semiactive_status semiactive_step(semiactive_controller* c, const double measurement[SEMIACTIVE_MEASUREMENTS],
+                                  double time, double damping_out[SEMIACTIVE_CORNERS]) {
+  return semiactive_step_measured(c, measurement, nullptr, time, damping_out);
+}
+
+semiactive_status semiactive_reset(semiactive_controller* c) {
+  if (c == nullptr) return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_reset: controller is NULL");
+  if (!c->unit->reset()) return fail(SEMIACTIVE_INTERNAL_ERROR, "semiactive_reset: the law's reset failed");
+  return SEMIACTIVE_OK;
+}
+
+semiactive_status semiactive_get_estimate(const semiactive_controller* c, semiactive_estimate* out) {
+  if (c == nullptr || out == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_get_estimate: a NULL argument");
+  for (int i = 0; i < SEMIACTIVE_STATES; ++i) out->state[i] = c->unit->state()(i);
+  for (int i = 0; i < SEMIACTIVE_CORNERS; ++i) out->road[i] = c->unit->road()(i);
+  out->measurement_used = c->unit->estimate_ok() ? 1 : 0;
+  return SEMIACTIVE_OK;
+}
+
+semiactive_status semiactive_get_status(const semiactive_controller* c, semiactive_step_status* out) {
+  if (c == nullptr || out == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_get_status: a NULL argument");
+  out->fallback = c->unit->last_command().fallback ? 1 : 0;
+  out->solver_iterations = c->unit->last_command().solver_iterations;
+  out->steps = c->unit->steps();
+  out->fallback_steps = c->unit->fallback_steps();
+  return SEMIACTIVE_OK;
+}
+
+semiactive_status semiactive_get_info(const semiactive_controller* c, semiactive_info* out) {
+  if (c == nullptr || out == nullptr)
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_get_info: a NULL argument");
+  out->ts = c->unit->ts();
+  out->c_min = c->unit->bounds().c_min;
+  out->c_max = c->unit->bounds().c_max;
+  for (int i = 0; i < SEMIACTIVE_CORNERS; ++i) out->nominal_damping[i] = c->unit->bounds().nominal(i);
+  out->measurements = c->measurements;
+  return SEMIACTIVE_OK;
+}
+
+void semiactive_destroy(semiactive_controller* c) {
+  delete c;
+}
+
+}  // extern "C"

@@ -1,0 +1,142 @@
+#include "semiactive/ecu/ecu_server.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace semiactive::ecu {
+
+nlohmann::json EcuCounters::to_json() const {
+  return {{"received", received},
+          {"answered", answered},
+          {"malformed", malformed},
+          {"bad_version", bad_version},
+          {"bad_checksum", bad_checksum},
+          {"foreign_sender", foreign_sender},
+          {"stale", stale},
+          {"sequence_gaps", sequence_gaps},
+          {"watchdog_trips", watchdog_trips},
+          {"last_watchdog_reaction_ms", last_watchdog_reaction_ms},
+          {"compute_us_max", compute_us_max}};
+}
+
+EcuServer::EcuServer(ControlUnit& unit, UdpSocket& socket, const EcuServerSettings& settings)
+    : unit_(unit), socket_(socket), settings_(settings), peer_(settings.peer) {}
+
+bool EcuServer::accepted_sender(const SocketAddress& from) const noexcept {
+  if (!peer_) return true;
+  return peer_->raw.sin_port == 0 ? peer_->same_host(from) : *peer_ == from;
+}
+
+void EcuServer::run(const std::atomic<bool>& stop) {
+  const std::int64_t period_ns = std::llround(unit_.ts() * 1e9);
+  const std::int64_t watchdog_ns = period_ns * std::max(1, settings_.watchdog_periods);
+  const std::int64_t idle_ns = std::llround(settings_.idle_exit_s * 1e9);
+  constexpr std::int64_t kPoll = 100'000'000;  // how often the stop flag is looked at [ns]
+  std::array<std::byte, kMaxPacketSize> in{};
+  SocketAddress from;
+  std::int64_t idle_since = monotonic_ns();
+  while (!stop.load(std::memory_order_relaxed)) {
+    const std::int64_t now = monotonic_ns();
+    std::int64_t deadline = now + kPoll;
+    if (have_last_ && !watchdog_active_) deadline = std::min(deadline, last_valid_ns_ + watchdog_ns);
+    if (idle_ns > 0) deadline = std::min(deadline, idle_since + idle_ns);
+    const long n = socket_.receive(in, deadline, from);
+    const std::int64_t arrival = monotonic_ns();
+    if (n >= 0) {
+      ++counters_.received;
+      const long answered = counters_.answered;
+      if (!handle(std::span<const std::byte>(in.data(), static_cast<std::size_t>(n)), from, arrival)) return;
+      if (counters_.answered != answered) idle_since = arrival;
+      continue;
+    }
+    if (have_last_ && !watchdog_active_ && arrival >= last_valid_ns_ + watchdog_ns) trip_watchdog(arrival);
+    if (idle_ns > 0 && arrival >= idle_since + idle_ns) {
+      std::fprintf(stderr, "ecu: no valid packet for %.1f s: stopping\n", settings_.idle_exit_s);
+      return;
+    }
+  }
+}
+
+void EcuServer::trip_watchdog(std::int64_t now_ns) noexcept {
+  watchdog_active_ = true;
+  ++counters_.watchdog_trips;
+  counters_.last_watchdog_reaction_ms = static_cast<double>(now_ns - last_valid_ns_) * 1e-6;
+  answer_ = CommandPacket{};
+  answer_.sequence = last_sequence_;
+  answer_.flags = command_flag::watchdog;
+  answer_.time = last_time_;
+  answer_.damping = unit_.bounds().nominal;
+  answer_.state = unit_.state();
+  answer_.road = unit_.road();
+  if (peer_) socket_.send_to(std::span<const std::byte>(out_.data(), encode(answer_, out_)), *peer_);
+  std::fprintf(stderr,
+               "ecu: watchdog: no valid measurement for %.2f ms (%d periods): nominal damping commanded\n",
+               counters_.last_watchdog_reaction_ms, settings_.watchdog_periods);
+}
+
+bool EcuServer::handle(std::span<const std::byte> datagram, const SocketAddress& from,
+                       std::int64_t now_ns) noexcept {
+  decode(datagram, decoded_);
+  switch (decoded_.error) {
+    case DecodeError::none:
+      break;
+    case DecodeError::bad_version:
+      ++counters_.bad_version;
+      return true;
+    case DecodeError::bad_checksum:
+      ++counters_.bad_checksum;
+      return true;
+    default:
+      ++counters_.malformed;
+      return true;
+  }
+  if (!accepted_sender(from)) {
+    ++counters_.foreign_sender;
+    return true;
+  }
+  // A stop ends the service only once a car is known (it passed accepted_sender()).
+  if (decoded_.kind == PacketKind::stop) return !peer_.has_value();
+  if (decoded_.kind != PacketKind::measurement) {
+    ++counters_.malformed;  // commands go the other way
+    return true;
+  }
+  const MeasurementPacket& m = decoded_.measurement;
+  if (!std::isfinite(m.time)) {
+    ++counters_.malformed;
+    return true;
+  }
+  if (have_last_ && (m.sequence <= last_sequence_ || !(m.time > last_time_))) {
+    ++counters_.stale;
+    return true;
+  }
+  if (have_last_) counters_.sequence_gaps += static_cast<long>(m.sequence - last_sequence_ - 1);
+  if (!peer_) peer_ = from;  // the first valid sender is the car from now on
+  if (watchdog_active_)
+    std::fprintf(stderr, "ecu: valid measurements again (sequence %u): control resumed\n", m.sequence);
+  have_last_ = true;
+  watchdog_active_ = false;
+  last_sequence_ = m.sequence;
+  last_time_ = m.time;
+  last_valid_ns_ = now_ns;
+
+  const std::int64_t start = monotonic_ns();
+  const control::DampingCommand& command = unit_.step(m.y, m.damping_in_force, m.time);
+  const std::int64_t compute_ns = monotonic_ns() - start;
+  answer_.sequence = m.sequence;
+  answer_.flags = (command.fallback ? command_flag::fallback : 0u) |
+                  (unit_.estimate_ok() ? command_flag::estimate_ok : 0u);
+  answer_.time = m.time;
+  answer_.send_clock_ns = m.send_clock_ns;
+  answer_.damping = command.damping;
+  answer_.state = unit_.state();
+  answer_.road = unit_.road();
+  answer_.solver_iterations = command.solver_iterations;
+  answer_.compute_ns = static_cast<std::uint32_t>(std::min<std::int64_t>(compute_ns, 0xFFFFFFFF));
+  socket_.send_to(std::span<const std::byte>(out_.data(), encode(answer_, out_)), from);
+  ++counters_.answered;
+  counters_.compute_us_max = std::max(counters_.compute_us_max, static_cast<double>(compute_ns) * 1e-3);
+  return true;
+}
+
+}  // namespace semiactive::ecu
