@@ -22,16 +22,12 @@ nlohmann::json LinkFigures::to_json() const {
                       {"ecu_silent", ecu_silent},
                       {"answered", round_trip_us.size()}};
   if (watchdog_reaction_ms >= 0.0) j["watchdog_reaction_ms"] = watchdog_reaction_ms;
-  if (round_trip_us.empty()) {
-    for (const char* key :
-         {"round_trip_us_p50", "round_trip_us_p99", "round_trip_us_p999", "round_trip_us_max"})
-      j[key] = nullptr;
-  } else {
-    j["round_trip_us_p50"] = metrics::percentile(round_trip_us, 50.0);
-    j["round_trip_us_p99"] = metrics::percentile(round_trip_us, 99.0);
-    j["round_trip_us_p999"] = metrics::percentile(round_trip_us, 99.9);
-    j["round_trip_us_max"] = metrics::percentile(round_trip_us, 100.0);
-  }
+  const auto add = [&j](const std::vector<double>& x, const std::string& prefix) {
+    for (const auto& [suffix, p] : {std::pair{"p50", 50.0}, {"p99", 99.0}, {"p999", 99.9}, {"max", 100.0}})
+      j[prefix + suffix] = x.empty() ? nlohmann::json(nullptr) : nlohmann::json(metrics::percentile(x, p));
+  };
+  add(round_trip_us, "round_trip_us_");
+  add(ecu_compute_us, "ecu_compute_us_");
   return j;
 }
 
@@ -78,6 +74,7 @@ HilBench::HilBench(const HilSettings& settings, const model::DampingBounds& boun
   // One entry per period, and room for the answers' time stamps: nothing grows during the run.
   answered_.assign(static_cast<std::size_t>(std::max(0L, settings.periods)), 0);
   figures_.round_trip_us.reserve(answered_.size());
+  figures_.ecu_compute_us.reserve(answered_.size());
   held_.damping = bounds.nominal;
   damping_in_force_ = bounds.nominal;
 }
@@ -122,6 +119,7 @@ HilBench::Received HilBench::receive_answer(std::uint32_t sequence, std::int64_t
       if (known) answered_[c.sequence] = 1;
       figures_.round_trip_us.push_back(static_cast<double>(now - static_cast<std::int64_t>(c.send_clock_ns)) *
                                        1e-3);
+      figures_.ecu_compute_us.push_back(static_cast<double>(c.compute_ns) * 1e-3);
       held_.damping = c.damping;
       held_.fallback = (c.flags & command_flag::fallback) != 0;
       held_.solver_iterations = c.solver_iterations;

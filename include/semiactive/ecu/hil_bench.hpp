@@ -48,7 +48,9 @@ struct LinkFigures {
       -1.0;                           ///< from the last measurement sent to the watchdog's command (-1: none)
   bool ecu_silent = false;            ///< lock-step: an answer did not come within answer_timeout_s
   std::vector<double> round_trip_us;  ///< per answered period, send to receipt [us]
-  /// The figures with the round-trip percentiles (p50, p99, p99.9, max) under the keys of hil.json.
+  std::vector<double> ecu_compute_us;  ///< per answered period, the ECU's own step time [us]
+  /// The figures with the round-trip percentiles (p50, p99, p99.9, max) under the keys of hil.json, and
+  /// those of the ECU's step time (ecu_compute_us_*).
   nlohmann::json to_json() const;
 };
 
