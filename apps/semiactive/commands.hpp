@@ -9,5 +9,7 @@ void register_simulation_commands(CLI::App& app);
 void register_observer_command(CLI::App& app);
 void register_qp_command(CLI::App& app);
 void register_study_command(CLI::App& app);
+void register_ecu_command(CLI::App& app);
+void register_hil_command(CLI::App& app);
 
 }  // namespace semiactive::apps

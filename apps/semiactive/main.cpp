@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   semiactive::apps::register_observer_command(app);
   semiactive::apps::register_qp_command(app);
   semiactive::apps::register_study_command(app);
+  semiactive::apps::register_ecu_command(app);
+  semiactive::apps::register_hil_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

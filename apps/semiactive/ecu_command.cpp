@@ -1,0 +1,87 @@
+/// `semiactive ecu --scenario S.toml --controller NAME --listen HOST:PORT`: the controller as a process
+/// that answers measurement packets over UDP with damping commands (the layout: docs/realtime.md), paced by
+/// the packets, with a watchdog that commands nominal damping when valid packets stop coming.
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "semiactive/ecu/ecu_server.hpp"
+#include "semiactive/ecu/realtime.hpp"
+#include "semiactive/sim/simulation_log.hpp"
+
+namespace semiactive::apps {
+namespace {
+
+struct EcuOptions {
+  std::string scenario, controller, listen, peer, stats;
+  int watchdog_periods = 3;
+  double idle_exit_s = 0.0;
+  bool no_realtime = false;
+  int priority = 80;
+};
+
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) {
+  stop_requested.store(true);
+}
+
+void run_ecu(const EcuOptions& o) {
+  if (o.watchdog_periods < 1) throw std::invalid_argument("--watchdog-periods: must be >= 1");
+  if (!(o.idle_exit_s >= 0.0)) throw std::invalid_argument("--idle-exit: must be >= 0 [s]");
+  const sim::Scenario scenario = sim::load_scenario(o.scenario);
+  ecu::ControlUnit unit(scenario, o.controller);
+  ecu::EcuServerSettings settings;
+  settings.watchdog_periods = o.watchdog_periods;
+  settings.idle_exit_s = o.idle_exit_s;
+  if (!o.peer.empty())
+    settings.peer = ecu::SocketAddress::parse(o.peer.find(':') == std::string::npos ? o.peer + ":0" : o.peer);
+  ecu::UdpSocket socket(ecu::SocketAddress::parse(o.listen));
+  if (!o.no_realtime) {
+    for (const std::string& w : ecu::enter_realtime(o.priority).warnings)
+      std::cerr << "ecu: warning: " << w << '\n';
+  }
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  ecu::EcuServer server(unit, socket, settings);
+  std::cerr << "ecu: " << unit.controller_name() << " on " << scenario.name << ", Ts " << unit.ts() * 1e3
+            << " ms, watchdog after " << o.watchdog_periods << " periods; listening on "
+            << socket.local_address().to_string() << std::endl;
+  server.run(stop_requested);
+  const nlohmann::json report = {{"controller", std::string(unit.controller_name())},
+                                 {"scenario", scenario.name},
+                                 {"listen", socket.local_address().to_string()},
+                                 {"counters", server.counters().to_json()}};
+  if (!o.stats.empty()) sim::write_file_atomically(o.stats, report.dump(2));
+  std::cout << report.dump() << '\n';
+}
+
+}  // namespace
+
+void register_ecu_command(CLI::App& app) {
+  auto o = std::make_shared<EcuOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("ecu", "Run a controller as an ECU answering measurement packets over UDP");
+  cmd->add_option("--scenario", o->scenario,
+                  "Scenario file: vehicle, measurement set, estimator, law settings")
+      ->required();
+  cmd->add_option("--controller", o->controller, "Controller name (see `semiactive list`)")->required();
+  cmd->add_option("--listen", o->listen, "HOST:PORT to receive measurements on (e.g. 127.0.0.1:47100)")
+      ->required();
+  cmd->add_option("--peer", o->peer, "Only this sender (HOST or HOST:PORT); default: the first valid sender");
+  cmd->add_option("--watchdog-periods", o->watchdog_periods,
+                  "Periods without a valid packet before nominal damping")
+      ->capture_default_str();
+  cmd->add_option("--idle-exit", o->idle_exit_s, "Stop after this long without a valid packet [s] (0: never)")
+      ->capture_default_str();
+  cmd->add_option("--stats", o->stats, "Also write the counters (JSON) to this file");
+  cmd->add_option("--priority", o->priority, "SCHED_FIFO priority (1..99)")->capture_default_str();
+  cmd->add_flag("--no-realtime", o->no_realtime, "Do not ask for SCHED_FIFO and mlockall");
+  cmd->callback([o] { run_ecu(*o); });
+}
+
+}  // namespace semiactive::apps

@@ -1,0 +1,94 @@
+/// `semiactive hil --scenario S.toml --ecu HOST:PORT --out DIR [--lock-step]`: the bench side of a
+/// hardware-in-the-loop run. Simulates the scenario's car, sends its measurements to the ECU every Ts,
+/// applies the commands that come back, and writes the usual log and metrics plus DIR/hil.json (the link's
+/// figures). In real time the periods follow the clock; in lock-step each period waits for its answer.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "run_support.hpp"
+#include "semiactive/ecu/hil_bench.hpp"
+#include "semiactive/ecu/realtime.hpp"
+
+namespace semiactive::apps {
+namespace {
+
+struct HilOptions {
+  std::string scenario, ecu, out, controller = "ecu";
+  bool lock_step = false, no_realtime = false, keep_ecu = false;
+  double answer_timeout_s = 2.0, cut_link_at_s = -1.0;
+  int priority = 70;
+};
+
+void run_hil(const HilOptions& o) {
+  if (!(o.answer_timeout_s > 0.0)) throw std::invalid_argument("--answer-timeout: must be > 0 [s]");
+  const sim::Scenario scenario = sim::load_scenario(o.scenario);
+  ecu::HilSettings settings;
+  settings.ecu = ecu::SocketAddress::parse(o.ecu);
+  settings.lock_step = o.lock_step;
+  settings.ts = scenario.ts;
+  settings.periods = scenario.steps();
+  settings.answer_timeout_s = o.answer_timeout_s;
+  settings.cut_link_at_s = o.cut_link_at_s;
+  ecu::RealtimeResult realtime;
+  if (!o.lock_step && !o.no_realtime) {
+    realtime = ecu::enter_realtime(o.priority);
+    for (const std::string& w : realtime.warnings) std::cerr << "hil: warning: " << w << '\n';
+  }
+  ecu::HilBench bench(settings, model::DampingBounds::of(scenario.vehicle));
+  sim::RunOptions options;
+  options.estimator = [&bench](const sim::Scenario&, const model::FullCarModel&) {
+    return bench.estimator();
+  };
+  options.controller = [&bench](const sim::Scenario&, const model::FullCarModel&,
+                                const model::DiscreteModel&) { return bench.controller(); };
+  std::cerr << "hil: " << scenario.name << " (" << scenario.duration_s << " s) against the ECU at "
+            << settings.ecu.to_string() << (o.lock_step ? ", lock-step" : ", real time") << '\n';
+  const std::filesystem::path out(o.out);
+  const RunOutput run = run_and_save(scenario, o.controller, out, true, options);
+  const ecu::LinkFigures& figures = bench.finish(0.05, !o.keep_ecu);
+  nlohmann::json hil = figures.to_json();
+  hil["mode"] = o.lock_step ? "lock-step" : "real-time";
+  hil["ts"] = scenario.ts;
+  hil["ecu"] = settings.ecu.to_string();
+  hil["scenario"] = scenario.name;
+  hil["sched_fifo"] = realtime.fifo;
+  hil["mlockall"] = realtime.locked;
+  sim::write_file_atomically(out / "hil.json", hil.dump(2));
+  std::cout << "wrote " << run.csv.string() << ", " << run.json.string() << " and "
+            << (out / "hil.json").string() << "\nperiods " << figures.periods << ", missed deadlines "
+            << figures.missed_deadlines << ", lost " << figures.lost_packets << ", late "
+            << figures.late_packets << ", round trip p50 " << hil["round_trip_us_p50"] << " us, p99.9 "
+            << hil["round_trip_us_p999"] << " us, max " << hil["round_trip_us_max"] << " us\n";
+  if (figures.ecu_silent)
+    throw std::runtime_error("the ECU at " + settings.ecu.to_string() +
+                             " stopped answering (no answer within " + std::to_string(o.answer_timeout_s) +
+                             " s); the run after that held the last command");
+}
+
+}  // namespace
+
+void register_hil_command(CLI::App& app) {
+  auto o = std::make_shared<HilOptions>();
+  CLI::App* cmd = app.add_subcommand("hil", "Bench side: simulate a scenario's car against an ECU over UDP");
+  cmd->add_option("--scenario", o->scenario, "Scenario file (the car, road and duration)")->required();
+  cmd->add_option("--ecu", o->ecu, "HOST:PORT of the ECU (`semiactive ecu --listen`)")->required();
+  cmd->add_option("--out", o->out, "Output folder: <controller>.csv/.json and hil.json")->required();
+  cmd->add_flag("--lock-step", o->lock_step, "Wait for each answer instead of following the clock");
+  cmd->add_option("--controller", o->controller, "The ECU's law, to name the log and record its settings")
+      ->capture_default_str();
+  cmd->add_option("--answer-timeout", o->answer_timeout_s, "Lock-step: longest wait for an answer [s]")
+      ->capture_default_str();
+  cmd->add_option("--cut-link-at", o->cut_link_at_s,
+                  "Stop sending at this time of the run [s] and measure the ECU watchdog's reaction");
+  cmd->add_flag("--keep-ecu", o->keep_ecu, "Do not send the ECU the stop packet at the end");
+  cmd->add_option("--priority", o->priority, "SCHED_FIFO priority in real time (1..99)")
+      ->capture_default_str();
+  cmd->add_flag("--no-realtime", o->no_realtime, "Do not ask for SCHED_FIFO and mlockall");
+  cmd->callback([o] { run_hil(*o); });
+}
+
+}  // namespace semiactive::apps
