@@ -38,9 +38,8 @@ nlohmann::json scenario_json(const sim::Scenario& s, const std::string& controll
 }
 
 RunOutput run_and_save(const sim::Scenario& scenario, const std::string& controller,
-                       const std::filesystem::path& out, bool show_progress) {
-  sim::RunOptions options;
-  options.estimator = estimator_factory();
+                       const std::filesystem::path& out, bool show_progress, sim::RunOptions options) {
+  if (!options.estimator) options.estimator = estimator_factory();
   const auto start = std::chrono::steady_clock::now();
   if (show_progress) {
     options.progress = [&](double fraction) {

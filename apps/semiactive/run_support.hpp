@@ -17,8 +17,10 @@ struct RunOutput {
 nlohmann::json scenario_json(const sim::Scenario& s, const std::string& controller);
 
 /// Runs `controller` on the scenario, writes <out>/<controller>.csv and .json; progress on stderr.
+/// `options` may bring its own estimator and controller factories (empty: estimator_factory() and the
+/// named law); its progress is replaced when show_progress.
 RunOutput run_and_save(const sim::Scenario& scenario, const std::string& controller,
-                       const std::filesystem::path& out, bool show_progress);
+                       const std::filesystem::path& out, bool show_progress, sim::RunOptions options = {});
 
 /// Writes the run's CSV log at the rate the scenario asks for ([plant] log).
 void write_log(const sim::Scenario& scenario, const sim::ClosedLoopLog& log,

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   semiactive_get_info(controller, &info);
+  semiactive_set_speed(controller, 20.0); /* m/s, from the vehicle bus on a car */
   printf("%s: Ts %.1f ms, damping %.0f..%.0f N s/m\n", law, info.ts * 1e3, info.c_min, info.c_max);
 
   for (k = 0; k < 400; ++k) {

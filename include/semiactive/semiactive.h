@@ -63,6 +63,7 @@ typedef struct semiactive_config {
       observer_gain_file;    /**< OBSERVER_GAIN: gain file (JSON); NULL: a shipped gain or designed now */
   double acceleration_noise; /**< sensor noise the estimator assumes [m/s^2]; 0: the design default */
   double position_noise;     /**< [m]; 0: the design default */
+  double speed_mps;          /**< vehicle speed at the start [m/s]; 0: unknown (semiactive_set_speed) */
   const char* controller_settings; /**< TOML text of the law's settings (keys of [controllers.<name>]); NULL:
                                       defaults */
 } semiactive_config;
@@ -99,7 +100,8 @@ void semiactive_default_config(semiactive_config* config);
 
 /** From a vehicle file and a settings text in the scenario format (docs/realtime.md): the tables
  *  [control] (ts, measurements, estimation = "observer", observer, observer_gain, kalman_*), [observer],
- *  [sensors] (the noise levels the estimator assumes) and [controllers.<controller>]; NULL or "": defaults.
+ *  [sensors] (the noise levels the estimator assumes) and [controllers.<controller>], and the key
+ *  speed_kmh (the vehicle speed at the start; absent: unknown); NULL or "": defaults.
  *  *out is NULL on failure. */
 semiactive_status semiactive_create(const char* vehicle_file, const char* settings_toml,
                                     const char* controller, semiactive_controller** out);
@@ -115,6 +117,9 @@ semiactive_status semiactive_step_measured(semiactive_controller* c,
                                            const double measurement[SEMIACTIVE_MEASUREMENTS],
                                            const double damping_in_force[SEMIACTIVE_CORNERS], double time,
                                            double damping_out[SEMIACTIVE_CORNERS]);
+/** The vehicle speed [m/s] the law uses from the next step on (0: unknown; laws that preview the road at
+ *  the rear wheels from the front ones need it). No allocation; a negative or non-finite speed fails. */
+semiactive_status semiactive_set_speed(semiactive_controller* c, double speed_mps);
 /** Back to the start: the car at rest on a level road, the law's memory cleared, nominal damping. */
 semiactive_status semiactive_reset(semiactive_controller* c);
 semiactive_status semiactive_get_estimate(const semiactive_controller* c, semiactive_estimate* out);

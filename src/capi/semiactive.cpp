@@ -7,6 +7,7 @@
 #include <exception>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -106,16 +107,25 @@ semiactive_status semiactive_create(const char* vehicle_file, const char* settin
     if (document->contains("scenario"))
       throw std::invalid_argument(
           "settings text: scenario: not a setting (the vehicle is the vehicle_file argument)");
-    // The scenario reader needs the car and a duration; the ECU runs as long as it is called.
+    // The scenario reader needs the car, a speed and a duration; the ECU runs as long as it is called.
+    double speed_kmh = 0.0;
+    if (const toml::node* speed = document->get("speed_kmh")) {
+      const std::optional<double> value = speed->value<double>();
+      if (!value || !(*value >= 0.0))
+        throw std::invalid_argument("settings text: speed_kmh: must be a number >= 0 [km/h]");
+      speed_kmh = *value;
+      document->erase("speed_kmh");
+    }
     document->insert("scenario", toml::table{{"name", "ecu"},
                                              {"vehicle", std::filesystem::absolute(vehicle_file).string()},
-                                             {"speed_kmh", 1.0},
+                                             {"speed_kmh", speed_kmh > 0.0 ? speed_kmh : 1.0},
                                              {"duration", 1.0}});
     // An ECU estimates: "observer" unless the text says otherwise (and is then told why not).
     if (!document->contains("control")) document->insert("control", toml::table{});
     toml::table& control = *(*document)["control"].as_table();
     if (!control.contains("estimation")) control.insert("estimation", "observer");
-    const sim::Scenario scenario = sim::parse_scenario(std::move(document), "settings text");
+    sim::Scenario scenario = sim::parse_scenario(std::move(document), "settings text");
+    scenario.speed_mps = speed_kmh / 3.6;  // 0 (unknown) is not a scenario's speed, but is the ECU's
     return adopt(scenario, controller, out);
   });
 }
@@ -132,6 +142,9 @@ semiactive_status semiactive_create_from_config(const semiactive_config* config,
     return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config.controller is NULL");
   if (!(std::isfinite(config->ts) && config->ts > 0.0))
     return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_create_from_config: config.ts: must be > 0 [s]");
+  if (!(std::isfinite(config->speed_mps) && config->speed_mps >= 0.0))
+    return fail(SEMIACTIVE_INVALID_ARGUMENT,
+                "semiactive_create_from_config: config.speed_mps: must be >= 0 [m/s]");
   if (!(config->acceleration_noise >= 0.0) || !(config->position_noise >= 0.0))
     return fail(SEMIACTIVE_INVALID_ARGUMENT,
                 "semiactive_create_from_config: config noise levels must be >= 0");
@@ -152,6 +165,7 @@ semiactive_status semiactive_create_from_config(const semiactive_config* config,
     s.vehicle_file = config->vehicle_file;
     s.vehicle = semiactive::io::load_vehicle(s.vehicle_file);
     s.ts = config->ts;
+    s.speed_mps = config->speed_mps;
     s.sensors.set = config->measurements == SEMIACTIVE_MEASUREMENTS_PRODUCTION
                         ? model::MeasurementSet::production
                         : model::MeasurementSet::slides;
@@ -204,6 +218,13 @@ semiactive_status semiactive_step_measured(semiactive_controller* c,
 semiactive_status semiactive_step(semiactive_controller* c, const double measurement[SEMIACTIVE_MEASUREMENTS],
                                   double time, double damping_out[SEMIACTIVE_CORNERS]) {
   return semiactive_step_measured(c, measurement, nullptr, time, damping_out);
+}
+
+semiactive_status semiactive_set_speed(semiactive_controller* c, double speed_mps) {
+  if (c == nullptr) return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_set_speed: controller is NULL");
+  if (!c->unit->set_speed(speed_mps))
+    return fail(SEMIACTIVE_INVALID_ARGUMENT, "semiactive_set_speed: speed must be finite and >= 0 [m/s]");
+  return SEMIACTIVE_OK;
 }
 
 semiactive_status semiactive_reset(semiactive_controller* c) {

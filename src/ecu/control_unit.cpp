@@ -18,7 +18,14 @@ ControlUnit::ControlUnit(const sim::Scenario& scenario, std::string_view control
         ": control.estimation: an ECU has only its measurements, it needs \"observer\" "
         "(the scenario asks for \"true-state\")");
   }
-  control::ControllerContext context{&car_, &discrete_};
+  if (scenario.preview.distance_m > 0.0) {
+    throw std::invalid_argument(
+        scenario.file.string() +
+        ": preview: a road preview sensor is not an input of the ECU (its packets carry "
+        "the eight measurements, the damping in force and the speed)");
+  }
+  speed_mps_ = scenario.speed_mps;
+  control::ControllerContext context{&car_, &discrete_, scenario.speed_mps, 0.0, 0.0};
   std::optional<io::TomlTable> settings = scenario.controller_settings(controller);
   controller_ = control::make_controller(controller, context, settings ? &*settings : nullptr);
   if (scenario.observer == sim::ObserverKind::kalman) {
@@ -64,12 +71,19 @@ const control::DampingCommand& ControlUnit::step(const model::MeasurementVector&
   input.measurement = &y;
   input.state = &state();
   input.road = &road();
+  input.speed_mps = speed_mps_;
   command_ = controller_->compute(input);
   // The law's contract is a finite admissible command; the unit enforces it before it leaves the ECU.
   if (!bounds_.clamp(command_.damping)) command_.fallback = true;
   ++steps_;
   if (command_.fallback) ++fallbacks_;
   return command_;
+}
+
+bool ControlUnit::set_speed(double speed_mps) noexcept {
+  if (!(std::isfinite(speed_mps) && speed_mps >= 0.0)) return false;
+  speed_mps_ = speed_mps;
+  return true;
 }
 
 const model::StateVector& ControlUnit::state() const noexcept {

@@ -121,6 +121,7 @@ bool EcuServer::handle(std::span<const std::byte> datagram, const SocketAddress&
   last_valid_ns_ = now_ns;
 
   const std::int64_t start = monotonic_ns();
+  if (std::isfinite(m.speed_mps)) unit_.set_speed(m.speed_mps);
   const control::DampingCommand& command = unit_.step(m.y, m.damping_in_force, m.time);
   const std::int64_t compute_ns = monotonic_ns() - start;
   answer_.sequence = m.sequence;

@@ -173,6 +173,7 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   m.time = input.time;
   m.y = *input.measurement;
   m.damping_in_force = damping_in_force_;
+  m.speed_mps = input.speed_mps;
   last_send_ns_ = monotonic_ns();
   m.send_clock_ns = static_cast<std::uint64_t>(last_send_ns_);
   sent_ = k + 1;
@@ -193,16 +194,18 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
 }
 
 const LinkFigures& HilBench::finish(double linger_s, bool stop_ecu) {
+  // The stop first (the run is over: the ECU's watchdog need not notice), then the answers still on the
+  // way, which the ECU sent before it read the stop.
+  if (stop_ecu) {
+    const std::size_t n = encode_stop(period_, buffer_);
+    for (int i = 0; i < 3; ++i) socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
+  }
   const std::int64_t until = monotonic_ns() + std::llround(linger_s * 1e9);
   while (receive_answer(kNoSequence, until) != Received::timed_out) {
   }
   // Periods after a cut were never sent, so they cannot be lost.
   figures_.lost_packets = 0;
   for (std::size_t k = 0; k < answered_.size() && k < sent_; ++k) figures_.lost_packets += answered_[k] == 0;
-  if (stop_ecu) {
-    const std::size_t n = encode_stop(period_, buffer_);
-    for (int i = 0; i < 3; ++i) socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
-  }
   return figures_;
 }
 

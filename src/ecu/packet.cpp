@@ -93,7 +93,8 @@ std::size_t encode(const MeasurementPacket& p, std::span<std::byte> out) noexcep
   put<std::uint64_t>(out, 24, p.send_clock_ns);
   put_vector(out, 32, p.y);
   put_vector(out, 96, p.damping_in_force);
-  return seal(out, 128);
+  put<double>(out, 128, p.speed_mps);
+  return seal(out, 136);
 }
 
 std::size_t encode(const CommandPacket& p, std::span<std::byte> out) noexcept {
@@ -162,6 +163,7 @@ void decode(std::span<const std::byte> in, DecodedPacket& out) noexcept {
     m.send_clock_ns = get<std::uint64_t>(in, 24);
     get_vector(in, 32, m.y);
     get_vector(in, 96, m.damping_in_force);
+    m.speed_mps = get<double>(in, 128);
   } else if (out.kind == PacketKind::command) {
     CommandPacket& c = out.command;
     c.sequence = sequence;

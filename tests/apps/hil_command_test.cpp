@@ -152,6 +152,7 @@ TEST(HilCommand, LockStepRunHasTheMetricsOfTheSimulation) {
   EXPECT_EQ(link["missed_deadlines"], 0);
   EXPECT_EQ(link["lost_packets"], 0);
   EXPECT_EQ(link["answered"], 400);
+  EXPECT_EQ(link["watchdog_packets"], 0);  // the stop came before the ECU's watchdog could notice silence
   for (const char* key :
        {"round_trip_us_p50", "round_trip_us_p99", "round_trip_us_p999", "round_trip_us_max"})
     EXPECT_GT(link[key].get<double>(), 0.0) << key;

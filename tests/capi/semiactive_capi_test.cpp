@@ -121,6 +121,9 @@ TEST(CApi, EveryFailingCallGivesAReason) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(d[i], info.nominal_damping[i]);  // a failing step still commands
   failed_with(semiactive_step(nullptr, y.data(), 0.0, d), "semiactive_step");
   failed_with(semiactive_reset(nullptr), "semiactive_reset");
+  failed_with(semiactive_set_speed(h.c, -1.0), "speed");
+  EXPECT_EQ(semiactive_set_speed(h.c, 20.0), SEMIACTIVE_OK);
+  failed_with(semiactive_create(sedan().c_str(), "speed_kmh = \"fast\"\n", "skyhook", &c), "speed_kmh");
   failed_with(semiactive_get_estimate(h.c, nullptr), "semiactive_get_estimate");
   failed_with(semiactive_get_status(nullptr, nullptr), "semiactive_get_status");
   failed_with(semiactive_get_info(nullptr, &info), "semiactive_get_info");

@@ -17,6 +17,7 @@ MeasurementPacket sample_measurement() {
   m.send_clock_ns = 987654321012345ull;
   for (int i = 0; i < 8; ++i) m.y(i) = 0.1 * (i + 1) - 0.35;
   m.damping_in_force << 1500.0, 1600.0, std::nan(""), 1200.0;
+  m.speed_mps = 13.9;
   return m;
 }
 
@@ -41,6 +42,7 @@ TEST(Packet, MeasurementRoundTripKeepsEveryBit) {
   EXPECT_EQ(d.measurement.y, m.y);
   EXPECT_EQ(d.measurement.damping_in_force(0), 1500.0);
   EXPECT_TRUE(std::isnan(d.measurement.damping_in_force(2)));  // "unknown" survives the link
+  EXPECT_EQ(d.measurement.speed_mps, 13.9);
 }
 
 TEST(Packet, CommandRoundTripKeepsEveryField) {

@@ -20,8 +20,9 @@ namespace semiactive::ecu {
 class ControlUnit {
  public:
   /// Throws std::invalid_argument when the scenario asks for the true state (an ECU has only its
-  /// measurements: control.estimation must be "observer"), for an unknown law or a bad setting, and
-  /// whatever the observer's design or gain file throws.
+  /// measurements: control.estimation must be "observer") or has a road preview sensor (not an input of
+  /// the unit), for an unknown law or a bad setting, and whatever the observer's design or gain file
+  /// throws. The vehicle speed starts at the scenario's.
   ControlUnit(const sim::Scenario& scenario, std::string_view controller);
   ControlUnit(const ControlUnit&) = delete;  // the law keeps pointers to car_ and discrete_
   ControlUnit& operator=(const ControlUnit&) = delete;
@@ -37,6 +38,11 @@ class ControlUnit {
   /// The same with the damping in force measured (4, N s/m): a non-finite entry takes the last command.
   const control::DampingCommand& step(const model::MeasurementVector& y,
                                       const model::CornerVector& damping_in_force, double time) noexcept;
+
+  /// The vehicle speed the law is told from now on [m/s]; a non-finite or negative value is ignored
+  /// (false). 0 means unknown.
+  bool set_speed(double speed_mps) noexcept;
+  double speed() const noexcept { return speed_mps_; }  ///< [m/s]
 
   const model::StateVector& state() const noexcept;  ///< x_hat[k|k] (14)
   const model::CornerVector& road() const noexcept;  ///< w_hat[k|k] (4, m)
@@ -59,6 +65,7 @@ class ControlUnit {
   control::DampingCommand command_;
   model::CornerVector applied_;
   long steps_ = 0, fallbacks_ = 0;
+  double speed_mps_ = 0.0;
 };
 
 }  // namespace semiactive::ecu

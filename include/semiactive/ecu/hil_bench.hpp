@@ -64,8 +64,8 @@ class HilBench {
   std::unique_ptr<control::Controller> controller();
   std::unique_ptr<sim::StateEstimator> estimator();
 
-  /// Collects answers still on the way (up to `linger_s`), counts the lost ones, tells the ECU to stop
-  /// when `stop_ecu`, and returns the figures.
+  /// Tells the ECU to stop when `stop_ecu`, collects the answers still on the way (for `linger_s`),
+  /// counts the lost ones, and returns the figures.
   const LinkFigures& finish(double linger_s, bool stop_ecu);
   const LinkFigures& figures() const noexcept { return figures_; }
 

@@ -8,13 +8,14 @@
 ///     6  u16  kind (PacketKind)
 ///     8  u32  sequence number: the bench's period k (a command echoes the k it answers)
 ///    12  u32  flags (commands: CommandFlags; 0 otherwise)
-///   measurement (bench -> ECU), 132 bytes:
+///   measurement (bench -> ECU), 140 bytes:
 ///    16  f64  time stamp t_k [s] of the sample
 ///    24  u64  the sender's clock at sending [ns], echoed by the answer (round-trip time)
 ///    32  f64  y[8] in the scenario's measurement set order (model::MeasurementSet)
 ///    96  f64  damping in force [4] [N s/m] (fl, fr, rl, rr) when the bench knows it; NaN: the ECU takes
 ///             its own last command
-///   128  u32  CRC-32 of bytes 0..127
+///   128  f64  vehicle speed [m/s]; NaN: unknown, the ECU keeps the speed it has
+///   136  u32  CRC-32 of bytes 0..135
 ///   command (ECU -> bench), 220 bytes:
 ///    16  f64  time stamp echoed
 ///    24  u64  sender clock echoed
@@ -38,7 +39,7 @@ namespace semiactive::ecu {
 
 inline constexpr std::uint32_t kPacketMagic = 0x45434153u;
 inline constexpr std::uint16_t kPacketVersion = 1;
-inline constexpr std::size_t kMeasurementPacketSize = 132;
+inline constexpr std::size_t kMeasurementPacketSize = 140;
 inline constexpr std::size_t kCommandPacketSize = 220;
 inline constexpr std::size_t kStopPacketSize = 20;
 /// Room for the largest packet (receive buffers).
@@ -60,6 +61,7 @@ struct MeasurementPacket {
   model::MeasurementVector y = model::MeasurementVector::Zero();  ///< 8
   model::CornerVector damping_in_force =
       model::CornerVector::Constant(std::numeric_limits<double>::quiet_NaN());
+  double speed_mps = std::numeric_limits<double>::quiet_NaN();  ///< [m/s]
 };
 
 struct CommandPacket {
