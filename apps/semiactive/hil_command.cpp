@@ -33,6 +33,7 @@ void run_hil(const HilOptions& o) {
   settings.periods = scenario.steps();
   settings.answer_timeout_s = o.answer_timeout_s;
   settings.cut_link_at_s = o.cut_link_at_s;
+  settings.stop_ecu_at_end = !o.keep_ecu;
   ecu::RealtimeResult realtime;
   if (!o.lock_step && !o.no_realtime) {
     realtime = ecu::enter_realtime(o.priority);
@@ -49,7 +50,7 @@ void run_hil(const HilOptions& o) {
             << settings.ecu.to_string() << (o.lock_step ? ", lock-step" : ", real time") << '\n';
   const std::filesystem::path out(o.out);
   const RunOutput run = run_and_save(scenario, o.controller, out, true, options);
-  const ecu::LinkFigures& figures = bench.finish(0.05, !o.keep_ecu);
+  const ecu::LinkFigures& figures = bench.finish(0.05);
   nlohmann::json hil = figures.to_json();
   hil["mode"] = o.lock_step ? "lock-step" : "real-time";
   hil["ts"] = scenario.ts;

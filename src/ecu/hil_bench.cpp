@@ -164,6 +164,7 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
     } else if (figures_.watchdog_reaction_ms < 0.0) {
       receive_answer(kNoSequence, deadline);  // returns with the watchdog's command or at the timeout
     }
+    if (settings_.stop_ecu_at_end && static_cast<long>(period_) == settings_.periods) send_stop();
     return held_;
   }
   if (figures_.ecu_silent) return held_;
@@ -190,16 +191,17 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
       ++figures_.missed_deadlines;
     }
   }
+  if (settings_.stop_ecu_at_end && static_cast<long>(period_) == settings_.periods) send_stop();
   return held_;
 }
 
-const LinkFigures& HilBench::finish(double linger_s, bool stop_ecu) {
-  // The stop first (the run is over: the ECU's watchdog need not notice), then the answers still on the
-  // way, which the ECU sent before it read the stop.
-  if (stop_ecu) {
-    const std::size_t n = encode_stop(period_, buffer_);
-    for (int i = 0; i < 3; ++i) socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
-  }
+void HilBench::send_stop() noexcept {
+  const std::size_t n = encode_stop(period_, buffer_);
+  for (int i = 0; i < 3; ++i) socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
+}
+
+const LinkFigures& HilBench::finish(double linger_s) {
+  // The answers the ECU sent before it read the stop are still queued on the socket.
   const std::int64_t until = monotonic_ns() + std::llround(linger_s * 1e9);
   while (receive_answer(kNoSequence, until) != Received::timed_out) {
   }

@@ -30,6 +30,9 @@ struct HilSettings {
   long periods = 0;   ///< of the run (storage is sized for it)
   /// Lock-step: how long to wait for an answer before the ECU is declared silent [s].
   double answer_timeout_s = 2.0;
+  /// Send the ECU the stop packet once the last period is answered (before the loop writes its logs,
+  /// which would otherwise look like a cut link to the ECU's watchdog).
+  bool stop_ecu_at_end = true;
   /// Sample time [s] from which no more measurements are sent (the link is cut), to measure the
   /// watchdog's reaction; negative: never.
   double cut_link_at_s = -1.0;
@@ -64,15 +67,15 @@ class HilBench {
   std::unique_ptr<control::Controller> controller();
   std::unique_ptr<sim::StateEstimator> estimator();
 
-  /// Tells the ECU to stop when `stop_ecu`, collects the answers still on the way (for `linger_s`),
-  /// counts the lost ones, and returns the figures.
-  const LinkFigures& finish(double linger_s, bool stop_ecu);
+  /// Collects the answers still on the way (for `linger_s`), counts the lost ones, and returns the figures.
+  const LinkFigures& finish(double linger_s);
   const LinkFigures& figures() const noexcept { return figures_; }
 
  private:
   class Forwarder;
   class Estimate;
   control::DampingCommand exchange(const control::ControllerInput& input) noexcept;
+  void send_stop() noexcept;
   enum class Received { answer, watchdog, timed_out };
   /// Reads datagrams until `deadline_ns`, the answer to `sequence` or a watchdog command, whichever first.
   Received receive_answer(std::uint32_t sequence, std::int64_t deadline_ns) noexcept;
