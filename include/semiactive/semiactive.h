@@ -13,9 +13,10 @@
  *   }
  *   semiactive_destroy(c);
  *
- * Creation reads files and allocates; semiactive_step, semiactive_step_measured, semiactive_get_estimate,
- * semiactive_get_status and semiactive_get_info do not allocate, throw, lock or block, and always leave a
- * finite damping in [c_min, c_max] in damping_out (the nominal damping when they fail).
+ * Creation reads files and allocates; semiactive_step, semiactive_step_measured, semiactive_set_speed,
+ * semiactive_get_estimate, semiactive_get_status and semiactive_get_info do not allocate, throw, lock or
+ * block. A step on a valid handle always leaves a finite damping in [c_min, c_max] in damping_out (the
+ * nominal damping when it fails; zeros when the handle itself is NULL).
  * A handle may be used by one thread at a time. Corners are ordered fl, fr, rl, rr everywhere; units SI.
  */
 #ifndef SEMIACTIVE_SEMIACTIVE_H

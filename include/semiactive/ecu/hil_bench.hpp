@@ -47,11 +47,14 @@ struct LinkFigures {
   long bad_packets = 0;       ///< datagrams dropped: malformed, checksum, foreign sender, unknown sequence
   long bench_overruns = 0;    ///< periods the bench itself started more than Ts late
   long watchdog_packets = 0;  ///< nominal commands sent by the ECU's watchdog
-  double watchdog_reaction_ms =
-      -1.0;                           ///< from the last measurement sent to the watchdog's command (-1: none)
-  bool ecu_silent = false;            ///< lock-step: an answer did not come within answer_timeout_s
-  std::vector<double> round_trip_us;  ///< per answered period, send to receipt [us]
-  std::vector<double> ecu_compute_us;  ///< per answered period, the ECU's own step time [us]
+  /// From the last measurement sent to the watchdog's command [ms] (-1: none came).
+  double watchdog_reaction_ms = -1.0;
+  /// Lock-step: an answer did not come within answer_timeout_s.
+  bool ecu_silent = false;
+  /// Per answered period, send to receipt [us].
+  std::vector<double> round_trip_us;
+  /// Per answered period, the ECU's own step time [us].
+  std::vector<double> ecu_compute_us;
   /// The figures with the round-trip percentiles (p50, p99, p99.9, max) under the keys of hil.json, and
   /// those of the ECU's step time (ecu_compute_us_*).
   nlohmann::json to_json() const;
