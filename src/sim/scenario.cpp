@@ -85,8 +85,10 @@ std::optional<io::TomlTable> Scenario::controller_settings(std::string_view cont
   return io::TomlTable(*own, file.string(), "controllers." + std::string(controller));
 }
 
-Scenario load_scenario(const std::filesystem::path& file) {
-  return parse_scenario(std::make_shared<const toml::table>(io::parse_toml_file(file)), file);
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
+  toml::table document = io::parse_toml_file(file);
+  apply_overrides(document, overrides, file.string());
+  return parse_scenario(std::make_shared<const toml::table>(std::move(document)), file);
 }
 
 Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::filesystem::path& file) {

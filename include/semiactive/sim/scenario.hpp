@@ -38,6 +38,7 @@
 #include "semiactive/plant/sensors.hpp"
 #include "semiactive/road/road_segment.hpp"
 #include "semiactive/sim/road_preview_sensor.hpp"
+#include "semiactive/sim/scenario_override.hpp"
 
 namespace semiactive::sim {
 
@@ -83,8 +84,10 @@ struct Scenario {
   long steps() const;
 };
 
-/// Reads and checks a scenario file. Throws with "file: key: reason".
-Scenario load_scenario(const std::filesystem::path& file);
+/// Reads and checks a scenario file, with `overrides` applied to the parsed document first (so an overridden
+/// value is checked as one written in the file). Throws with "file: key: reason".
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<ScenarioOverride>& overrides = {});
 /// The same for a document parsed elsewhere (a settings text, say); `file` names it in errors and is the
 /// folder relative paths start from.
 Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::filesystem::path& file);
