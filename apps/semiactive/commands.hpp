@@ -10,5 +10,7 @@ void register_observer_command(CLI::App& app);
 void register_qp_command(CLI::App& app);
 void register_study_command(CLI::App& app);
 void register_sweep_command(CLI::App& app);
+void register_ecu_command(CLI::App& app);
+void register_hil_command(CLI::App& app);
 
 }  // namespace semiactive::apps

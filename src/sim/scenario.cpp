@@ -131,11 +131,15 @@ std::optional<io::TomlTable> Scenario::controller_settings(std::string_view cont
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
-  Scenario s;
-  s.file = file;
   toml::table document = io::parse_toml_file(file);
   apply_overrides(document, overrides, file.string());
-  s.document = std::make_shared<const toml::table>(std::move(document));
+  return parse_scenario(std::make_shared<const toml::table>(std::move(document)), file);
+}
+
+Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::filesystem::path& file) {
+  Scenario s;
+  s.file = file;
+  s.document = std::move(document);
   io::TomlTable root(*s.document, file.string(), "");
   const std::filesystem::path base = file.parent_path();
 

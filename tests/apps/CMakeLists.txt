@@ -25,3 +25,6 @@ if(soak_python3)
   set_tests_properties(Soak.ShortAllControllersAllFaults PROPERTIES TIMEOUT 120
                        ENVIRONMENT "SEMIACTIVE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()
+semiactive_add_test(hil_command_test SOURCES hil_command_test.cpp
+                    LIBS semiactive_ecu semiactive_io semiactive_cli_runner nlohmann_json::nlohmann_json)
+add_dependencies(hil_command_test semiactive_cli)

@@ -99,5 +99,8 @@ struct Scenario {
 /// value is checked as one written in the file). Throws with "file: key: reason".
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<ScenarioOverride>& overrides = {});
+/// The same for a document parsed elsewhere (a settings text, say); `file` names it in errors and is the
+/// folder relative paths start from.
+Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::filesystem::path& file);
 
 }  // namespace semiactive::sim
