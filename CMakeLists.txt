@@ -12,6 +12,7 @@ endif()
 option(SEMIACTIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEMIACTIVE_NATIVE "Compile for the CPU of the build machine (-march=native: AVX2/FMA where it has them); OFF for a portable binary" ON)
+option(SEMIACTIVE_BUILD_PYTHON "Build the Python module `semiactive` (pybind11) into build/python" ON)
 option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -68,6 +69,11 @@ if(SEMIACTIVE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+# After the tests: the module's pytest suite is registered with ctest.
+if(SEMIACTIVE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(SEMIACTIVE_BUILD_BENCHMARKS)

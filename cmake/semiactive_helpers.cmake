@@ -8,6 +8,8 @@ function(semiactive_add_component name)
     return()
   endif()
   add_library(semiactive_${name} STATIC ${sources})
+  # Position-independent: the Python module (python/) links these archives into a shared object.
+  set_target_properties(semiactive_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(semiactive_${name} PUBLIC semiactive_options Eigen3::Eigen ${ARG_DEPENDS})
 endfunction()
 

@@ -14,6 +14,9 @@ packages=(
   libsdp-dev               # CSDP, the SDP solver of the observer's LMIs
   coinor-libipopt-dev      # IPOPT, the non-convex optimal MPC
   python3 python3-numpy python3-matplotlib # figures of the report
+  python3-dev pybind11-dev python3-pandas  # the Python module (python/)
+  python3-pytest                           # its tests
+  python3-distributed python3-tqdm         # sweeps on a Dask cluster
 )
 
 missing=()

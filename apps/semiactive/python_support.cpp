@@ -13,14 +13,15 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-std::optional<std::string> find_python() {
+std::optional<std::string> find_python(const std::string& modules, const std::string& environment) {
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("SEMIACTIVE_PYTHON"); env != nullptr && *env != '\0')
     candidates.push_back(env);
   candidates.push_back("python3");
   candidates.push_back("/usr/bin/python3");
   for (const std::string& p : candidates) {
-    const std::string cmd = shell_quote(p) + " -c 'import numpy, matplotlib' >/dev/null 2>&1";
+    const std::string cmd = (environment.empty() ? "" : environment + " ") + shell_quote(p) + " -c " +
+                            shell_quote("import " + modules) + " >/dev/null 2>&1";
     if (std::system(cmd.c_str()) == 0) return p;
   }
   return std::nullopt;
@@ -28,6 +29,10 @@ std::optional<std::string> find_python() {
 
 std::filesystem::path python_script(const std::string& name) {
   return io::data_directory().parent_path() / "python" / name;
+}
+
+std::filesystem::path python_module_directory() {
+  return SEMIACTIVE_PYTHON_MODULE_DIR;
 }
 
 }  // namespace semiactive::apps

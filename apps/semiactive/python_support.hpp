@@ -9,9 +9,14 @@ namespace semiactive::apps {
 /// `s` quoted for /bin/sh.
 std::string shell_quote(const std::string& s);
 
-/// The first interpreter that imports numpy and matplotlib: $SEMIACTIVE_PYTHON, python3, /usr/bin/python3
-/// (Debian's python3-matplotlib lives with the system interpreter, which a pyenv shim may hide).
-std::optional<std::string> find_python();
+/// The first interpreter that imports `modules` (a Python import list): $SEMIACTIVE_PYTHON, python3,
+/// /usr/bin/python3 (Debian's python3-* packages live with the system interpreter, which a pyenv shim may
+/// hide). `environment` (e.g. "PYTHONPATH=..."; may be empty) prefixes the check's command.
+std::optional<std::string> find_python(const std::string& modules = "numpy, matplotlib",
+                                       const std::string& environment = "");
+
+/// The folder of the `semiactive` Python module built with this program (build/python).
+std::filesystem::path python_module_directory();
 
 /// python/<name> of the source tree.
 std::filesystem::path python_script(const std::string& name);

@@ -1,6 +1,7 @@
-/// `semiactive sweep`: runs a grid of scenario and controller settings (a sweep file, format in
-/// include/semiactive/sweep/sweep_spec.hpp and docs/sweep.md) on local threads, streams one row per run
-/// into DIR/results.csv, and with --plot draws the comfort/handling fronts (python/sweep_fronts.py).
+/// `semiactive sweep`: runs a grid and Monte Carlo samples of scenario and controller settings (a sweep
+/// file, format in include/semiactive/sweep/sweep_spec.hpp and docs/sweep.md) on local threads or on a
+/// Dask cluster, streams one row per run into DIR/results.csv, and with --plot draws the
+/// comfort/handling fronts (python/sweep_fronts.py).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include "commands.hpp"
 #include "python_support.hpp"
 #include "semiactive/sweep/sweep.hpp"
+#include "sweep_dask_executor.hpp"
 
 namespace semiactive::apps {
 
@@ -22,6 +24,8 @@ struct SweepCommandOptions {
   std::string config;
   std::string out;
   unsigned jobs = 0;
+  std::string executor = "threads";
+  std::string scheduler;
   bool resume = false;
   bool plot = false;
 };
@@ -48,23 +52,38 @@ void run_sweep_command(const SweepCommandOptions& o) {
     if (!std::filesystem::exists(script))
       throw std::runtime_error("sweep: script not found: " + script.string());
   }
-  sweep::ThreadPoolExecutor executor(o.jobs);
+  if (!o.scheduler.empty() && o.executor != "dask")
+    throw std::invalid_argument(
+        "sweep: --scheduler is the address of a Dask cluster: it needs --executor dask");
+  std::unique_ptr<sweep::SweepExecutor> executor;
+  std::string where;
+  if (o.executor == "dask") {
+    auto dask = std::make_unique<DaskExecutor>(DaskExecutorSettings{o.config, o.out, o.scheduler, o.jobs});
+    where = dask->where();
+    executor = std::move(dask);
+  } else {
+    executor = std::make_unique<sweep::ThreadPoolExecutor>(o.jobs);
+    where = std::to_string(executor->concurrency()) + " threads";
+  }
   sweep::SweepOptions options;
   options.resume = o.resume;
-  std::cerr << "sweep " << spec.name << ": setting up the runs on " << executor.concurrency() << " threads\n";
+  std::cerr << "sweep " << spec.name << ": setting up the runs on " << executor->concurrency()
+            << " threads\n";
   options.validated = [&](std::size_t runs, std::size_t skipped) {
     std::cerr << "sweep " << spec.name << ": " << runs << " runs";
     if (skipped > 0) std::cerr << ", " << skipped << " already in the results (--resume)";
-    std::cerr << "; " << runs - skipped << " to run on " << executor.concurrency() << " threads\n";
+    std::cerr << "; " << runs - skipped << " to run on " << where << '\n';
   };
-  options.progress = [](const sweep::SweepProgress& p) {
-    std::cerr << "\r  " << p.done << " / " << p.total << " runs";
-    if (p.failed > 0) std::cerr << " (" << p.failed << " failed)";
-    std::cerr << ", " << minutes_seconds(p.elapsed_s) << " elapsed, ETA " << minutes_seconds(p.remaining_s)
-              << "   " << std::flush;
-  };
-  const sweep::SweepSummary s = sweep::run_sweep(spec, o.out, executor, options);
-  if (s.done > 0) std::cerr << '\n';
+  // The Dask driver shows its own progress bar.
+  if (o.executor != "dask")
+    options.progress = [](const sweep::SweepProgress& p) {
+      std::cerr << "\r  " << p.done << " / " << p.total << " runs";
+      if (p.failed > 0) std::cerr << " (" << p.failed << " failed)";
+      std::cerr << ", " << minutes_seconds(p.elapsed_s) << " elapsed, ETA " << minutes_seconds(p.remaining_s)
+                << "   " << std::flush;
+    };
+  const sweep::SweepSummary s = sweep::run_sweep(spec, o.out, *executor, options);
+  if (s.done > 0 && o.executor != "dask") std::cerr << '\n';
   std::cout << "sweep " << spec.name << ": " << s.done << " runs in " << std::fixed << std::setprecision(1)
             << s.wall_time_s << " s (" << s.failed << " failed, " << s.skipped << " resumed); wrote "
             << s.results.string() << '\n';
@@ -80,10 +99,19 @@ void run_sweep_command(const SweepCommandOptions& o) {
 void register_sweep_command(CLI::App& app) {
   auto options = std::make_shared<SweepCommandOptions>();
   CLI::App* sweep = app.add_subcommand(
-      "sweep", "Run a grid of scenario and controller settings; one row per run in DIR/results.csv");
+      "sweep",
+      "Run a grid (and Monte Carlo samples) of scenario and controller settings on threads or Dask; one row "
+      "per run in DIR/results.csv");
   sweep->add_option("--config", options->config, "Sweep file (TOML; see docs/sweep.md)")->required();
   sweep->add_option("--out", options->out, "Output folder")->required();
-  sweep->add_option("--jobs", options->jobs, "Runs at the same time (default: the hardware concurrency)");
+  sweep->add_option("--jobs", options->jobs,
+                    "Runs at the same time: threads, or the workers of a Dask LocalCluster (default: the "
+                    "hardware concurrency)");
+  sweep->add_option("--executor", options->executor, "Where the runs execute: local threads, or Dask")
+      ->check(CLI::IsMember({"threads", "dask"}))
+      ->capture_default_str();
+  sweep->add_option("--scheduler", options->scheduler,
+                    "Dask scheduler tcp://HOST:PORT (default: a LocalCluster on this machine)");
   sweep->add_flag("--resume", options->resume, "Skip the runs already in DIR/results.csv");
   sweep->add_flag("--plot", options->plot,
                   "Draw the comfort/handling fronts into DIR/fronts.png and .svg (python/sweep_fronts.py)");

@@ -6,6 +6,7 @@
 
 #include "semiactive/control/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
+#include "semiactive/sweep/monte_carlo.hpp"
 
 namespace semiactive::sweep {
 
@@ -42,6 +43,69 @@ std::string quoted(const std::string& key) {
   return "grid.\"" + key + "\"";
 }
 
+/// The parameters of [monte_carlo.parameters]: bare dotted keys make nested tables, so a parameter is the
+/// first table down a path that has a "distribution".
+void monte_carlo_leaves(const toml::table& table, const std::string& prefix,
+                        std::vector<std::pair<std::string, const toml::table*>>& leaves,
+                        const std::string& f) {
+  for (const auto& [key, node] : table) {
+    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    const toml::table* sub = node.as_table();
+    if (sub == nullptr)
+      fail(f, "monte_carlo.parameters.\"" + path + "\"",
+           "must be a table { distribution = \"uniform\" | \"normal\" | \"choice\", ... }");
+    if (sub->contains("distribution")) {
+      leaves.emplace_back(path, sub);
+    } else {
+      monte_carlo_leaves(*sub, path, leaves, f);
+    }
+  }
+}
+
+/// [monte_carlo]: one more dimension, `samples` points drawn from the seed.
+void add_monte_carlo(const toml::table& document,
+                     const std::map<std::string, std::vector<sim::ScenarioOverride>>& grid, SweepSpec& spec) {
+  if (!document["monte_carlo"]) return;
+  const std::string f = spec.file.string();
+  const toml::table* mc = document["monte_carlo"].as_table();
+  if (mc == nullptr) fail(f, "monte_carlo", "must be a table");
+  for (const auto& [key, node] : *mc) {
+    if (key != "samples" && key != "seed" && key != "parameters")
+      fail(f, "monte_carlo." + std::string(key.str()), "unknown key (expected samples, seed, parameters)");
+  }
+  const auto samples = (*mc)["samples"].value<std::int64_t>();
+  if (!samples || *samples < 1) fail(f, "monte_carlo.samples", "must be an integer >= 1");
+  const auto seed = (*mc)["seed"].value<std::int64_t>();
+  if (!seed || *seed < 0) fail(f, "monte_carlo.seed", "must be an integer >= 0");
+  const toml::table* parameters = (*mc)["parameters"].as_table();
+  if (parameters == nullptr || parameters->empty())
+    fail(f, "monte_carlo.parameters", "must be a table of key = { distribution = ... }");
+  std::vector<std::pair<std::string, const toml::table*>> leaves;
+  monte_carlo_leaves(*parameters, "", leaves, f);
+  SweepDimension d;
+  std::vector<MonteCarloParameter> drawn;
+  for (const auto& [key, table] : leaves) {
+    const std::string where = "monte_carlo.parameters.\"" + key + "\"";
+    if (grid.contains(key)) fail(f, where, "is also a key of [grid]: a key is varied by one of them");
+    const std::string controller = controller_of(key);
+    if (!controller.empty() &&
+        std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
+      fail(f, where,
+           "is a setting of controller \"" + controller + "\", which sweep.controllers does not run");
+    if (!d.keys.empty() && controller != d.controller)
+      fail(f, where,
+           "belongs to another controller's table (or to the scenario) than \"" + d.keys.front() +
+               "\": the samples vary the runs of one controller, or all runs");
+    d.controller = controller;
+    d.keys.push_back(key);
+    drawn.push_back(parse_monte_carlo_parameter(key, *table, f));
+  }
+  spec.monte_carlo_samples = static_cast<std::size_t>(*samples);
+  spec.monte_carlo_seed = static_cast<std::uint64_t>(*seed);
+  d.points = draw_monte_carlo(drawn, spec.monte_carlo_samples, spec.monte_carlo_seed);
+  spec.dimensions.push_back(std::move(d));
+}
+
 }  // namespace
 
 std::vector<std::string> SweepSpec::varied_keys() const {
@@ -57,8 +121,8 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
   const std::string f = file.string();
 
   for (const auto& [key, node] : document) {
-    if (key != "sweep" && key != "grid")
-      fail(f, std::string(key.str()), "unknown table (expected [sweep] and [grid])");
+    if (key != "sweep" && key != "grid" && key != "monte_carlo")
+      fail(f, std::string(key.str()), "unknown table (expected [sweep], [grid] and [monte_carlo])");
   }
   const toml::table* sweep = document["sweep"].as_table();
   if (sweep == nullptr) fail(f, "sweep", "missing table [sweep]");
@@ -176,6 +240,7 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
     }
     spec.dimensions.push_back(std::move(d));
   }
+  add_monte_carlo(document, values, spec);
   return spec;
 }
 

@@ -13,19 +13,17 @@
 
 namespace semiactive::sweep {
 
-namespace {
-
-/// IPOPT (with MUMPS) need not be re-entrant: runs of the law that uses it are taken one at a time in a
-/// process, whatever the number of threads (the study keeps them in one chain for the same reason).
-std::unique_lock<std::mutex> exclusive_if_needed(const std::string& controller) {
+std::unique_lock<std::mutex> lock_if_not_reentrant(const std::string& controller) {
   static std::mutex ipopt;
   if (controller == "optimal-mpc") return std::unique_lock<std::mutex>(ipopt);
   return {};
 }
 
+namespace {
+
 /// The one place the sweep calls the simulator and the metrics.
 metrics::ClosedLoopMetrics simulate(const sim::Scenario& scenario, const std::string& controller) {
-  const std::unique_lock<std::mutex> lock = exclusive_if_needed(controller);
+  const std::unique_lock<std::mutex> lock = lock_if_not_reentrant(controller);
   return metrics::closed_loop_metrics(sim::run_closed_loop(scenario, controller), scenario.vehicle);
 }
 
@@ -41,7 +39,7 @@ std::string check_sweep_run(const SweepRun& run) {
   const control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
                                            scenario.preview.delay_s};
   std::optional<io::TomlTable> settings = scenario.controller_settings(run.controller);
-  const std::unique_lock<std::mutex> lock = exclusive_if_needed(run.controller);
+  const std::unique_lock<std::mutex> lock = lock_if_not_reentrant(run.controller);
   (void)control::make_controller(run.controller, context, settings ? &*settings : nullptr);
   return scenario.name;
 }

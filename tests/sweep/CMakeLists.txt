@@ -1,2 +1,3 @@
 semiactive_add_test(sweep_spec_test SOURCES sweep_spec_test.cpp LIBS semiactive_sweep)
 semiactive_add_test(sweep_test SOURCES sweep_test.cpp LIBS semiactive_sweep)
+semiactive_add_test(monte_carlo_test SOURCES monte_carlo_test.cpp LIBS semiactive_sweep)

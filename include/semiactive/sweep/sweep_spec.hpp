@@ -15,11 +15,24 @@
 ///   "controllers.lpv-mpc.heave_acceleration_weight" = [0.5, 1.0, 2.0]
 ///   "controllers.sh-add.alpha" = [5.0, 10.0]
 ///
+///   [monte_carlo]                          # optional: random samples next to the grid
+///   samples = 20                           # how many
+///   seed = 1                               # the same seed, the same samples (on any machine)
+///   [monte_carlo.parameters]               # dotted key = its distribution
+///   "road.0.seed" = { distribution = "uniform", low = 1, high = 99999 }   # integer bounds: integers
+///   "sensors.acceleration_noise" = { distribution = "normal", mean = 0.05, std = 0.01 }
+///   "sensors.seed" = { distribution = "choice", values = [1, 2, 3] }
+///
+/// The Monte Carlo keys make one more dimension of `samples` points (the i-th sample of every key goes
+/// together, like a zip group): scenario keys, or keys of one controller (then only its runs vary).
+///
 /// The runs are, for each scenario and each controller, the cartesian product of the grid's dimensions: a
 /// key, or a zip group (its keys' lists have one length; the i-th values go together). A key under
 /// `controllers.<name>.` varies only the runs of that controller. Keys may be quoted or bare TOML dotted
 /// keys. Whether a key exists in the scenario or the controller's table, and its type, is checked when
 /// the runs are validated (every run is set up before any runs).
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -44,7 +57,10 @@ struct SweepSpec {
   std::vector<std::string> scenario_labels;
   std::vector<std::filesystem::path> scenarios;
   std::vector<std::string> controllers;
-  std::vector<SweepDimension> dimensions;  ///< ordered by their first key (TOML tables are sorted)
+  /// Ordered by their first key (TOML tables are sorted); the Monte Carlo dimension, if any, last.
+  std::vector<SweepDimension> dimensions;
+  std::size_t monte_carlo_samples = 0;  ///< 0: no [monte_carlo]
+  std::uint64_t monte_carlo_seed = 0;
 
   /// Every grid key, dimension by dimension (the results' columns).
   std::vector<std::string> varied_keys() const;
@@ -52,7 +68,8 @@ struct SweepSpec {
 
 /// Reads a sweep file. Throws std::invalid_argument "file: key: reason" for an unknown controller, a grid
 /// value that is not a non-empty list, a zip group with a key not in [grid] or lists of unequal lengths, a
-/// key in two zip groups, or a controller key of a controller the sweep does not run.
+/// key in two zip groups, a controller key of a controller the sweep does not run, or a Monte Carlo
+/// parameter with an unknown distribution, missing or bad bounds, or also in [grid].
 SweepSpec load_sweep_spec(const std::filesystem::path& file);
 
 }  // namespace semiactive::sweep
