@@ -13,7 +13,8 @@ find_package(pybind11 CONFIG REQUIRED)
 
 set(SEMIACTIVE_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 file(GLOB binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
-pybind11_add_module(semiactive_python ${binding_sources})
+# NO_EXTRAS: no link-time optimisation (the library archives are not LTO objects; LTO only slows the link).
+pybind11_add_module(semiactive_python NO_EXTRAS ${binding_sources})
 target_link_libraries(semiactive_python PRIVATE semiactive semiactive_options nlohmann_json::nlohmann_json)
 set_target_properties(semiactive_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${SEMIACTIVE_PYTHON_DIR}/semiactive)

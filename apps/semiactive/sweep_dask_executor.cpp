@@ -97,9 +97,6 @@ DaskExecutor::DaskExecutor(DaskExecutorSettings settings) : settings_(std::move(
         "), dask.distributed and tqdm, and none was found (tried $SEMIACTIVE_PYTHON, python3, "
         "/usr/bin/python3); on Debian: apt-get install python3-distributed python3-tqdm");
   python_ = *python;
-  if (!std::filesystem::exists(python_script("semiactive_sweep_dask.py")))
-    throw std::runtime_error("sweep: script not found: " +
-                             python_script("semiactive_sweep_dask.py").string());
 }
 
 unsigned DaskExecutor::concurrency() const {
@@ -122,9 +119,8 @@ void DaskExecutor::execute(const std::vector<sweep::SweepRun>& runs,
   sim::write_file_atomically(list, tasks.dump());
 
   // exec: the shell becomes the driver, so that killing the child stops the driver itself.
-  std::string command = "exec env " + environment_ + " " + shell_quote(python_) + " " +
-                        shell_quote(python_script("semiactive_sweep_dask.py").string()) + " " +
-                        shell_quote(list.string());
+  std::string command = "exec env " + environment_ + " " + shell_quote(python_) +
+                        " -m semiactive.dask_driver " + shell_quote(list.string());
   if (!settings_.scheduler.empty()) command += " --scheduler " + shell_quote(settings_.scheduler);
   if (settings_.workers > 0) command += " --workers " + std::to_string(settings_.workers);
 

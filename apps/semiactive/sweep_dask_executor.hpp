@@ -1,6 +1,7 @@
 #pragma once
 /// `semiactive sweep --executor dask`: the runs executed on a Dask cluster by the Python driver
-/// python/semiactive_sweep_dask.py, started as a child process. The driver's workers import the
+/// `python3 -m semiactive.dask_driver`
+/// (python/semiactive/dask_driver.py), started as a child process. The driver's workers import the
 /// `semiactive` module and run each run by its index in the sweep file (every worker expands the file into
 /// the same runs); it prints one JSON line per finished run on its stdout, which this executor hands to
 /// the sweep as it arrives (so the rows of DIR/results.csv are written by the same code for every

@@ -1,5 +1,5 @@
 """Where the runs of a sweep execute, for semiactive.sweep() and the ``semiactive sweep --executor dask``
-driver (python/semiactive_sweep_dask.py). An executor is ``execute(indices, on_result)``: it runs the runs
+driver (python3 -m semiactive.dask_driver). An executor is ``execute(indices, on_result)``: it runs the runs
 of the sweep file with those indices and calls ``on_result(result)`` once per run, from the calling thread,
 as runs finish; the C++ sweep writes the rows. A worker runs a run by its index: every process expands the
 sweep file into the same runs (the Monte Carlo draws are machine-independent), so a task is two small

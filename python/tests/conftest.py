@@ -39,3 +39,8 @@ def write_scenarios(folder, duration=0.5):
     (folder / "iso.toml").write_text('[scenario]\nname = "iso"\nspeed_kmh = 50.0\n' + common +
                                      '[[road]]\ntype = "iso"\nclass = "C"\nlength = 120.0\nseed = 3\n')
     return folder / "bumps.toml", folder / "iso.toml"
+
+
+def physical(metrics):
+    """The metrics without the measured controller times (controller_time_*: wall clock, not physics)."""
+    return {k: v for k, v in metrics.items() if not k.startswith("controller_time")}

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import semiactive
-from conftest import SEDAN, write_scenarios
+from conftest import SEDAN, physical, write_scenarios
 
 
 def test_vehicle_load_gives_the_files_parameters_and_replace_a_checked_copy():
@@ -65,12 +65,15 @@ def test_simulate_equals_what_the_cli_writes(cli, tmp_path):
     cli("simulate", "--scenario", bumps, "--controller", "sh-add", "--out", tmp_path / "cli")
     expected = json.loads((tmp_path / "cli" / "sh-add.json").read_text())
     result = semiactive.simulate(semiactive.load_scenario(str(bumps)), "sh-add")
-    assert result.metrics == expected["metrics"]
+    assert physical(result.metrics) == physical(expected["metrics"])
+    assert result.metrics.keys() == expected["metrics"].keys()
     with open(tmp_path / "cli" / "sh-add.csv", newline="") as f:
         rows = list(csv.reader(f))
     header, values = rows[0], np.asarray(rows[1:], dtype=float)
     assert header == semiactive.log_columns() == list(result.log)
     for j, column in enumerate(header):
+        if column == "controller_time_us":  # measured, not computed
+            continue
         np.testing.assert_array_equal(result.log[column], values[:, j], err_msg=column)
     # Two logs: one row per control period, one per plant step.
     assert len(result.log["time"]) == 100
@@ -86,8 +89,8 @@ def test_simulate_settings_change_the_law_as_its_table_would(tmp_path):
     from_file = semiactive.simulate(semiactive.load_scenario(str(bumps), {"controllers.sh-add.alpha": 40.0}),
                                     "sh-add")
     default = semiactive.simulate(scenario, "sh-add")
-    assert from_settings.metrics == from_file.metrics
-    assert from_settings.metrics != default.metrics
+    assert physical(from_settings.metrics) == physical(from_file.metrics)
+    assert physical(from_settings.metrics) != physical(default.metrics)
     with pytest.raises(ValueError, match="no_such_setting"):
         semiactive.simulate(scenario, "sh-add", {"no_such_setting": 1.0})
 

@@ -1,8 +1,16 @@
 """Sweeps on Dask: the rows of `semiactive sweep --executor dask` (a LocalCluster of two worker processes)
 equal the threads executor's for the same runs, --resume completes an interrupted sweep without running a
-run twice, a failed task is a row with its error, and semiactive.sweep() writes the same rows."""
+run twice, a failed task is a row with its error, semiactive.sweep() writes the same rows, and on a real
+cluster (a `dask scheduler` and two `dask worker` processes) killing a worker in the middle of a sweep
+loses no run and duplicates none."""
 
 import csv
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
 
 import pytest
 
@@ -20,23 +28,25 @@ controllers = ["passive", "sh-add", "lpv-mpc"]
 "scenario.duration" = [0.4]
 "controllers.sh-add.alpha" = [5.0, 20.0]
 [monte_carlo]
-samples = 3
+samples = 7
 seed = 7
 [monte_carlo.parameters]
 "sensors.seed" = { distribution = "uniform", low = 1, high = 1000 }
 "sensors.acceleration_noise" = { distribution = "normal", mean = 0.05, std = 0.01 }
 """
-RUNS = 2 * (3 + 2 * 3 + 3)  # scenarios x (passive + sh-add x alpha + lpv-mpc) x samples
+RUNS = 2 * (7 + 2 * 7 + 7)  # scenarios x (passive + sh-add x alpha + lpv-mpc) x samples
 
 
 def rows(path):
-    """The rows by run_id, without the wall time (the only column that may differ)."""
+    """The rows by run_id, without the wall times of the run and of the controller (measured, not
+    computed: the only columns that may differ)."""
     with open(path, newline="") as f:
         table = list(csv.DictReader(f))
     out = {}
     for row in table:
         assert row["run_id"] not in out, "a run is in the results twice"
-        row.pop("wall_time_s")
+        for column in [c for c in row if c == "wall_time_s" or c.startswith("controller_time")]:
+            row.pop(column)
         out[row["run_id"]] = row
     return out
 
@@ -87,3 +97,71 @@ def test_sweep_from_python_on_threads_writes_the_same_rows(sweep_file, threads_r
     summary = semiactive.sweep(str(sweep_file), str(out), executor="threads", jobs=2, progress=False)
     assert summary["runs"] == RUNS and summary["done"] == RUNS and summary["failed"] == 0
     assert rows(out / "results.csv") == threads_rows
+
+
+def dask_process(args, log):
+    """A `dask` command (scheduler or worker) in its own process group, its output in `log`."""
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    return subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_" + args[0], *args[1:]],
+                            stdout=log, stderr=subprocess.STDOUT, env=environment, start_new_session=True)
+
+
+@pytest.fixture()
+def cluster(tmp_path):
+    """A scheduler and two single-threaded workers on 127.0.0.1, stopped at the end."""
+    from distributed import Client
+    scheduler_file = tmp_path / "scheduler.json"
+    log = open(tmp_path / "cluster.log", "w")
+    processes = [dask_process(["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                               "--scheduler-file", str(scheduler_file)], log)]
+    try:
+        deadline = time.monotonic() + 60
+        while not scheduler_file.exists():
+            assert time.monotonic() < deadline, "the scheduler did not start"
+            time.sleep(0.1)
+        workers = [dask_process(["worker", "--nthreads", "1", "--no-dashboard", "--scheduler-file",
+                                 str(scheduler_file)], log) for _ in range(2)]
+        processes += workers
+        client = Client(scheduler_file=str(scheduler_file), timeout="30s")
+        client.wait_for_workers(2, timeout=60)
+        yield client, workers
+        client.close()
+    finally:
+        for p in reversed(processes):
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGTERM)
+        for p in processes:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+        log.close()
+
+
+def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(cluster, sweep_file, threads_rows):
+    client, workers = cluster
+    out = sweep_file.parent / "cluster"
+    semiactive.sweep(str(sweep_file), str(out / "first"), client=client, progress=False)
+    assert rows(out / "first" / "results.csv") == threads_rows
+
+    # The second sweep: kill one worker once a fifth of the rows are in.
+    results = out / "second" / "results.csv"
+    killed = threading.Event()
+
+    def kill_when_started():
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if results.exists() and results.read_text().count("\n") > RUNS // 5:
+                os.killpg(workers[0].pid, signal.SIGKILL)
+                killed.set()
+                return
+            time.sleep(0.02)
+
+    killer = threading.Thread(target=kill_when_started)
+    killer.start()
+    summary = semiactive.sweep(str(sweep_file), str(out / "second"), client=client, progress=False)
+    killer.join()
+    assert killed.is_set(), "the sweep ended before a worker could be killed"
+    assert workers[0].wait(timeout=10) != 0
+    assert summary["done"] == RUNS
+    assert rows(results) == threads_rows  # every run once, with the same metrics

@@ -18,7 +18,8 @@ using ::testing::HasSubstr;
 using testing::write;
 
 MonteCarloParameter parameter(const std::string& key, const std::string& table_text) {
-  const toml::table table = toml::parse("p = " + table_text)["p"].as_table()->table();
+  const toml::table document = toml::parse("p = " + table_text);
+  const toml::table table = *document["p"].as_table();
   return parse_monte_carlo_parameter(key, table, "mc.toml");
 }
 

@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """The Dask driver of ``semiactive sweep --executor dask`` (started by the command, which reads its
 stdout): runs the sweep's runs listed in TASKS (JSON: sweep_file, indices) on a Dask cluster, one task per
 run, and prints one JSON line per finished run (index, scenario_name, metrics, wall_time_s, error) as it
 finishes; the command writes the rows of DIR/results.csv. Progress (tqdm) on stderr when it is a terminal.
 
-    semiactive_sweep_dask.py TASKS [--scheduler tcp://HOST:PORT] [--workers N]
+    python3 -m semiactive.dask_driver TASKS [--scheduler tcp://HOST:PORT] [--workers N]
 
 Without --scheduler, a LocalCluster of N single-threaded worker processes on this machine.
 """
@@ -13,7 +12,7 @@ import argparse
 import json
 import sys
 
-import semiactive.sweep_executors as executors
+from semiactive import sweep_executors as executors
 
 
 def main():
