@@ -10,6 +10,7 @@ Without --scheduler, a LocalCluster of N single-threaded worker processes on thi
 
 import argparse
 import json
+import signal
 import sys
 
 from semiactive import sweep_executors as executors
@@ -21,6 +22,9 @@ def main():
     parser.add_argument("--scheduler", help="address of the Dask scheduler (default: a LocalCluster)")
     parser.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: CPUs)")
     args = parser.parse_args()
+    # The command stops the driver with SIGTERM (on an error, or when it is interrupted): exit through the
+    # finally clauses, so that a LocalCluster's worker processes are stopped too.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     with open(args.tasks, encoding="utf-8") as f:
         tasks = json.load(f)
 

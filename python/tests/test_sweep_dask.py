@@ -138,10 +138,12 @@ def cluster(tmp_path):
         log.close()
 
 
-def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(cluster, sweep_file, threads_rows):
+def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(cli, cluster, sweep_file, threads_rows):
     client, workers = cluster
     out = sweep_file.parent / "cluster"
-    semiactive.sweep(str(sweep_file), str(out / "first"), client=client, progress=False)
+    done = cli("sweep", "--config", sweep_file, "--out", out / "first", "--executor", "dask", "--scheduler",
+               client.scheduler.address)
+    assert f"the Dask cluster at {client.scheduler.address}" in done.stderr
     assert rows(out / "first" / "results.csv") == threads_rows
 
     # The second sweep: kill one worker once a fifth of the rows are in.
