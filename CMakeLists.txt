@@ -12,6 +12,7 @@ endif()
 option(SEMIACTIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEMIACTIVE_NATIVE "Compile for the CPU of the build machine (-march=native: AVX2/FMA where it has them); OFF for a portable binary" ON)
+option(SEMIACTIVE_BUILD_PYTHON "Build the Python module `semiactive` (pybind11) into build/python" ON)
 option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
 # The libFuzzer harnesses of the readers (fuzz/): clang only; the readers' sources are instrumented for
 # coverage with AddressSanitizer and UBSan (fuzz/CMakeLists.txt). `make fuzz` configures its own build folder.
@@ -77,6 +78,11 @@ if(SEMIACTIVE_BUILD_TESTS)
 endif()
 add_subdirectory(fuzz)
 add_subdirectory(examples)
+
+# After the tests: the module's pytest suite is registered with ctest.
+if(SEMIACTIVE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(SEMIACTIVE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -15,31 +15,38 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-std::optional<std::string> find_python(std::string& tried) {
+std::optional<std::string> find_python(std::string& tried, const std::string& modules,
+                                       const std::string& environment) {
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("SEMIACTIVE_PYTHON"); env != nullptr && *env != '\0')
     candidates.push_back(env);
   candidates.push_back("python3");
   candidates.push_back("/usr/bin/python3");
   for (const std::string& p : candidates) {
-    const ChildResult r = run_child({p, "-c", "import numpy, matplotlib"}, true);
+    std::vector<std::string> argv = {p, "-c", "import " + modules};
+    if (!environment.empty()) argv.insert(argv.begin(), {"env", environment});
+    const ChildResult r = run_child(argv, true);
     if (r.succeeded()) return p;
-    if (interrupted()) throw CommandInterrupted("study: stopped by the user (Ctrl-C) before any run");
+    if (interrupted()) throw CommandInterrupted("stopped by the user (Ctrl-C) while looking for python3");
     tried += "\n  " + p + ": " +
              (r.outcome == ChildResult::Outcome::not_started
                   ? "not found"
-                  : "cannot import numpy and matplotlib (" + r.describe() + ")");
+                  : "cannot import " + modules + " (" + r.describe() + ")");
   }
   return std::nullopt;
 }
 
-std::optional<std::string> find_python() {
+std::optional<std::string> find_python(const std::string& modules, const std::string& environment) {
   std::string tried;
-  return find_python(tried);
+  return find_python(tried, modules, environment);
 }
 
 std::filesystem::path python_script(const std::string& name) {
   return io::data_directory().parent_path() / "python" / name;
+}
+
+std::filesystem::path python_module_directory() {
+  return SEMIACTIVE_PYTHON_MODULE_DIR;
 }
 
 }  // namespace semiactive::apps

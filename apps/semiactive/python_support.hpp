@@ -9,12 +9,18 @@ namespace semiactive::apps {
 /// `s` quoted for /bin/sh.
 std::string shell_quote(const std::string& s);
 
-/// The first interpreter that imports numpy and matplotlib: $SEMIACTIVE_PYTHON, python3, /usr/bin/python3
-/// (Debian's python3-matplotlib lives with the system interpreter, which a pyenv shim may hide).
-/// `tried` says what each candidate did: not found, or found without the packages.
+/// The first interpreter that imports `modules` (a Python import list): $SEMIACTIVE_PYTHON, python3,
+/// /usr/bin/python3 (Debian's python3-* packages live with the system interpreter, which a pyenv shim may
+/// hide). `environment` (e.g. "PYTHONPATH=..."; may be empty) is set for the check. `tried` says what each
+/// candidate did: not found, or found without the modules.
 /// @throws CommandInterrupted (interrupt.hpp) when Ctrl-C lands during the search.
-std::optional<std::string> find_python(std::string& tried);
-std::optional<std::string> find_python();
+std::optional<std::string> find_python(std::string& tried, const std::string& modules = "numpy, matplotlib",
+                                       const std::string& environment = "");
+std::optional<std::string> find_python(const std::string& modules = "numpy, matplotlib",
+                                       const std::string& environment = "");
+
+/// The folder of the `semiactive` Python module built with this program (build/python).
+std::filesystem::path python_module_directory();
 
 /// python/<name> of the source tree.
 std::filesystem::path python_script(const std::string& name);
