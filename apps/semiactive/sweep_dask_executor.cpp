@@ -89,7 +89,8 @@ DaskExecutor::DaskExecutor(DaskExecutorSettings settings) : settings_(std::move(
   if (const char* existing = std::getenv("PYTHONPATH"); existing != nullptr && *existing != '\0')
     path += std::string(":") + existing;
   environment_ = "PYTHONPATH=" + shell_quote(path);
-  const std::optional<std::string> python = find_python("semiactive, distributed, tqdm", "PYTHONPATH=" + path);
+  const std::optional<std::string> python =
+      find_python("semiactive, distributed, tqdm", "PYTHONPATH=" + path);
   if (!python)
     throw std::runtime_error(
         "sweep: --executor dask needs python3 with the semiactive module (built in " +

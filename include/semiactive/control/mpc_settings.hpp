@@ -42,13 +42,13 @@ struct MpcCostSettings {
   /// over the period of the dynamic tyre load kt (z_r - z_us) over the static load (integrated or sampled
   /// as the comfort term).
   double tyre_load_weight = 0.0;
-  double heave_acceleration_max = 2.0;     ///< zs_dd_max [m/s^2], key `heave_acceleration_max`
-  double roll_max = 0.01;                  ///< theta_max [rad], key `roll_max`
-  double heave_max = 0.02;                 ///< z_s_max [m], key `heave_max`
-  double pitch_max = 0.01;                 ///< phi_max [rad], key `pitch_max`
-  double travel_max = 0.08;                ///< z_def_max [m], key `travel_max` (default: damper.travel_limit)
-  double input_weight = 1e-3;              ///< qu [-], key `input_weight`; > 0 (keeps R > 0 at rho = 0)
-  double max_deflection_rate = 3.0;        ///< |rho| is saturated here [m/s], key `max_deflection_rate`
+  double heave_acceleration_max = 2.0;  ///< zs_dd_max [m/s^2], key `heave_acceleration_max`
+  double roll_max = 0.01;               ///< theta_max [rad], key `roll_max`
+  double heave_max = 0.02;              ///< z_s_max [m], key `heave_max`
+  double pitch_max = 0.01;              ///< phi_max [rad], key `pitch_max`
+  double travel_max = 0.08;             ///< z_def_max [m], key `travel_max` (default: damper.travel_limit)
+  double input_weight = 1e-3;           ///< qu [-], key `input_weight`; > 0 (keeps R > 0 at rho = 0)
+  double max_deflection_rate = 3.0;     ///< |rho| is saturated here [m/s], key `max_deflection_rate`
 };
 
 /// Real-time and accurate solver settings of lpv-mpc / lpv-mpc-exact.
