@@ -59,7 +59,7 @@ target_include_directories(semiactive_options INTERFACE ${PROJECT_SOURCE_DIR}/in
 target_compile_definitions(semiactive_options INTERFACE SEMIACTIVE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # One library per component (src/<component>/CMakeLists.txt), the pipeline in data-flow order.
-set(SEMIACTIVE_COMPONENTS model io road damper plant solver observer control sim metrics sweep ecu capi report)
+set(SEMIACTIVE_COMPONENTS model io road damper plant solver observer control sim metrics run sweep study ecu capi report)
 add_library(semiactive INTERFACE)
 foreach(component IN LISTS SEMIACTIVE_COMPONENTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${component}/CMakeLists.txt)

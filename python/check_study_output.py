@@ -4,7 +4,7 @@
 Usage: check_study_output.py OUT_DIR
 
 - every run of the manifest has a non-empty CSV and JSON;
-- every figure of issue 7 exists as a non-empty PNG and SVG, and report.md links it;
+- every figure of the report (FIGURES) exists as a non-empty PNG and SVG, and report.md links it;
 - report.md, report.html and summary.md exist and are non-empty; report.html embeds every figure;
 - every metrics table of report.md has a row per run, and each number in it equals the JSON value
   (to the 4 printed significant digits) with the printed change against the reference recomputed from

@@ -6,7 +6,7 @@ Usage: study_report.py OUT_DIR
 Reads OUT_DIR/study.json (the manifest written by `semiactive study`), the JSON metrics and CSV log of
 every run (OUT_DIR/<scenario>/<controller>.json|.csv), and writes:
 
-  OUT_DIR/figures/*.png and *.svg   the figures of issue 7
+  OUT_DIR/figures/*.png and *.svg   the figures (road estimate, chassis, damper forces, force/rate, timing, PSD, comfort/handling, fronts)
   OUT_DIR/report.md                 the report (figures linked)
   OUT_DIR/report.html               the same, self-contained (figures embedded as base64 PNG)
   OUT_DIR/summary.md                the headline table (printed by `semiactive study`)
@@ -24,6 +24,7 @@ import re
 import sys
 
 import numpy as np
+import scipy.signal
 import matplotlib
 
 matplotlib.use("Agg")
@@ -269,7 +270,7 @@ class Figures:
     def force_vs_rate(self):
         sc = self.s.ts_scenario
         ran = self.s.ran(sc)
-        cmin, cmax = self.s.vehicle["c_min"], self.s.vehicle["c_max"]
+        cmin, cmax = self.s.vehicle["damper"]["c_min"], self.s.vehicle["damper"]["c_max"]
         n = len(ran)
         cols = min(4, n)
         rows = int(math.ceil(n / cols))
@@ -422,22 +423,12 @@ class Figures:
 
 
 def welch(x, fs, seconds=2.5):
-    """One-sided PSD by Welch's method: Hann window, 50 % overlap, mean removed per segment."""
+    """One-sided PSD by Welch's method (scipy.signal.welch): Hann window of about `seconds` (a power of two
+    of samples), 50 % overlap, each segment's mean removed."""
     x = np.asarray(x, dtype=float)
     n = int(min(len(x), 2 ** int(round(math.log2(max(seconds * fs, 16))))))
-    step = max(n // 2, 1)
-    w = np.hanning(n)
-    scale = 1.0 / (fs * np.sum(w ** 2))
-    acc = np.zeros(n // 2 + 1)
-    count = 0
-    for start in range(0, len(x) - n + 1, step):
-        seg = x[start:start + n]
-        spec = np.fft.rfft((seg - seg.mean()) * w)
-        acc += np.abs(spec) ** 2
-        count += 1
-    p = acc * scale / max(count, 1)
-    p[1:-1] *= 2.0
-    return np.fft.rfftfreq(n, 1.0 / fs), p
+    return scipy.signal.welch(x, fs, window="hann", nperseg=n, noverlap=n // 2, detrend="constant",
+                              scaling="density")
 
 
 # --- Document: blocks rendered to Markdown and HTML from the same strings -------------------------
@@ -699,6 +690,7 @@ def write_report(study, figs):
     out = study.out
     cfg = study.config
     v = study.vehicle
+    b = v["body"]
     doc = Doc()
     doc.h(1, "Semi-active suspension study: %s" % cfg["name"])
     if cfg.get("description"):
@@ -711,15 +703,16 @@ def write_report(study, figs):
     er = sc0["er_damper"]
     items = [
         "Vehicle: %s (%s): sprung mass %s kg, roll inertia %s kg m^2, pitch inertia %s kg m^2, l_f %s m, l_r %s m, "
-        "half tracks %s / %s m." % (v["name"], v["source"], num(v["sprung_mass"]), num(v["roll_inertia"]),
-                                    num(v["pitch_inertia"]), num(v["lf"]), num(v["lr"]),
-                                    num(v["tf"]), num(v["tr"])),
+        "half tracks %s / %s m." % (v["vehicle"]["name"], v["vehicle"]["source"], num(b["sprung_mass"]),
+                                    num(b["roll_inertia"]), num(b["pitch_inertia"]), num(b["cog_to_front_axle"]),
+                                    num(b["cog_to_rear_axle"]), num(b["front_half_track"]),
+                                    num(b["rear_half_track"])),
         "Suspension: springs %s / %s N/m, nominal (passive) damping %s / %s N s/m front / rear; tyres %s N/m; "
         "semi-active range c_min = %s, c_max = %s N s/m, valve time constant %s s." % (
             num(v["front"]["spring_stiffness"]), num(v["rear"]["spring_stiffness"]),
             num(v["front"]["nominal_damping"]), num(v["rear"]["nominal_damping"]),
-            num(v["front"]["tyre_stiffness"]), num(v["c_min"]), num(v["c_max"]),
-            num(v["time_constant"])),
+            num(v["front"]["tyre_stiffness"]), num(v["damper"]["c_min"]), num(v["damper"]["c_max"]),
+            num(v["damper"]["time_constant"])),
         "Plant damper: %s%s." % (sc0["damper"], " (nonlinear electro-rheological damper, F = c0 v + k0 x + fc d "
                                  "tanh(c1 v + k1 x), projected on the dissipative set; c0 = %s N s/m, fc = %s N, "
                                  "c1 = %s s/m, k1 = %s 1/m)" % (num(er["c0"]), num(er["fc"]),

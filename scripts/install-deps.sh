@@ -13,7 +13,7 @@ packages=(
   libcli11-dev             # command line
   libsdp-dev               # CSDP, the SDP solver of the observer's LMIs
   coinor-libipopt-dev      # IPOPT, the non-convex optimal MPC
-  python3 python3-numpy python3-matplotlib # figures of the report
+  python3 python3-numpy python3-scipy python3-matplotlib # figures of the report (scipy: Welch PSD)
   clang libclang-rt-14-dev # libFuzzer harnesses of the readers (make fuzz)
   python3-dev pybind11-dev python3-pandas  # the Python module (python/)
   python3-pytest                           # its tests

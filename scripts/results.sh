@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Regenerates docs/results.md: `semiactive compare` of the ten laws of issue 5 on the slides' scenario and
+# Regenerates docs/results.md: `semiactive compare` of the ten laws on the slides' scenario and
 # on the ISO 8608 class C road (true state fed back), the table of the simulator's metrics, and the checks
-# of issue 5 point 6 computed from the runs (nothing typed by hand).
+# the LPV MPC is expected to meet, computed from the runs (nothing typed by hand).
 #
 #   scripts/results.sh [BUILD_DIR]        (default build-mpc; the CLI is built there if missing)
 #   RESULTS_SKIP_RUN=1 scripts/results.sh  only rebuild docs/results.md from the runs already in out/results
@@ -81,7 +81,7 @@ for s in scenarios:
     checks.append((s, "lpv-mpc commands inside the bounds", f"{L['commands_outside_bounds']} outside, {L['fallback_steps']} fallbacks", L['commands_outside_bounds'] == 0))
     checks.append((s, "lpv-mpc uses the whole range (not two states)", f"{100 * use['lpv-mpc'][0]:.1f} % inside, {use['lpv-mpc'][1]} levels", use['lpv-mpc'][0] > 0.2))
 
-lines += ["## Issue 5 point 6: expectations, checked on these runs", "", "| scenario | expectation | measured | holds |", "|---|---|---|---|"]
+lines += ["## What the LPV MPC is expected to do, checked on these runs", "", "| scenario | expectation | measured | holds |", "|---|---|---|---|"]
 for s, what, value, ok in checks:
     lines.append(f"| {s} | {what} | {value} | {'yes' if ok else '**no**'} |")
 lines.append("")

@@ -33,31 +33,4 @@ void check_output_folder(const std::filesystem::path& folder, const std::string&
     throw std::invalid_argument(option + ": " + folder.string() + " exists and is not a directory");
 }
 
-std::vector<std::string> non_finite_fields(const nlohmann::json& j, const std::string& path) {
-  std::vector<std::string> found;
-  if (j.is_null() || (j.is_number_float() && !std::isfinite(j.get<double>()))) {
-    found.push_back(path.empty() ? "(root)" : path);
-  } else if (j.is_object()) {
-    for (const auto& [key, value] : j.items()) {
-      for (std::string& f : non_finite_fields(value, path.empty() ? key : path + "." + key))
-        found.push_back(std::move(f));
-    }
-  } else if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) {
-      for (std::string& f : non_finite_fields(j[i], path + "[" + std::to_string(i) + "]"))
-        found.push_back(std::move(f));
-    }
-  }
-  return found;
-}
-
-void require_finite_results(const nlohmann::json& j, const std::string& what) {
-  const std::vector<std::string> bad = non_finite_fields(j);
-  if (bad.empty()) return;
-  std::string list;
-  for (std::size_t i = 0; i < bad.size() && i < 8; ++i) list += (i ? ", " : "") + bad[i];
-  if (bad.size() > 8) list += ", ... (" + std::to_string(bad.size()) + " in all)";
-  throw std::runtime_error(what + ": results are not finite (NaN or Inf): " + list);
-}
-
 }  // namespace semiactive::apps

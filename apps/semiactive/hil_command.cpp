@@ -49,7 +49,7 @@ void run_hil(const HilOptions& o) {
   std::cerr << "hil: " << scenario.name << " (" << scenario.duration_s << " s) against the ECU at "
             << settings.ecu.to_string() << (o.lock_step ? ", lock-step" : ", real time") << '\n';
   const std::filesystem::path out(o.out);
-  const RunOutput run = run_and_save(scenario, o.controller, out, true, options);
+  const RunOutput run = run_and_save(scenario, o.controller, out, options);
   const ecu::LinkFigures& figures = bench.finish(0.05);
   nlohmann::json hil = figures.to_json();
   hil["mode"] = o.lock_step ? "lock-step" : "real-time";

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "semiactive/io/json_matrix.hpp"
 #include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/io/vehicle_json.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/model/modal_analysis.hpp"
 
@@ -20,26 +21,6 @@ struct ModelOptions {
   bool json = false;
 };
 
-nlohmann::json parameters_json(const model::VehicleParameters& p) {
-  return {{"ms", p.sprung_mass},
-          {"Ix", p.roll_inertia},
-          {"Iy", p.pitch_inertia},
-          {"lf", p.lf},
-          {"lr", p.lr},
-          {"tf", p.tf},
-          {"tr", p.tr},
-          {"mus_f", p.front.unsprung_mass},
-          {"mus_r", p.rear.unsprung_mass},
-          {"k_f", p.front.spring_stiffness},
-          {"k_r", p.rear.spring_stiffness},
-          {"c_f", p.front.nominal_damping},
-          {"c_r", p.rear.nominal_damping},
-          {"kt_f", p.front.tyre_stiffness},
-          {"kt_r", p.rear.tyre_stiffness},
-          {"c_min", p.damper.c_min},
-          {"c_max", p.damper.c_max}};
-}
-
 void run_model(const ModelOptions& options) {
   const model::VehicleParameters parameters = io::load_vehicle(options.vehicle);
   const model::FullCarModel car(parameters);
@@ -49,7 +30,7 @@ void run_model(const ModelOptions& options) {
   if (options.json) {
     nlohmann::json out;
     out["vehicle"] = parameters.name;
-    out["parameters"] = parameters_json(parameters);
+    out["parameters"] = io::vehicle_to_json(parameters);
     out["ts"] = options.ts;
     out["measurements"] = std::string(model::to_string(set));
     out["state_names"] = model::FullCarModel::state_names();

@@ -45,9 +45,9 @@ void run_simulate(const SimulateOptions& o) {
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(o.out);
   check_output_folder(out, "--out");
-  const RunOutput run = run_and_save(scenario, o.controller, out, true);
+  const RunOutput run = run_and_save(scenario, o.controller, out);
   std::cout << "wrote " << run.csv.string() << " and " << run.json.string() << '\n';
-  require_finite_results(run.metrics.to_json(), scenario.name + " / " + o.controller);
+  run::require_finite_results(run.metrics.to_json(), scenario.name + " / " + o.controller);
 }
 
 void run_compare(const CompareOptions& o) {
@@ -65,7 +65,7 @@ void run_compare(const CompareOptions& o) {
   metrics::NamedMetrics runs;
   nlohmann::json all = nlohmann::json::object();
   for (const std::string& name : names) {
-    const RunOutput run = run_and_save(scenario, name, out, true);
+    const RunOutput run = run_and_save(scenario, name, out);
     runs.emplace_back(name, run.metrics);
     all[name] = run.metrics.to_json();
   }
@@ -79,7 +79,7 @@ void run_compare(const CompareOptions& o) {
             << table << "\nwrote " << (out / "comparison.md").string() << ", "
             << (out / "comparison.json").string() << " and the CSV/JSON of each run in " << out.string()
             << '\n';
-  require_finite_results(all, scenario.name);
+  run::require_finite_results(all, scenario.name);
 }
 
 void run_list() {

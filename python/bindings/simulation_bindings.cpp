@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "semiactive/control/controller_factory.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
+#include "semiactive/run/closed_loop_run.hpp"
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/scenario.hpp"
 #include "semiactive/sweep/sweep_task.hpp"
@@ -109,9 +110,9 @@ void register_simulation(py::module_& m) {
         nlohmann::json metrics;
         {
           const py::gil_scoped_release release;
-          const std::unique_lock<std::mutex> lock = sweep::lock_if_not_reentrant(controller);
-          log.emplace(sim::run_closed_loop(run, controller));
-          metrics = metrics::closed_loop_metrics(*log, run.vehicle).to_json();
+          run::RunRecord record = run::run_scenario(run, controller);
+          metrics = record.metrics.to_json();
+          log.emplace(std::move(record.log));
         }
         py::dict out;
         out["metrics"] = json_text(metrics);

@@ -137,6 +137,24 @@ std::vector<double> TomlTable::numbers(std::string_view key) {
   return values;
 }
 
+std::vector<std::string> TomlTable::strings(std::string_view key) {
+  const toml::node& node = require(key);
+  const auto* array = node.as_array();
+  if (array == nullptr) fail(key, "must be an array of strings, got " + type_name(node));
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const toml::node& item = *array->get(i);
+    const auto* s = item.as_string();
+    if (s == nullptr) fail(key, "element " + std::to_string(i) + " must be a string, got " + type_name(item));
+    values.push_back(s->get());
+  }
+  return values;
+}
+
+std::vector<std::string> TomlTable::strings_or(std::string_view key, std::vector<std::string> fallback) {
+  return has(key) ? strings(key) : fallback;
+}
+
 TomlTable TomlTable::table(std::string_view key) {
   const toml::node& node = require(key);
   const auto* t = node.as_table();

@@ -115,6 +115,15 @@ void fill_row(std::vector<double>& row, const model::FullCarModel& car, const pl
 
 }  // namespace
 
+std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& scenario, std::string_view name,
+                                                              const model::FullCarModel& car,
+                                                              const model::DiscreteModel& discrete) {
+  const control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
+                                           scenario.preview.delay_s};
+  std::optional<io::TomlTable> settings = scenario.controller_settings(name);
+  return control::make_controller(name, context, settings ? &*settings : nullptr);
+}
+
 ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
                               const RunOptions& options) {
   const model::FullCarModel car(scenario.vehicle);
@@ -147,10 +156,7 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
   if (options.controller) {
     controller = options.controller(scenario, car, discrete);
   } else {
-    control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
-                                       scenario.preview.delay_s};
-    std::optional<io::TomlTable> settings = scenario.controller_settings(controller_name);
-    controller = control::make_controller(controller_name, context, settings ? &*settings : nullptr);
+    controller = make_scenario_controller(scenario, controller_name, car, discrete);
   }
 
   std::unique_ptr<StateEstimator> estimator =

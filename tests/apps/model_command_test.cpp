@@ -25,11 +25,11 @@ TEST(ModelCommand, JsonHoldsParametersNamesAndMatrices) {
       testing::run_cli("model --vehicle data/vehicles/sedan.toml --json --measurements production");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json j = nlohmann::json::parse(result.output);
-  for (const char* key : {"ms", "Ix", "Iy", "lf", "lr", "tf", "tr", "mus_f", "mus_r", "k_f", "k_r", "c_f",
-                          "c_r", "kt_f", "kt_r", "c_min", "c_max"}) {
-    EXPECT_TRUE(j["parameters"].contains(key)) << key;
+  // The parameters in the vehicle file's layout (io::vehicle_to_json).
+  for (const char* table : {"vehicle", "body", "front", "rear", "damper", "stops"}) {
+    EXPECT_TRUE(j["parameters"].contains(table)) << table;
   }
-  EXPECT_DOUBLE_EQ(j["parameters"]["Iy"].get<double>(), 2440.0);
+  EXPECT_DOUBLE_EQ(j["parameters"]["body"]["pitch_inertia"].get<double>(), 2440.0);
   EXPECT_DOUBLE_EQ(j["ts"].get<double>(), 0.005);
   EXPECT_EQ(j["state_names"].size(), 14u);
   EXPECT_EQ(j["road_names"].size(), 4u);

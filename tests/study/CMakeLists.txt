@@ -8,7 +8,7 @@ set(study_python "")
 find_program(study_python3_in_path python3)
 foreach(candidate IN ITEMS "$ENV{SEMIACTIVE_PYTHON}" "${study_python3_in_path}" /usr/bin/python3)
   if(candidate AND NOT study_python)
-    execute_process(COMMAND ${candidate} -c "import numpy, matplotlib" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    execute_process(COMMAND ${candidate} -c "import numpy, scipy, matplotlib" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
     if(rc EQUAL 0)
       set(study_python ${candidate})
     endif()
@@ -37,3 +37,7 @@ set_tests_properties(Study.ShortRunWritesReport PROPERTIES
 add_test(NAME Study.ShortOutputMatchesJson
          COMMAND ${study_python} ${PROJECT_SOURCE_DIR}/python/check_study_output.py ${study_out})
 set_tests_properties(Study.ShortOutputMatchesJson PROPERTIES FIXTURES_REQUIRED study_short TIMEOUT 60)
+
+# The study component as a library: its file reader and its runner on a tiny study.
+semiactive_add_test(study_config_test SOURCES study_config_test.cpp LIBS semiactive_study)
+semiactive_add_test(study_runner_test SOURCES study_runner_test.cpp LIBS semiactive_study)

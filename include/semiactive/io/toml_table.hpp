@@ -33,7 +33,9 @@ class TomlTable {
   std::string string(std::string_view key);
   std::string string_or(std::string_view key, std::string fallback);
   bool boolean_or(std::string_view key, bool fallback);
-  std::vector<double> numbers(std::string_view key);  ///< array of numbers
+  std::vector<double> numbers(std::string_view key);       ///< array of numbers
+  std::vector<std::string> strings(std::string_view key);  ///< array of strings
+  std::vector<std::string> strings_or(std::string_view key, std::vector<std::string> fallback);
   TomlTable table(std::string_view key);
   std::optional<TomlTable> optional_table(std::string_view key);
   std::vector<TomlTable> tables(std::string_view key);  ///< array of tables ([[key]])

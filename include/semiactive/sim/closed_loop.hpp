@@ -37,6 +37,13 @@ struct RunOptions {
   ControllerFactory controller;
 };
 
+/// The named law as a run of the scenario builds it: settings from the scenario's [controllers.<name>],
+/// the run's speed and road preview sensor (a law that previews the road checks the sensor's reach).
+/// Throws the law's set-up error ("file: controllers.<name>.key: reason").
+std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& scenario, std::string_view name,
+                                                              const model::FullCarModel& car,
+                                                              const model::DiscreteModel& discrete);
+
 /// Runs the scenario with the named controller (settings from the scenario's [controllers.<name>]).
 ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller,
                               const RunOptions& options = {});

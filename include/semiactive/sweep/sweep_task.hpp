@@ -2,7 +2,6 @@
 /// One run of a sweep on this thread: the scenario read with the run's overrides, the closed loop, its
 /// metrics. Every executor (local threads now, a cluster's workers later) runs runs with these.
 #include <cstddef>
-#include <mutex>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,10 +18,6 @@ struct SweepResult {
   double wall_time_s = 0.0;  ///< of the closed loop and the metrics
   std::string error;         ///< empty when the run succeeded
 };
-
-/// IPOPT (with MUMPS) need not be re-entrant: runs of the law that uses it ("optimal-mpc") hold this
-/// process-wide lock, whatever the number of threads; for every other law the lock is empty.
-std::unique_lock<std::mutex> lock_if_not_reentrant(const std::string& controller);
 
 /// Sets up the run as run_sweep_task would (scenario with overrides, road, estimator, controller) without
 /// simulating; returns the scenario's name. Throws the set-up's error ("file: key: reason").

@@ -1,0 +1,13 @@
+#pragma once
+/// An estimator factory for many runs of the same scenarios: the extended H2 observer's gain (an LMI
+/// design of a few seconds) is designed once per scenario and shared by every controller run on it.
+/// Safe to call from several threads (the designs are serialised: CSDP need not be re-entrant).
+#include "semiactive/sim/closed_loop.hpp"
+
+namespace semiactive::run {
+
+/// The estimator the scenario asks for: the true state, the Kalman filter, or the extended observer with
+/// the gain designed for that scenario (file and name) the first time it is asked for.
+sim::EstimatorFactory shared_estimator_factory();
+
+}  // namespace semiactive::run

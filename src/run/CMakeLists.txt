@@ -1,0 +1,1 @@
+semiactive_add_component(run DEPENDS semiactive_sim semiactive_metrics nlohmann_json::nlohmann_json)

@@ -1,0 +1,29 @@
+#include "semiactive/run/shared_estimator_factory.hpp"
+
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "semiactive/sim/observer_estimator.hpp"
+
+namespace semiactive::run {
+
+sim::EstimatorFactory shared_estimator_factory() {
+  struct Cache {
+    std::mutex mutex;
+    std::map<std::string, observer::ObserverGain> gains;
+  };
+  auto cache = std::make_shared<Cache>();
+  return [cache](const sim::Scenario& s,
+                 const model::FullCarModel& car) -> std::unique_ptr<sim::StateEstimator> {
+    if (s.estimation == sim::Estimation::true_state) return std::make_unique<sim::TrueStateEstimator>();
+    const std::lock_guard lock(cache->mutex);
+    if (s.observer == sim::ObserverKind::kalman) return sim::make_state_estimator(s, car);  // no design
+    const std::string key = s.file.string() + "|" + s.name;
+    auto it = cache->gains.find(key);
+    if (it == cache->gains.end()) it = cache->gains.emplace(key, sim::scenario_observer_gain(s, car)).first;
+    return std::make_unique<sim::ObserverEstimator>(car, it->second);
+  };
+}
+
+}  // namespace semiactive::run

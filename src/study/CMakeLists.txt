@@ -1,0 +1,1 @@
+semiactive_add_component(study DEPENDS semiactive_run semiactive_sweep semiactive_control nlohmann_json::nlohmann_json)

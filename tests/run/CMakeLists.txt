@@ -1,0 +1,2 @@
+semiactive_add_test(run_files_test SOURCES run_files_test.cpp LIBS semiactive_run)
+semiactive_add_test(closed_loop_run_test SOURCES closed_loop_run_test.cpp LIBS semiactive_run)

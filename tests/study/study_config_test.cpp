@@ -1,0 +1,79 @@
+#include "semiactive/study/study_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "study_files.hpp"
+
+namespace semiactive::study {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& text) {
+  const auto dir = testing::fresh_folder("study_config_error");
+  try {
+    (void)load_study_config(testing::write_study(dir, text));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StudyConfig, ReadsEveryKeyAndResolvesFilesAgainstTheStudyFile) {
+  const auto dir = testing::fresh_folder("study_config_read");
+  const StudyConfig c = load_study_config(testing::write_study(dir, R"(
+[study]
+name = "mine"
+controllers = ["passive", "skyhook"]
+estimation = "true-state"
+jobs = 3
+time_series = ["skyhook"]
+fronts = ["fronts.toml"]
+[[scenario]]
+file = "bumps.toml"
+duration = 1.5
+exclude = ["skyhook"]
+exclude_reason = "not needed"
+handling = "pitch_rms"
+)"));
+  EXPECT_EQ(c.name, "mine");
+  EXPECT_EQ(c.controllers, (std::vector<std::string>{"passive", "skyhook"}));
+  EXPECT_EQ(c.estimation, EstimationChoice::true_state);
+  EXPECT_EQ(c.jobs, 3);
+  EXPECT_EQ(c.time_series, std::vector<std::string>{"skyhook"});
+  EXPECT_EQ(c.reference, "passive");  // a default
+  ASSERT_EQ(c.fronts.size(), 1u);
+  EXPECT_EQ(c.fronts[0], dir / "fronts.toml");
+  ASSERT_EQ(c.scenarios.size(), 1u);
+  EXPECT_EQ(c.scenarios[0].file, dir / "bumps.toml");
+  EXPECT_EQ(c.scenarios[0].duration_s, 1.5);
+  EXPECT_EQ(c.scenarios[0].exclude, std::vector<std::string>{"skyhook"});
+  EXPECT_EQ(c.scenarios[0].handling, "pitch_rms");
+}
+
+TEST(StudyConfig, ErrorsNameTheFileTheKeyAndTheReason) {
+  const std::string scenario = "\n[[scenario]]\nfile = \"a.toml\"\n";
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]\ncolour = 1\n" + scenario),
+              HasSubstr("study.toml: study.colour: unknown key"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = []\n" + scenario),
+              HasSubstr("study.controllers: must list at least one controller"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\", 3]\n" + scenario),
+              HasSubstr("study.controllers: element 1 must be a string, got an integer"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]\njobs = 2.5\n" + scenario),
+              HasSubstr("study.jobs: must be an integer in [1, 64]"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]\nestimation = \"magic\"\n" + scenario),
+              HasSubstr("study.estimation: must be \"auto\", \"observer\" or \"true-state\""));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]\n"),
+              HasSubstr("scenario: missing [[scenario]]"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]\n[[scenario]]\nduration = 1.0\n"),
+              HasSubstr("scenario[0].file: missing"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]" + scenario + "duration = -1.0\n"),
+              HasSubstr("scenario[0].duration: must be > 0"));
+  EXPECT_THAT(error_of("[study]\ncontrollers = [\"passive\"]" + scenario + "handling = \"speed\"\n"),
+              HasSubstr("scenario[0].handling: must be"));
+  EXPECT_THAT(error_of("controllers = [\"passive\"]\n" + scenario), HasSubstr("study: missing key"));
+}
+
+}  // namespace
+}  // namespace semiactive::study
