@@ -13,7 +13,6 @@ option(SEMIACTIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEMIACTIVE_NATIVE "Compile for the CPU of the build machine (-march=native: AVX2/FMA where it has them); OFF for a portable binary" ON)
 option(SEMIACTIVE_BUILD_PYTHON "Build the Python module `semiactive` (pybind11) into build/python" ON)
-option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
 # The libFuzzer harnesses of the readers (fuzz/): clang only; the readers' sources are instrumented for
 # coverage with AddressSanitizer and UBSan (fuzz/CMakeLists.txt). `make fuzz` configures its own build folder.
 option(SEMIACTIVE_FUZZ "Build the libFuzzer programs (clang)" OFF)
@@ -26,7 +25,32 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+# The back ends of two offline tools, optional: found automatically, OFF builds without them and the
+# features that need them say so when asked for (optimal::optimal_mpc_available(),
+# observer::lmi_design_available()). CI (make test) asks for both.
+pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+option(SEMIACTIVE_WITH_IPOPT "optimal-mpc, the non-convex optimal MPC (IPOPT: Debian coinor-libipopt-dev)"
+       ${IPOPT_FOUND})
+if(SEMIACTIVE_WITH_IPOPT AND NOT IPOPT_FOUND)
+  message(FATAL_ERROR "SEMIACTIVE_WITH_IPOPT is ON but pkg-config finds no ipopt (Debian coinor-libipopt-dev)")
+endif()
+# CSDP (Debian libsdp-dev) solves the observer's LMIs; it is a C library that needs LAPACK/BLAS.
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h)
+find_library(CSDP_LIBRARY sdp)
+find_package(LAPACK QUIET)
+set(csdp_found OFF)
+if(CSDP_INCLUDE_DIR AND CSDP_LIBRARY AND LAPACK_FOUND)
+  set(csdp_found ON)
+endif()
+option(SEMIACTIVE_WITH_CSDP "The observer's LMI design (CSDP and LAPACK: Debian libsdp-dev)" ${csdp_found})
+if(SEMIACTIVE_WITH_CSDP AND NOT csdp_found)
+  message(FATAL_ERROR "SEMIACTIVE_WITH_CSDP is ON but CSDP (csdp/declarations.h, libsdp) or LAPACK is missing "
+                      "(Debian libsdp-dev)")
+endif()
+message(STATUS "semiactive: IPOPT ${SEMIACTIVE_WITH_IPOPT}, CSDP ${SEMIACTIVE_WITH_CSDP}")
+
+include(GNUInstallDirs)
 
 include(cmake/semiactive_helpers.cmake)
 
@@ -52,20 +76,37 @@ if(SEMIACTIVE_NATIVE)
   endif()
 endif()
 
-# Every target of the project gets these warnings; the code is kept clean of them.
+# Every target of the project gets these warnings; the code is kept clean of them. Installed as
+# semiactive::options, it hands a user the C++ standard, the include folder and the vector width the
+# libraries were compiled for (Eigen's fixed-size types must agree on it), not the warnings.
 add_library(semiactive_options INTERFACE)
-target_compile_options(semiactive_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
-target_include_directories(semiactive_options INTERFACE ${PROJECT_SOURCE_DIR}/include)
-target_compile_definitions(semiactive_options INTERFACE SEMIACTIVE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+set_target_properties(semiactive_options PROPERTIES EXPORT_NAME options)
+target_compile_features(semiactive_options INTERFACE cxx_std_20)
+target_compile_options(semiactive_options INTERFACE
+                       $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+if(SEMIACTIVE_NATIVE)
+  target_compile_options(semiactive_options INTERFACE $<INSTALL_INTERFACE:-march=native>)
+endif()
+target_include_directories(semiactive_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(semiactive_options INTERFACE
+                           $<BUILD_INTERFACE:SEMIACTIVE_DATA_DIR="${PROJECT_SOURCE_DIR}/data">)
 
-# One library per component (src/<component>/CMakeLists.txt), the pipeline in data-flow order.
-set(SEMIACTIVE_COMPONENTS model io road damper plant solver observer control sim metrics sweep ecu capi report)
+# One library per component (src/<component>/CMakeLists.txt), in layers, each using only those before it
+# (docs/architecture.md):
+#   real-time core (Eigen): model, solver, control (the real-time laws), observer (the online estimators);
+#   configuration: io (TOML and JSON readers that build the core's settings);
+#   offline tools: optimal (optimal-mpc, IPOPT), observer_design (LMI and Riccati design, gain files,
+#   CSDP), catalogue (every law by name), metrics (the indices of a run's logs);
+#   simulator: road, damper, plant, sim (scenario and closed loop);
+#   applications: sweep, ecu, capi (the C interface).
+set(SEMIACTIVE_COMPONENTS model solver control observer io optimal observer_design catalogue metrics road
+                          damper plant sim sweep ecu capi)
 add_library(semiactive INTERFACE)
+set_target_properties(semiactive PROPERTIES EXPORT_NAME semiactive)
 foreach(component IN LISTS SEMIACTIVE_COMPONENTS)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${component}/CMakeLists.txt)
-    add_subdirectory(src/${component})
-    target_link_libraries(semiactive INTERFACE semiactive_${component})
-  endif()
+  add_subdirectory(src/${component})
+  target_link_libraries(semiactive INTERFACE semiactive_${component})
 endforeach()
 
 add_subdirectory(apps)
@@ -88,3 +129,18 @@ if(SEMIACTIVE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# `cmake --install`: headers, libraries, the program and the CMake package semiactive (find_package:
+# targets semiactive::<component> and semiactive::semiactive, cmake/semiactiveConfig.cmake.in).
+include(CMakePackageConfigHelpers)
+set(SEMIACTIVE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/semiactive)
+install(DIRECTORY include/semiactive DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS semiactive semiactive_options EXPORT semiactiveTargets)
+install(TARGETS semiactive_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT semiactiveTargets NAMESPACE semiactive:: DESTINATION ${SEMIACTIVE_CMAKE_INSTALL_DIR})
+configure_package_config_file(cmake/semiactiveConfig.cmake.in ${PROJECT_BINARY_DIR}/semiactiveConfig.cmake
+                              INSTALL_DESTINATION ${SEMIACTIVE_CMAKE_INSTALL_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/semiactiveConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/semiactiveConfig.cmake ${PROJECT_BINARY_DIR}/semiactiveConfigVersion.cmake
+        DESTINATION ${SEMIACTIVE_CMAKE_INSTALL_DIR})

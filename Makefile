@@ -13,8 +13,9 @@ all: build
 deps:
 	./scripts/install-deps.sh
 
+# The product is built and tested with both optional back ends (IPOPT, CSDP): configuring fails without them.
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DSEMIACTIVE_WITH_IPOPT=ON -DSEMIACTIVE_WITH_CSDP=ON
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)

@@ -16,7 +16,7 @@
 #include <benchmark/benchmark.h>
 #include <toml++/toml.h>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/road/slides_scenario.hpp"
@@ -34,14 +34,14 @@ struct Trajectory {
 struct Setup {
   model::FullCarModel car{io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml")};
   model::DiscreteModel discrete = model::discretise(car, model::kDefaultSamplingPeriod);
-  control::ControllerContext context{&car, &discrete};
+  catalogue::ControllerContext context{&car, &discrete};
   Trajectory trajectory;
 
   Setup() {
     const road::SlidesScenarioRoad scenario = road::slides_scenario_road();
     const road::WheelRoad wheels(road::make_road_profile(scenario.segments), scenario.speed_mps,
                                  car.parameters().wheelbase(), scenario.front_axle_start_m);
-    auto law = control::make_controller("lpv-mpc", context);
+    auto law = catalogue::make_controller("lpv-mpc", context);
     const int steps = static_cast<int>(scenario.duration_s / discrete.ts);
     model::StateVector x = model::StateVector::Zero();
     const model::CornerValues cn = car.parameters().nominal_damping();
@@ -70,7 +70,7 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
   const Setup& s = setup();
   const toml::table root = toml::parse(settings);
   io::TomlTable table(root, "lpv_mpc_step_bench", std::string("controllers.") + name);
-  auto law = control::make_controller(name, s.context, &table);
+  auto law = catalogue::make_controller(name, s.context, &table);
   const model::MeasurementVector y = model::MeasurementVector::Zero();
   std::vector<double> times;
   times.reserve(1 << 20);

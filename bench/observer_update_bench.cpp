@@ -8,8 +8,8 @@
 
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/observer/extended_observer.hpp"
-#include "semiactive/observer/gain_file.hpp"
 #include "semiactive/observer/kalman_observer.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@ set(fuzz_harnesses vehicle_file scenario ocp_qp gain_file csv_road)
 set(fuzz_libs_vehicle_file semiactive_io semiactive_model)
 set(fuzz_libs_scenario semiactive_sim)
 set(fuzz_libs_ocp_qp semiactive_solver)
-set(fuzz_libs_gain_file semiactive_observer)
+set(fuzz_libs_gain_file semiactive_observer_design)
 set(fuzz_libs_csv_road semiactive_road)
 set(fuzz_seeds_vehicle_file ${PROJECT_SOURCE_DIR}/data/vehicles)
 set(fuzz_seeds_scenario ${PROJECT_SOURCE_DIR}/data/scenarios ${PROJECT_SOURCE_DIR}/data/study)
@@ -19,7 +19,7 @@ set(fuzz_seeds_csv_road ${PROJECT_SOURCE_DIR}/data/roads)
 if(SEMIACTIVE_FUZZ)
   set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   foreach(source IN ITEMS io/toml_table.cpp io/vehicle_file.cpp io/json_matrix.cpp model/vehicle_parameters.cpp
-                          road/csv_road.cpp road/road_segment.cpp solver/ocp_qp_json.cpp observer/gain_file.cpp
+                          road/csv_road.cpp road/road_segment.cpp solver/ocp_qp_json.cpp observer_design/gain_file.cpp
                           sim/scenario.cpp sim/fault.cpp)
     get_filename_component(folder ${PROJECT_SOURCE_DIR}/src/${source} DIRECTORY)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/src/${source} DIRECTORY ${folder}

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "semiactive/observer/gain_file.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const nlohmann::json document = nlohmann::json::parse(data, data + size, nullptr, false);

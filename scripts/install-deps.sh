@@ -18,6 +18,7 @@ packages=(
   python3-dev pybind11-dev python3-pandas  # the Python module (python/)
   python3-pytest                           # its tests
   python3-distributed python3-tqdm         # sweeps on a Dask cluster
+  graphviz                                 # the dependency picture of docs/architecture.md
 )
 
 missing=()

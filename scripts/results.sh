@@ -13,7 +13,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build-mpc}"
 cli="$build/bin/semiactive"
 if [[ ! -x "$cli" && "${RESULTS_SKIP_RUN:-0}" != 1 ]]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSEMIACTIVE_SKIP_INCOMPLETE=ON >/dev/null
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build" -j2 --target semiactive_cli
 fi
 laws="passive,soft,hard,skyhook,add,sh-add,clipped-mpc,lpv-mpc,lpv-mpc-exact,optimal-mpc"

@@ -5,14 +5,14 @@
 #include <set>
 #include <stdexcept>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 
 namespace semiactive::apps {
 
 void check_controller_names(const std::vector<std::string>& names, const std::string& option) {
   std::vector<std::string> known;
   std::string list;
-  for (const control::ControllerInfo& c : control::controller_catalogue()) {
+  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
     known.push_back(c.name);
     list += (list.empty() ? "" : ", ") + c.name;
   }

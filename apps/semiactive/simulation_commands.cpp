@@ -7,7 +7,7 @@
 #include "argument_checks.hpp"
 #include "commands.hpp"
 #include "run_support.hpp"
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/comparison_table.hpp"
 #include "semiactive/sim/simulation_log.hpp"
@@ -106,7 +106,7 @@ void run_list() {
   std::sort(files.begin(), files.end());
   for (const auto& f : files) std::cout << "  " << f.filename().string() << '\n';
   std::cout << "Controllers:\n";
-  for (const auto& c : control::controller_catalogue()) {
+  for (const auto& c : catalogue::controller_catalogue()) {
     std::cout << "  " << c.name << std::string(std::max<std::size_t>(2, 24 - c.name.size()), ' ')
               << c.description << '\n';
   }

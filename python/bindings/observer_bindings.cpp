@@ -2,8 +2,8 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "semiactive/observer/gain_file.hpp"
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace py = pybind11;
 

@@ -7,7 +7,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/scenario.hpp"
@@ -127,7 +127,7 @@ void register_simulation(py::module_& m) {
       "controllers",
       [] {
         py::dict out;
-        for (const control::ControllerInfo& c : control::controller_catalogue())
+        for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue())
           out[py::str(c.name)] = c.description;
         return out;
       },

@@ -1,1 +1,1 @@
-semiactive_add_component(control DEPENDS semiactive_model semiactive_io semiactive_solver PkgConfig::IPOPT)
+semiactive_add_component(control DEPENDS semiactive_model semiactive_solver)

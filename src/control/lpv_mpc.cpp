@@ -15,12 +15,12 @@ namespace semiactive::control {
 namespace {
 
 solver::FmpcSettings fmpc_settings(const LpvMpcSettings& s) {
-  if (s.accurate) return solver::FmpcSettings::accurate(s.solver.tolerance);
+  if (s.method == LpvMpcMethod::exact) return solver::FmpcSettings::accurate(s.solver.tolerance);
   // The stage Hessians are sums of squares: PSD by construction (mpc_prediction_model_test checks it),
   // and rank deficient, which the solver's check (Schur complement Q - S'R^-1 S, one eigen-decomposition
   // per stage) accepts. S and R change with rho every period, so the check would run in every solve;
   // the real-time path skips it (R > 0 is still checked), the accurate yardstick keeps it.
-  solver::FmpcSettings f = solver::FmpcSettings::real_time(s.solver.kappa, s.solver.newton_steps);
+  solver::FmpcSettings f = solver::FmpcSettings::real_time(s.solver.stagewise_kappa, s.solver.newton_steps);
   f.check_convexity = false;
   return f;
 }
@@ -34,7 +34,7 @@ CondensedBarrierSettings condensed_settings(const LpvMpcSettings& s) {
   c.kappa = s.solver.kappa;
   c.newton_steps = s.solver.newton_steps;
   c.gap_fraction = s.solver.gap_fraction;
-  if (s.accurate) {  // each barrier problem of the path solved to convergence
+  if (s.method == LpvMpcMethod::exact) {  // each barrier problem of the path solved to convergence
     c.newton_steps = 100;
     c.gap_fraction = 0.0;
     c.tolerance = 1e-13;
@@ -73,7 +73,7 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       u_(Eigen::VectorXd::Zero(prediction_.variables())),
       road_(RoadSequence::Zero(4, prediction_.horizon())),
       front_history_(Eigen::Matrix<double, 2, kWheelbaseHistory>::Zero()) {
-  if (prediction_.blocked() && !settings_.accurate && !settings_.condensed)
+  if (prediction_.blocked() && settings_.method == LpvMpcMethod::stagewise)
     throw std::invalid_argument(
         "formulation: \"stagewise\" has one move per period; input blocking (input_blocks < horizon) needs "
         "\"condensed\"");
@@ -188,7 +188,7 @@ bool LpvMpc::solve_condensed(const model::StateVector& x, DampingCommand& comman
   } else {
     u_.setZero();  // nominal damping (inside the box: c_min < c_nom < c_max)
   }
-  if (!settings_.accurate) {
+  if (settings_.method != LpvMpcMethod::exact) {
     condensed_info_ = condensed_.solve(h_, g_, u_);
     command.solver_iterations = condensed_info_.iterations;
     return condensed_info_.ok;
@@ -208,11 +208,10 @@ bool LpvMpc::solve_stagewise(const model::StateVector& x, DampingCommand& comman
   prediction_.update(qp_, x, road_, rho_);
   // Accurate mode starts cold: warm-starting FMPC's primal-dual mode with the shifted duals ends at
   // the iteration limit (reported to the solver's owner); the real-time mode warm starts.
-  info_ = has_warm_ && !settings_.accurate ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
+  info_ =
+      has_warm_ && settings_.method != LpvMpcMethod::exact ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
   command.solver_iterations = info_.iterations;
-  if (info_.status != solver::SolverStatus::Solved && info_.status != solver::SolverStatus::Approximate &&
-      info_.status != solver::SolverStatus::IterationLimit)
-    return false;
+  if (!solver::usable_as_command(info_.status)) return false;
   const solver::OcpQpSolution& solution = solver_.solution();
   for (int k = 0; k < prediction_.horizon(); ++k) u_.segment<4>(4 * k) = solution.u[k].head<4>();
   warm_ = solution;  // same sizes: no allocation

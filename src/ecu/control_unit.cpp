@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::ecu {
@@ -25,9 +25,9 @@ ControlUnit::ControlUnit(const sim::Scenario& scenario, std::string_view control
         "the eight measurements, the damping in force and the speed)");
   }
   speed_mps_ = scenario.speed_mps;
-  control::ControllerContext context{&car_, &discrete_, scenario.speed_mps, 0.0, 0.0};
+  catalogue::ControllerContext context{&car_, &discrete_, scenario.speed_mps, 0.0, 0.0};
   std::optional<io::TomlTable> settings = scenario.controller_settings(controller);
-  controller_ = control::make_controller(controller, context, settings ? &*settings : nullptr);
+  controller_ = catalogue::make_controller(controller, context, settings ? &*settings : nullptr);
   if (scenario.observer == sim::ObserverKind::kalman) {
     kalman_ =
         std::make_unique<observer::KalmanObserver>(car_, discrete_, sim::scenario_kalman_settings(scenario));

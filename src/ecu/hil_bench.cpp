@@ -53,7 +53,7 @@ class HilBench::Estimate final : public sim::StateEstimator {
     bench_.road_ = w0;
   }
   void update(const model::MeasurementVector&, const model::CornerVector& damping_applied,
-              const plant::FullCarPlant&) noexcept override {
+              double) noexcept override {
     bench_.damping_in_force_ = damping_applied;
   }
   const model::StateVector& state() const noexcept override { return bench_.state_; }

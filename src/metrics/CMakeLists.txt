@@ -1,1 +1,2 @@
-semiactive_add_component(metrics DEPENDS semiactive_sim nlohmann_json::nlohmann_json)
+# The indices of a run, computed from its logs (no simulator needed).
+semiactive_add_component(metrics DEPENDS semiactive_model nlohmann_json::nlohmann_json)

@@ -16,7 +16,7 @@ std::string corner_column(const std::string& base, int c) {
   return base + "_" + std::string(model::kCornerNames[c]);
 }
 
-double rms_error(const sim::SimulationLog& log, const std::string& a, const std::string& b) {
+double rms_error(const SimulationLog& log, const std::string& a, const std::string& b) {
   const std::vector<double> x = log.column(a), y = log.column(b);
   double sum = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) sum += (x[i] - y[i]) * (x[i] - y[i]);
@@ -24,10 +24,9 @@ double rms_error(const sim::SimulationLog& log, const std::string& a, const std:
 }
 }  // namespace
 
-ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run,
-                                      const model::VehicleParameters& vehicle) {
-  const sim::SimulationLog& log = run.plant;
-  const sim::SimulationLog& periods = run.control;
+ClosedLoopMetrics closed_loop_metrics(const ClosedLoopLog& run, const model::VehicleParameters& vehicle) {
+  const SimulationLog& log = run.plant;
+  const SimulationLog& periods = run.control;
   if (log.rows() == 0 || periods.rows() == 0)
     throw std::invalid_argument(
         "closed-loop metrics: the run has no steps (duration shorter than one period)");

@@ -5,7 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/control/mpc_settings.hpp"
 #include "semiactive/damper/er_damper.hpp"
 #include "semiactive/damper/ideal_damper.hpp"
@@ -147,10 +147,10 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
   if (options.controller) {
     controller = options.controller(scenario, car, discrete);
   } else {
-    control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
-                                       scenario.preview.delay_s};
+    catalogue::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
+                                         scenario.preview.delay_s};
     std::optional<io::TomlTable> settings = scenario.controller_settings(controller_name);
-    controller = control::make_controller(controller_name, context, settings ? &*settings : nullptr);
+    controller = catalogue::make_controller(controller_name, context, settings ? &*settings : nullptr);
   }
 
   std::unique_ptr<StateEstimator> estimator =
@@ -190,8 +190,9 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
     faults.measure(plant.time(), y);
     if (preview_sensor) preview_sensor->measure(plant.time(), preview);
     // The timed control step is what an ECU runs each period: the observer update, then the law.
+    estimator->observe_truth(plant.state(), plant.road());
     const auto start = std::chrono::steady_clock::now();
-    estimator->update(y, applied, plant);
+    estimator->update(y, applied, plant.time());
     control::ControllerInput input;
     input.time = plant.time();
     input.measurement = &y;

@@ -32,8 +32,8 @@ void DivergenceGuard::reset(const model::StateVector& x0, const model::CornerVec
 }
 
 void DivergenceGuard::update(const model::MeasurementVector& y, const model::CornerVector& damping_applied,
-                             const plant::FullCarPlant& truth) noexcept {
-  inner_->update(y, damping_applied, truth);
+                             double time) noexcept {
+  inner_->update(y, damping_applied, time);
   reset_now_ = false;
   const model::StateVector& x = inner_->state();
   const model::CornerVector& w = inner_->road();

@@ -14,8 +14,8 @@
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/extended_observer.hpp"
-#include "semiactive/observer/gain_file.hpp"
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace semiactive::sim {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/observer/augmented_model.hpp"
 
@@ -104,7 +104,7 @@ void check_name(io::TomlTable& t, const std::string& name) {
 void check_controller_tables(io::TomlTable controllers) {
   std::string known;
   std::vector<std::string> names;
-  for (const control::ControllerInfo& c : control::controller_catalogue()) {
+  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
     names.push_back(c.name);
     known += (known.empty() ? "" : ", ") + c.name;
   }

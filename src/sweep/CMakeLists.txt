@@ -1,1 +1,1 @@
-semiactive_add_component(sweep DEPENDS semiactive_sim semiactive_metrics semiactive_control nlohmann_json::nlohmann_json)
+semiactive_add_component(sweep DEPENDS semiactive_sim semiactive_metrics semiactive_catalogue nlohmann_json::nlohmann_json)

@@ -4,7 +4,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/sweep/monte_carlo.hpp"
 
@@ -149,13 +149,13 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
   const toml::array* controllers = document["sweep"]["controllers"].as_array();
   if (controllers == nullptr || controllers->empty() || !controllers->is_homogeneous(toml::node_type::string))
     fail(f, "sweep.controllers", "must be a non-empty list of controller names (strings)");
-  const std::vector<control::ControllerInfo> catalogue = control::controller_catalogue();
+  const std::vector<catalogue::ControllerInfo> catalogue = catalogue::controller_catalogue();
   std::string known;
-  for (const control::ControllerInfo& c : catalogue) known += (known.empty() ? "" : ", ") + c.name;
+  for (const catalogue::ControllerInfo& c : catalogue) known += (known.empty() ? "" : ", ") + c.name;
   for (const toml::node& c : *controllers) {
     const std::string name = c.as_string()->get();
     if (std::none_of(catalogue.begin(), catalogue.end(),
-                     [&](const control::ControllerInfo& i) { return i.name == name; }))
+                     [&](const catalogue::ControllerInfo& i) { return i.name == name; }))
       fail(f, "sweep.controllers", "unknown controller \"" + name + "\" (known: " + known + ")");
     if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
       fail(f, "sweep.controllers", "\"" + name + "\" is listed twice");

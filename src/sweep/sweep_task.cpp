@@ -3,7 +3,7 @@
 #include <chrono>
 #include <mutex>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/road/road_segment.hpp"
@@ -36,11 +36,11 @@ std::string check_sweep_run(const SweepRun& run) {
   (void)road::make_road_profile(scenario.road);
   (void)sim::make_state_estimator(scenario, car);
   // As run_closed_loop builds it: a law that previews the road checks the speed and the sensor's reach.
-  const control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
-                                           scenario.preview.delay_s};
+  const catalogue::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
+                                             scenario.preview.delay_s};
   std::optional<io::TomlTable> settings = scenario.controller_settings(run.controller);
   const std::unique_lock<std::mutex> lock = lock_if_not_reentrant(run.controller);
-  (void)control::make_controller(run.controller, context, settings ? &*settings : nullptr);
+  (void)catalogue::make_controller(run.controller, context, settings ? &*settings : nullptr);
   return scenario.name;
 }
 

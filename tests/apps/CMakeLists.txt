@@ -9,7 +9,7 @@ semiactive_add_test(simulation_commands_test SOURCES simulation_commands_test.cp
 add_dependencies(simulation_commands_test semiactive_cli)
 semiactive_add_test(argument_checks_test
                     SOURCES argument_checks_test.cpp ${PROJECT_SOURCE_DIR}/apps/semiactive/argument_checks.cpp
-                    LIBS semiactive_control nlohmann_json::nlohmann_json)
+                    LIBS semiactive_catalogue nlohmann_json::nlohmann_json)
 semiactive_add_test(child_process_test
                     SOURCES child_process_test.cpp ${PROJECT_SOURCE_DIR}/apps/semiactive/child_process.cpp)
 semiactive_add_test(study_command_test SOURCES study_command_test.cpp

@@ -11,6 +11,9 @@
 namespace semiactive::control {
 namespace {
 
+using catalogue::controller_catalogue;
+using catalogue::ControllerInfo;
+using catalogue::make_controller;
 using testing::SedanFixture;
 
 /// A state where every corner of the body moves at `body` [m/s] (pure heave) and every wheel at `wheel`.

@@ -15,6 +15,9 @@
 namespace semiactive::control {
 namespace {
 
+using catalogue::controller_catalogue;
+using catalogue::ControllerInfo;
+using catalogue::make_controller;
 using testing::SedanFixture;
 
 void expect_admissible(const DampingCommand& c, const DampingBounds& b) {
@@ -29,7 +32,7 @@ void expect_admissible(const DampingCommand& c, const DampingBounds& b) {
 /// default) leaves the minimiser 3e-3 N s/m from the closed form.
 LpvMpcSettings exact() {
   LpvMpcSettings s;
-  s.accurate = true;
+  s.method = LpvMpcMethod::exact;
   s.solver.tolerance = 1e-10;
   return s;
 }
@@ -72,7 +75,7 @@ TEST(LpvMpc, CommandAdmissibleForZeroRho) {
   SedanFixture f;
   for (bool accurate : {false, true}) {
     LpvMpcSettings s;
-    s.accurate = accurate;
+    s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
     LpvMpc mpc(f.car, f.discrete, s);
     const model::StateVector x = model::StateVector::Zero();
     const model::CornerVector w = model::CornerVector::Zero();
@@ -90,7 +93,7 @@ TEST(LpvMpc, CommandAdmissibleForHugeRho) {
   SedanFixture f;
   for (bool accurate : {false, true}) {
     LpvMpcSettings s;
-    s.accurate = accurate;
+    s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
     LpvMpc mpc(f.car, f.discrete, s);
     for (double scale : {1e2, 1e4, 1e8}) {
       const model::StateVector x = scale * f.passive_state_after_step(30);
@@ -177,7 +180,7 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
   LpvMpc rt(f.car, f.discrete, LpvMpcSettings{});
   LpvMpc ex(f.car, f.discrete, exact());
   LpvMpcSettings stagewise;
-  stagewise.condensed = false;
+  stagewise.method = LpvMpcMethod::stagewise;
   LpvMpc sw(f.car, f.discrete, stagewise);
   const model::CornerVector w = f.step_road(0.03);
   double worst_rt = 0.0, worst_sw = 0.0, mean_rt = 0.0;
@@ -234,10 +237,10 @@ TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
 TEST(LpvMpc, ComputeDoesNotAllocate) {
   SedanFixture f;
   for (int mode = 0; mode < 3; ++mode) {
-    const bool accurate = mode == 1;
     LpvMpcSettings s;
-    s.accurate = accurate;
-    s.condensed = mode != 2;
+    s.method = mode == 0   ? LpvMpcMethod::condensed
+               : mode == 1 ? LpvMpcMethod::exact
+                           : LpvMpcMethod::stagewise;
     s.dump.steps = {3};  // capturing a dump must not allocate either
     s.dump.directory = (std::filesystem::temp_directory_path() / "semiactive-lpv-alloc").string();
     LpvMpc mpc(f.car, f.discrete, s);
@@ -324,7 +327,8 @@ TEST(MpcFactory, ReadsSettings) {
   testing::ParsedSettings t(
       "horizon = 6\nheave_acceleration_weight = 2.0\nroll_weight = 3\nheave_weight = 0.5\npitch_weight = 1\n"
       "travel_weight = 0.1\nheave_acceleration_max = 4\nroll_max = 0.02\nheave_max = 0.03\npitch_max = 0.02\n"
-      "travel_max = 0.05\ninput_weight = 0.01\nmax_deflection_rate = 2\nkappa = 0.05\nnewton_steps = 3\n"
+      "travel_max = 0.05\ninput_weight = 0.01\nmax_deflection_rate = 2\nstagewise_kappa = 0.05\nnewton_steps "
+      "= 3\n"
       "tolerance = 1e-7\ngap_fraction = 0.2\nformulation = \"stagewise\"\n");
   auto law = make_controller("lpv-mpc", f.context, &t.table);
   const auto& mpc = dynamic_cast<const LpvMpc&>(*law);
@@ -335,6 +339,38 @@ TEST(MpcFactory, ReadsSettings) {
   EXPECT_DOUBLE_EQ(mpc.solver().settings().kappa, 0.05);
   EXPECT_DOUBLE_EQ(mpc.condensed_solver().settings().gap_fraction, 0.2);
   EXPECT_FALSE(mpc.condensed());
+}
+
+TEST(MpcFactory, EachBarrierWeightKeyReachesItsOwnSolver) {
+  // The condensed solver's kappa is relative to its scaled Hessian, FMPC's to its scaled objective: the
+  // two are different quantities, each with its key, and the wrong one for a formulation is an error.
+  SedanFixture f;
+  testing::ParsedSettings condensed("kappa = 3e-4\n");
+  auto a = make_controller("lpv-mpc", f.context, &condensed.table);
+  const auto& ca = dynamic_cast<const LpvMpc&>(*a);
+  EXPECT_TRUE(ca.condensed());
+  EXPECT_DOUBLE_EQ(ca.condensed_solver().settings().kappa, 3e-4);
+  testing::ParsedSettings stagewise(
+      "tuning = \"slides\"\nformulation = \"stagewise\"\nstagewise_kappa = 2e-3\n");
+  auto b = make_controller("lpv-mpc", f.context, &stagewise.table);
+  const auto& cb = dynamic_cast<const LpvMpc&>(*b);
+  EXPECT_FALSE(cb.condensed());
+  EXPECT_DOUBLE_EQ(cb.solver().settings().kappa, 2e-3);
+  auto message = [&](const std::string& text) -> std::string {
+    testing::ParsedSettings t(text);
+    try {
+      make_controller("lpv-mpc", f.context, &t.table);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string wrong_for_stagewise =
+      message("tuning = \"slides\"\nformulation = \"stagewise\"\nkappa = 1e-3\n");
+  EXPECT_NE(wrong_for_stagewise.find("settings.toml"), std::string::npos) << wrong_for_stagewise;
+  EXPECT_NE(wrong_for_stagewise.find("stagewise_kappa"), std::string::npos) << wrong_for_stagewise;
+  const std::string wrong_for_condensed = message("stagewise_kappa = 1e-3\n");
+  EXPECT_NE(wrong_for_condensed.find("stagewise_kappa"), std::string::npos) << wrong_for_condensed;
 }
 
 TEST(MpcFactory, RejectsBadSettingsWithFileAndKey) {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
@@ -14,7 +14,7 @@ namespace semiactive::testing {
 struct SedanFixture {
   model::FullCarModel car{io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml")};
   model::DiscreteModel discrete = model::discretise(car, model::kDefaultSamplingPeriod);
-  control::ControllerContext context{&car, &discrete};
+  catalogue::ControllerContext context{&car, &discrete};
 
   /// State of the passive car `steps` samples after the left wheels hit a `height` step (roll, heave and
   /// wheel motion, every deflection rate non-zero).

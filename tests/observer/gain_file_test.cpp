@@ -10,7 +10,7 @@
 #include "observer_fixtures.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/extended_observer.hpp"
-#include "semiactive/observer/gain_file.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
 
 namespace semiactive {
 namespace {

@@ -15,7 +15,7 @@
 #include "observer_fixtures.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/gain_schedule.hpp"
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace semiactive {
 namespace {

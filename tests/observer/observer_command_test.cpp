@@ -6,7 +6,7 @@
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/observer/extended_observer.hpp"
-#include "semiactive/observer/gain_file.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
 
 namespace semiactive {
 namespace {

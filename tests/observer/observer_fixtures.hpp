@@ -4,8 +4,8 @@
 
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
-#include "semiactive/observer/gain_file.hpp"
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace semiactive::testing {
 

@@ -11,7 +11,7 @@
 #include "semiactive/metrics/iso2631_weighting.hpp"
 #include "semiactive/metrics/signal_statistics.hpp"
 #include "semiactive/model/discretisation.hpp"
-#include "semiactive/observer/gain_file.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {

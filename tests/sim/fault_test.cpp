@@ -137,7 +137,8 @@ TEST(DivergenceGuard, ResetsADivergedEstimateAndLeavesAGoodOneAlone) {
   DivergenceGuard guard(std::make_unique<TrueStateEstimator>(), car, model::MeasurementSet::slides, noise);
   guard.reset(model::StateVector::Zero(), model::CornerVector::Zero());
   for (int k = 0; k < 200; ++k) {  // the truth explains the exact measurements
-    guard.update(plant::Sensors::exact(plant, model::MeasurementSet::slides), b.nominal, plant);
+    guard.observe_truth(plant.state(), plant.road());
+    guard.update(plant::Sensors::exact(plant, model::MeasurementSet::slides), b.nominal, plant.time());
     plant.advance(kTs, b.nominal);
   }
   EXPECT_EQ(guard.resets(), 0);
@@ -146,7 +147,8 @@ TEST(DivergenceGuard, ResetsADivergedEstimateAndLeavesAGoodOneAlone) {
   for (int k = 0; k < 200; ++k) {
     model::MeasurementVector y = plant::Sensors::exact(plant, model::MeasurementSet::slides);
     y(4) += 10.0;
-    guard.update(y, b.nominal, plant);
+    guard.observe_truth(plant.state(), plant.road());
+    guard.update(y, b.nominal, plant.time());
     plant.advance(kTs, b.nominal);
   }
   EXPECT_GE(guard.resets(), 1);

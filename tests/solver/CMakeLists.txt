@@ -1,11 +1,14 @@
 # Solver tests: mathematics (KKT, agreement with IPOPT), warm start, bad data, allocations, ocp-qp/1 files.
-add_library(semiactive_solver_test_reference STATIC ipopt_reference.cpp)
-target_link_libraries(semiactive_solver_test_reference PUBLIC semiactive_options semiactive_solver PkgConfig::IPOPT)
+# The tests that check optimality against IPOPT need it (SEMIACTIVE_WITH_IPOPT).
+if(SEMIACTIVE_WITH_IPOPT)
+  add_library(semiactive_solver_test_reference STATIC ipopt_reference.cpp)
+  target_link_libraries(semiactive_solver_test_reference PUBLIC semiactive_options semiactive_solver PkgConfig::IPOPT)
 
-semiactive_add_test(fmpc_solver_test SOURCES fmpc_solver_test.cpp
-                    LIBS semiactive_solver semiactive_solver_test_reference)
-semiactive_add_test(fmpc_corpus_test SOURCES fmpc_corpus_test.cpp
-                    LIBS semiactive_solver semiactive_solver_test_reference)
+  semiactive_add_test(fmpc_solver_test SOURCES fmpc_solver_test.cpp
+                      LIBS semiactive_solver semiactive_solver_test_reference)
+  semiactive_add_test(fmpc_corpus_test SOURCES fmpc_corpus_test.cpp
+                      LIBS semiactive_solver semiactive_solver_test_reference)
+endif()
 semiactive_add_test(ocp_qp_json_test SOURCES ocp_qp_json_test.cpp LIBS semiactive_solver)
 
 # The allocation test compiles the solver sources itself with Eigen's run-time no-malloc check (asserts on),

@@ -1,10 +1,11 @@
 #pragma once
-/// The LPV MPC of the four dampers (the product's controller, issue 5): the QP of
+/// The LPV MPC of the four dampers (the product's controller): the QP of
 /// mpc_prediction_model.hpp,
-///   - `lpv-mpc`:       real-time barrier Newton method of Wang and Boyd (fixed barrier weight kappa, at
+///   - `lpv-mpc`:       real-time barrier Newton method of Wang and Boyd (fixed barrier weight, at
 ///                      most `newton_steps` Newton steps, warm start). `formulation = "condensed"`
 ///                      (default): on the condensed QP (40 variables, CondensedBarrierSolver, the faster
-///                      one, docs/mpc.md); `formulation = "stagewise"`: the OcpQp in FMPC real-time mode;
+///                      one, docs/mpc.md), barrier weight `kappa`; `formulation = "stagewise"`: the OcpQp
+///                      in FMPC real-time mode, barrier weight `stagewise_kappa` (MpcSolverSettings);
 ///   - `lpv-mpc-exact`: the same QP, stage-wise, FMPC accurate mode (primal-dual interior point to
 ///                      `tolerance`).
 /// Command c = c_nom + delta_c[0]; the next period is warm started with the solution shifted by one period
@@ -27,7 +28,7 @@
 /// Fallback (nominal damping, fallback = true, next solve cold): no state, NaN/Inf in the state or road
 /// estimate, a solver error (bad data, numerical failure), or a non-finite first move.
 ///
-/// QP dump (issue 5 point 5): with `dump_steps = [10, 200]` and `dump_dir = "out"` in the settings, the QP
+/// QP dump: with `dump_steps = [10, 200]` and `dump_dir = "out"` in the settings, the QP
 /// solved at those control steps (0 = first compute() after construction or reset()) is copied into
 /// buffers preallocated at set-up (no allocation in compute()) and written as ocp-qp/1 files
 /// `<dir>/<name>-step-<k>.json`, with the solver's result in `<dir>/<name>-step-<k>.solution.json`,
@@ -48,12 +49,19 @@ namespace semiactive::control {
 /// Where the road over the horizon comes from (key `preview`).
 enum class RoadPreviewKind { none, wheelbase, look_ahead };
 
+/// How the QP is solved: the law's name and, for lpv-mpc, key `formulation`.
+enum class LpvMpcMethod {
+  condensed,  ///< lpv-mpc, "condensed" (default): CondensedBarrierSolver in real time
+  stagewise,  ///< lpv-mpc, "stagewise": FMPC real-time mode on the OcpQp (one move per period)
+  exact,      ///< lpv-mpc-exact: FMPC accurate mode (with input blocking: the condensed barrier path)
+};
+
+/// The settings of lpv-mpc and lpv-mpc-exact.
 struct LpvMpcSettings {
   MpcCostSettings cost;
   MpcSolverSettings solver;
   MpcDumpSettings dump;
-  bool accurate = false;  ///< false: lpv-mpc (real time); true: lpv-mpc-exact
-  bool condensed = true;  ///< real-time mode only: key `formulation`, "condensed" (true) or "stagewise"
+  LpvMpcMethod method = LpvMpcMethod::condensed;
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< key `preview`
 };
 
@@ -70,7 +78,9 @@ class LpvMpc final : public Controller {
   LpvMpc(const LpvMpc&) = delete;
   LpvMpc& operator=(const LpvMpc&) = delete;
 
-  std::string_view name() const override { return settings_.accurate ? "lpv-mpc-exact" : "lpv-mpc"; }
+  std::string_view name() const override {
+    return settings_.method == LpvMpcMethod::exact ? "lpv-mpc-exact" : "lpv-mpc";
+  }
   /// Writes pending dumps, forgets the warm start and restarts the step count.
   void reset() override;
   /// Real-time path: no allocation, no exception.
@@ -85,7 +95,7 @@ class LpvMpc final : public Controller {
   /// The first move's plan U (4N, delta_c [N s/m]) of the last compute(), whichever the formulation.
   const Eigen::VectorXd& plan() const noexcept { return u_; }
   bool condensed() const noexcept {
-    return prediction_.blocked() || (!settings_.accurate && settings_.condensed);
+    return prediction_.blocked() || settings_.method == LpvMpcMethod::condensed;
   }
   /// The road sequence of the last compute() (4 x N) [m].
   const RoadSequence& road_sequence() const noexcept { return road_; }

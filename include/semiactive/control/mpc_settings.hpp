@@ -15,7 +15,6 @@
 #include <string_view>
 #include <vector>
 
-#include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
 
 namespace semiactive::control {
@@ -51,17 +50,25 @@ struct MpcCostSettings {
   double max_deflection_rate = 3.0;     ///< |rho| is saturated here [m/s], key `max_deflection_rate`
 };
 
-/// Real-time and accurate solver settings of lpv-mpc / lpv-mpc-exact.
+/// Real-time and accurate solver settings of lpv-mpc / lpv-mpc-exact. Each field means one thing
+/// whatever the formulation: the condensed solver and FMPC scale their barrier weights differently,
+/// so each has its own.
 struct MpcSolverSettings {
-  /// Barrier weight of the real-time mode (scaled units), key `kappa`. 1e-4 with up to 10 Newton steps
-  /// is 3 % lower W_k than 1e-3 with 5 on the study's ISO C road (docs/mpc.md, "Real-time accuracy").
+  /// Barrier weight of the condensed real-time solver (formulation "condensed", the default), relative
+  /// to the mean diagonal of its scaled Hessian [-] (CondensedBarrierSettings::kappa), key `kappa`.
+  /// 1e-4 with up to 10 Newton steps is 3 % lower W_k than 1e-3 with 5 on the study's ISO C road
+  /// (docs/mpc.md, "Real-time accuracy").
   double kappa = 1e-4;
-  int newton_steps = 10;  ///< Newton steps per period in real-time mode, key `newton_steps`
-  /// Real-time mode stops early once the Newton decrement is below this fraction of the barrier's
-  /// duality gap (see CondensedBarrierSettings), key `gap_fraction`; 0: always `newton_steps`
-  /// unless converged to rounding level.
+  /// Barrier weight of FMPC's real-time mode (formulation "stagewise"), in FMPC's scaled objective
+  /// units (FmpcSettings::kappa), key `stagewise_kappa`.
+  double stagewise_kappa = 1e-4;
+  int newton_steps =
+      10;  ///< Newton steps per period in real-time mode (both formulations), key `newton_steps`
+  /// The condensed real-time solver stops early once the Newton decrement is below this fraction of
+  /// the barrier's duality gap (see CondensedBarrierSettings), key `gap_fraction`; 0: always
+  /// `newton_steps` unless converged to rounding level.
   double gap_fraction = 1e-2;
-  double tolerance = 1e-8;  ///< accurate mode tolerance (scaled), key `tolerance`
+  double tolerance = 1e-8;  ///< lpv-mpc-exact: FMPC accurate mode's tolerance (scaled), key `tolerance`
 };
 
 /// QPs to write as ocp-qp/1 files (see lpv_mpc.hpp).
@@ -74,13 +81,6 @@ struct MpcDumpSettings {
 /// "comfort", "balanced", "handling" (docs/mpc.md, "Presets"). travel_max is the vehicle's travel limit.
 /// @throws std::invalid_argument for an unknown name.
 MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParameters& vehicle);
-
-/// Reads the cost keys from `table` (null: defaults), validating each (file + key in the message): the
-/// preset of key `tuning` (default `default_preset`), then every explicit key over it.
-MpcCostSettings read_mpc_cost_settings(io::TomlTable* table, const model::VehicleParameters& vehicle,
-                                       std::string_view default_preset = "slides");
-MpcSolverSettings read_mpc_solver_settings(io::TomlTable* table);
-MpcDumpSettings read_mpc_dump_settings(io::TomlTable* table);
 
 /// Throws std::invalid_argument naming the field when a value is out of its range.
 void validate(const MpcCostSettings& s);

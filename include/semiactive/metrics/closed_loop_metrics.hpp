@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "semiactive/metrics/simulation_log.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
-#include "semiactive/sim/simulation_log.hpp"
 
 namespace semiactive::metrics {
 
@@ -50,7 +50,7 @@ struct ClosedLoopMetrics {
 
 /// Computes the indices of the logs written by sim::run_closed_loop.
 /// @throws std::invalid_argument if either log is empty.
-ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run, const model::VehicleParameters& vehicle);
+ClosedLoopMetrics closed_loop_metrics(const ClosedLoopLog& run, const model::VehicleParameters& vehicle);
 
 /// One row of a comparison table: a metric's label, unit, and accessor.
 struct MetricColumn {

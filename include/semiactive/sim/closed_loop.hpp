@@ -33,7 +33,7 @@ struct RunOptions {
   std::function<void(double)> progress;
   /// When empty: make_state_estimator (the true state, the extended observer or the Kalman filter).
   EstimatorFactory estimator;
-  /// When empty: control::make_controller with the scenario's [controllers.<name>] table.
+  /// When empty: catalogue::make_controller with the scenario's [controllers.<name>] table.
   ControllerFactory controller;
 };
 

@@ -25,8 +25,11 @@ class DivergenceGuard final : public StateEstimator {
                   model::MeasurementSet set, const model::MeasurementVector& noise,
                   DivergenceSettings settings = {});
   void reset(const model::StateVector& x0, const model::CornerVector& w0) override;
+  void observe_truth(const model::StateVector& x, const model::CornerVector& w) noexcept override {
+    inner_->observe_truth(x, w);
+  }
   void update(const model::MeasurementVector& y, const model::CornerVector& damping_applied,
-              const plant::FullCarPlant& truth) noexcept override;
+              double time) noexcept override;
   const model::StateVector& state() const noexcept override { return inner_->state(); }
   const model::CornerVector& road() const noexcept override { return inner_->road(); }
   bool last_update_ok() const noexcept override { return inner_->last_update_ok() && !reset_now_; }

@@ -22,7 +22,7 @@ class ObserverAdapter final : public StateEstimator {
     observer_.reset(x0, w0);
   }
   void update(const model::MeasurementVector& y, const model::CornerVector& damping_applied,
-              const plant::FullCarPlant&) noexcept override {
+              double /*time*/) noexcept override {
     observer_.update(y, damping_applied);
   }
   const model::StateVector& state() const noexcept override { return observer_.state(); }

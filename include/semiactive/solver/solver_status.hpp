@@ -36,4 +36,12 @@ constexpr bool has_solution(SolverStatus status) noexcept {
          status == SolverStatus::PrimalInfeasible;
 }
 
+/// True when the returned iterate may be applied as a control move: the solve ended normally (Solved, or
+/// Approximate, the real-time mode's end) or used up its iteration budget on the way (IterationLimit).
+/// A NumericalFailure or PrimalInfeasible iterate is returned for diagnosis (has_solution) only.
+constexpr bool usable_as_command(SolverStatus status) noexcept {
+  return status == SolverStatus::Solved || status == SolverStatus::Approximate ||
+         status == SolverStatus::IterationLimit;
+}
+
 }  // namespace semiactive::solver

@@ -67,8 +67,13 @@ struct LmiSolution {
   double seconds = 0.0;                                       ///< wall time of the CSDP solve
 };
 
+/// True when semiactive was built with CSDP (SEMIACTIVE_WITH_CSDP): else solve_h2_lmi throws, and only
+/// the Riccati design is available.
+bool lmi_design_available() noexcept;
+
 /// Solves the LMIs with CSDP (no detectability check: design_observer does that). Throws
-/// std::runtime_error when CSDP cannot be run; a failed solve is reported in csdp_code/status.
+/// std::runtime_error when CSDP cannot be run or semiactive was built without it; a failed solve is
+/// reported in csdp_code/status.
 LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings);
 
 /// Smallest eigenvalues of the three LMI blocks at (P, Y, R) (positive when the LMIs hold); with

@@ -18,11 +18,13 @@
 #include <string>
 #include <vector>
 
+#if SEMIACTIVE_WITH_CSDP
 extern "C" {
 #include <csdp/declarations.h>
 }
+#endif
 
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace semiactive::observer {
 
@@ -150,6 +152,7 @@ std::vector<Block> blocks(const ScaledModel& s, double mu, double radius, const 
   return b;
 }
 
+#if SEMIACTIVE_WITH_CSDP
 const char* csdp_meaning(int code) {
   switch (code) {
     case 0:
@@ -209,6 +212,8 @@ class SilenceStdout {
   int saved_ = -1;
 };
 
+#endif  // SEMIACTIVE_WITH_CSDP
+
 }  // namespace
 
 Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
@@ -230,6 +235,11 @@ Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double
   return lmi_min_eigenvalues(scaled, mu, radius, P, std::vector<GainMatrix>{Y}, R);
 }
 
+bool lmi_design_available() noexcept {
+  return SEMIACTIVE_WITH_CSDP != 0;
+}
+
+#if SEMIACTIVE_WITH_CSDP
 LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings) {
   const double mu = settings.mu, radius = settings.radius, margin = settings.lmi_margin;
   // F_0 (the constant part) and F_i = F(e_i) - F_0 for each variable.
@@ -336,5 +346,15 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
   solution.blocks = nblocks;
   return solution;
 }
+
+#else
+
+LmiSolution solve_h2_lmi(const ScaledModel&, const DesignSettings&) {
+  throw std::runtime_error(
+      "the observer's LMI design needs CSDP: semiactive was configured without it (SEMIACTIVE_WITH_CSDP=OFF "
+      "or CSDP not found; Debian libsdp-dev); method = \"riccati\" designs without it");
+}
+
+#endif  // SEMIACTIVE_WITH_CSDP
 
 }  // namespace semiactive::observer

@@ -1,15 +1,17 @@
-#include "semiactive/control/optimal_mpc.hpp"
+#include "semiactive/optimal/optimal_mpc.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "mpc_test_support.hpp"
+#include "../control/mpc_test_support.hpp"
 #include "semiactive/control/damping_bounds.hpp"
 
-namespace semiactive::control {
+namespace semiactive::optimal {
 namespace {
 
+using control::DampingBounds;
+using control::DampingCommand;
 using testing::SedanFixture;
 
 TEST(OptimalMpc, CommandIsDissipativeAndSolutionSatisfiesTheBilinearConstraints) {
@@ -69,4 +71,4 @@ TEST(OptimalMpc, ZeroDeflectionRateGivesNominal) {
 }
 
 }  // namespace
-}  // namespace semiactive::control
+}  // namespace semiactive::optimal

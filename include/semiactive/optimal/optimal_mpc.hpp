@@ -1,5 +1,5 @@
 #pragma once
-/// `optimal-mpc`: the slides' "optimal solution", the yardstick of the LPV approximation (issue 5).
+/// `optimal-mpc`: the slides' "optimal solution", the yardstick of the LPV approximation.
 ///
 /// Decision variables: the four total damper forces F_j (4, N) held over each step j = 0..N-1 of the
 /// horizon. The prediction uses the undamped discrete model (ZOH of FullCarModel::undamped_A with the
@@ -20,6 +20,9 @@
 /// Fallback (nominal, fallback = true): NaN/Inf in the estimate, IPOPT failure or a non-finite result.
 ///
 /// NOT a real-time law: compute() allocates (IPOPT does) and takes milliseconds. It never throws.
+///
+/// IPOPT is optional at configure time (SEMIACTIVE_WITH_IPOPT): without it optimal_mpc_available() is
+/// false, make_optimal_mpc throws saying so, and the class OptimalMpc has no definition.
 #include <memory>
 
 #include "semiactive/control/controller.hpp"
@@ -27,10 +30,11 @@
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/discretisation.hpp"
 
-namespace semiactive::control {
+namespace semiactive::optimal {
 
+/// The optimal-mpc settings: the cost of the other MPC laws and IPOPT's.
 struct OptimalMpcSettings {
-  MpcCostSettings cost;
+  control::MpcCostSettings cost;
   int max_iterations = 200;                ///< IPOPT max_iter, key `max_iterations`
   double tolerance = 1e-7;                 ///< IPOPT tol, key `tolerance`
   double reference_deflection_rate = 0.1;  ///< rho_ref [m/s], key `reference_deflection_rate`
@@ -39,7 +43,11 @@ struct OptimalMpcSettings {
 /// Reads the optimal-mpc keys (not the cost ones) into s, validating each.
 void read_optimal_mpc_settings(io::TomlTable* table, OptimalMpcSettings& s);
 
-class OptimalMpc final : public Controller {
+/// True when semiactive was built with IPOPT (else optimal-mpc cannot be made).
+bool optimal_mpc_available() noexcept;
+
+/// The optimal MPC law (see the file comment); exists only when optimal_mpc_available().
+class OptimalMpc final : public control::Controller {
  public:
   OptimalMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
              OptimalMpcSettings settings);
@@ -50,7 +58,7 @@ class OptimalMpc final : public Controller {
   std::string_view name() const override { return "optimal-mpc"; }
   void reset() override;
   /// Allocates; never throws.
-  DampingCommand compute(const ControllerInput& input) noexcept override;
+  control::DampingCommand compute(const control::ControllerInput& input) noexcept override;
 
   /// Forces F (4N, [N]) of the last successful solve, and the deflection rates (4N, [m/s]) predicted
   /// with them (rho_0 first).
@@ -67,8 +75,10 @@ class OptimalMpc final : public Controller {
   std::unique_ptr<Impl> impl_;
 };
 
-std::unique_ptr<Controller> make_optimal_mpc(const model::FullCarModel& car,
-                                             const model::DiscreteModel& discrete,
-                                             OptimalMpcSettings settings);
+/// Throws std::invalid_argument on bad settings, std::runtime_error when IPOPT does not start or
+/// semiactive was built without it (optimal_mpc_available() false).
+std::unique_ptr<control::Controller> make_optimal_mpc(const model::FullCarModel& car,
+                                                      const model::DiscreteModel& discrete,
+                                                      OptimalMpcSettings settings);
 
-}  // namespace semiactive::control
+}  // namespace semiactive::optimal

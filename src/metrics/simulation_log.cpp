@@ -1,10 +1,10 @@
-#include "semiactive/sim/simulation_log.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 
 #include <charconv>
 #include <fstream>
 #include <stdexcept>
 
-namespace semiactive::sim {
+namespace semiactive::metrics {
 
 SimulationLog::SimulationLog(std::vector<std::string> columns, std::size_t rows)
     : columns_(std::move(columns)) {
@@ -69,4 +69,4 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view t
   std::filesystem::rename(temporary, file);
 }
 
-}  // namespace semiactive::sim
+}  // namespace semiactive::metrics

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace semiactive::observer {
 

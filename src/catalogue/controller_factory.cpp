@@ -1,4 +1,4 @@
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 
 #include <cstdio>
 #include <functional>
@@ -7,9 +7,12 @@
 #include "semiactive/control/classic_laws.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
-#include "semiactive/control/optimal_mpc.hpp"
+#include "semiactive/io/mpc_settings_file.hpp"
+#include "semiactive/optimal/optimal_mpc.hpp"
 
-namespace semiactive::control {
+namespace semiactive::catalogue {
+
+using namespace control;
 
 namespace {
 
@@ -115,15 +118,25 @@ const std::vector<Entry>& registry() {
     auto lpv_mpc = [](bool accurate) {
       return [accurate](const ControllerContext& c, io::TomlTable* t) {
         LpvMpcSettings s;
-        s.accurate = accurate;
-        s.cost = read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
-        s.solver = read_mpc_solver_settings(t);
-        s.dump = read_mpc_dump_settings(t);
+        s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
+        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
+        s.solver = io::read_mpc_solver_settings(t);
+        s.dump = io::read_mpc_dump_settings(t);
         if (t != nullptr && !accurate) {
           const std::string f = t->string_or("formulation", "condensed");
           if (f != "condensed" && f != "stagewise")
             t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
-          s.condensed = f == "condensed";
+          if (f == "stagewise") s.method = LpvMpcMethod::stagewise;
+          // The two solvers scale their barrier weights differently: each key is one solver's.
+          if (s.method == LpvMpcMethod::stagewise && t->has("kappa"))
+            t->fail("kappa",
+                    "is the condensed solver's barrier weight (relative to the mean diagonal of its scaled "
+                    "Hessian); formulation = \"stagewise\" takes stagewise_kappa, FMPC's barrier weight in "
+                    "its scaled objective units");
+          if (s.method == LpvMpcMethod::condensed && t->has("stagewise_kappa"))
+            t->fail("stagewise_kappa",
+                    "is FMPC's barrier weight of formulation = \"stagewise\"; the condensed formulation "
+                    "takes kappa");
         }
         s.preview = read_road_preview(t, c, s.cost);
         try {
@@ -135,26 +148,35 @@ const std::vector<Entry>& registry() {
         }
       };
     };
-    e.push_back({{"lpv-mpc", "LPV MPC, FMPC real-time mode (the product's controller)"}, lpv_mpc(false)});
+    e.push_back(
+        {{"lpv-mpc",
+          "LPV MPC, real-time barrier Newton steps on the condensed QP (formulation \"stagewise\": FMPC "
+          "real-time mode); the product's controller"},
+         lpv_mpc(false)});
     e.push_back(
         {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"}, lpv_mpc(true)});
     e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
                  [](const ControllerContext& c, io::TomlTable* t) {
-                   return make_clipped_mpc(*c.car, *c.discrete,
-                                           read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
+                   return make_clipped_mpc(
+                       *c.car, *c.discrete,
+                       io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
                  }});
-    e.push_back({{"optimal-mpc", "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"},
-                 [](const ControllerContext& c, io::TomlTable* t) {
-                   OptimalMpcSettings s;
-                   s.cost = read_mpc_cost_settings(t, c.car->parameters(), "slides");
-                   if (s.cost.input_blocks != 0 && s.cost.input_blocks < s.cost.horizon) {
-                     const char* reason = "optimal-mpc has one move per period: input_blocks must be 0";
-                     if (t != nullptr) t->fail("input_blocks", reason);
-                     throw std::invalid_argument(reason);
-                   }
-                   read_optimal_mpc_settings(t, s);
-                   return make_optimal_mpc(*c.car, *c.discrete, s);
-                 }});
+    e.push_back(
+        {{"optimal-mpc", optimal::optimal_mpc_available()
+                             ? "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"
+                             : "forces as variables, bilinear dissipativity constraints: unavailable, "
+                               "semiactive was built without IPOPT"},
+         [](const ControllerContext& c, io::TomlTable* t) {
+           optimal::OptimalMpcSettings s;
+           s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), "slides");
+           if (s.cost.input_blocks != 0 && s.cost.input_blocks < s.cost.horizon) {
+             const char* reason = "optimal-mpc has one move per period: input_blocks must be 0";
+             if (t != nullptr) t->fail("input_blocks", reason);
+             throw std::invalid_argument(reason);
+           }
+           optimal::read_optimal_mpc_settings(t, s);
+           return optimal::make_optimal_mpc(*c.car, *c.discrete, s);
+         }});
     return e;
   }();
   return entries;
@@ -182,4 +204,4 @@ std::vector<ControllerInfo> controller_catalogue() {
   return list;
 }
 
-}  // namespace semiactive::control
+}  // namespace semiactive::catalogue

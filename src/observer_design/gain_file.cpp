@@ -1,4 +1,4 @@
-#include "semiactive/observer/gain_file.hpp"
+#include "semiactive/observer_design/gain_file.hpp"
 
 #include <cmath>
 #include <filesystem>

@@ -1,10 +1,14 @@
-#include "semiactive/control/optimal_mpc.hpp"
+#include "semiactive/optimal/optimal_mpc.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
 
+#include "semiactive/control/damping_bounds.hpp"
+#include "semiactive/model/sampled_data_cost.hpp"
+
+#if SEMIACTIVE_WITH_IPOPT
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wshadow"
 #pragma GCC diagnostic ignored "-Wpedantic"
@@ -14,22 +18,14 @@
 #include <coin/IpTNLP.hpp>
 #pragma GCC diagnostic pop
 
-#include "semiactive/control/damping_bounds.hpp"
-#include "semiactive/model/sampled_data_cost.hpp"
+namespace semiactive::optimal {
 
-namespace semiactive::control {
-
-void read_optimal_mpc_settings(io::TomlTable* t, OptimalMpcSettings& s) {
-  if (t == nullptr) return;
-  const std::int64_t iterations = t->integer_or("max_iterations", s.max_iterations);
-  if (iterations < 1 || iterations > 100000) t->fail("max_iterations", "must be an integer in [1, 100000]");
-  s.max_iterations = static_cast<int>(iterations);
-  s.tolerance = t->number_or("tolerance", s.tolerance);
-  if (!(s.tolerance > 0.0 && std::isfinite(s.tolerance))) t->fail("tolerance", "must be a finite number > 0");
-  s.reference_deflection_rate = t->number_or("reference_deflection_rate", s.reference_deflection_rate);
-  if (!(s.reference_deflection_rate > 0.0 && std::isfinite(s.reference_deflection_rate)))
-    t->fail("reference_deflection_rate", "must be a finite number > 0 [m/s]");
-}
+using control::AccelerationCost;
+using control::Controller;
+using control::ControllerInput;
+using control::DampingBounds;
+using control::DampingCommand;
+using control::MpcCostSettings;
 
 namespace {
 
@@ -381,4 +377,43 @@ std::unique_ptr<Controller> make_optimal_mpc(const model::FullCarModel& car,
   return std::make_unique<OptimalMpc>(car, discrete, std::move(settings));
 }
 
-}  // namespace semiactive::control
+bool optimal_mpc_available() noexcept {
+  return true;
+}
+
+}  // namespace semiactive::optimal
+
+#else  // built without IPOPT
+
+namespace semiactive::optimal {
+
+bool optimal_mpc_available() noexcept {
+  return false;
+}
+
+std::unique_ptr<control::Controller> make_optimal_mpc(const model::FullCarModel&, const model::DiscreteModel&,
+                                                      OptimalMpcSettings) {
+  throw std::runtime_error(
+      "optimal-mpc needs IPOPT: semiactive was configured without it (SEMIACTIVE_WITH_IPOPT=OFF or IPOPT not "
+      "found; Debian coinor-libipopt-dev)");
+}
+
+}  // namespace semiactive::optimal
+
+#endif
+
+namespace semiactive::optimal {
+
+void read_optimal_mpc_settings(io::TomlTable* t, OptimalMpcSettings& s) {
+  if (t == nullptr) return;
+  const std::int64_t iterations = t->integer_or("max_iterations", s.max_iterations);
+  if (iterations < 1 || iterations > 100000) t->fail("max_iterations", "must be an integer in [1, 100000]");
+  s.max_iterations = static_cast<int>(iterations);
+  s.tolerance = t->number_or("tolerance", s.tolerance);
+  if (!(s.tolerance > 0.0 && std::isfinite(s.tolerance))) t->fail("tolerance", "must be a finite number > 0");
+  s.reference_deflection_rate = t->number_or("reference_deflection_rate", s.reference_deflection_rate);
+  if (!(s.reference_deflection_rate > 0.0 && std::isfinite(s.reference_deflection_rate)))
+    t->fail("reference_deflection_rate", "must be a finite number > 0 [m/s]");
+}
+
+}  // namespace semiactive::optimal

@@ -1,4 +1,4 @@
-#include "semiactive/observer/observer_design.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 #include <algorithm>
 #include <chrono>

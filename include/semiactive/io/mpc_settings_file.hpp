@@ -1,0 +1,21 @@
+#pragma once
+/// The MPC laws' settings read from a controller's TOML table (keys and meaning in
+/// control/mpc_settings.hpp), each value validated, a bad one reported with the file and the key.
+#include <string_view>
+
+#include "semiactive/control/mpc_settings.hpp"
+#include "semiactive/io/toml_table.hpp"
+#include "semiactive/model/vehicle_parameters.hpp"
+
+namespace semiactive::io {
+
+/// Reads the cost keys from `table` (null: defaults), validating each (file + key in the message): the
+/// preset of key `tuning` (default `default_preset`), then every explicit key over it.
+control::MpcCostSettings read_mpc_cost_settings(TomlTable* table, const model::VehicleParameters& vehicle,
+                                                std::string_view default_preset = "slides");
+/// Keys `kappa`, `stagewise_kappa`, `newton_steps`, `gap_fraction`, `tolerance` (null table: defaults).
+control::MpcSolverSettings read_mpc_solver_settings(TomlTable* table);
+/// Keys `dump_steps`, `dump_dir` (null table: no dump).
+control::MpcDumpSettings read_mpc_dump_settings(TomlTable* table);
+
+}  // namespace semiactive::io

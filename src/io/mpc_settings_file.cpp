@@ -1,0 +1,108 @@
+#include "semiactive/io/mpc_settings_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace semiactive::io {
+
+namespace {
+
+[[noreturn]] void reject(TomlTable* t, std::string_view key, const std::string& reason) {
+  if (t != nullptr) t->fail(key, reason);
+  throw std::invalid_argument(std::string(key) + ": " + reason);
+}
+
+double positive(TomlTable* t, std::string_view key, double fallback) {
+  const double v = t != nullptr ? t->number_or(key, fallback) : fallback;
+  if (!(std::isfinite(v) && v > 0.0)) reject(t, key, "must be a finite number > 0, got " + std::to_string(v));
+  return v;
+}
+
+double non_negative(TomlTable* t, std::string_view key, double fallback) {
+  const double v = t != nullptr ? t->number_or(key, fallback) : fallback;
+  if (!(std::isfinite(v) && v >= 0.0))
+    reject(t, key, "must be a finite number >= 0, got " + std::to_string(v));
+  return v;
+}
+
+int integer_in(TomlTable* t, std::string_view key, int fallback, int lo, int hi) {
+  const std::int64_t v = t != nullptr ? t->integer_or(key, fallback) : fallback;
+  if (v < lo || v > hi)
+    reject(t, key,
+           "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+               std::to_string(v));
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+control::MpcCostSettings read_mpc_cost_settings(TomlTable* t, const model::VehicleParameters& vehicle,
+                                                std::string_view default_preset) {
+  const std::string preset =
+      t != nullptr ? t->string_or("tuning", std::string(default_preset)) : std::string(default_preset);
+  control::MpcCostSettings s;
+  try {
+    s = control::tuning_preset(preset, vehicle);
+  } catch (const std::invalid_argument& e) {
+    reject(t, "tuning", e.what());
+  }
+  s.horizon = integer_in(t, "horizon", s.horizon, 1, control::kMaxHorizon);
+  s.input_blocks = integer_in(t, "input_blocks", std::min(s.input_blocks, s.horizon), 0, s.horizon);
+  if (t != nullptr && t->has("acceleration_cost")) {
+    const std::string cost = t->string_or("acceleration_cost", "integrated");
+    if (cost == "integrated") {
+      s.acceleration_cost = control::AccelerationCost::integrated;
+    } else if (cost == "sampled") {
+      s.acceleration_cost = control::AccelerationCost::sampled;
+    } else {
+      reject(t, "acceleration_cost",
+             "must be \"integrated\" (mean square over the period) or \"sampled\" (at the period's start), "
+             "got \"" +
+                 cost + "\"");
+    }
+  }
+  s.heave_acceleration_weight = non_negative(t, "heave_acceleration_weight", s.heave_acceleration_weight);
+  s.roll_weight = non_negative(t, "roll_weight", s.roll_weight);
+  s.heave_weight = non_negative(t, "heave_weight", s.heave_weight);
+  s.pitch_weight = non_negative(t, "pitch_weight", s.pitch_weight);
+  s.travel_weight = non_negative(t, "travel_weight", s.travel_weight);
+  s.tyre_load_weight = non_negative(t, "tyre_load_weight", s.tyre_load_weight);
+  s.heave_acceleration_max = positive(t, "heave_acceleration_max", s.heave_acceleration_max);
+  s.roll_max = positive(t, "roll_max", s.roll_max);
+  s.heave_max = positive(t, "heave_max", s.heave_max);
+  s.pitch_max = positive(t, "pitch_max", s.pitch_max);
+  s.travel_max = positive(t, "travel_max", s.travel_max);
+  s.input_weight = positive(t, "input_weight", s.input_weight);
+  s.max_deflection_rate = positive(t, "max_deflection_rate", s.max_deflection_rate);
+  return s;
+}
+
+control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t) {
+  control::MpcSolverSettings s;
+  s.kappa = positive(t, "kappa", s.kappa);
+  s.stagewise_kappa = positive(t, "stagewise_kappa", s.stagewise_kappa);
+  s.newton_steps = integer_in(t, "newton_steps", s.newton_steps, 1, 100);
+  s.gap_fraction = non_negative(t, "gap_fraction", s.gap_fraction);
+  s.tolerance = positive(t, "tolerance", s.tolerance);
+  return s;
+}
+
+control::MpcDumpSettings read_mpc_dump_settings(TomlTable* t) {
+  control::MpcDumpSettings s;
+  if (t == nullptr) return s;
+  if (t->has("dump_steps")) {
+    for (double v : t->numbers("dump_steps")) {
+      if (!(v >= 0.0 && v == std::floor(v) && v < 1e12))
+        t->fail("dump_steps", "must be a list of integers >= 0, got " + std::to_string(v));
+      s.steps.push_back(static_cast<std::int64_t>(v));
+    }
+  }
+  s.directory = t->string_or("dump_dir", s.directory);
+  if (s.directory.empty()) t->fail("dump_dir", "must not be empty");
+  return s;
+}
+
+}  // namespace semiactive::io
