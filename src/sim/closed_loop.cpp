@@ -5,7 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/control/mpc_settings.hpp"
 #include "semiactive/damper/er_damper.hpp"
 #include "semiactive/damper/ideal_damper.hpp"
@@ -118,10 +118,10 @@ void fill_row(std::vector<double>& row, const model::FullCarModel& car, const pl
 std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& scenario, std::string_view name,
                                                               const model::FullCarModel& car,
                                                               const model::DiscreteModel& discrete) {
-  const control::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
-                                           scenario.preview.delay_s};
+  const catalogue::ControllerContext context{&car, &discrete, scenario.speed_mps, scenario.preview.distance_m,
+                                             scenario.preview.delay_s};
   std::optional<io::TomlTable> settings = scenario.controller_settings(name);
-  return control::make_controller(name, context, settings ? &*settings : nullptr);
+  return catalogue::make_controller(name, context, settings ? &*settings : nullptr);
 }
 
 ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
@@ -196,8 +196,9 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
     faults.measure(plant.time(), y);
     if (preview_sensor) preview_sensor->measure(plant.time(), preview);
     // The timed control step is what an ECU runs each period: the observer update, then the law.
+    estimator->observe_truth(plant.state(), plant.road());
     const auto start = std::chrono::steady_clock::now();
-    estimator->update(y, applied, plant);
+    estimator->update(y, applied, plant.time());
     control::ControllerInput input;
     input.time = plant.time();
     input.measurement = &y;

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "semiactive/control/controller_factory.hpp"
+#include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/vehicle_json.hpp"
 #include "semiactive/run/run_files.hpp"
 #include "semiactive/run/shared_estimator_factory.hpp"
@@ -98,7 +98,7 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
   const double load_start = load_average();
 
   std::set<std::string> known;
-  for (const auto& c : control::controller_catalogue()) known.insert(c.name);
+  for (const auto& c : catalogue::controller_catalogue()) known.insert(c.name);
   std::vector<std::string> controllers, skipped;
   for (const std::string& c : config.controllers) (known.contains(c) ? controllers : skipped).push_back(c);
   for (const std::string& c : skipped)

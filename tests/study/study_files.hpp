@@ -1,20 +1,16 @@
 #pragma once
-// Study files for the study tests, written into a fresh temporary folder beside copies of nothing: the
-// scenarios are the data folder's, named by absolute path.
+// Study files for the study tests, written into a fresh temporary folder; the scenarios they name are the
+// data folder's, by absolute path.
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "../support/fresh_folder.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
 namespace semiactive::study::testing {
 
-inline std::filesystem::path fresh_folder(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("semiactive_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using semiactive::testing::fresh_folder;
 
 /// Writes `text` as <dir>/study.toml; "SCENARIOS/" in it stands for the data folder's scenarios.
 inline std::filesystem::path write_study(const std::filesystem::path& dir, std::string text) {
