@@ -12,7 +12,24 @@
 
 namespace semiactive::catalogue {
 
-using namespace control;
+using control::Controller;
+using control::GroundhookSettings;
+using control::HybridSettings;
+using control::LpvMpcMethod;
+using control::LpvMpcSettings;
+using control::make_add;
+using control::make_clipped_mpc;
+using control::make_groundhook;
+using control::make_hybrid;
+using control::make_lpv_mpc;
+using control::make_passive;
+using control::make_sh_add;
+using control::make_skyhook;
+using control::MpcCostSettings;
+using control::PassiveSettings;
+using control::RoadPreviewKind;
+using control::ShAddSettings;
+using control::SkyhookSettings;
 
 namespace {
 

@@ -62,8 +62,8 @@ struct MpcSolverSettings {
   /// Barrier weight of FMPC's real-time mode (formulation "stagewise"), in FMPC's scaled objective
   /// units (FmpcSettings::kappa), key `stagewise_kappa`.
   double stagewise_kappa = 1e-4;
-  int newton_steps =
-      10;  ///< Newton steps per period in real-time mode (both formulations), key `newton_steps`
+  /// Newton steps per period in real-time mode (both formulations), key `newton_steps`.
+  int newton_steps = 10;
   /// The condensed real-time solver stops early once the Newton decrement is below this fraction of
   /// the barrier's duality gap (see CondensedBarrierSettings), key `gap_fraction`; 0: always
   /// `newton_steps` unless converged to rounding level.
