@@ -14,12 +14,10 @@ option(SEMIACTIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEMIACTIVE_NATIVE "Compile for the CPU of the build machine (-march=native: AVX2/FMA where it has them); OFF for a portable binary" ON)
 option(SEMIACTIVE_BUILD_PYTHON "Build the Python module `semiactive` (pybind11) into build/python" ON)
 option(SEMIACTIVE_SKIP_INCOMPLETE "Development only: skip tests whose source files do not exist yet" OFF)
-# The libFuzzer harnesses of the readers (fuzz/): clang only; the readers' sources are instrumented for
-# coverage with AddressSanitizer and UBSan (fuzz/CMakeLists.txt). `make fuzz` configures its own build folder.
-option(SEMIACTIVE_FUZZ "Build the libFuzzer programs (clang)" OFF)
-if(SEMIACTIVE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "SEMIACTIVE_FUZZ needs clang (libFuzzer), the compiler is ${CMAKE_CXX_COMPILER_ID}")
-endif()
+# The libFuzzer harnesses of the readers (fuzz/): clang compiles them and the readers' sources (coverage,
+# AddressSanitizer, UBSan), linked with the libraries built here; a bounded run of each is a test. Left out,
+# with a note, when no clang++ with libFuzzer is found.
+option(SEMIACTIVE_FUZZ "Build the libFuzzer programs of the readers with clang and run them in the tests" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

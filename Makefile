@@ -2,6 +2,7 @@
 #   make demo   installs what is missing, builds in Release, runs the reference study
 #   make test   installs what is missing, builds, runs the whole test suite (ctest)
 #   make fuzz   builds the readers' libFuzzer harnesses with clang, runs each for FUZZ_SECONDS
+#               (make test runs them for 30 s each)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/study
@@ -28,10 +29,10 @@ test: build
 bench: build
 	./scripts/run-benchmarks.sh $(BUILD_DIR)
 
-# libFuzzer runs of the readers (clang): FUZZ_SECONDS per harness, in build-fuzz/.
-FUZZ_SECONDS ?= 6
-fuzz: deps
-	./scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
+# libFuzzer runs of the readers (clang): FUZZ_SECONDS per harness, in $(BUILD_DIR)/fuzz/runs/.
+FUZZ_SECONDS ?= 60
+fuzz: configure
+	./scripts/fuzz.sh $(BUILD_DIR) $(FUZZ_SECONDS)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

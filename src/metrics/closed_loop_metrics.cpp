@@ -46,7 +46,10 @@ ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run,
   m.roll_peak = peak(roll);
   m.pitch_rms = rms(pitch);
   m.pitch_peak = peak(pitch);
-  const model::CornerValues static_load = vehicle.static_tyre_load();
+  // The tyres carry the plant's car (a payload the controller does not know of included); a log built by
+  // hand, without the plant's loads, is read against the vehicle's.
+  const bool plant_loads = run.static_tyre_load[0] > 0.0;
+  const model::CornerValues static_load = plant_loads ? run.static_tyre_load : vehicle.static_tyre_load();
   double road_sq = 0.0, rate_sq = 0.0;
   for (int c = 0; c < model::kCorners; ++c) {
     const std::vector<double> d = log.column(corner_column("deflection", c));

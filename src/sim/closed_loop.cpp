@@ -173,7 +173,7 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
   const std::vector<std::string> columns = log_columns();
   ClosedLoopLog out{SimulationLog(columns, static_cast<std::size_t>(steps)),
                     SimulationLog(columns, static_cast<std::size_t>(steps * substeps)), scenario.ts,
-                    scenario.plant.step};
+                    scenario.plant.step, plant_car.parameters().static_tyre_load()};
   std::vector<double> row(columns.size());
   model::CornerVector applied = plant.damping();
   long next_report = steps / 10;

@@ -1,5 +1,5 @@
 semiactive_add_test(scenario_test SOURCES scenario_test.cpp LIBS semiactive_sim)
 semiactive_add_test(closed_loop_test SOURCES closed_loop_test.cpp LIBS semiactive_sim semiactive_metrics)
 semiactive_add_test(scenario_override_test SOURCES scenario_override_test.cpp LIBS semiactive_sim)
-semiactive_add_test(fault_test SOURCES fault_test.cpp LIBS semiactive_sim semiactive_metrics)
+semiactive_add_test(fault_test SOURCES fault_test.cpp LIBS semiactive_sim semiactive_metrics semiactive_test_support)
 semiactive_add_test(road_preview_sensor_test SOURCES road_preview_sensor_test.cpp LIBS semiactive_sim)

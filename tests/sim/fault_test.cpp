@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../support/allocation_counter.hpp"
 #include "semiactive/damper/ideal_damper.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
@@ -12,6 +13,7 @@
 #include "semiactive/road/road_segment.hpp"
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/divergence_guard.hpp"
+#include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {
 namespace {
@@ -211,6 +213,98 @@ TEST(ClosedLoopFaults, EveryFaultAtOnceLeavesTheCommandsFiniteAndAdmissible) {
       first += run.plant.column(std::string("tyre_force_") + c).front();
     EXPECT_NEAR(first, weight, 1e-6 * weight);
   }
+}
+
+TEST(ClosedLoopFaults, APayloadRunReadsTheTyreLoadsAgainstThePlantsCar) {
+  Scenario s = load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
+  Fault payload = fault(FaultKind::payload, 0.0, s.duration_s);
+  payload.mass_change = 0.3;
+  payload.cog_shift_m = 0.1;
+  s.faults = {payload};
+  const ClosedLoopLog run = run_closed_loop(s, "passive");
+  const model::CornerValues plant_load = faulty_vehicle(s.vehicle, s.faults).static_tyre_load();
+  const model::CornerValues nominal_load = s.vehicle.static_tyre_load();
+  double total = 0.0;
+  for (int c = 0; c < model::kCorners; ++c) {
+    EXPECT_DOUBLE_EQ(run.static_tyre_load[c], plant_load[c]);
+    total += run.static_tyre_load[c];
+  }
+  // The loads are the heavier car's weight, shifted rearwards with its centre of gravity.
+  const double weight = 9.81 * (1.3 * s.vehicle.sprung_mass + 2 * s.vehicle.front.unsprung_mass +
+                                2 * s.vehicle.rear.unsprung_mass);
+  EXPECT_NEAR(total, weight, 1e-9 * weight);
+  EXPECT_GT(run.static_tyre_load[2] / nominal_load[2], run.static_tyre_load[0] / nominal_load[0]);
+  // At rest on the level road before the bumps the plant's tyres carry exactly their static loads.
+  const std::string fl = "_" + std::string(model::kCornerNames[0]);
+  EXPECT_NEAR(run.plant.column("tyre_force" + fl).front(), plant_load[0], 1e-9 * plant_load[0]);
+  EXPECT_NEAR(run.plant.column("dynamic_tyre_load" + fl).front(), 0.0, 1e-9 * plant_load[0]);
+  // The road-holding index divides by them, not by the controller's lighter car.
+  double largest = 0.0;
+  for (int c = 0; c < model::kCorners; ++c) {
+    double sum = 0.0;
+    const std::vector<double> load =
+        run.plant.column("dynamic_tyre_load_" + std::string(model::kCornerNames[c]));
+    for (double v : load) sum += v * v;
+    largest = std::max(largest, std::sqrt(sum / static_cast<double>(load.size())) / plant_load[c]);
+  }
+  const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
+  EXPECT_NEAR(m.tyre_load_rms_ratio, largest, 1e-12 * largest);
+  EXPECT_GT(m.tyre_load_rms_ratio, 0.0);
+}
+
+TEST(ClosedLoopFaults, TheFaultPathAllocatesNothingPerStep) {
+  // The per-period path of a run with faults, but the law (tested on its own): the sensors, the faulty
+  // sensors, the Kalman filter behind the divergence test, the faulty actuators and the plant's damper.
+  Scenario s = slides_with_observer();
+  Fault dropout = fault(FaultKind::sensor_dropout, 0.5, 1.0);
+  Fault held = fault(FaultKind::sensor_dropout, 1.0, 2.0);
+  held.sensor = 4;
+  held.hold = true;
+  Fault stuck_sensor = fault(FaultKind::sensor_stuck, 1.5, 3.0);
+  stuck_sensor.sensor = 1;
+  Fault spikes = fault(FaultKind::sensor_spikes, 2.0, 4.0);
+  spikes.sensor = 2;
+  spikes.amplitude = 50.0;
+  spikes.rate = 20.0;
+  Fault drift = fault(FaultKind::sensor_drift, 3.0, 6.0);
+  drift.sensor = 0;
+  drift.drift = 5.0;  // enough for the divergence test to reset the estimate
+  Fault stuck_damper = fault(FaultKind::damper_stuck, 0.5, 4.0);
+  stuck_damper.corner = 3;
+  Fault slow = fault(FaultKind::damper_slow, 0.5, 4.0);
+  slow.corner = 1;
+  s.faults = {dropout, held,         stuck_sensor, spikes,
+              drift,   stuck_damper, slow,         fault(FaultKind::delay, 1.0, 4.0)};
+  const model::FullCarModel car(s.vehicle);
+  const model::DampingBounds b = model::DampingBounds::of(s.vehicle);
+  const road::WheelRoad road(road::make_road_profile(s.road), s.speed_mps, s.vehicle.wheelbase());
+  plant::FullCarPlant plant(car, std::make_unique<damper::IdealDamper>(b, s.vehicle.damper.time_constant),
+                            road, s.plant);
+  plant.reset(0.0);
+  plant::Sensors sensors(s.sensors);
+  FaultInjector faults(s.faults, s.ts, b.c_min, b.c_max, s.vehicle.damper.time_constant);
+  model::MeasurementVector noise;
+  noise << 0.05, 0.05, 0.05, 0.05, 5e-4, 5e-4, 5e-4, 5e-4;
+  DivergenceGuard guard(make_state_estimator(s, car), car, s.sensors.set, noise);
+  guard.reset(model::StateVector::Zero(), model::CornerVector::Zero());
+  model::CornerVector applied = b.nominal;
+  double sink = 0.0;
+  testing::AllocationCounter counter;
+  for (long k = 0; k < s.steps(); ++k) {
+    model::MeasurementVector y = sensors.measure(plant);
+    faults.measure(plant.time(), y);
+    guard.update(y, applied, plant);
+    // A law switching over the box; nominal damping while the estimate cannot be trusted.
+    const double c = b.c_min + (b.c_max - b.c_min) * static_cast<double>(k % 7) / 6.0;
+    model::CornerVector command = guard.last_update_ok() ? model::CornerVector::Constant(c) : b.nominal;
+    faults.actuate(plant.time(), command);
+    plant.advance(s.ts, command);
+    applied = plant.damping();
+    sink += guard.state()(0) + applied.sum();
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GE(guard.resets(), 1);  // the reset path ran too
 }
 
 TEST(ClosedLoopFaults, ADivergedEstimateIsResetAndCounted) {

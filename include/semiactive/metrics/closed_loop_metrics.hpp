@@ -48,7 +48,9 @@ struct ClosedLoopMetrics {
   nlohmann::json to_json() const;
 };
 
-/// Computes the indices of the logs written by sim::run_closed_loop.
+/// Computes the indices of the logs written by sim::run_closed_loop. `vehicle` is the scenario's (the
+/// controller's model): its travel limit; the tyre loads are divided by the run's static_tyre_load (the
+/// plant's car), by the vehicle's for a log that has none.
 /// @throws std::invalid_argument if either log is empty.
 ClosedLoopMetrics closed_loop_metrics(const sim::ClosedLoopLog& run, const model::VehicleParameters& vehicle);
 

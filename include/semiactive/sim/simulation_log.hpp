@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "semiactive/model/corner.hpp"
+
 namespace semiactive::sim {
 
 class SimulationLog {
@@ -44,11 +46,15 @@ class SimulationLog {
 ///  - `plant`: one row per plant integration step, at the end of the step (t_k + h, ..., t_k + Ts), with
 ///    the estimate, command and controller figures of the period it belongs to; `commands_outside` is
 ///    on the period's first row only, so that its column sums to the same count in both logs.
+/// `static_tyre_load` is the reference of the dynamic_tyre_load columns: the static load of each tyre of the
+/// plant's car, which differs from the controller's model under a payload fault.
 struct ClosedLoopLog {
   SimulationLog control;
   SimulationLog plant;
   double ts = 0.0;          ///< control period [s]
   double plant_step = 0.0;  ///< plant integration step [s]
+  /// Static load of each tyre of the plant's car (fl, fr, rl, rr) [N]; zero in a log not written by a run.
+  model::CornerValues static_tyre_load{};
 };
 
 /// Writes text to a file atomically (temporary file in the same folder, then rename); creates folders.
