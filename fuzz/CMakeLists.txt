@@ -71,6 +71,7 @@ endif()
 # The vector extensions each compiler enables with the project's flags: Eigen's alignment follows them, so
 # objects of the two compilers can share Eigen types only when they agree.
 set(fuzz_arch_flags)
+set(fuzz_extensions)
 if(SEMIACTIVE_NATIVE)
   set(fuzz_arch_flags -march=native)
 endif()

@@ -8,7 +8,11 @@
 set -euo pipefail
 build=${1:-build}
 seconds=${2:-30}
-cmake --build "$build" -j "${JOBS:-$(nproc)}" --target fuzzers
+if ! cmake --build "$build" -j "${JOBS:-$(nproc)}" --target fuzzers; then
+  echo "fuzz: no fuzzers in $build (the configuration's note says why: clang++ with libFuzzer missing," \
+    "or another vector extension set than the project's compiler)" >&2
+  exit 1
+fi
 status=0
 FUZZ_SECONDS=$seconds ctest --test-dir "$build" -L fuzz --output-on-failure -j "${JOBS:-$(nproc)}" \
   --timeout $((seconds + 300)) || status=$?

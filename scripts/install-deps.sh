@@ -14,7 +14,7 @@ packages=(
   libsdp-dev               # CSDP, the SDP solver of the observer's LMIs
   coinor-libipopt-dev      # IPOPT, the non-convex optimal MPC
   python3 python3-numpy python3-matplotlib # figures of the report
-  clang libclang-rt-14-dev # libFuzzer harnesses of the readers (make fuzz)
+  clang libclang-rt-14-dev # libFuzzer harnesses of the readers (their bounded runs in make test, make fuzz)
   python3-dev pybind11-dev python3-pandas  # the Python module (python/)
   python3-pytest                           # its tests
   python3-distributed python3-tqdm         # sweeps on a Dask cluster
