@@ -99,9 +99,9 @@ target_compile_definitions(semiactive_options INTERFACE
 #   offline tools: optimal (optimal-mpc, IPOPT), observer_design (LMI and Riccati design, gain files,
 #   CSDP), catalogue (every law by name), metrics (the indices of a run's logs);
 #   simulator: road, damper, plant, sim (scenario and closed loop);
-#   applications: sweep, ecu, capi (the C interface).
+#   applications: run (one run of a scenario and its files), sweep, study, ecu, capi (the C interface).
 set(SEMIACTIVE_COMPONENTS model solver control observer io optimal observer_design catalogue metrics road
-                          damper plant sim sweep ecu capi)
+                          damper plant sim run sweep study ecu capi)
 add_library(semiactive INTERFACE)
 set_target_properties(semiactive PROPERTIES EXPORT_NAME semiactive)
 foreach(component IN LISTS SEMIACTIVE_COMPONENTS)

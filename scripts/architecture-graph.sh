@@ -36,7 +36,7 @@ layer() {  # layer <colour> <component>...
   layer "#bbdefb" io
   layer "#fff59d" optimal observer_design catalogue metrics
   layer "#ffe0b2" road damper plant sim
-  layer "#e0e0e0" sweep ecu capi
+  layer "#e0e0e0" run sweep study ecu capi
 } > "$work/layers.sed"
 sed -E -e '/^subgraph clusterLegend \{/,/^\}/d' -e 's/"semiactive_([a-z_]+)"/"\1"/g' \
   -e 's#"/[^"]*/lib([A-Za-z0-9_]+)\.(so|a)[^"]*"#"\1"#g' "$work/semiactive.dot" |

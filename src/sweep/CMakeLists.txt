@@ -1,1 +1,2 @@
-semiactive_add_component(sweep DEPENDS semiactive_sim semiactive_metrics semiactive_catalogue nlohmann_json::nlohmann_json)
+semiactive_add_component(sweep DEPENDS semiactive_run semiactive_sim semiactive_metrics semiactive_catalogue
+                         nlohmann_json::nlohmann_json)
