@@ -295,7 +295,8 @@ TEST(ClosedLoopFaults, TheFaultPathAllocatesNothingPerStep) {
   for (long k = 0; k < s.steps(); ++k) {
     model::MeasurementVector y = sensors.measure(plant);
     faults.measure(plant.time(), y);
-    guard.update(y, applied, plant);
+    guard.observe_truth(plant.state(), plant.road());
+    guard.update(y, applied, plant.time());
     // A law switching over the box; nominal damping while the estimate cannot be trusted.
     const double c = b.c_min + (b.c_max - b.c_min) * static_cast<double>(k % 7) / 6.0;
     model::CornerVector command = guard.last_update_ok() ? model::CornerVector::Constant(c) : b.nominal;
