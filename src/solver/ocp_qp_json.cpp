@@ -1,5 +1,6 @@
 #include "semiactive/solver/ocp_qp_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,61 @@ void check_keys(const json& obj, std::initializer_list<const char*> allowed, con
   }
 }
 
+/// Entries of an optional list (rows of a matrix), -1 when absent.
+Eigen::Index list_size(const json& obj, const char* key, const std::string& where) {
+  if (!obj.contains(key)) return -1;
+  const json& j = obj.at(key);
+  if (j.is_null()) return -1;
+  if (!j.is_array()) fail(where + "." + key, "expected a list, found " + type_name(j));
+  return static_cast<Eigen::Index>(j.size());
+}
+
+/// The general rows of a stage object: the common row count of C, D (if with_d), lg and ug (0 if none
+/// is given); they must agree.
+Eigen::Index general_rows(const json& obj, bool with_d, const std::string& where) {
+  Eigen::Index rows = -1;
+  const char* first = nullptr;
+  for (const char* key : {"C", "D", "lg", "ug"}) {
+    if (!with_d && std::string(key) == "D") continue;
+    const Eigen::Index n = list_size(obj, key, where);
+    if (n < 0) continue;
+    if (rows >= 0 && n != rows)
+      fail(where + "." + key, "has " + std::to_string(n) + " rows, but " + first + " has " +
+                                  std::to_string(rows) +
+                                  " (the general rows lg <= C x + D u <= ug of a stage must agree)");
+    rows = n;
+    first = key;
+  }
+  return std::max<Eigen::Index>(rows, 0);
+}
+
+/// Reads the general rows of a stage object into the first `rows` rows of C, D (if given), lg, ug (the
+/// others stay zero and unbounded).
+void read_general_rows(const json& obj, Eigen::Index rows, Eigen::Index nx, Eigen::Index nu,
+                       Eigen::MatrixXd& C, Eigen::MatrixXd* D, Eigen::VectorXd& lg, Eigen::VectorXd& ug,
+                       const std::string& where) {
+  if (rows == 0) return;
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(rows, nx);
+  read_matrix(obj, "C", rows, nx, "rows", "nx", c, where);
+  C.topRows(rows) = c;
+  if (D) {
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(rows, nu);
+    read_matrix(obj, "D", rows, nu, "rows", "nu", d, where);
+    D->topRows(rows) = d;
+  }
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(rows, -kInfinity),
+                  hi = Eigen::VectorXd::Constant(rows, kInfinity);
+  read_vector(obj, "lg", rows, "rows", lo, where, -kInfinity);
+  read_vector(obj, "ug", rows, "rows", hi, where, kInfinity);
+  for (Eigen::Index i = 0; i < rows; ++i)
+    if (!(lo[i] < hi[i]))
+      fail(where + ".lg/ug[" + std::to_string(i) + "]",
+           "empty or degenerate interval: lg = " + std::to_string(lo[i]) +
+               " >= ug = " + std::to_string(hi[i]));
+  lg.head(rows) = lo;
+  ug.head(rows) = hi;
+}
+
 json vector_json(const Eigen::VectorXd& v) {
   json j = json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v[i]);
@@ -133,12 +189,22 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
   if (!doc.at("format").is_string() || doc.at("format").get<std::string>() != kOcpQpFormat)
     fail(source + ": format", "expected \"ocp-qp/1\", found " + doc.at("format").dump());
   check_keys(doc, {"format", "N", "nx", "nu", "x0", "stages", "terminal", "comment", "name"}, source);
-  const QpDimensions dims{dimension(doc, "N", source), dimension(doc, "nx", source),
-                          dimension(doc, "nu", source)};
+  QpDimensions dims{dimension(doc, "N", source), dimension(doc, "nx", source), dimension(doc, "nu", source)};
+  if (!doc.contains("stages")) fail(source, "missing field \"stages\"");
+  // General rows: as many per stage as the stage with most (the others padded with unbounded rows).
+  std::vector<Eigen::Index> rows;
+  if (doc.at("stages").is_array())
+    for (std::size_t k = 0; k < doc.at("stages").size(); ++k) {
+      const json& st = doc.at("stages")[k];
+      rows.push_back(st.is_object() ? general_rows(st, true, source + ": stages[" + std::to_string(k) + "]")
+                                    : 0);
+      dims.ng = std::max(dims.ng, rows.back());
+    }
+  if (doc.contains("terminal") && doc.at("terminal").is_object())
+    dims.ng_terminal = general_rows(doc.at("terminal"), false, source + ": terminal");
   OcpQp qp(dims);
   if (!doc.contains("x0")) fail(source, "missing field \"x0\"");
   read_vector(doc, "x0", dims.nx, "nx", qp.x0, source, std::nan(""));
-  if (!doc.contains("stages")) fail(source, "missing field \"stages\"");
   const json& stages = doc.at("stages");
   if (!stages.is_array())
     fail(source + ": stages", "expected a list of N objects, found " + type_name(stages));
@@ -150,7 +216,8 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
     const std::string where = source + ": stages[" + std::to_string(k) + "]";
     const json& st = stages[k];
     if (!st.is_object()) fail(where, "expected an object, found " + type_name(st));
-    check_keys(st, {"A", "B", "b", "Q", "S", "R", "q", "r", "lbu", "ubu", "lbx", "ubx"}, where);
+    check_keys(st, {"A", "B", "b", "Q", "S", "R", "q", "r", "lbu", "ubu", "lbx", "ubx", "C", "D", "lg", "ug"},
+               where);
     read_matrix(st, "A", dims.nx, dims.nx, "nx", "nx", qp.A[k], where);
     read_matrix(st, "B", dims.nx, dims.nu, "nx", "nu", qp.B[k], where);
     read_vector(st, "b", dims.nx, "nx", qp.b[k], where, nan);
@@ -161,6 +228,7 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
     read_vector(st, "r", dims.nu, "nu", qp.r[k], where, nan);
     read_vector(st, "lbu", dims.nu, "nu", qp.lbu[k], where, -kInfinity);
     read_vector(st, "ubu", dims.nu, "nu", qp.ubu[k], where, kInfinity);
+    read_general_rows(st, rows[k], dims.nx, dims.nu, qp.C[k], &qp.D[k], qp.lg[k], qp.ug[k], where);
     if (k > 0) {  // bounds on x_0 are ignored (but still checked for shape)
       read_vector(st, "lbx", dims.nx, "nx", qp.lbx[k], where, -kInfinity);
       read_vector(st, "ubx", dims.nx, "nx", qp.ubx[k], where, kInfinity);
@@ -185,12 +253,13 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
     const std::string where = source + ": terminal";
     const json& t = doc.at("terminal");
     if (!t.is_object()) fail(where, "expected an object, found " + type_name(t));
-    check_keys(t, {"Q", "q", "lbx", "ubx"}, where);
+    check_keys(t, {"Q", "q", "lbx", "ubx", "C", "lg", "ug"}, where);
     const auto N = static_cast<std::size_t>(dims.N);
     read_matrix(t, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[N], where);
     read_vector(t, "q", dims.nx, "nx", qp.q[N], where, nan);
     read_vector(t, "lbx", dims.nx, "nx", qp.lbx[N], where, -kInfinity);
     read_vector(t, "ubx", dims.nx, "nx", qp.ubx[N], where, kInfinity);
+    read_general_rows(t, dims.ng_terminal, dims.nx, dims.nu, qp.C[N], nullptr, qp.lg[N], qp.ug[N], where);
     for (Eigen::Index i = 0; i < dims.nx; ++i)
       if (!(qp.lbx[N][i] < qp.ubx[N][i]))
         fail(where + ".lbx/ubx[" + std::to_string(i) + "]", "empty or degenerate interval");
@@ -236,6 +305,12 @@ json to_json(const OcpQp& p) {
     if (any_finite(p.ubu[k])) st["ubu"] = bound_json(p.ubu[k]);
     if (k > 0 && any_finite(p.lbx[k])) st["lbx"] = bound_json(p.lbx[k]);
     if (k > 0 && any_finite(p.ubx[k])) st["ubx"] = bound_json(p.ubx[k]);
+    if (p.dims.ng > 0) {
+      st["C"] = matrix_json(p.C[k]);
+      st["D"] = matrix_json(p.D[k]);
+      st["lg"] = bound_json(p.lg[k]);
+      st["ug"] = bound_json(p.ug[k]);
+    }
     stages.push_back(std::move(st));
   }
   doc["stages"] = std::move(stages);
@@ -245,6 +320,11 @@ json to_json(const OcpQp& p) {
   t["q"] = vector_json(p.q[N]);
   if (any_finite(p.lbx[N])) t["lbx"] = bound_json(p.lbx[N]);
   if (any_finite(p.ubx[N])) t["ubx"] = bound_json(p.ubx[N]);
+  if (p.dims.ng_terminal > 0) {
+    t["C"] = matrix_json(p.C[N]);
+    t["lg"] = bound_json(p.lg[N]);
+    t["ug"] = bound_json(p.ug[N]);
+  }
   doc["terminal"] = std::move(t);
   return doc;
 }

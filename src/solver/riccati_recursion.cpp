@@ -186,18 +186,21 @@ RiccatiRecursion::RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index
       ru_(Eigen::VectorXd::Zero(nup_)) {}
 
 bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const Vectors& su,
-                              double regularisation) {
+                              double regularisation, const StageHessianTerms* terms) {
   const auto N = static_cast<std::size_t>(N_);
   const Index nx = nx_, nu = nu_, nxp = nxp_, nup = nup_;
   const Index mpx = nxp / kPacket, mpu = nup / kPacket;
   P_[N] = d.Q[N];
   for (Index i = 0; i < nx; ++i) P_[N](i, i) += sx[N][i];
+  if (terms && terms->active[N]) P_[N] += terms->Q[N];
   for (std::size_t k = N; k-- > 0;) {
+    const bool extra = terms && terms->active[k];
     const double* P = P_[k + 1].data();  // symmetric: P B = P' B
     gemm<Op::Set>(PB_.data(), nxp, P, nxp, d.B[k].data(), 1, nxp, mpx, nx, nu);
     Eigen::MatrixXd& L = L_;
     gemm<Op::Add>(L.data(), d.R[k].data(), nup, d.Bt[k].data(), nup, PB_.data(), 1, nxp, mpu, nx, nu);
     for (Index i = 0; i < nu; ++i) L(i, i) += su[k][i];
+    if (extra) L += terms->R[k];
     shift_[static_cast<Index>(k)] = 0.0;
     if (regularisation > 0) {
       shift_[static_cast<Index>(k)] = regularisation * (1.0 + L.diagonal().cwiseAbs().maxCoeff());
@@ -209,6 +212,7 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
     if (k == 0) break;  // x_0 is fixed: neither K_0 nor P_0 is needed
     // G = S' + A'PB; Z = G L^-T, W = Z D^-1, K' = -W L^-1 (= -G Ruu^-1).
     gemm<Op::Add>(Zt_.data(), d.St[k].data(), nxp, d.At[k].data(), nxp, PB_.data(), 1, nxp, mpx, nx, nu);
+    if (extra) Zt_ += terms->St[k];
     gains(Zt_.data(), Wt_.data(), Kt_[k].data(), nxp, mpx, c, dinv, nu);
     // P_k = Q + sx + A'(PA) - G Ruu^-1 G' (= W Z'), both triangles (cheaper than computing one and mirroring
     // it; P_k is then symmetric to rounding only, which the products above do not mind).
@@ -217,6 +221,7 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
     gemm<Op::Add>(Pk.data(), d.Q[k].data(), nxp, d.At[k].data(), nxp, PA_.data(), 1, nxp, mpx, nx, nx);
     gemm<Op::Sub>(Pk.data(), nxp, Wt_.data(), nxp, Zt_.data(), nxp, 1, mpx, nu, nx);
     for (Index i = 0; i < nx; ++i) Pk(i, i) += sx[k][i];
+    if (extra) Pk += terms->Q[k];
   }
   return true;
 }

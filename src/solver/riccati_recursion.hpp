@@ -22,14 +22,28 @@ namespace semiactive::solver::detail {
 using Vectors = std::vector<Eigen::VectorXd>;
 using Matrices = std::vector<Eigen::MatrixXd>;
 
+/// Dense additions to the stage Hessians, [Q S'; S R] + [Q_k St_k; St_k' R_k] (the general rows' C'Sigma C,
+/// C'Sigma D, D'Sigma D), padded as the blocks of PaddedStageData; active[k]: stage k has any.
+struct StageHessianTerms {
+  StageHessianTerms(Eigen::Index N, Eigen::Index nx, Eigen::Index nu)
+      : Q(static_cast<std::size_t>(N) + 1, Eigen::MatrixXd::Zero(padded(nx), nx)),
+        St(static_cast<std::size_t>(N), Eigen::MatrixXd::Zero(padded(nx), nu)),
+        R(static_cast<std::size_t>(N), Eigen::MatrixXd::Zero(padded(nu), nu)),
+        active(static_cast<std::size_t>(N) + 1, false) {}
+  std::vector<Eigen::MatrixXd> Q, St, R;  // N+1 of nxp x nx, N of nxp x nu, N of nup x nu
+  std::vector<bool> active;               // N+1
+};
+
 class RiccatiRecursion {
  public:
   RiccatiRecursion(Eigen::Index N, Eigen::Index nx, Eigen::Index nu);
 
   /// Factorise for the Hessian blocks of d (sx indexed 0..N, entry 0 unused; su 0..N-1).
   /// Returns false if some reduced input Hessian is not positive definite.
-  /// regularisation is added to the diagonal of every reduced input Hessian (0: exact Newton step).
-  bool factor(const PaddedStageData& d, const Vectors& sx, const Vectors& su, double regularisation = 0.0);
+  /// regularisation is added to the diagonal of every reduced input Hessian (0: exact Newton step); terms,
+  /// when given, are added to the stage Hessians of its active stages.
+  bool factor(const PaddedStageData& d, const Vectors& sx, const Vectors& su, double regularisation = 0.0,
+              const StageHessianTerms* terms = nullptr);
 
   /// Solve for the gradients gx (0..N, entry 0 unused), gu, defects e; writes dx (0..N, dx_0 = 0), du, pi.
   void solve(const PaddedStageData& d, const Vectors& gx, const Vectors& gu, const Vectors& e, Vectors& dx,

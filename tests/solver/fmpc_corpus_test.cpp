@@ -37,22 +37,31 @@ double relative_dynamics_residual(const OcpQp& qp, const OcpQpSolution& s) {
   return max_dynamics_residual(qp, s) / std::max(size, 1e-300);
 }
 
+/// Kinds of problem: box bounds only or with general rows, feasible or infeasible by construction.
+std::string kind_of(const testing::CorpusProblem& c) {
+  return std::string(c.general ? "general rows" : "box only") +
+         (c.infeasible ? ", infeasible" : ", feasible");
+}
+
 struct Tally {
-  std::map<std::string, int> feasible, infeasible;  // statuses by kind of problem
-  int false_solved = 0, solved = 0, feasible_problems = 0;
-  double worst_gap = 0.0;  // largest |f - f*| / |f*| over the problems called solved
+  std::map<std::string, std::map<std::string, int>> statuses;  // by kind of problem
+  std::map<std::string, double>
+      worst_gap;  // largest |f - f*| / |f*| over the problems called solved, by kind
+  int false_solved = 0, solved = 0;
 };
 
 TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
   const unsigned count = corpus_count();
   Tally accurate, real_time;
   int reference_failures = 0, infeasible_problems = 0;
+  std::map<std::string, int> problems;  // by kind
   for (unsigned index = 0; index < count; ++index) {
     const testing::CorpusProblem c = testing::corpus_problem(index);
     const OcpQp& qp = c.qp;
     ASSERT_EQ(validate(qp).status, SolverStatus::Solved) << "problem " << index << ": " << c.traits;
     const auto ref = testing::solve_with_ipopt(qp);
     infeasible_problems += c.infeasible;
+    problems[kind_of(c)] += 1;
     if (!c.infeasible && !ref.success) {
       ++reference_failures;  // nothing to compare with; the solver's own KKT check below still applies
     }
@@ -61,8 +70,7 @@ TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
       FmpcSolver solver(qp.dims, accurate_mode ? FmpcSettings::accurate() : FmpcSettings::real_time());
       const FmpcInfo info = solver.solve(qp);
       const std::string status(to_string(info.status));
-      (c.infeasible ? tally.infeasible : tally.feasible)[status] += 1;
-      tally.feasible_problems += !c.infeasible;
+      tally.statuses[kind_of(c)][status] += 1;
       ASSERT_TRUE(has_solution(info.status)) << "problem " << index << ": " << c.traits;
       EXPECT_TRUE(std::isfinite(info.objective));
       if (info.status != SolverStatus::Solved) continue;
@@ -72,7 +80,8 @@ TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
       wrong = wrong || max_bound_violation(qp, s) > 1e-8 || relative_dynamics_residual(qp, s) > 1e-6;
       if (ref.success) {
         const double gap = (info.objective - ref.objective) / std::max(std::abs(ref.objective), 1e-300);
-        tally.worst_gap = std::max(tally.worst_gap, std::abs(gap));
+        double& worst = tally.worst_gap[kind_of(c)];
+        worst = std::max(worst, std::abs(gap));
         wrong = wrong || std::abs(gap) > 1e-6;
       } else if (!c.infeasible) {
         const auto kkt = testing::kkt_residuals(qp, s);  // no reference: the conditions themselves
@@ -86,13 +95,15 @@ TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
       }
     }
   }
-  auto print = [](const char* mode, const Tally& t) {
-    std::printf("%s: solved %d, false solved %d, worst objective gap %.3g\n  feasible:", mode, t.solved,
-                t.false_solved, t.worst_gap);
-    for (const auto& [status, n] : t.feasible) std::printf(" %s %d", status.c_str(), n);
-    std::printf("\n  infeasible:");
-    for (const auto& [status, n] : t.infeasible) std::printf(" %s %d", status.c_str(), n);
-    std::printf("\n");
+  auto print = [&problems](const char* mode, const Tally& t) {
+    std::printf("%s: solved %d, false solved %d\n", mode, t.solved, t.false_solved);
+    for (const auto& [kind, statuses] : t.statuses) {
+      const auto gap = t.worst_gap.find(kind);
+      std::printf("  %s (%d): worst objective gap %.3g;", kind.c_str(), problems.at(kind),
+                  gap == t.worst_gap.end() ? 0.0 : gap->second);
+      for (const auto& [status, n] : statuses) std::printf(" %s %d", status.c_str(), n);
+      std::printf("\n");
+    }
   };
   std::printf("corpus: %u problems (%d infeasible by construction), IPOPT failed on %d feasible ones\n",
               count, infeasible_problems, reference_failures);
@@ -101,8 +112,10 @@ TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
   EXPECT_EQ(accurate.false_solved, 0);
   EXPECT_EQ(real_time.false_solved, 0);
   // Honesty must not come from never answering: the accurate mode solves nearly every feasible problem.
-  const int feasible = static_cast<int>(count) - infeasible_problems;
-  EXPECT_GE(accurate.feasible["solved"], static_cast<int>(0.97 * feasible));
+  for (const char* kind : {"box only, feasible", "general rows, feasible"}) {
+    if (!problems.count(kind)) continue;
+    EXPECT_GE(accurate.statuses[kind]["solved"], static_cast<int>(0.97 * problems[kind])) << kind;
+  }
 }
 
 }  // namespace

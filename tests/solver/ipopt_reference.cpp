@@ -1,5 +1,6 @@
 #include "ipopt_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <IpIpoptApplication.hpp>
@@ -11,15 +12,16 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-/// Variables z = [x_0 .. x_N, u_0 .. u_{N-1}], x_0 fixed by equal bounds; constraints: the dynamics.
+/// Variables z = [x_0 .. x_N, u_0 .. u_{N-1}], x_0 fixed by equal bounds; constraints: the dynamics, then the
+/// general rows lg_k <= C_k x_k + D_k u_k <= ug_k of each stage (k = 0..N).
 class OcpNlp : public Ipopt::TNLP {
  public:
   OcpNlp(const OcpQp& qp, IpoptResult& result) : qp_(qp), res_(result) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = static_cast<Index>((N() + 1) * nx() + N() * nu());
-    m = static_cast<Index>(N() * nx());
-    nnz_jac = static_cast<Index>(N() * nx() * (nx() + nu() + 1));
+    m = static_cast<Index>(N() * nx() + N() * ng() + ngN());
+    nnz_jac = static_cast<Index>(N() * nx() * (nx() + nu() + 1) + N() * ng() * (nx() + nu()) + ngN() * nx());
     nnz_h =
         static_cast<Index>((N() + 1) * nx() * (nx() + 1) / 2 + N() * (nu() * (nu() + 1) / 2 + nu() * nx()));
     style = C_STYLE;
@@ -39,6 +41,11 @@ class OcpNlp : public Ipopt::TNLP {
         xu[U(k, i)] = clip(qp_.ubu[k][i]);
       }
     for (Index j = 0; j < m; ++j) gl[j] = gu[j] = 0.0;
+    for (long k = 0; k <= N(); ++k)
+      for (long i = 0; i < rows(k); ++i) {
+        gl[G(k, i)] = clip(qp_.lg[k][i]);
+        gu[G(k, i)] = clip(qp_.ug[k][i]);
+      }
     return true;
   }
   bool get_starting_point(Index n, bool, Number* z, bool, Number*, Number*, Index, bool, Number*) override {
@@ -89,6 +96,14 @@ class OcpNlp : public Ipopt::TNLP {
         for (long j = 0; j < nu(); ++j) v += qp_.B[k](i, j) * z[U(k, j)];
         c[k * nx() + i] = v;
       }
+    for (long k = 0; k <= N(); ++k)
+      for (long i = 0; i < rows(k); ++i) {
+        double v = 0.0;
+        for (long j = 0; j < nx(); ++j) v += qp_.C[k](i, j) * z[X(k, j)];
+        if (k < N())
+          for (long j = 0; j < nu(); ++j) v += qp_.D[k](i, j) * z[U(k, j)];
+        c[G(k, i)] = v;
+      }
     return true;
   }
   bool eval_jac_g(Index, const Number*, bool, Index, Index, Index* row, Index* col, Number* val) override {
@@ -113,6 +128,22 @@ class OcpNlp : public Ipopt::TNLP {
         else
           row[e] = r, col[e] = X(k + 1, i);
         ++e;
+      }
+    for (long k = 0; k <= N(); ++k)
+      for (long i = 0; i < rows(k); ++i) {
+        for (long j = 0; j < nx(); ++j, ++e) {
+          if (val)
+            val[e] = qp_.C[k](i, j);
+          else
+            row[e] = G(k, i), col[e] = X(k, j);
+        }
+        if (k == N()) continue;
+        for (long j = 0; j < nu(); ++j, ++e) {
+          if (val)
+            val[e] = qp_.D[k](i, j);
+          else
+            row[e] = G(k, i), col[e] = U(k, j);
+        }
       }
     return true;
   }
@@ -166,6 +197,12 @@ class OcpNlp : public Ipopt::TNLP {
       }
       for (long i = 0; i < nx(); ++i) s.pi[k][i] = lambda[k * nx() + i];
     }
+    // IPOPT's L = f + lambda'g: an active upper side has lambda > 0, an active lower side lambda < 0.
+    for (long k = 0; k <= N(); ++k)
+      for (long i = 0; i < rows(k); ++i) {
+        s.lam_ug[k][i] = std::max(lambda[G(k, i)], 0.0);
+        s.lam_lg[k][i] = std::max(-lambda[G(k, i)], 0.0);
+      }
     s.has_duals = true;
   }
 
@@ -173,6 +210,10 @@ class OcpNlp : public Ipopt::TNLP {
   long N() const { return static_cast<long>(qp_.dims.N); }
   long nx() const { return static_cast<long>(qp_.dims.nx); }
   long nu() const { return static_cast<long>(qp_.dims.nu); }
+  long ng() const { return static_cast<long>(qp_.dims.ng); }
+  long ngN() const { return static_cast<long>(qp_.dims.ng_terminal); }
+  long rows(long k) const { return k < N() ? ng() : ngN(); }
+  Index G(long k, long i) const { return static_cast<Index>(N() * nx() + k * ng() + i); }
   Index X(long k, long i) const { return static_cast<Index>(k * nx() + i); }
   Index U(long k, long i) const { return static_cast<Index>((N() + 1) * nx() + k * nu() + i); }
   const OcpQp& qp_;

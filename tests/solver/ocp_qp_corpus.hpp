@@ -2,12 +2,15 @@
 /// A corpus of OCP QPs with the traits of real data, generated from an index (problem i is always the same):
 /// horizons 1..100; rounding-level entries where a product leaves zeros; inputs and states in bad units
 /// (1e-4 .. 1e3 of the natural ones); one-sided, infinite, state and terminal bounds; rank-deficient PSD
-/// stage Hessians with cross terms; time-varying models; and about one problem in twelve infeasible by
-/// construction (a state bound at stage 1 beyond what any admissible u_0 reaches).
+/// stage Hessians with cross terms; time-varying models; general rows lg <= C x + D u <= ug on about a third
+/// of the problems (a travel: a difference of two states; a force: a state times a rate plus an input; dense
+/// rows; on the stages and the terminal stage); and about one problem in twelve infeasible by construction (a
+/// state bound, or a general row, at stage 1 beyond what any admissible u_0 reaches).
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -19,6 +22,7 @@ namespace semiactive::solver::testing {
 struct CorpusProblem {
   OcpQp qp;
   bool infeasible = false;  ///< infeasible by construction
+  bool general = false;     ///< has general rows
   std::string traits;       ///< what the generator chose, for messages
   explicit CorpusProblem(const QpDimensions& d) : qp(d) {}
 };
@@ -33,8 +37,17 @@ inline CorpusProblem corpus_problem(unsigned index) {
   const double h = uni(g);
   const Eigen::Index N = h < 0.6 ? pick(1, 20) : (h < 0.9 ? pick(21, 50) : pick(51, 100));
   const Eigen::Index nx = pick(1, 20), nu = pick(1, 6);
-  const QpDimensions d{N, nx, nu};
+  // General rows from a generator of their own, so that the problems without them stay what they were.
+  std::mt19937 gr(0x85ebca6bu ^ (index * 2246822519u));
+  auto general_chance = [&](double p) { return uni(gr) < p; };
+  const bool general = general_chance(0.35);
+  QpDimensions d{N, nx, nu};
+  if (general) {
+    d.ng = 1 + static_cast<Eigen::Index>(uni(gr) * 2.999);
+    d.ng_terminal = general_chance(0.4) ? 1 + static_cast<Eigen::Index>(uni(gr) * 1.999) : 0;
+  }
   CorpusProblem c(d);
+  c.general = general;
   OcpQp& qp = c.qp;
   std::string& t = c.traits;
   t = "N=" + std::to_string(N) + " nx=" + std::to_string(nx) + " nu=" + std::to_string(nu);
@@ -88,10 +101,13 @@ inline CorpusProblem corpus_problem(unsigned index) {
     }
   };
   Eigen::VectorXd x = qp.x0;
+  std::vector<Eigen::VectorXd> xs{x}, us;  // the feasible trajectory
   for (Eigen::Index k = 0; k < N; ++k) {
     const Eigen::VectorXd u = 0.5 * random_matrix(g, nu, 1);
     bounds(qp.lbu[k], qp.ubu[k], u, 0.5, p_ubound);
     x = qp.A[k] * x + qp.B[k] * u + qp.b[k];
+    us.push_back(u);
+    xs.push_back(x);
     const double mag = 0.3 + 0.2 * x.lpNorm<Eigen::Infinity>();
     bounds(qp.lbx[k + 1], qp.ubx[k + 1], x, mag, k + 1 == N ? std::max(p_xbound, p_terminal) : p_xbound);
   }
@@ -114,6 +130,63 @@ inline CorpusProblem corpus_problem(unsigned index) {
         (qp.A[0] * qp.x0 + qp.b[0] + qp.B[0] * mid)[i] + qp.B[0].row(i).cwiseAbs() * half;
     qp.lbx[1][i] = reach_max + 0.5 + 0.5 * std::abs(reach_max);
     qp.ubx[1][i] = std::max(qp.ubx[1][i], qp.lbx[1][i] + 1.0);
+  }
+
+  // General rows around the feasible trajectory: travels (x_a - x_b), forces (c x_a + u_j), dense rows.
+  if (general) {
+    auto pick_r = [&](Eigen::Index n) {
+      return std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(uni(gr) * n));
+    };
+    std::vector<int> kinds;
+    std::string names;
+    for (Eigen::Index k = 0; k <= N; ++k) {
+      for (Eigen::Index i = 0; i < qp.C[k].rows(); ++i) {
+        const double kind = uni(gr);
+        const Eigen::Index a = pick_r(nx), bb = pick_r(nx);
+        if (kind < 0.4) {  // travel: a row of x
+          qp.C[k](i, a) = 1.0;
+          if (bb != a) qp.C[k](i, bb) = -1.0;
+        } else if (kind < 0.8 && k < N) {  // force: a row of [x; u]
+          qp.C[k](i, a) = 0.5 + 2.0 * uni(gr);
+          qp.D[k](i, pick_r(nu)) = 1.0;
+        } else {  // dense
+          qp.C[k].row(i) = random_matrix(gr, 1, nx);
+          if (k < N) qp.D[k].row(i) = random_matrix(gr, 1, nu);
+        }
+        double v = qp.C[k].row(i).dot(xs[static_cast<std::size_t>(k)]);
+        if (k < N) v += qp.D[k].row(i).dot(us[static_cast<std::size_t>(k)]);
+        const double mag = 0.3 + 0.2 * std::abs(v), side = uni(gr);
+        if (uni(gr) < 0.15) continue;  // infinite on both sides
+        if (side < 0.6 || side >= 0.8) qp.lg[k][i] = v - mag * (0.05 + uni(gr));
+        if (side >= 0.6) qp.ug[k][i] = v + mag * (0.05 + uni(gr));
+      }
+    }
+    t += " general=" + std::to_string(d.ng) + "/" + std::to_string(d.ng_terminal);
+    // Infeasible by a general row: a dense row of x_1 bounded below beyond what any admissible u_0 reaches.
+    if (!c.infeasible && general_chance(1.0 / 8.0) && N >= 1) {
+      c.infeasible = true;
+      t += " INFEASIBLE-GENERAL";
+      Eigen::VectorXd mid(nu), half(nu);
+      for (Eigen::Index j = 0; j < nu; ++j) {
+        if (!std::isfinite(qp.lbu[0][j])) qp.lbu[0][j] = -1.0;
+        if (!std::isfinite(qp.ubu[0][j])) qp.ubu[0][j] = qp.lbu[0][j] + 2.0;
+        mid[j] = 0.5 * (qp.lbu[0][j] + qp.ubu[0][j]);
+        half[j] = 0.5 * (qp.ubu[0][j] - qp.lbu[0][j]);
+      }
+      const Eigen::Index row = 0;
+      const Eigen::Index k = 1 < N ? 1 : N;  // the terminal stage when N = 1
+      if (qp.C[k].rows() > 0) {
+        qp.C[k].row(row) = random_matrix(gr, 1, nx);
+        if (k < N) qp.D[k].row(row).setZero();
+        const Eigen::RowVectorXd cB = qp.C[k].row(row) * qp.B[0];
+        const double reach_max =
+            qp.C[k].row(row).dot(qp.A[0] * qp.x0 + qp.b[0] + qp.B[0] * mid) + cB.cwiseAbs().dot(half);
+        qp.lg[k][row] = reach_max + 0.5 + 0.5 * std::abs(reach_max);
+        qp.ug[k][row] = kInfinity;
+      } else {
+        c.infeasible = false;  // no row at that stage: stays feasible
+      }
+    }
   }
 
   // Rounding-level entries where the products left zeros (the zero rows of a rank-deficient Q stay PSD to

@@ -126,6 +126,7 @@ inline OcpQp in_input_units(const OcpQp& p, const Eigen::VectorXd& unit) {
     qp.r[k] = D * p.r[k];
     qp.lbu[k] = p.lbu[k].cwiseQuotient(unit);
     qp.ubu[k] = p.ubu[k].cwiseQuotient(unit);
+    qp.D[k] = p.D[k] * D;
   }
   return qp;
 }
@@ -141,6 +142,7 @@ inline OcpQp in_state_units(const OcpQp& p, const Eigen::VectorXd& unit) {
     qp.q[k] = D * p.q[k];
     qp.lbx[k] = p.lbx[k].cwiseQuotient(unit);
     qp.ubx[k] = p.ubx[k].cwiseQuotient(unit);
+    qp.C[k] = p.C[k] * D;
     if (k == p.dims.N) break;
     qp.A[k] = Dinv * p.A[k] * D;
     qp.B[k] = Dinv * p.B[k];
@@ -155,6 +157,7 @@ inline OcpQp in_state_units(const OcpQp& p, const Eigen::VectorXd& unit) {
 inline void add_rounding_level_entries(OcpQp& qp, std::mt19937& g) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   auto fill = [&](Eigen::MatrixXd& m, bool symmetric) {
+    if (m.size() == 0) return;
     const double big = std::max(m.cwiseAbs().maxCoeff(), 1.0);
     for (Eigen::Index j = 0; j < m.cols(); ++j)
       for (Eigen::Index i = symmetric ? j : 0; i < m.rows(); ++i)
@@ -168,6 +171,8 @@ inline void add_rounding_level_entries(OcpQp& qp, std::mt19937& g) {
   for (auto& m : qp.S) fill(m, false);
   for (auto& m : qp.Q) fill(m, true);
   for (auto& m : qp.R) fill(m, true);
+  for (auto& m : qp.C) fill(m, false);
+  for (auto& m : qp.D) fill(m, false);
 }
 
 /// A suspension-like problem as another tool writes it: output weights (Q of rank 2 with exact zero rows

@@ -8,14 +8,19 @@
 ///   FmpcInfo info = solver.solve(qp);     // cold start
 ///   OcpQpSolution warm = solver.solution();   // copy once at set-up (allocates)
 ///   // each period:  qp.x0 = ...; qp.B[k] = ...;  warm = solver.solution(); warm.shift();
-///   info = solver.solve(qp, warm);        // warm start: last solution shifted by one stage
+///   MatrixChanges changed = MatrixChanges::none();
+///   changed.B = true;                     // the caller says which matrices it rewrote
+///   info = solver.solve(qp, warm, changed);   // warm start: last solution shifted by one stage
 ///
-/// Method. Inequalities (box bounds on u_k and x_k) are handled by a log barrier. The Newton step of
+/// Method. Inequalities (box bounds on u_k and x_k, general rows lg <= C x + D u <= ug through a slack t = C
+/// x + D u of their own, HPIPM's way) are handled by a log barrier. The Newton step of
 /// the equality-constrained barrier problem (infeasible start: the dynamics need not hold at the
 /// start) is an LQ problem solved by a Riccati recursion, O(N (nx + nu)^3) per step; when nu is small
 /// against nx and the odd states are unbounded, the stages are first paired (partial condensing, the
 /// recursion then runs on N/2 stages of 2 nu inputs: about a third fewer flops, still linear in N), and
-/// stages with equal matrices share one copy of them. Real-time mode
+/// stages with equal matrices share one copy of them. General rows add C'Sigma C (and the D terms) to the
+/// stage Hessians of the recursion, so a problem with general rows always takes the stage-wise recursion
+/// (the pairs' condensed Hessians would change at every step). Real-time mode
 /// keeps kappa fixed and takes at most K steps (bounded, deterministic work); accurate mode drives
 /// the barrier to zero by Mehrotra predictor-corrector steps (one factorisation, two solves each).
 /// Iterates always stay strictly inside the bounds; the dynamics hold at convergence.
@@ -32,11 +37,16 @@
 
 #include "semiactive/solver/fmpc_info.hpp"
 #include "semiactive/solver/fmpc_settings.hpp"
+#include "semiactive/solver/matrix_changes.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 #include "semiactive/solver/ocp_qp_solution.hpp"
 #include "semiactive/solver/qp_dimensions.hpp"
 
 namespace semiactive::solver {
+
+namespace detail {
+struct FmpcWorkspace;
+}
 
 class FmpcSolver {
  public:
@@ -48,11 +58,13 @@ class FmpcSolver {
   FmpcSolver(const FmpcSolver&) = delete;
   FmpcSolver& operator=(const FmpcSolver&) = delete;
 
-  /// Solve from a cold start (inputs at the middle of their bounds or 0, states simulated).
-  FmpcInfo solve(const OcpQp& problem) noexcept;
+  /// Solve from a cold start (inputs at the middle of their bounds or 0, states simulated). `changed`: the
+  /// matrices the caller rewrote since the previous solve (ignored on the first solve, which takes all).
+  FmpcInfo solve(const OcpQp& problem, const MatrixChanges& changed = MatrixChanges::all()) noexcept;
   /// Solve from a warm start (primal, and duals if warm_start.has_duals), projected strictly
   /// inside the bounds. warm_start may alias solution().
-  FmpcInfo solve(const OcpQp& problem, const OcpQpSolution& warm_start) noexcept;
+  FmpcInfo solve(const OcpQp& problem, const OcpQpSolution& warm_start,
+                 const MatrixChanges& changed = MatrixChanges::all()) noexcept;
 
   /// Only the checks solve() makes before any work (status Solved if the data are fine). No allocation.
   FmpcInfo check(const OcpQp& problem) noexcept;
@@ -65,12 +77,12 @@ class FmpcSolver {
   void set_settings(const FmpcSettings& settings);
 
  private:
-  FmpcInfo solve_impl(const OcpQp& problem, const OcpQpSolution* warm_start) noexcept;
-  struct Workspace;
-  std::unique_ptr<Workspace> w_;
+  FmpcInfo solve_impl(const OcpQp& problem, const OcpQpSolution* warm_start,
+                      const MatrixChanges& changed) noexcept;
+  std::unique_ptr<detail::FmpcWorkspace> w_;
 };
 
-/// Checks the problem before any work: sizes, finiteness, lb < ub, R_k > 0, and (optionally)
+/// Checks the problem before any work: sizes, finiteness, lb < ub (lg < ug), R_k > 0, and (optionally)
 /// PSD stage Hessians. Returns Solved when the data are fine; fills info.detail / info.stage.
 /// Allocates a solver for the problem's sizes; use FmpcSolver::check in real time.
 FmpcInfo validate(const OcpQp& problem, bool check_convexity = true);

@@ -1,10 +1,15 @@
 #pragma once
-/// The stage-wise linear MPC problem (HPIPM's OCP QP form without general rows):
+/// The stage-wise linear MPC problem (HPIPM's OCP QP form):
 ///
 ///   minimise  sum_{k=0}^{N-1} ( 1/2 x_k'Q_k x_k + u_k'S_k x_k + 1/2 u_k'R_k u_k + q_k'x_k + r_k'u_k )
 ///             + 1/2 x_N'Q_N x_N + q_N'x_N
 ///   subject to x_{k+1} = A_k x_k + B_k u_k + b_k,   x_0 given,
-///              lbu_k <= u_k <= ubu_k  (k = 0..N-1),   lbx_k <= x_k <= ubx_k  (k = 1..N).
+///              lbu_k <= u_k <= ubu_k  (k = 0..N-1),   lbx_k <= x_k <= ubx_k  (k = 1..N),
+///              lg_k <= C_k x_k + D_k u_k <= ug_k  (k = 0..N-1, ng rows),  lg_N <= C_N x_N <= ug_N
+///              (ng_terminal).
+///
+/// General rows bound a combination of states and inputs (a suspension travel is a row of x, a damper
+/// force a row of [x; u]); either side may be infinite (a row infinite on both sides constrains nothing).
 ///
 /// Updating data in place (the real-time use): an OcpQp holds every per-stage matrix already sized
 /// for its QpDimensions. A controller builds one OcpQp at set-up and, each sampling period,
@@ -43,6 +48,9 @@ struct OcpQp {
   std::vector<Eigen::VectorXd> r;         ///< N of nu
   std::vector<Eigen::VectorXd> lbu, ubu;  ///< N of nu, -inf / +inf when unbounded
   std::vector<Eigen::VectorXd> lbx, ubx;  ///< N+1 of nx; entry 0 (bounds on x_0) is ignored
+  std::vector<Eigen::MatrixXd> C;         ///< N+1 of rows(k) x nx (general rows; C[N] terminal)
+  std::vector<Eigen::MatrixXd> D;         ///< N of ng x nu
+  std::vector<Eigen::VectorXd> lg, ug;    ///< N+1 of rows(k), -inf / +inf when unbounded
 
   /// True when every member has the sizes implied by dims.
   bool has_consistent_sizes() const noexcept;
@@ -50,7 +58,8 @@ struct OcpQp {
 
 /// Objective of the problem at (x, u) of a solution, in the caller's units.
 double objective(const OcpQp& problem, const OcpQpSolution& solution) noexcept;
-/// max over all finite bounds of the amount by which the solution violates them (0 when feasible).
+/// max over all finite bounds (box and general rows) of the amount by which the solution violates them (0
+/// when feasible).
 double max_bound_violation(const OcpQp& problem, const OcpQpSolution& solution) noexcept;
 /// max_k || A_k x_k + B_k u_k + b_k - x_{k+1} ||_inf, and || x_0 - problem.x0 ||_inf.
 double max_dynamics_residual(const OcpQp& problem, const OcpQpSolution& solution) noexcept;

@@ -4,11 +4,15 @@
 ///   { "format": "ocp-qp/1", "N": 10, "nx": 14, "nu": 4, "x0": [nx],
 ///     "stages": [ N objects: "A" (nx x nx, list of rows), "B" (nx x nu), "b" (nx),
 ///                 "Q" (nx x nx), "S" (nu x nx), "R" (nu x nu), "q" (nx), "r" (nu),
-///                 "lbu", "ubu" (nu), "lbx", "ubx" (nx) ],
-///     "terminal": { "Q" (nx x nx), "q" (nx), "lbx", "ubx" (nx) } }
+///                 "lbu", "ubu" (nu), "lbx", "ubx" (nx),
+///                 general rows lg <= C x + D u <= ug: "C" (m x nx), "D" (m x nu), "lg", "ug" (m) ],
+///     "terminal": { "Q" (nx x nx), "q" (nx), "lbx", "ubx" (nx), "C" (m x nx), "lg", "ug" (m) } }
 ///
 /// A missing bound list, or a null entry in one, means unbounded; a missing matrix or vector is zero;
-/// bounds on x_0 (stages[0].lbx/ubx) are ignored. Written files use null for infinite bounds.
+/// bounds on x_0 (stages[0].lbx/ubx) are ignored. Written files use null for infinite bounds. The number of
+/// general rows m may differ from stage to stage (C, D, lg, ug of one stage must agree): the problem gets
+/// ng = the largest m of the stages (those with fewer get unbounded zero rows) and ng_terminal = the
+/// terminal m.
 #include <filesystem>
 #include <stdexcept>
 #include <string>

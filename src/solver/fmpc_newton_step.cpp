@@ -1,0 +1,117 @@
+// The Newton step of the FMPC solver: the LQ problem of the barrier (or complementarity) Hessian, solved by
+// the stage-wise Riccati recursion or by partial condensing, with the general rows' slacks eliminated.
+//
+// With slacks t = C z (z = [x; u] of a stage, C = [Cs Ds]), the step's equations for a stage's rows are
+//   Sigma_t dt - dy = -h_t,   C dz - dt = -e_g,
+// so dt = C dz + e_g and dy = Sigma_t dt + h_t, and what is left is the LQ problem of the states and inputs
+// with the stage Hessian plus C'Sigma_t C and the gradient plus C'(Sigma_t e_g + h_t).
+#include "fmpc_workspace.hpp"
+
+namespace semiactive::solver::detail {
+
+// Partial condensing when the settings ask for it, it saves flops at these sizes, no eliminated state has a
+// bound (their barrier Hessian would change the condensed Hessian at every step) and no stage has general
+// rows (their C'Sigma C likewise): otherwise the stage-wise recursion, which takes everything.
+void FmpcWorkspace::choose_newton_step() {
+  use_condensed =
+      settings.partial_condensing && !has_general && detail::CondensedRiccati::pays_off(dims.nx, dims.nu);
+  for (std::size_t k = 1; k < N && use_condensed; ++k)
+    if (x_bounded[k] && detail::CondensedRiccati::eliminated(static_cast<Index>(k), dims.N))
+      use_condensed = false;
+  if (use_condensed && !condensed_current) {
+    condensed.condense(pd);
+    condensed_current = true;
+  }
+}
+
+// Factorise for the Hessian diagonal (sx, su, and the slacks' st through C'st C), regularising the reduced
+// input Hessians only if they are not numerically positive definite.
+bool FmpcWorkspace::factor_newton() {
+  if (has_general) {
+    const Index nx = dims.nx, nu = dims.nu;
+    for (std::size_t k = 0; k <= N; ++k) {
+      const MatrixXd& C = Cs[k];
+      const VectorXd& s = st[k];
+      general_terms.active[k] = C.rows() > 0;
+      if (C.rows() == 0) continue;
+      // Q += C' diag(s) C, St += C' diag(s) D, R += D' diag(s) D (x_0 is fixed: stage 0 needs R only).
+      if (k > 0) {
+        MatrixXd& Q = general_terms.Q[k];
+        for (Index j = 0; j < nx; ++j)
+          for (Index i = 0; i < nx; ++i) {
+            double v = 0.0;
+            for (Index l = 0; l < C.rows(); ++l) v += C(l, i) * s[l] * C(l, j);
+            Q(i, j) = v;
+          }
+      }
+      if (k == N) break;
+      const MatrixXd& D = Ds[k];
+      MatrixXd& R = general_terms.R[k];
+      for (Index j = 0; j < nu; ++j)
+        for (Index i = 0; i < nu; ++i) {
+          double v = 0.0;
+          for (Index l = 0; l < D.rows(); ++l) v += D(l, i) * s[l] * D(l, j);
+          R(i, j) = v;
+        }
+      if (k == 0) continue;
+      MatrixXd& St = general_terms.St[k];
+      for (Index j = 0; j < nu; ++j)
+        for (Index i = 0; i < nx; ++i) {
+          double v = 0.0;
+          for (Index l = 0; l < C.rows(); ++l) v += C(l, i) * s[l] * D(l, j);
+          St(i, j) = v;
+        }
+    }
+  }
+  for (const double regularisation : {0.0, 1e-12, 1e-8}) {
+    const bool ok = use_condensed
+                        ? condensed.factor(sx, su, regularisation)
+                        : riccati.factor(pd, sx, su, regularisation, has_general ? &general_terms : nullptr);
+    if (ok) return true;
+  }
+  return false;
+}
+
+void FmpcWorkspace::solve_newton(const Vectors& hx, const Vectors& hu, const Vectors& ht,
+                                 const Vectors& defects, const Vectors& row_defects, Vectors& step_x,
+                                 Vectors& step_u, Vectors& step_t, Vectors& step_pi, Vectors& step_y) {
+  if (use_condensed) {
+    condensed.solve(pd, hx, hu, defects, step_x, step_u, step_pi);
+    return;
+  }
+  if (!has_general) {
+    riccati.solve(pd, hx, hu, defects, step_x, step_u, step_pi);
+    return;
+  }
+  // The gradient with the rows' terms C'(Sigma_t e_g + h_t), then the slacks' and multipliers' steps.
+  for (std::size_t k = 0; k <= N; ++k) {
+    row_scratch[k] = st[k].cwiseProduct(row_defects[k]) + ht[k];
+    if (k > 0) {
+      lq_gx[k] = hx[k];
+      add_transposed_product(lq_gx[k], Cs[k], row_scratch[k]);
+    }
+    if (k < N) {
+      lq_gu[k] = hu[k];
+      add_transposed_product(lq_gu[k], Ds[k], row_scratch[k]);
+    }
+  }
+  riccati.solve(pd, lq_gx, lq_gu, defects, step_x, step_u, step_pi);
+  for (std::size_t k = 0; k <= N; ++k) {
+    if (step_t[k].size() == 0) continue;
+    step_t[k] = row_defects[k];
+    add_product(step_t[k], Cs[k], step_x[k]);
+    if (k < N) add_product(step_t[k], Ds[k], step_u[k]);
+    step_y[k] = st[k].cwiseProduct(step_t[k]) + ht[k];
+  }
+}
+
+bool FmpcWorkspace::step_finite() const {
+  for (std::size_t k = 0; k < N; ++k)
+    if (!finite(du[k]) || !finite(dx[k + 1]) || !finite(pin[k])) return false;
+  if (has_general)
+    for (std::size_t k = 0; k <= N; ++k)
+      if (!finite(dt[k]) || !finite(dy[k])) return false;
+  return true;
+}
+
+}  // namespace semiactive::solver::detail

@@ -1,0 +1,201 @@
+// Problem data of the FMPC solver: validation, scaling (Ruiz equilibration of the stage blocks, row scales of
+// the general rows), the convexity check.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "fmpc_workspace.hpp"
+
+namespace semiactive::solver::detail {
+namespace {
+
+bool no_nan(const VectorXd& v) {
+  for (Index i = 0; i < v.size(); ++i)
+    if (std::isnan(v[i])) return false;
+  return true;
+}
+
+template <typename M>
+bool same_bits(const M& a, const M& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+bool FmpcWorkspace::check_data(const OcpQp& p, FmpcInfo& info) {
+  auto fail = [&info](SolverStatus s, const char* what, std::size_t k) {
+    info.status = s;
+    info.detail = what;
+    info.stage = static_cast<Index>(k);
+    return false;
+  };
+  if (!(p.dims == dims) || !p.has_consistent_sizes())
+    return fail(SolverStatus::InvalidDimensions, "problem sizes differ from the solver's dimensions", 0) ||
+           (info.stage = -1, false);
+  if (!finite(p.x0)) return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
+  // A lower and an upper bound list: no NaN, an interior, and no +inf lower or -inf upper side.
+  auto bounds = [&](const VectorXd& lo, const VectorXd& hi, const char* nan, const char* infinite,
+                    const char* empty, std::size_t k) {
+    if (!no_nan(lo) || !no_nan(hi)) return fail(SolverStatus::InvalidData, nan, k);
+    for (Index i = 0; i < lo.size(); ++i) {
+      if (lo[i] == kInfinity || hi[i] == -kInfinity)
+        return fail(SolverStatus::EmptyBoundInterval, infinite, k);
+      if (!(lo[i] < hi[i])) return fail(SolverStatus::EmptyBoundInterval, empty, k);
+    }
+    return true;
+  };
+  // Matrices the caller did not change were checked when they were given.
+  for (std::size_t k = 0; k <= N; ++k) {
+    if (changed.Q && !finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
+    if (!finite(p.q[k])) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
+    if (changed.C && !finite(p.C[k])) return fail(SolverStatus::InvalidData, "C: NaN or Inf", k);
+    if (!bounds(p.lg[k], p.ug[k], "lg/ug: NaN", "lg = +inf or ug = -inf", "lg >= ug", k)) return false;
+    if (k < N) {
+      if (changed.A && !finite(p.A[k])) return fail(SolverStatus::InvalidData, "A: NaN or Inf", k);
+      if (changed.B && !finite(p.B[k])) return fail(SolverStatus::InvalidData, "B: NaN or Inf", k);
+      if (!finite(p.b[k])) return fail(SolverStatus::InvalidData, "b: NaN or Inf", k);
+      if (changed.S && !finite(p.S[k])) return fail(SolverStatus::InvalidData, "S: NaN or Inf", k);
+      if (changed.R && !finite(p.R[k])) return fail(SolverStatus::InvalidData, "R: NaN or Inf", k);
+      if (changed.D && !finite(p.D[k])) return fail(SolverStatus::InvalidData, "D: NaN or Inf", k);
+      if (!finite(p.r[k])) return fail(SolverStatus::InvalidData, "r: NaN or Inf", k);
+      if (!bounds(p.lbu[k], p.ubu[k], "lbu/ubu: NaN", "lbu = +inf or ubu = -inf", "lbu >= ubu", k))
+        return false;
+    }
+    if (k >= 1 && !bounds(p.lbx[k], p.ubx[k], "lbx/ubx: NaN", "lbx = +inf or ubx = -inf", "lbx >= ubx", k))
+      return false;
+  }
+  return true;
+}
+
+bool FmpcWorkspace::check_convexity(FmpcInfo& info) {
+  auto fail = [&info](const char* what, std::size_t k) {
+    info.status = SolverStatus::NonConvex;
+    info.detail = what;
+    info.stage = static_cast<Index>(k);
+    return false;
+  };
+  for (std::size_t k = 0; k < N; ++k) {
+    if (!hessian_check.input_hessian_positive_definite(pd.R[k].data(), pd.nup))
+      return fail("R is not positive definite", k);
+    // Stage 0: x_0 is fixed, only R_0 matters.
+    if (settings.check_convexity && k >= 1 &&
+        !hessian_check.stage_hessian_psd(pd.Q[k].data(), pd.nxp, pd.S[k].data(), pd.nup))
+      return fail("stage Hessian [R S; S' Q] is not positive semidefinite", k);
+  }
+  if (settings.check_convexity && !hessian_check.psd(pd.Q[N].data(), pd.nxp))
+    return fail("terminal Q is not positive semidefinite", N);
+  return true;
+}
+
+void FmpcWorkspace::scale_data(const OcpQp& p) {
+  const Index nx = dims.nx, nu = dims.nu;
+  // The scales depend on the matrices (and the bounds) only: recomputed when one of them or the setting
+  // changed.
+  const bool stage_matrices_changed = changed.Q || changed.A || changed.B || changed.S || changed.R;
+  const bool bounds_rescaled = settings.scale && equilibration.update_bound_scales(p);
+  if (!scaled_valid || stage_matrices_changed || bounds_rescaled || settings.scale != scaled_with_scaling) {
+    if (settings.scale)
+      equilibration.compute(p);
+    else
+      equilibration.set_identity();
+    scaled_with_scaling = settings.scale;
+  }
+  dxs = equilibration.state_scale();
+  dus = equilibration.input_scale();
+  cost = equilibration.cost_scale();
+  // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
+  // A matrix is rewritten only when the caller changed it or the scaling changed (in closed loop x0 and
+  // some of A, B change; the weights and usually the scaling do not), and then a stage with the same matrix
+  // as the one before shares its block (a time-invariant model is stored once).
+  const bool same_scale = scaled_valid && dxs == scaled_dxs && dus == scaled_dus && cost == scaled_cost;
+  auto rewrite = [this, same_scale](const Matrices& source, bool source_changed, detail::StageBlocks& blocks,
+                                    detail::StageBlocks* transposes, auto write) {
+    if (!source_changed && same_scale) return;
+    condensed_current = false;
+    for (std::size_t k = 0; k < source.size(); ++k) {
+      if (k > 0 && same_bits(source[k], source[k - 1])) {
+        blocks.share_previous(k);
+        if (transposes) transposes->share_previous(k);
+        continue;
+      }
+      write(source[k], blocks.own(k), transposes ? &transposes->own(k) : nullptr);
+    }
+  };
+  dxinv = dxs.cwiseInverse();
+  hessians_rewritten = hessians_rewritten || changed.Q || changed.S || changed.R || !same_scale;
+  rewrite(p.Q, changed.Q, pd.Q, nullptr, [&](const MatrixXd& pQ, MatrixXd& sQ, MatrixXd*) {
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nx; ++i) sQ(i, j) = 0.5 * cost * dxs[i] * dxs[j] * (pQ(i, j) + pQ(j, i));
+  });
+  rewrite(p.A, changed.A, pd.A, &pd.At, [&](const MatrixXd& pA, MatrixXd& sA, MatrixXd* sAt) {
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nx; ++i) (*sAt)(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
+  });
+  rewrite(p.B, changed.B, pd.B, &pd.Bt, [&](const MatrixXd& pB, MatrixXd& sB, MatrixXd* sBt) {
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nx; ++i) (*sBt)(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
+  });
+  rewrite(p.S, changed.S, pd.S, &pd.St, [&](const MatrixXd& pS, MatrixXd& sS, MatrixXd* sSt) {
+    for (Index j = 0; j < nx; ++j)
+      for (Index i = 0; i < nu; ++i) (*sSt)(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
+  });
+  rewrite(p.R, changed.R, pd.R, nullptr, [&](const MatrixXd& pR, MatrixXd& sR, MatrixXd*) {
+    for (Index j = 0; j < nu; ++j)
+      for (Index i = 0; i < nu; ++i) sR(i, j) = 0.5 * cost * dus[i] * dus[j] * (pR(i, j) + pR(j, i));
+  });
+  // General rows: each row of [C diag(dxs), D diag(dus)] divided by its largest magnitude (a row of zeros,
+  // or of rounding-level entries only, keeps the scale one), so that its slack is of the order of the
+  // scaled variables.
+  if (has_general && (changed.C || changed.D || !same_scale)) {
+    for (std::size_t k = 0; k <= N; ++k) {
+      for (Index i = 0; i < p.C[k].rows(); ++i) {
+        double m = 0.0;
+        for (Index j = 0; j < nx; ++j) m = std::max(m, std::abs(p.C[k](i, j)) * dxs[j]);
+        if (k < N)
+          for (Index j = 0; j < nu; ++j) m = std::max(m, std::abs(p.D[k](i, j)) * dus[j]);
+        dg[k][i] = m > 1e-150 ? std::exp2(std::round(std::log2(m))) : 1.0;
+        for (Index j = 0; j < nx; ++j) Cs[k](i, j) = p.C[k](i, j) * dxs[j] / dg[k][i];
+        if (k < N)
+          for (Index j = 0; j < nu; ++j) Ds[k](i, j) = p.D[k](i, j) * dus[j] / dg[k][i];
+      }
+    }
+  }
+  for (std::size_t k = 0; k <= N; ++k) {
+    q[k] = cost * dxs.cwiseProduct(p.q[k]);
+    lbx[k] = p.lbx[k].cwiseQuotient(dxs);
+    ubx[k] = p.ubx[k].cwiseQuotient(dxs);
+    if (has_general) {
+      lg[k] = p.lg[k].cwiseQuotient(dg[k]);
+      ug[k] = p.ug[k].cwiseQuotient(dg[k]);
+    }
+    if (k == N) break;
+    b[k] = p.b[k].cwiseProduct(dxinv);
+    r[k] = cost * dus.cwiseProduct(p.r[k]);
+    lbu[k] = p.lbu[k].cwiseQuotient(dus);
+    ubu[k] = p.ubu[k].cwiseQuotient(dus);
+  }
+  scaled_dxs = dxs;
+  scaled_dus = dus;
+  scaled_cost = cost;
+  scaled_valid = true;
+  x0 = p.x0.cwiseQuotient(dxs);
+  n_bounds = 0;
+  for (std::size_t k = 1; k <= N; ++k) {
+    x_bounded[k] = false;
+    for (Index i = 0; i < nx; ++i)
+      if (std::isfinite(lbx[k][i]) || std::isfinite(ubx[k][i])) x_bounded[k] = true;
+  }
+  x_bounded[0] = false;
+  // The passes over bounded blocks skip the others: their barrier terms stay zero.
+  for (std::size_t k = 0; k <= N; ++k)
+    if (!x_bounded[k]) {
+      sx[k].setZero();
+      bx[k].setZero();
+    }
+  for_each_bounded_block([&](Kind kind, std::size_t k) {
+    for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index, Side) { ++n_bounds; });
+  });
+}
+
+}  // namespace semiactive::solver::detail

@@ -1,0 +1,268 @@
+#pragma once
+/// Internal: the state of an FmpcSolver between and during solves, and the pieces of its algorithm, in the
+/// manner of HPIPM's ocp_qp_{dim,res,kkt,ipm}:
+///   fmpc_problem_data.cpp  validation, scaling (Ruiz equilibration, general rows), convexity check
+///   fmpc_residuals.cpp     objective, residuals, complementarity, the caller's KKT conditions, certificates
+///   fmpc_newton_step.cpp   the Newton step (stage-wise Riccati or condensed pairs, general-row terms)
+///   fmpc_line_search.cpp   steps to the boundary, the real-time line search on predicted residuals
+///   fmpc_realtime.cpp      the real-time driver (Wang & Boyd)
+///   fmpc_accurate.cpp      the accurate driver (Mehrotra predictor-corrector)
+///   fmpc_solver.cpp        the public API, start points, the returned solution
+///
+/// Variables of the scaled problem: inputs u_k (k < N), states x_k (x_0 fixed), and a slack t_k = C_k x_k +
+/// D_k u_k per general row (HPIPM's form: the row's bounds become a box on t_k, the equality C x + D u - t =
+/// 0 has multipliers y_k). Boxes on u, x and t are handled alike, block by block (for_each_bounded_block),
+/// bound by bound (for_each_finite_bound): each lower/upper x input/state/general case is written once.
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "condensed_riccati.hpp"
+#include "riccati_recursion.hpp"
+#include "ruiz_equilibration.hpp"
+#include "semiactive/solver/fmpc_info.hpp"
+#include "semiactive/solver/fmpc_settings.hpp"
+#include "semiactive/solver/matrix_changes.hpp"
+#include "semiactive/solver/ocp_qp.hpp"
+#include "semiactive/solver/ocp_qp_solution.hpp"
+#include "stage_hessian_check.hpp"
+
+namespace semiactive::solver::detail {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+inline Matrices matrices(std::size_t count, Index rows, Index cols) {
+  return Matrices(count, MatrixXd::Zero(rows, cols));
+}
+inline Vectors vectors(std::size_t count, Index size) {
+  return Vectors(count, VectorXd::Zero(size));
+}
+/// N+1 vectors of the general rows of each stage (ng, the terminal stage ng_terminal).
+inline Vectors row_vectors(const QpDimensions& d) {
+  Vectors v;
+  v.reserve(static_cast<std::size_t>(d.N + 1));
+  for (Index k = 0; k <= d.N; ++k) v.push_back(VectorXd::Zero(d.rows(k)));
+  return v;
+}
+
+/// True when every entry is finite: x * 0 is 0 for finite x and NaN for NaN or Inf, so one vectorised sum
+/// answers (cheaper than Eigen's allFinite, which is evaluated coefficient by coefficient).
+template <typename Derived>
+bool finite(const Eigen::DenseBase<Derived>& m) {
+  return (m.derived().array() * 0.0).sum() == 0.0;
+}
+
+/// One side of a finite bound of a variable z: sign +1 for a lower bound (slack z - bound), -1 for an upper
+/// one (slack bound - z). With it a formula is written once for both sides: slack = sign (z - bound), the
+/// slack's step sign dz, the bound term of the stationarity -sign lam.
+struct Side {
+  double sign;
+  double bound;
+  bool lower;
+  double slack(double z) const { return sign * (z - bound); }
+};
+
+/// Calls f(i, side) for each finite bound of a block with bounds lb, ub (lower before upper).
+template <typename F>
+inline void for_each_finite_bound(const VectorXd& lb, const VectorXd& ub, F&& f) {
+  for (Index i = 0; i < lb.size(); ++i) {
+    if (std::isfinite(lb[i])) f(i, Side{1.0, lb[i], true});
+    if (std::isfinite(ub[i])) f(i, Side{-1.0, ub[i], false});
+  }
+}
+
+/// Kinds of bounded variables: inputs u_k (k < N), states x_k (1 <= k <= N), general-row slacks t_k (k <= N).
+enum class Kind { Input, State, General };
+
+/// Selects one of three members by kind.
+template <typename T>
+T& by_kind(Kind kind, T& input, T& state, T& general) {
+  return kind == Kind::Input ? input : (kind == Kind::State ? state : general);
+}
+
+/// A primal-dual point of the scaled problem and what is evaluated at it.
+struct Iterate {
+  Iterate(const QpDimensions& d)
+      : x(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        u(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        t(row_vectors(d)),
+        pi(vectors(static_cast<std::size_t>(d.N), d.nx)),
+        y(row_vectors(d)),
+        llx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        lux(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        llu(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        luu(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        llt(row_vectors(d)),
+        lut(row_vectors(d)),
+        gx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        gu(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        rx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        ru(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        rt(row_vectors(d)),
+        e(vectors(static_cast<std::size_t>(d.N), d.nx)),
+        eg(row_vectors(d)) {}
+  Vectors x, u, t;  // primal: states, inputs, general-row slacks
+  Vectors pi, y;    // multipliers of the dynamics and of C x + D u - t = 0
+  Vectors llx, lux, llu, luu, llt,
+      lut;             // bound multipliers (accurate mode; real time: kappa / slack at the end)
+  Vectors gx, gu;      // gradient of the objective (+ barrier in real-time mode)
+  Vectors rx, ru, rt;  // stationarity residuals
+  Vectors e;           // dynamics defects A x + B u + b - x+
+  Vectors eg;          // general-row defects C x + D u - t
+  double norm2 = 0.0;  // real time: ||(r, e)||_2
+  double rd_inf = 0.0, rp_inf = 0.0, mu = 0.0;
+
+  Vectors& z(Kind k) { return by_kind(k, u, x, t); }
+  const Vectors& z(Kind k) const { return const_cast<Iterate*>(this)->z(k); }
+  Vectors& ll(Kind k) { return by_kind(k, llu, llx, llt); }
+  const Vectors& ll(Kind k) const { return const_cast<Iterate*>(this)->ll(k); }
+  Vectors& lu(Kind k) { return by_kind(k, luu, lux, lut); }
+  const Vectors& lu(Kind k) const { return const_cast<Iterate*>(this)->lu(k); }
+  Vectors& r(Kind k) { return by_kind(k, ru, rx, rt); }
+};
+
+/// Copies the point (and its residual norms); the bound multipliers only if bound_duals (real-time mode has
+/// none: they are formed from the barrier at the end).
+void copy_point(const Iterate& from, Iterate& to, bool bound_duals = true);
+
+/// The KKT conditions in the caller's units.
+struct Kkt {
+  double primal = 0.0, dual = 0.0, gap = 0.0;              // absolute, caller's units
+  double rel_primal = 0.0, rel_dual = 0.0, rel_gap = 0.0;  // relative to the data's size
+  bool met(double tol) const { return rel_primal <= tol && rel_dual <= tol && rel_gap <= tol; }
+};
+
+struct FmpcWorkspace {
+  FmpcWorkspace(const QpDimensions& d, const FmpcSettings& s);
+
+  QpDimensions dims;
+  FmpcSettings settings;
+  std::size_t N;
+  // ---------------------------------------------------------------- scaled data (fmpc_problem_data.cpp)
+  // x = dxs .* xs, u = dus .* us, t = dg .* ts (per row and stage), objective multiplied by cost. The stage
+  // matrices are in pd; the general rows in Cs, Ds (diag(dg)^-1 C diag(dxs), diag(dg)^-1 D diag(dus)).
+  Vectors b, q, r, lbx, ubx, lbu, ubu, lg, ug;
+  VectorXd x0;
+  VectorXd dxs, dus, dxinv;
+  Vectors dg;
+  Matrices Cs, Ds;
+  double cost = 1.0;
+  Index n_bounds = 0;
+  bool has_general = false;     // some stage has general rows
+  std::vector<bool> x_bounded;  // x_k has some finite bound
+  detail::PaddedStageData pd;   // A, B, Q, S, R as padded blocks, with transposes (the kernels' input)
+  detail::StageHessianCheck hessian_check;
+  detail::RuizEquilibration equilibration;
+  bool scaled_valid = false;        // a problem was scaled (the next one may reuse its blocks)
+  bool scaled_with_scaling = true;  // settings.scale when the equilibration was last computed
+  VectorXd scaled_dxs, scaled_dus;  // the scaling the blocks of pd were last written with
+  double scaled_cost = 0.0;
+  MatrixChanges changed;           // of the problem being solved (all on the first solve)
+  bool hessians_rewritten = true;  // since convexity was last established
+  bool checked_valid = false, checked_full = false;
+  // ---------------------------------------------------------------- iterates and steps
+  Iterate cur, trial, best;
+  Vectors sx, su, st;     // barrier / complementarity Hessian diagonal
+  Vectors dx, du, dt;     // step
+  Vectors dxa, dua, dta;  // affine step (accurate mode)
+  Vectors pin, dy;        // multiplier steps of the dynamics and of the general rows
+  Vectors gx, gu, gt;     // LQ gradient (accurate mode)
+  Vectors bx, bu, bt;     // barrier gradient at the point last evaluated (real-time mode; with sx, su, st)
+  // ---------------------------------------------------------------- the Newton step (fmpc_newton_step.cpp)
+  detail::RiccatiRecursion riccati;
+  // The Newton step by partial condensing (pairs of stages) when it pays off for (nx, nu) and the states it
+  // eliminates have no bounds and no stage has general rows; condensed_current: its condensed data are those
+  // of the blocks in pd.
+  detail::CondensedRiccati condensed;
+  bool use_condensed = false, condensed_current = false;
+  detail::StageHessianTerms general_terms;  // C'Sigma C, C'Sigma D, D'Sigma D of the general rows
+  Vectors lq_gx, lq_gu, row_scratch;        // the LQ gradient with the general rows' terms
+  // ---------------------------------------------------------------- scratch of the residuals
+  VectorXd gx0;  // the objective gradient of x_0 (scaled_objective)
+  VectorXd ax0;  // A_0 x_0 (primal_infeasibility_certificate)
+  VectorXd bound_scratch_x, grad_scratch_x, bound_scratch_u, grad_scratch_u;  // unscaled_kkt
+  OcpQpSolution solution;
+
+  // Per-kind views of the workspace vectors.
+  const Vectors& lb(Kind k) const { return by_kind(k, lbu, lbx, lg); }
+  const Vectors& ub(Kind k) const { return by_kind(k, ubu, ubx, ug); }
+  Vectors& sigma(Kind k) { return by_kind(k, su, sx, st); }
+  Vectors& step(Kind k) { return by_kind(k, du, dx, dt); }
+  Vectors& affine_step(Kind k) { return by_kind(k, dua, dxa, dta); }
+  Vectors& lq_gradient(Kind k) { return by_kind(k, gu, gx, gt); }
+  Vectors& barrier_gradient(Kind k) { return by_kind(k, bu, bx, bt); }
+  /// The scale of entry i of a variable of kind k at stage s (caller's value = scale * scaled value).
+  double scale(Kind k, std::size_t s, Index i) const {
+    return k == Kind::Input ? dus[i] : (k == Kind::State ? dxs[i] : dg[s][i]);
+  }
+  /// What the last factorisation added to the diagonal of stage k's reduced input Hessian.
+  double input_shift(std::size_t k) const {
+    return use_condensed ? condensed.input_shift(static_cast<Index>(k))
+                         : riccati.input_shift(static_cast<Index>(k));
+  }
+
+  /// Calls f(kind, k) for every block that has bounds: the inputs of every stage, the bounded states, the
+  /// general-row slacks of every stage with rows.
+  template <typename F>
+  void for_each_bounded_block(F&& f) const {
+    for (std::size_t k = 0; k < N; ++k) f(Kind::Input, k);
+    for (std::size_t k = 1; k <= N; ++k)
+      if (x_bounded[k]) f(Kind::State, k);
+    if (has_general)
+      for (std::size_t k = 0; k <= N; ++k)
+        if (lg[k].size() > 0) f(Kind::General, k);
+  }
+
+  // ---------------------------------------------------------------- fmpc_problem_data.cpp
+  bool check_data(const OcpQp& p, FmpcInfo& info);
+  bool check_convexity(FmpcInfo& info);
+  void scale_data(const OcpQp& p);
+  // ---------------------------------------------------------------- fmpc_residuals.cpp
+  void general_rows(Iterate& it) const;  // it.eg = Cs x + Ds u - t
+  void evaluate(Iterate& it, double kappa);
+  void add_bound_multipliers(Iterate& it);
+  double complementarity(const Iterate& it) const;
+  double scaled_objective(const Iterate& it);
+  Kkt unscaled_kkt(const Iterate& it, bool barrier);
+  bool primal_infeasibility_certificate(const Iterate& it);
+  // ---------------------------------------------------------------- fmpc_newton_step.cpp
+  void choose_newton_step();
+  bool factor_newton();
+  /// The Newton step for the LQ gradients (hx, hu, ht) and defects (e, eg): writes (step_x, step_u, step_t),
+  /// the dynamics multipliers step_pi and the general rows' step_y.
+  void solve_newton(const Vectors& hx, const Vectors& hu, const Vectors& ht, const Vectors& defects,
+                    const Vectors& row_defects, Vectors& step_x, Vectors& step_u, Vectors& step_t,
+                    Vectors& step_pi, Vectors& step_y);
+  bool step_finite() const;
+  // ---------------------------------------------------------------- fmpc_line_search.cpp
+  /// Largest step in (0, t] along (du, dx, dt) (bounded blocks) keeping the iterate inside the bounds.
+  double step_to_boundary(const Iterate& it, double t);
+  /// Real time: backtracking on the predicted ||(r, e)|| from the largest step in (0, t] inside the bounds;
+  /// returns the step length accepted (or, accepted false, the last tried).
+  double realtime_line_search(double t, double kappa, bool& accepted);
+  /// Real time: moves cur by step t, with its residuals predicted.
+  void realtime_move(double t, double kappa);
+  // ---------------------------------------------------------------- drivers and solution
+  void initial_point(const OcpQpSolution* warm);
+  FmpcInfo solve_realtime();
+  FmpcInfo solve_accurate();
+  void write_solution(const Iterate& it);
+  void report(FmpcInfo& info, const Kkt& kkt) const;
+};
+
+/// z += M v and z += M' v for the (small) general-row matrices, without temporaries.
+inline void add_product(VectorXd& z, const MatrixXd& M, const VectorXd& v) {
+  for (Index j = 0; j < M.cols(); ++j) z += v[j] * M.col(j);
+}
+inline void add_transposed_product(VectorXd& z, const MatrixXd& M, const VectorXd& v) {
+  for (Index j = 0; j < M.cols(); ++j) z[j] += M.col(j).dot(v);
+}
+
+/// Push z inside [lb, ub] by margin (at most a quarter of the interval).
+void project_inside(VectorXd& z, const VectorXd& lb, const VectorXd& ub, double margin);
+
+}  // namespace semiactive::solver::detail
