@@ -15,7 +15,8 @@
 /// BM_FmpcCorpusAccurate: accurate mode, cold start, on the first kCorpusProblems problems of the generated
 /// corpus (tests/solver/ocp_qp_corpus.hpp: N 1..100, nx 1..20, nu 1..6, bad units, rounding-level entries,
 /// some infeasible); each problem solved three times, its time the fastest; counters median_us and worst_us
-/// over the problems, solved = fraction with status solved.
+/// over the problems (median_box_us, median_general_us: of those without and with general rows), solved =
+/// fraction with status solved.
 ///
 /// Counters: newton = iterations per solve; excess = mean of (f - f*) / |f*| over the solves (f: the
 /// objective of the returned trajectory, f*: the converged optimum; negative when a real-time solve returns
@@ -89,6 +90,9 @@ void run(benchmark::State& state, FmpcSettings settings, bool scheduled = false)
   std::size_t i = 0;
   std::vector<double> times_us;
   times_us.reserve(1 << 16);
+  // What changes between the problems of the sequence: x0, and B when scheduled (the caller says so).
+  MatrixChanges changed = MatrixChanges::none();
+  changed.B = scheduled;
   for (auto _ : state) {
     if (i == loop.x0.size()) {
       i = 0;
@@ -101,7 +105,7 @@ void run(benchmark::State& state, FmpcSettings settings, bool scheduled = false)
     // Manual timing of the solve alone: pausing the benchmark's timers reads the process CPU clock, a
     // system call on this VM that would add a few microseconds to every solve.
     const auto start = std::chrono::steady_clock::now();
-    const FmpcInfo info = solver.solve(qp, warm);
+    const FmpcInfo info = solver.solve(qp, warm, changed);
     benchmark::DoNotOptimize(info);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     state.SetIterationTime(seconds);
@@ -154,6 +158,7 @@ void BM_FmpcCorpusAccurate(benchmark::State& state) {
     solvers.emplace_back(problems.back().qp.dims, FmpcSettings::accurate());
   }
   std::vector<double> fastest(kCorpusProblems, 1e300);
+  std::vector<double> box, general;  // fastest times of the problems without and with general rows
   double solved = 0.0;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -167,6 +172,13 @@ void BM_FmpcCorpusAccurate(benchmark::State& state) {
     if (i < kCorpusProblems) solved += info.status == SolverStatus::Solved ? 1.0 : 0.0;
     ++i;
   }
+  for (unsigned p = 0; p < kCorpusProblems; ++p) (problems[p].general ? general : box).push_back(fastest[p]);
+  auto median = [](std::vector<double>& v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["median_box_us"] = median(box);
+  state.counters["median_general_us"] = median(general);
   std::sort(fastest.begin(), fastest.end());
   state.counters["median_us"] = fastest[fastest.size() / 2];
   state.counters["worst_us"] = fastest.back();

@@ -208,7 +208,11 @@ bool LpvMpc::solve_stagewise(const model::StateVector& x, DampingCommand& comman
   prediction_.update(qp_, x, road_, rho_);
   // Accurate mode starts cold: warm-starting FMPC's primal-dual mode with the shifted duals ends at
   // the iteration limit (reported to the solver's owner); the real-time mode warm starts.
-  info_ = has_warm_ && !settings_.accurate ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
+  // The scheduling rewrites B, S and R (and the vectors) each period; A and Q are those of make_qp().
+  solver::MatrixChanges scheduled = solver::MatrixChanges::none();
+  scheduled.B = scheduled.S = scheduled.R = true;
+  info_ =
+      has_warm_ && !settings_.accurate ? solver_.solve(qp_, warm_, scheduled) : solver_.solve(qp_, scheduled);
   command.solver_iterations = info_.iterations;
   if (info_.status != solver::SolverStatus::Solved && info_.status != solver::SolverStatus::Approximate &&
       info_.status != solver::SolverStatus::IterationLimit)

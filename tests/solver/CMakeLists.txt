@@ -6,6 +6,8 @@ semiactive_add_test(fmpc_solver_test SOURCES fmpc_solver_test.cpp
                     LIBS semiactive_solver semiactive_solver_test_reference)
 semiactive_add_test(fmpc_corpus_test SOURCES fmpc_corpus_test.cpp
                     LIBS semiactive_solver semiactive_solver_test_reference)
+semiactive_add_test(fmpc_general_rows_test SOURCES fmpc_general_rows_test.cpp
+                    LIBS semiactive_solver semiactive_solver_test_reference)
 semiactive_add_test(ocp_qp_json_test SOURCES ocp_qp_json_test.cpp LIBS semiactive_solver)
 
 # The allocation test compiles the solver sources itself with Eigen's run-time no-malloc check (asserts on),

@@ -37,5 +37,59 @@ TEST(FmpcSolver, SolveDoesNotAllocate) {
   }
 }
 
+// The same with general rows (a travel of x and a force of [x; u] per stage, a terminal row), whose data the
+// caller rewrites in place and says so.
+TEST(FmpcSolver, SolveWithGeneralRowsDoesNotAllocate) {
+  for (FmpcMode mode : {FmpcMode::RealTime, FmpcMode::Accurate}) {
+    for (Eigen::Index nx : {3, 14}) {
+      const QpDimensions box{10, nx, 4};
+      const OcpQp base = testing::random_ocp_qp(box, 5);
+      QpDimensions d = box;
+      d.ng = 2;
+      d.ng_terminal = 1;
+      OcpQp qp(d);
+      qp.x0 = base.x0;
+      for (std::size_t k = 0; k <= 10; ++k) {
+        qp.Q[k] = base.Q[k];
+        qp.lbx[k] = base.lbx[k];
+        qp.ubx[k] = base.ubx[k];
+        qp.C[k](0, 0) = 1.0;
+        qp.C[k](0, 1) = -1.0;
+        qp.lg[k][0] = -3.0;
+        qp.ug[k][0] = 3.0;
+        if (k == 10) break;
+        qp.A[k] = base.A[k];
+        qp.B[k] = base.B[k];
+        qp.R[k] = base.R[k];
+        qp.lbu[k] = base.lbu[k];
+        qp.ubu[k] = base.ubu[k];
+        qp.C[k](1, 2) = 0.5;
+        qp.D[k](1, 0) = 1.0;
+        qp.ug[k][1] = 2.0;
+      }
+      FmpcSettings settings;
+      settings.mode = mode;
+      FmpcSolver solver(d, settings);
+      OcpQpSolution warm(d);
+      solver.solve(qp);
+      warm = solver.solution();
+      MatrixChanges changed = MatrixChanges::none();
+      changed.B = changed.D = true;
+      semiactive::testing::AllocationCounter counter;
+      for (int step = 0; step < 5; ++step) {
+        qp.x0 = warm.x[1];
+        qp.B[0].col(1) *= 1.01;
+        qp.D[3](1, 0) *= 1.02;
+        qp.ug[2][1] = 1.5 + 0.1 * step;
+        warm = solver.solution();
+        warm.shift();
+        const FmpcInfo info = solver.solve(qp, warm, changed);
+        EXPECT_TRUE(has_solution(info.status)) << to_string(info.status);
+      }
+      EXPECT_EQ(counter.allocations(), 0u) << "mode " << to_string(mode) << " nx " << nx;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace semiactive::solver

@@ -99,6 +99,65 @@ TEST(OcpQpJson, ErrorsNameFieldStageAndFault) {
   EXPECT_THROW(read_ocp_qp("/nonexistent/qp.json"), OcpQpFormatError);
 }
 
+TEST(OcpQpJson, GeneralRowsAreReadPaddedToTheLargestStageAndWrittenBack) {
+  json d = minimal();
+  // Stage 0: one row of [x; u] bounded above; stage 1: two rows of x, one of them unbounded below and above;
+  // terminal: a travel x_0 - x_1 bounded on both sides.
+  d["stages"][0]["C"] = json::parse("[[0, 2]]");
+  d["stages"][0]["D"] = json::parse("[[1]]");
+  d["stages"][0]["ug"] = json::parse("[3]");
+  d["stages"][1]["C"] = json::parse("[[1, 0], [0, 1]]");
+  d["stages"][1]["lg"] = json::parse("[-1, null]");
+  d["terminal"]["C"] = json::parse("[[1, -1]]");
+  d["terminal"]["lg"] = json::parse("[-0.5]");
+  d["terminal"]["ug"] = json::parse("[0.5]");
+  const OcpQp qp = ocp_qp_from_json(d);
+  EXPECT_EQ(qp.dims.ng, 2);
+  EXPECT_EQ(qp.dims.ng_terminal, 1);
+  EXPECT_EQ(qp.C[0](0, 1), 2.0);
+  EXPECT_EQ(qp.D[0](0, 0), 1.0);
+  EXPECT_EQ(qp.ug[0][0], 3.0);
+  EXPECT_EQ(qp.lg[0][0], -kInfinity);
+  EXPECT_EQ(qp.C[0].row(1).norm(), 0.0);  // the padding row: zero and unbounded
+  EXPECT_EQ(qp.lg[0][1], -kInfinity);
+  EXPECT_EQ(qp.ug[0][1], kInfinity);
+  EXPECT_EQ(qp.D[1].norm(), 0.0);  // missing D: zero
+  EXPECT_EQ(qp.lg[1][0], -1.0);
+  EXPECT_EQ(qp.lg[1][1], -kInfinity);
+  EXPECT_EQ(qp.C[2](0, 1), -1.0);
+  EXPECT_EQ(qp.ug[2][0], 0.5);
+  const OcpQp back = ocp_qp_from_json(json::parse(to_json(qp).dump()));
+  EXPECT_EQ(back.dims, qp.dims);
+  for (std::size_t k = 0; k <= 2; ++k) {
+    EXPECT_EQ(back.C[k], qp.C[k]);
+    EXPECT_EQ(back.lg[k], qp.lg[k]);
+    EXPECT_EQ(back.ug[k], qp.ug[k]);
+    if (k < 2) {
+      EXPECT_EQ(back.D[k], qp.D[k]);
+    }
+  }
+}
+
+TEST(OcpQpJson, GeneralRowErrorsNameTheStageAndTheDisagreement) {
+  json d = minimal();
+  d["stages"][1]["C"] = json::parse("[[1, 0], [0, 1]]");
+  d["stages"][1]["ug"] = json::parse("[1]");
+  EXPECT_NE(error_of(d).find("stages[1].ug: has 1 rows, but C has 2"), std::string::npos) << error_of(d);
+  d = minimal();
+  d["stages"][0]["D"] = json::parse("[[1, 2]]");
+  EXPECT_NE(error_of(d).find("stages[0].D row 0: has 2 entries, expected nu = 1"), std::string::npos)
+      << error_of(d);
+  d = minimal();
+  d["stages"][0]["C"] = json::parse("[[1, 0]]");
+  d["stages"][0]["lg"] = json::parse("[2]");
+  d["stages"][0]["ug"] = json::parse("[1]");
+  EXPECT_NE(error_of(d).find("stages[0].lg/ug[0]: empty or degenerate interval"), std::string::npos)
+      << error_of(d);
+  d = minimal();
+  d["terminal"]["D"] = json::parse("[[1]]");
+  EXPECT_NE(error_of(d).find("terminal: unknown field \"D\""), std::string::npos) << error_of(d);
+}
+
 TEST(OcpQpJson, ExampleDataFilesParse) {
   const std::filesystem::path dir = SEMIACTIVE_DATA_DIR "/qp";
   int n = 0;
