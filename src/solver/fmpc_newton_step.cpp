@@ -8,6 +8,20 @@
 #include "fmpc_workspace.hpp"
 
 namespace semiactive::solver::detail {
+namespace {
+
+/// out(0:m, 0:n) = M1' diag(s) M2 for the rows' matrices M1 (r x m), M2 (r x n); out may be padded (more
+/// rows than m, left as they are).
+void weighted_product(const MatrixXd& M1, const VectorXd& s, const MatrixXd& M2, MatrixXd& out) {
+  for (Index j = 0; j < M2.cols(); ++j)
+    for (Index i = 0; i < M1.cols(); ++i) {
+      double v = 0.0;
+      for (Index l = 0; l < M1.rows(); ++l) v += M1(l, i) * s[l] * M2(l, j);
+      out(i, j) = v;
+    }
+}
+
+}  // namespace
 
 // Partial condensing when the settings ask for it, it saves flops at these sizes, no eliminated state has a
 // bound (their barrier Hessian would change the condensed Hessian at every step) and no stage has general
@@ -28,39 +42,16 @@ void FmpcWorkspace::choose_newton_step() {
 // input Hessians only if they are not numerically positive definite.
 bool FmpcWorkspace::factor_newton() {
   if (has_general) {
-    const Index nx = dims.nx, nu = dims.nu;
     for (std::size_t k = 0; k <= N; ++k) {
       const MatrixXd& C = Cs[k];
       const VectorXd& s = st[k];
       general_terms.active[k] = C.rows() > 0;
       if (C.rows() == 0) continue;
       // Q += C' diag(s) C, St += C' diag(s) D, R += D' diag(s) D (x_0 is fixed: stage 0 needs R only).
-      if (k > 0) {
-        MatrixXd& Q = general_terms.Q[k];
-        for (Index j = 0; j < nx; ++j)
-          for (Index i = 0; i < nx; ++i) {
-            double v = 0.0;
-            for (Index l = 0; l < C.rows(); ++l) v += C(l, i) * s[l] * C(l, j);
-            Q(i, j) = v;
-          }
-      }
+      if (k > 0) weighted_product(C, s, C, general_terms.Q[k]);
       if (k == N) break;
-      const MatrixXd& D = Ds[k];
-      MatrixXd& R = general_terms.R[k];
-      for (Index j = 0; j < nu; ++j)
-        for (Index i = 0; i < nu; ++i) {
-          double v = 0.0;
-          for (Index l = 0; l < D.rows(); ++l) v += D(l, i) * s[l] * D(l, j);
-          R(i, j) = v;
-        }
-      if (k == 0) continue;
-      MatrixXd& St = general_terms.St[k];
-      for (Index j = 0; j < nu; ++j)
-        for (Index i = 0; i < nx; ++i) {
-          double v = 0.0;
-          for (Index l = 0; l < C.rows(); ++l) v += C(l, i) * s[l] * D(l, j);
-          St(i, j) = v;
-        }
+      weighted_product(Ds[k], s, Ds[k], general_terms.R[k]);
+      if (k > 0) weighted_product(C, s, Ds[k], general_terms.St[k]);
     }
   }
   for (const double regularisation : {0.0, 1e-12, 1e-8}) {

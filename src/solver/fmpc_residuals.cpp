@@ -10,13 +10,17 @@ namespace semiactive::solver::detail {
 void copy_point(const Iterate& from, Iterate& to, bool bound_duals) {
   for (std::size_t k = 0; k < from.x.size(); ++k) {
     to.x[k] = from.x[k];
-    to.t[k] = from.t[k];
-    to.y[k] = from.y[k];
+    if (from.general) {
+      to.t[k] = from.t[k];
+      to.y[k] = from.y[k];
+    }
     if (bound_duals) {
       to.llx[k] = from.llx[k];
       to.lux[k] = from.lux[k];
-      to.llt[k] = from.llt[k];
-      to.lut[k] = from.lut[k];
+      if (from.general) {
+        to.llt[k] = from.llt[k];
+        to.lut[k] = from.lut[k];
+      }
     }
     if (k + 1 == from.x.size()) break;
     to.u[k] = from.u[k];

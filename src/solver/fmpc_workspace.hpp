@@ -86,7 +86,7 @@ T& by_kind(Kind kind, T& input, T& state, T& general) {
 
 /// A primal-dual point of the scaled problem and what is evaluated at it.
 struct Iterate {
-  Iterate(const QpDimensions& d)
+  explicit Iterate(const QpDimensions& d)
       : x(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
         u(vectors(static_cast<std::size_t>(d.N), d.nu)),
         t(row_vectors(d)),
@@ -104,15 +104,17 @@ struct Iterate {
         ru(vectors(static_cast<std::size_t>(d.N), d.nu)),
         rt(row_vectors(d)),
         e(vectors(static_cast<std::size_t>(d.N), d.nx)),
-        eg(row_vectors(d)) {}
+        eg(row_vectors(d)),
+        general(d.ng > 0 || d.ng_terminal > 0) {}
   Vectors x, u, t;  // primal: states, inputs, general-row slacks
   Vectors pi, y;    // multipliers of the dynamics and of C x + D u - t = 0
-  Vectors llx, lux, llu, luu, llt,
-      lut;             // bound multipliers (accurate mode; real time: kappa / slack at the end)
+  // Bound multipliers (accurate mode; real time: kappa / slack at the end).
+  Vectors llx, lux, llu, luu, llt, lut;
   Vectors gx, gu;      // gradient of the objective (+ barrier in real-time mode)
   Vectors rx, ru, rt;  // stationarity residuals
   Vectors e;           // dynamics defects A x + B u + b - x+
   Vectors eg;          // general-row defects C x + D u - t
+  bool general;        // has general rows (t, y, llt, lut, rt, eg not empty)
   double norm2 = 0.0;  // real time: ||(r, e)||_2
   double rd_inf = 0.0, rp_inf = 0.0, mu = 0.0;
 

@@ -44,25 +44,14 @@ TEST(FmpcSolver, SolveWithGeneralRowsDoesNotAllocate) {
     for (Eigen::Index nx : {3, 14}) {
       const QpDimensions box{10, nx, 4};
       const OcpQp base = testing::random_ocp_qp(box, 5);
-      QpDimensions d = box;
-      d.ng = 2;
-      d.ng_terminal = 1;
-      OcpQp qp(d);
-      qp.x0 = base.x0;
+      OcpQp qp = testing::with_rows(base, 2, 1);
+      const QpDimensions d = qp.dims;
       for (std::size_t k = 0; k <= 10; ++k) {
-        qp.Q[k] = base.Q[k];
-        qp.lbx[k] = base.lbx[k];
-        qp.ubx[k] = base.ubx[k];
         qp.C[k](0, 0) = 1.0;
         qp.C[k](0, 1) = -1.0;
         qp.lg[k][0] = -3.0;
         qp.ug[k][0] = 3.0;
         if (k == 10) break;
-        qp.A[k] = base.A[k];
-        qp.B[k] = base.B[k];
-        qp.R[k] = base.R[k];
-        qp.lbu[k] = base.lbu[k];
-        qp.ubu[k] = base.ubu[k];
         qp.C[k](1, 2) = 0.5;
         qp.D[k](1, 0) = 1.0;
         qp.ug[k][1] = 2.0;

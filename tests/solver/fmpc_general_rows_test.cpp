@@ -32,24 +32,8 @@ OcpQp with_general_rows(const QpDimensions& box_dims, unsigned seed) {
   FmpcSolver reference(box_dims, FmpcSettings::accurate(1e-10));
   EXPECT_EQ(reference.solve(box).status, SolverStatus::Solved);
   const OcpQpSolution& opt = reference.solution();
-  QpDimensions d = box_dims;
-  d.ng = 2;
-  d.ng_terminal = 1;
-  OcpQp qp(d);
-  qp.x0 = box.x0;
-  for (std::size_t k = 0; k <= static_cast<std::size_t>(d.N); ++k) {
-    qp.Q[k] = box.Q[k];
-    qp.q[k] = box.q[k];
-    if (k == static_cast<std::size_t>(d.N)) break;
-    qp.A[k] = box.A[k];
-    qp.B[k] = box.B[k];
-    qp.b[k] = box.b[k];
-    qp.S[k] = box.S[k];
-    qp.R[k] = box.R[k];
-    qp.r[k] = box.r[k];
-    qp.lbu[k] = box.lbu[k];
-    qp.ubu[k] = box.ubu[k];
-  }
+  OcpQp qp = testing::with_rows(box, 2, 1);
+  const QpDimensions& d = qp.dims;
   const Eigen::Index a = 0, b = d.nx > 1 ? 1 : 0;
   Eigen::VectorXd x = qp.x0;
   for (std::size_t k = 0; k <= static_cast<std::size_t>(d.N); ++k) {
@@ -122,40 +106,25 @@ TEST(FmpcGeneralRows, RowOfOneVariableGivesTheAnswerOfTheSameBoxBound) {
   testing::RandomQpOptions o;
   o.infinite_fraction = 0.0;
   const OcpQp box = testing::random_ocp_qp(d, 41, o);
-  QpDimensions dg = d;
-  dg.ng = 2;
-  dg.ng_terminal = 1;
-  OcpQp rows(dg);
-  rows.x0 = box.x0;
+  OcpQp rows = testing::with_rows(box, 2, 1);
+  const QpDimensions dg = rows.dims;
   for (std::size_t k = 0; k <= 8; ++k) {
-    rows.Q[k] = box.Q[k];
-    rows.q[k] = box.q[k];
-    rows.lbx[k] = box.lbx[k];
-    rows.ubx[k] = box.ubx[k];
     rows.C[k](0, 0) = 1.0;
     rows.lg[k][0] = k == 0 ? -kInfinity : box.lbx[k][0];
     rows.ug[k][0] = k == 0 ? kInfinity : box.ubx[k][0];
     rows.lbx[k][0] = -kInfinity;
     rows.ubx[k][0] = kInfinity;
     if (k == 8) break;
-    rows.A[k] = box.A[k];
-    rows.B[k] = box.B[k];
-    rows.b[k] = box.b[k];
-    rows.S[k] = box.S[k];
-    rows.R[k] = box.R[k];
-    rows.r[k] = box.r[k];
-    rows.lbu[k] = box.lbu[k];
-    rows.ubu[k] = box.ubu[k];
     rows.D[k](1, 1) = 1.0;
     rows.lg[k][1] = box.lbu[k][1];
     rows.ug[k][1] = box.ubu[k][1];
     rows.lbu[k][1] = -kInfinity;
     rows.ubu[k][1] = kInfinity;
   }
-  FmpcSolver with_box(d, FmpcSettings::accurate(1e-10)), with_rows(dg, FmpcSettings::accurate(1e-10));
-  ASSERT_EQ(with_box.solve(box).status, SolverStatus::Solved);
-  ASSERT_EQ(with_rows.solve(rows).status, SolverStatus::Solved);
-  const OcpQpSolution &a = with_box.solution(), &b = with_rows.solution();
+  FmpcSolver box_solver(d, FmpcSettings::accurate(1e-10)), row_solver(dg, FmpcSettings::accurate(1e-10));
+  ASSERT_EQ(box_solver.solve(box).status, SolverStatus::Solved);
+  ASSERT_EQ(row_solver.solve(rows).status, SolverStatus::Solved);
+  const OcpQpSolution &a = box_solver.solution(), &b = row_solver.solution();
   EXPECT_LT(relative(objective(rows, b), objective(box, a)), 1e-9);
   for (std::size_t k = 0; k < 8; ++k) {
     EXPECT_LT((a.u[k] - b.u[k]).lpNorm<Eigen::Infinity>(), 1e-5) << "stage " << k;
@@ -194,17 +163,10 @@ TEST(FmpcGeneralRows, RealTimeModeEndsNearTheOptimumInsideTheRows) {
 TEST(FmpcGeneralRows, RowsBeyondReachAreReportedPrimalInfeasible) {
   OcpQp qp = with_general_rows(QpDimensions{6, 4, 2}, 11);
   // A row of x_1 bounded below beyond what any admissible u_0 reaches.
-  Eigen::VectorXd mid(2), half(2);
-  for (Eigen::Index j = 0; j < 2; ++j) {
-    qp.lbu[0][j] = std::isfinite(qp.lbu[0][j]) ? qp.lbu[0][j] : -1.0;
-    qp.ubu[0][j] = std::isfinite(qp.ubu[0][j]) ? qp.ubu[0][j] : qp.lbu[0][j] + 2.0;
-    mid[j] = 0.5 * (qp.lbu[0][j] + qp.ubu[0][j]);
-    half[j] = 0.5 * (qp.ubu[0][j] - qp.lbu[0][j]);
-  }
   const Eigen::RowVectorXd c = Eigen::RowVectorXd::Ones(4);
   qp.C[1].row(0) = c;
   qp.D[1].row(0).setZero();
-  const double reach = c.dot(qp.A[0] * qp.x0 + qp.b[0] + qp.B[0] * mid) + (c * qp.B[0]).cwiseAbs().dot(half);
+  const double reach = testing::reach_of_first_state(qp, c);
   qp.lg[1][0] = reach + 1.0;
   qp.ug[1][0] = kInfinity;
   EXPECT_TRUE(solve_with_ipopt(qp).infeasible || !solve_with_ipopt(qp).success);

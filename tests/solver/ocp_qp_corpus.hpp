@@ -118,16 +118,8 @@ inline CorpusProblem corpus_problem(unsigned index) {
   if (chance(1.0 / 12.0)) {
     c.infeasible = true;
     t += " INFEASIBLE";
-    Eigen::VectorXd mid(nu), half(nu);
-    for (Eigen::Index j = 0; j < nu; ++j) {
-      if (!std::isfinite(qp.lbu[0][j])) qp.lbu[0][j] = -1.0;
-      if (!std::isfinite(qp.ubu[0][j])) qp.ubu[0][j] = qp.lbu[0][j] + 2.0;
-      mid[j] = 0.5 * (qp.lbu[0][j] + qp.ubu[0][j]);
-      half[j] = 0.5 * (qp.ubu[0][j] - qp.lbu[0][j]);
-    }
     const Eigen::Index i = pick(0, static_cast<int>(nx - 1));
-    const double reach_max =
-        (qp.A[0] * qp.x0 + qp.b[0] + qp.B[0] * mid)[i] + qp.B[0].row(i).cwiseAbs() * half;
+    const double reach_max = reach_of_first_state(qp, Eigen::RowVectorXd::Unit(nx, i));
     qp.lbx[1][i] = reach_max + 0.5 + 0.5 * std::abs(reach_max);
     qp.ubx[1][i] = std::max(qp.ubx[1][i], qp.lbx[1][i] + 1.0);
   }
@@ -163,28 +155,17 @@ inline CorpusProblem corpus_problem(unsigned index) {
     }
     t += " general=" + std::to_string(d.ng) + "/" + std::to_string(d.ng_terminal);
     // Infeasible by a general row: a dense row of x_1 bounded below beyond what any admissible u_0 reaches.
-    if (!c.infeasible && general_chance(1.0 / 8.0) && N >= 1) {
-      c.infeasible = true;
-      t += " INFEASIBLE-GENERAL";
-      Eigen::VectorXd mid(nu), half(nu);
-      for (Eigen::Index j = 0; j < nu; ++j) {
-        if (!std::isfinite(qp.lbu[0][j])) qp.lbu[0][j] = -1.0;
-        if (!std::isfinite(qp.ubu[0][j])) qp.ubu[0][j] = qp.lbu[0][j] + 2.0;
-        mid[j] = 0.5 * (qp.lbu[0][j] + qp.ubu[0][j]);
-        half[j] = 0.5 * (qp.ubu[0][j] - qp.lbu[0][j]);
-      }
+    if (!c.infeasible && general_chance(1.0 / 8.0)) {
       const Eigen::Index row = 0;
-      const Eigen::Index k = 1 < N ? 1 : N;  // the terminal stage when N = 1
+      const std::size_t k = 1;  // the terminal stage when N = 1
       if (qp.C[k].rows() > 0) {
         qp.C[k].row(row) = random_matrix(gr, 1, nx);
-        if (k < N) qp.D[k].row(row).setZero();
-        const Eigen::RowVectorXd cB = qp.C[k].row(row) * qp.B[0];
-        const double reach_max =
-            qp.C[k].row(row).dot(qp.A[0] * qp.x0 + qp.b[0] + qp.B[0] * mid) + cB.cwiseAbs().dot(half);
+        if (k < static_cast<std::size_t>(N)) qp.D[k].row(row).setZero();
+        const double reach_max = reach_of_first_state(qp, qp.C[k].row(row));
         qp.lg[k][row] = reach_max + 0.5 + 0.5 * std::abs(reach_max);
         qp.ug[k][row] = kInfinity;
-      } else {
-        c.infeasible = false;  // no row at that stage: stays feasible
+        c.infeasible = true;
+        t += " INFEASIBLE-GENERAL";
       }
     }
   }

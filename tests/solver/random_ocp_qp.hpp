@@ -152,6 +152,43 @@ inline OcpQp in_state_units(const OcpQp& p, const Eigen::VectorXd& unit) {
   return qp;
 }
 
+/// The same problem with ng general rows per stage and ng_terminal terminal ones, all zero and unbounded.
+inline OcpQp with_rows(const OcpQp& p, Eigen::Index ng, Eigen::Index ng_terminal) {
+  QpDimensions d = p.dims;
+  d.ng = ng;
+  d.ng_terminal = ng_terminal;
+  OcpQp qp(d);
+  qp.x0 = p.x0;
+  qp.A = p.A;
+  qp.B = p.B;
+  qp.b = p.b;
+  qp.Q = p.Q;
+  qp.S = p.S;
+  qp.R = p.R;
+  qp.q = p.q;
+  qp.r = p.r;
+  qp.lbu = p.lbu;
+  qp.ubu = p.ubu;
+  qp.lbx = p.lbx;
+  qp.ubx = p.ubx;
+  return qp;
+}
+
+/// The largest value of c'x_1 that an admissible u_0 reaches, after boxing u_0 (an infinite side made
+/// finite): what the infeasible problems are built from (a bound above it admits no trajectory).
+inline double reach_of_first_state(OcpQp& qp, const Eigen::RowVectorXd& c) {
+  const Eigen::Index nu = qp.dims.nu;
+  Eigen::VectorXd mid(nu), half(nu);
+  for (Eigen::Index j = 0; j < nu; ++j) {
+    if (!std::isfinite(qp.lbu[0][j])) qp.lbu[0][j] = -1.0;
+    if (!std::isfinite(qp.ubu[0][j])) qp.ubu[0][j] = qp.lbu[0][j] + 2.0;
+    mid[j] = 0.5 * (qp.lbu[0][j] + qp.ubu[0][j]);
+    half[j] = 0.5 * (qp.ubu[0][j] - qp.lbu[0][j]);
+  }
+  const Eigen::RowVectorXd cB = c * qp.B[0];
+  return c.dot(qp.A[0] * qp.x0 + qp.b[0] + qp.B[0] * mid) + cB.cwiseAbs().dot(half);
+}
+
 /// Rounding-level entries where a matrix product leaves them instead of zeros: every exact zero of
 /// A, B, Q, S, R becomes +-1e-34 .. 1e-30 times its matrix's largest entry (Q, R kept symmetric).
 inline void add_rounding_level_entries(OcpQp& qp, std::mt19937& g) {

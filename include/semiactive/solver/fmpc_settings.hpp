@@ -46,7 +46,8 @@ struct FmpcSettings {
   bool scale = true;              ///< scale inputs, states and objective internally
   /// Newton step by partial condensing: stages paired, the state inside each pair eliminated, the Riccati
   /// recursion on ceil(N/2) stages of 2 nu inputs. Used when it saves flops for (nx, nu) (nu small against
-  /// nx) and the eliminated states x_1, x_3, ... have no finite bounds; otherwise the stage-wise recursion.
+  /// nx), the eliminated states x_1, x_3, ... have no finite bounds and no stage has general rows (their
+  /// C'Sigma C changes the condensed Hessians at every step); otherwise the stage-wise recursion.
   /// The same Newton step either way, to rounding.
   bool partial_condensing = true;
 
