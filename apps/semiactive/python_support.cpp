@@ -9,12 +9,6 @@
 
 namespace semiactive::apps {
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
 std::optional<std::string> find_python(std::string& tried, const std::string& modules,
                                        const std::string& environment) {
   std::vector<std::string> candidates;
@@ -23,9 +17,9 @@ std::optional<std::string> find_python(std::string& tried, const std::string& mo
   candidates.push_back("python3");
   candidates.push_back("/usr/bin/python3");
   for (const std::string& p : candidates) {
-    std::vector<std::string> argv = {p, "-c", "import " + modules};
-    if (!environment.empty()) argv.insert(argv.begin(), {"env", environment});
-    const ChildResult r = run_child(argv, true);
+    std::vector<std::string> changes;
+    if (!environment.empty()) changes.push_back(environment);
+    const ChildResult r = run_child({p, "-c", "import " + modules}, true, changes);
     if (r.succeeded()) return p;
     if (interrupted()) throw CommandInterrupted("stopped by the user (Ctrl-C) while looking for python3");
     tried += "\n  " + p + ": " +

@@ -6,14 +6,11 @@
 
 namespace semiactive::apps {
 
-/// `s` quoted for /bin/sh.
-std::string shell_quote(const std::string& s);
-
 /// The first interpreter that imports `modules` (a Python import list): $SEMIACTIVE_PYTHON, python3,
 /// /usr/bin/python3 (Debian's python3-* packages live with the system interpreter, which a pyenv shim may
-/// hide). `environment` (one NAME=value, unquoted: it is an argument of env(1), not shell text; may be empty)
-/// is set for the check. `tried` says what each
-/// candidate did: not found, or found without the modules.
+/// hide). `environment` (one NAME=value, not shell text; may be empty) is set for the check, as the caller
+/// sets it for the run (run_child's `environment`). `tried` says what each candidate did: not found, or
+/// found without the modules.
 /// @throws CommandInterrupted (interrupt.hpp) when Ctrl-C lands during the search.
 std::optional<std::string> find_python(std::string& tried, const std::string& modules = "numpy, matplotlib",
                                        const std::string& environment = "");

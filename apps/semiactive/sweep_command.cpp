@@ -3,15 +3,16 @@
 /// Dask cluster, streams one row per run into DIR/results.csv, and with --plot draws the
 /// comfort/handling fronts (python/sweep_fronts.py).
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "child_process.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "python_support.hpp"
 #include "semiactive/sweep/sweep.hpp"
 #include "sweep_dask_executor.hpp"
@@ -43,12 +44,13 @@ void run_sweep_command(const SweepCommandOptions& o) {
   std::optional<std::string> python;
   const std::filesystem::path script = python_script("sweep_fronts.py");
   if (o.plot) {
-    python = find_python();
+    std::string tried;
+    python = find_python(tried);
     if (!python)
       throw std::runtime_error(
-          "sweep: --plot needs python3 with numpy and matplotlib, and none was found (tried "
-          "$SEMIACTIVE_PYTHON, python3, /usr/bin/python3); on Debian: apt-get install python3-numpy "
-          "python3-matplotlib");
+          "sweep: --plot needs python3 with numpy and matplotlib, and none was found:" + tried +
+          "\nOn Debian: apt-get install python3-numpy python3-matplotlib "
+          "(scripts/install-deps.sh does it)");
     if (!std::filesystem::exists(script))
       throw std::runtime_error("sweep: script not found: " + script.string());
   }
@@ -88,9 +90,16 @@ void run_sweep_command(const SweepCommandOptions& o) {
             << s.wall_time_s << " s (" << s.failed << " failed, " << s.skipped << " resumed); wrote "
             << s.results.string() << '\n';
   if (o.plot) {
-    const std::string cmd =
-        shell_quote(*python) + " " + shell_quote(script.string()) + " " + shell_quote(o.out);
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("sweep: the plot script failed: " + cmd);
+    const ChildResult plot = run_child({*python, script.string(), o.out});
+    if (!plot.succeeded()) {
+      const std::string kept = "; " + s.results.string() + " is complete";
+      if (plot.outcome == ChildResult::Outcome::signalled && plot.code == SIGINT)
+        throw CommandInterrupted("sweep: stopped by the user (Ctrl-C) while drawing the fronts" + kept);
+      if (plot.outcome == ChildResult::Outcome::not_started)
+        throw std::runtime_error("sweep: the interpreter " + *python + " " + plot.describe() + kept);
+      throw std::runtime_error("sweep: the plot script " + script.string() + " failed: it " +
+                               plot.describe() + kept);
+    }
   }
 }
 

@@ -35,7 +35,7 @@ class DaskExecutor final : public sweep::SweepExecutor {
  private:
   DaskExecutorSettings settings_;
   std::string python_;
-  std::string environment_;  ///< PYTHONPATH with the module's folder
+  std::string environment_;  ///< PYTHONPATH=<the module's folder>[:the caller's], for the check and the run
 };
 
 }  // namespace semiactive::apps

@@ -1,6 +1,8 @@
 /// Scenarios, closed-loop runs, the controllers.
 #include <memory>
 #include <mutex>
+#include <type_traits>
+#include <variant>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -8,9 +10,13 @@
 
 #include "bindings.hpp"
 #include "semiactive/control/controller_factory.hpp"
+#include "semiactive/io/toml_table.hpp"
+#include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
+#include "semiactive/model/discretisation.hpp"
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/scenario.hpp"
+#include "semiactive/sweep/run_scenario.hpp"
 #include "semiactive/sweep/sweep_task.hpp"
 
 namespace py = pybind11;
@@ -56,6 +62,32 @@ py::dict log_columns(const sim::SimulationLog& log) {
   return out;
 }
 
+/// A law's settings keys with their defaults ({key: default}; None for a key the law only tests for):
+/// what the factory's reader asks of an empty settings table, so the list is the reader's own. The defaults
+/// are those of `car` at the control period `ts` [s] (the MPC presets scale with the car).
+py::dict controller_settings(const std::string& name, const model::FullCarModel& car,
+                             const model::DiscreteModel& discrete) {
+  const toml::table empty;
+  io::TomlTable table(empty, "controllers()", "controllers." + name);
+  const control::ControllerContext context{&car, &discrete, 20.0, 0.0, 0.0};
+  {
+    const std::unique_lock<std::mutex> lock = sweep::lock_if_not_reentrant(name);
+    (void)control::make_controller(name, context, &table);
+  }
+  py::dict out;
+  for (const io::TomlTable::AskedKey& key : table.asked()) {
+    out[py::str(key.key)] = std::visit(
+        [](const auto& v) -> py::object {
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::monostate>)
+            return py::none();
+          else
+            return py::cast(v);
+        },
+        key.fallback);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<sim::ScenarioOverride> overrides_from(const py::dict& values, const std::string& prefix) {
@@ -88,11 +120,12 @@ void register_simulation(py::module_& m) {
   m.def(
       "load_scenario",
       [](const std::filesystem::path& path, const py::dict& overrides) {
-        return sim::load_scenario(path, overrides_from(overrides));
+        return sweep::load_run_scenario(path, overrides_from(overrides));
       },
       py::arg("path"), py::arg("overrides") = py::dict(),
       "Reads a scenario file with {dotted key: value} changes applied to it first (checked as if written "
-      "in the file): {'sensors.seed': 3, 'road.0.seed': 7, 'controllers.lpv-mpc.horizon': 20}");
+      "in the file): {'sensors.seed': 3, 'road.0.seed': 7, 'controllers.lpv-mpc.horizon': 20}, and keys "
+      "of its vehicle file under 'vehicle.': {'vehicle.body.sprung_mass': 1500.0} (the keys of a sweep)");
 
   m.def(
       "_simulate",
@@ -124,14 +157,21 @@ void register_simulation(py::module_& m) {
       py::arg("scenario"), py::arg("controller"), py::arg("settings") = py::dict());
 
   m.def(
-      "controllers",
-      [] {
+      "_controllers",
+      [](const std::optional<model::VehicleParameters>& vehicle, double ts) {
+        const model::FullCarModel car(
+            vehicle ? *vehicle : io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
+        const model::DiscreteModel discrete = model::discretise(car, ts);
         py::dict out;
-        for (const control::ControllerInfo& c : control::controller_catalogue())
-          out[py::str(c.name)] = c.description;
+        for (const control::ControllerInfo& c : control::controller_catalogue()) {
+          py::dict law;
+          law["description"] = c.description;
+          law["settings"] = controller_settings(c.name, car, discrete);
+          out[py::str(c.name)] = law;
+        }
         return out;
       },
-      "The control laws by name, with a one-line description each");
+      py::arg("vehicle"), py::arg("ts"));
   m.def("log_columns", &sim::log_columns, "The columns of a closed-loop log, in order");
 }
 

@@ -17,7 +17,7 @@ import os as _os
 import numpy as _np
 
 from . import _core
-from ._core import AxleParameters, DamperParameters, Scenario, SweepPlan, Vehicle, controllers, load_scenario
+from ._core import AxleParameters, DamperParameters, Scenario, SweepPlan, Vehicle, load_scenario
 from ._core import log_columns
 
 __all__ = [
@@ -96,6 +96,19 @@ def simulate(scenario, controller, settings=None):
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(_os.fspath(scenario))
     return SimulationResult(_core._simulate(scenario, controller, dict(settings or {})))
+
+
+def controllers(vehicle=None, ts=0.005):
+    """The control laws: {name: {"description": one line, "settings": {key: default}}}, the keys of each
+    law's [controllers.<name>] table (and of ``simulate``'s ``settings``) with their defaults for
+    ``vehicle`` (a Vehicle or a vehicle file; default data/vehicles/sedan.toml) at the control period
+    ``ts`` [s]: the MPC presets scale with the car. A default of None: the key is read only when it is
+    given (its default is in the law's header, include/semiactive/control/). The lists are what
+    the library's reader of each law asks for, so they cannot drift from the keys it accepts; units and
+    meanings are in docs/mpc.md and the laws' headers."""
+    if vehicle is not None and not isinstance(vehicle, Vehicle):
+        vehicle = Vehicle.load(_os.fspath(vehicle))
+    return _core._controllers(vehicle, ts)
 
 
 def _as_document(value):

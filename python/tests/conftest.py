@@ -25,6 +25,7 @@ def cli():
             raise AssertionError(f"semiactive {' '.join(map(str, args))} failed:\n{done.stderr}")
         return done
 
+    run.program = program
     return run
 
 

@@ -110,9 +110,47 @@ def test_simulate_releases_the_gil(tmp_path):
 def test_controllers_lists_the_laws_with_a_description():
     laws = semiactive.controllers()
     assert {"passive", "sh-add", "lpv-mpc"} <= set(laws)
-    assert all(isinstance(d, str) and d for d in laws.values())
+    assert all(isinstance(law["description"], str) and law["description"] for law in laws.values())
     with pytest.raises(ValueError, match="unknown"):
         semiactive.simulate(str(SEDAN.parent.parent / "study" / "slides-bumps.toml"), "no-such-law")
+
+
+def test_controllers_settings_are_the_keys_the_law_accepts_with_its_defaults(tmp_path):
+    """Every listed key is accepted by the law, and giving every default explicitly changes nothing; a key
+    not listed is rejected: the list is the reader's own."""
+    laws = semiactive.controllers()
+    assert laws["passive"]["settings"] == {}
+    assert laws["sh-add"]["settings"].keys() == {"alpha"}
+    mpc = laws["lpv-mpc"]["settings"]
+    assert {"tuning", "horizon", "heave_acceleration_weight", "roll_weight", "kappa", "preview"} <= set(mpc)
+    assert mpc["tuning"] == "balanced" and isinstance(mpc["horizon"], int)
+    # The MPC's defaults scale with the car (the presets' normalising bounds).
+    heavy = semiactive.Vehicle.load(str(SEDAN)).replace(sprung_mass=2500.0)
+    assert semiactive.controllers(heavy)["lpv-mpc"]["settings"].keys() == mpc.keys()
+
+    bumps, _ = write_scenarios(tmp_path, duration=0.2)
+    scenario = semiactive.load_scenario(str(bumps))
+    for name, law in laws.items():
+        if name == "optimal-mpc":  # IPOPT: seconds per run, and its keys are read as the others'
+            continue
+        defaults = {k: v for k, v in law["settings"].items() if v is not None}
+        plain = semiactive.simulate(scenario, name)
+        explicit = semiactive.simulate(scenario, name, defaults)
+        assert physical(explicit.metrics) == physical(plain.metrics), name
+        with pytest.raises(ValueError, match=f"controllers.{name}.no_such_setting: unknown key"):
+            semiactive.simulate(scenario, name, {"no_such_setting": 1.0})
+
+
+def test_load_scenario_takes_keys_of_the_vehicle_file(tmp_path):
+    bumps, _ = write_scenarios(tmp_path)
+    s = semiactive.load_scenario(str(bumps), {"vehicle.body.sprung_mass": 1600.0, "vehicle.damper.c_max": 5000})
+    nominal = semiactive.Vehicle.load(str(SEDAN))
+    assert s.vehicle.sprung_mass == 1600.0 and s.vehicle.damper.c_max == 5000.0
+    assert s.vehicle.roll_inertia == nominal.roll_inertia
+    with pytest.raises(ValueError, match="body.sprung_mas: unknown key"):
+        semiactive.load_scenario(str(bumps), {"vehicle.body.sprung_mas": 1600.0})
+    with pytest.raises(ValueError, match="sprung_mass"):
+        semiactive.load_scenario(str(bumps), {"vehicle.body.sprung_mass": -5.0})
 
 
 def small_qp(N=6, lower=-np.inf):

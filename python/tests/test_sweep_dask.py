@@ -16,7 +16,7 @@ import pytest
 
 import semiactive
 from semiactive import sweep_executors
-from conftest import write_scenarios
+from conftest import DATA, write_scenarios
 
 pytest.importorskip("distributed")
 
@@ -97,6 +97,44 @@ def test_sweep_from_python_on_threads_writes_the_same_rows(sweep_file, threads_r
     summary = semiactive.sweep(str(sweep_file), str(out), executor="threads", jobs=2, progress=False)
     assert summary["runs"] == RUNS and summary["done"] == RUNS and summary["failed"] == 0
     assert rows(out / "results.csv") == threads_rows
+
+
+def test_the_example_sweep_is_a_monte_carlo_over_roads_and_payloads():
+    """data/sweeps/example.toml, what the README points at: at least 20 runs of a few seconds, two or three
+    laws, road seeds and payloads drawn (the runs are not run here: set-up only)."""
+    example = DATA / "sweeps" / "example.toml"
+    plan = semiactive.SweepPlan(str(example))
+    assert len(plan) >= 20
+    runs = [plan.describe(i) for i in range(len(plan))]
+    assert 2 <= len({r["controller"] for r in runs}) <= 3
+    for key in ("road.0.seed", "fault.0.mass_change", "fault.0.cog_shift"):
+        assert key in plan.varied_keys
+        assert len({r["overrides"][key] for r in runs}) > 1, key
+    for r in runs:
+        scenario = semiactive.load_scenario(r["scenario_file"], {k: _number(v) for k, v in r["overrides"].items()})
+        assert 2.0 <= scenario.duration_s <= 10.0
+
+
+def test_a_failing_plot_script_is_told_apart_from_a_missing_interpreter(cli, tmp_path):
+    """--plot runs the fronts script as a child process: a script that fails says so with its exit status,
+    not as a missing interpreter, and the rows are kept (a program that cannot be started is told apart by
+    the child process itself: ChildProcess.TellsAMissingProgramFromAFailureAndASignal)."""
+    write_scenarios(tmp_path, duration=0.1)
+    (tmp_path / "sweep.toml").write_text('[sweep]\nscenarios = ["iso.toml"]\ncontrollers = ["passive"]\n')
+    # An "interpreter" that passes the module check (python3 -c "import ...") and fails the script.
+    fake = tmp_path / "fake-python"
+    fake.write_text('#!/bin/sh\nif [ "$1" = "-c" ]; then exit 0; fi\nexit 3\n')
+    fake.chmod(0o755)
+    args = [cli.program, "sweep", "--config", str(tmp_path / "sweep.toml"), "--plot"]
+    failed = subprocess.run(args + ["--out", str(tmp_path / "a")], capture_output=True, text=True, timeout=120,
+                            env=dict(os.environ, SEMIACTIVE_PYTHON=str(fake)))
+    assert failed.returncode != 0
+    assert "the plot script" in failed.stderr and "exited with status 3" in failed.stderr, failed.stderr
+    assert (tmp_path / "a" / "results.csv").read_text().count("\n") == 2  # the header and the run
+
+
+def _number(text):
+    return float(text) if any(c in text for c in ".e") else int(text)
 
 
 def dask_process(args, log):

@@ -53,7 +53,18 @@ void TomlTable::fail(std::string_view key, std::string_view reason) const {
   throw std::invalid_argument(file_ + ": " + key_path(key) + ": " + std::string(reason));
 }
 
+void TomlTable::ask(std::string_view key, AskedKey::Default fallback) const {
+  for (AskedKey& a : asked_) {
+    if (a.key == key) {
+      if (!std::holds_alternative<std::monostate>(fallback)) a.fallback = std::move(fallback);
+      return;
+    }
+  }
+  asked_.push_back({std::string(key), std::move(fallback)});
+}
+
 bool TomlTable::has(std::string_view key) const {
+  ask(key);
   return table_->contains(key);
 }
 
@@ -64,6 +75,7 @@ std::vector<std::string> TomlTable::keys() const {
 }
 
 const toml::node& TomlTable::require(std::string_view key) {
+  ask(key);
   const toml::node* node = table_->get(key);
   if (node == nullptr) fail(key, "missing key");
   read_.emplace(key);
@@ -85,6 +97,7 @@ double TomlTable::number(std::string_view key) {
 }
 
 double TomlTable::number_or(std::string_view key, double fallback) {
+  ask(key, fallback);
   return has(key) ? number(key) : fallback;
 }
 
@@ -96,6 +109,7 @@ std::int64_t TomlTable::integer(std::string_view key) {
 }
 
 std::int64_t TomlTable::integer_or(std::string_view key, std::int64_t fallback) {
+  ask(key, fallback);
   return has(key) ? integer(key) : fallback;
 }
 
@@ -107,10 +121,12 @@ std::string TomlTable::string(std::string_view key) {
 }
 
 std::string TomlTable::string_or(std::string_view key, std::string fallback) {
+  ask(key, fallback);
   return has(key) ? string(key) : fallback;
 }
 
 bool TomlTable::boolean_or(std::string_view key, bool fallback) {
+  ask(key, fallback);
   if (!has(key)) return fallback;
   const toml::node& node = require(key);
   const auto* b = node.as_boolean();

@@ -19,8 +19,11 @@ model::AxleParameters read_axle(TomlTable t) {
 }  // namespace
 
 model::VehicleParameters load_vehicle(const std::filesystem::path& file) {
-  const toml::table document = parse_toml_file(file);
-  TomlTable root(document, file.string(), "");
+  return parse_vehicle(parse_toml_file(file), file.string());
+}
+
+model::VehicleParameters parse_vehicle(const toml::table& document, const std::string& file) {
+  TomlTable root(document, file, "");
   model::VehicleParameters p;
 
   TomlTable vehicle = root.table("vehicle");
@@ -54,7 +57,7 @@ model::VehicleParameters load_vehicle(const std::filesystem::path& file) {
   }
   root.finish();
 
-  model::validate(p, file.string());
+  model::validate(p, file);
   return p;
 }
 

@@ -10,6 +10,7 @@
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
 #include "semiactive/sim/scenario.hpp"
+#include "semiactive/sweep/run_scenario.hpp"
 
 namespace semiactive::sweep {
 
@@ -30,7 +31,7 @@ metrics::ClosedLoopMetrics simulate(const sim::Scenario& scenario, const std::st
 }  // namespace
 
 std::string check_sweep_run(const SweepRun& run) {
-  const sim::Scenario scenario = sim::load_scenario(run.scenario_file, run.overrides);
+  const sim::Scenario scenario = load_run_scenario(run.scenario_file, run.overrides);
   const model::FullCarModel car(scenario.vehicle);
   const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
   (void)road::make_road_profile(scenario.road);
@@ -49,7 +50,7 @@ SweepResult run_sweep_task(const SweepRun& run) {
   result.index = run.index;
   const auto start = std::chrono::steady_clock::now();
   try {
-    const sim::Scenario scenario = sim::load_scenario(run.scenario_file, run.overrides);
+    const sim::Scenario scenario = load_run_scenario(run.scenario_file, run.overrides);
     result.scenario_name = scenario.name;
     result.metrics = simulate(scenario, run.controller).to_json();
   } catch (const std::exception& e) {

@@ -23,5 +23,40 @@ TEST(ChildProcess, TellsAMissingProgramFromAFailureAndASignal) {
   EXPECT_TRUE(run_child({"test", "a;false", "=", "a;false"}, true).succeeded());
 }
 
+TEST(ChildProcess, SetsTheEnvironmentItIsGivenWithoutAShell) {
+  // A value with a quote and a space reaches the child as it is: no shell text, no quoting.
+  const std::string value = "/a b/it's";
+  EXPECT_TRUE(run_child({"sh", "-c", "test \"$SEMIACTIVE_CHILD_TEST\" = \"$1\"", "sh", value}, true,
+                        {"SEMIACTIVE_CHILD_TEST=" + value})
+                  .succeeded());
+  // The caller's own environment is kept beside it.
+  EXPECT_TRUE(run_child({"sh", "-c", "test -n \"$PATH\""}, true, {"SEMIACTIVE_CHILD_TEST=x"}).succeeded());
+}
+
+TEST(ChildProcess, OutputIsReadLineByLineAndTheEndToldApart) {
+  ChildOutput lines({"sh", "-c", "echo \"$GREETING\"; echo; printf 'last'; exit 4"},
+                    {"GREETING=hello there"});
+  ASSERT_TRUE(lines.started());
+  std::string line;
+  ASSERT_TRUE(lines.read_line(line));
+  EXPECT_EQ(line, "hello there");
+  ASSERT_TRUE(lines.read_line(line));
+  EXPECT_EQ(line, "");
+  ASSERT_TRUE(lines.read_line(line));
+  EXPECT_EQ(line, "last");  // no newline at the end
+  EXPECT_FALSE(lines.read_line(line));
+  const ChildResult ended = lines.wait();
+  EXPECT_EQ(ended.outcome, ChildResult::Outcome::exited);
+  EXPECT_EQ(ended.code, 4);
+
+  ChildOutput missing({"/no/such/interpreter", "-m", "x"});
+  EXPECT_FALSE(missing.started());
+  EXPECT_EQ(missing.not_started().outcome, ChildResult::Outcome::not_started);
+  EXPECT_FALSE(missing.read_line(line));
+
+  // Abandoned while it still writes: stopped, not left behind (the destructor would hang otherwise).
+  { ChildOutput endless({"sh", "-c", "while true; do echo y; done"}); }
+}
+
 }  // namespace
 }  // namespace semiactive::apps

@@ -1,1 +1,2 @@
 semiactive_add_test(vehicle_file_test SOURCES vehicle_file_test.cpp LIBS semiactive_io)
+semiactive_add_test(toml_table_test SOURCES toml_table_test.cpp LIBS semiactive_io)

@@ -3,9 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
+#include "semiactive/io/toml_table.hpp"
+#include "semiactive/sweep/run_scenario.hpp"
 #include "semiactive/sweep/sweep_results.hpp"
 #include "semiactive/sweep/sweep_run.hpp"
 #include "semiactive/sweep/sweep_task.hpp"
@@ -106,6 +110,98 @@ controllers = ["passive"]
         }
       },
       std::invalid_argument);
+}
+
+/// payload.toml: an ISO C road under `vehicle` with a payload only the plant carries (the "payload" fault).
+void write_payload_scenario(const std::filesystem::path& dir, const std::string& vehicle,
+                            double mass_change) {
+  std::ostringstream t;
+  t << std::setprecision(17) << "[scenario]\nname = \"payload\"\nspeed_kmh = 50.0\nvehicle = \"" << vehicle
+    << "\"\nduration = 1.0\n\n[sensors]\nacceleration_noise = 0.05\nposition_noise = 0.0005\nseed = 1\n\n"
+       "[[road]]\ntype = \"iso\"\nclass = \"C\"\nlength = 120.0\nseed = 3\n\n"
+       "[[fault]]\ntype = \"payload\"\nmass_change = "
+    << mass_change << "\n";
+  write(dir / "payload.toml", t.str());
+}
+
+TEST(Sweep, VehicleAndPayloadKeysRunAsIfWrittenInTheFiles) {
+  const auto dir = fresh_folder("sweep_vehicle_keys");
+  const std::string sedan = (io::data_directory() / "vehicles" / "sedan.toml").string();
+  write_payload_scenario(dir, sedan, 0.0);
+  write(dir / "sweep.toml", R"(
+[sweep]
+scenarios = ["payload.toml"]
+controllers = ["passive", "lpv-mpc"]
+[monte_carlo]
+samples = 3
+seed = 5
+[monte_carlo.parameters]
+"vehicle.body.sprung_mass" = { distribution = "uniform", low = 1300.0, high = 1700.0 }   # kg
+"fault.0.mass_change" = { distribution = "uniform", low = -0.2, high = 0.3 }
+)");
+  const std::vector<SweepRun> runs = expand_runs(load_sweep_spec(dir / "sweep.toml"));
+  ASSERT_EQ(runs.size(), 6u);
+  for (const SweepRun& run : runs) {
+    ASSERT_EQ(run.overrides.size(), 2u);
+    const double mass = run.overrides[0].value().value<double>().value();
+    const double payload = run.overrides[1].value().value<double>().value();
+    // The car of the run is the vehicle file with the drawn mass; the plant carries the drawn payload.
+    const sim::Scenario s = load_run_scenario(run.scenario_file, run.overrides);
+    EXPECT_EQ(s.vehicle.sprung_mass, mass);
+    ASSERT_EQ(s.faults.size(), 1u);
+    EXPECT_EQ(s.faults[0].mass_change, payload);
+  }
+  // A run with changed keys is the run of files with those values written: the same metrics to the bit.
+  const SweepRun& run = runs[4];  // lpv-mpc, second sample
+  std::ifstream vehicle_in(sedan);
+  std::stringstream vehicle_text;
+  vehicle_text << vehicle_in.rdbuf();
+  std::string heavy = vehicle_text.str();
+  const std::size_t at = heavy.find("sprung_mass = ");
+  std::ostringstream mass;
+  mass << std::setprecision(17) << run.overrides[0].value().value<double>().value();
+  heavy.replace(at, heavy.find(' ', at + 14) - at, "sprung_mass = " + mass.str());
+  write(dir / "heavy.toml", heavy);
+  write_payload_scenario(dir, (dir / "heavy.toml").string(),
+                         run.overrides[1].value().value<double>().value());
+  SweepRun written = run;
+  written.overrides.clear();
+  const SweepResult by_keys = run_sweep_task(run), by_files = run_sweep_task(written);
+  ASSERT_EQ(by_keys.error, "");
+  ASSERT_EQ(by_files.error, "");
+  EXPECT_EQ(by_keys.metrics, by_files.metrics);
+  // And not the nominal car's: the keys changed the ride.
+  write_payload_scenario(dir, sedan, 0.0);
+  EXPECT_NE(run_sweep_task(written).metrics.at("heave_acceleration_rms"),
+            by_keys.metrics.at("heave_acceleration_rms"));
+}
+
+TEST(Sweep, BadVehicleKeysAreRejectedBeforeAnyRunNamingTheKey) {
+  const auto dir = fresh_folder("sweep_bad_vehicle_key");
+  ThreadPoolExecutor executor(2);
+  const auto message_of = [&](const std::string& grid) {
+    const SweepSpec spec = spec_in(dir,
+                                   "[sweep]\nscenarios = [\"iso.toml\"]\ncontrollers = [\"passive\"]\n"
+                                   "[grid]\n" +
+                                       grid);
+    try {
+      run_sweep(spec, dir / "out", executor);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string sedan = (io::data_directory() / "vehicles" / "sedan.toml").string();
+  EXPECT_THAT(
+      message_of("\"vehicle.body.sprung_mas\" = [1500.0]\n"),
+      AllOf(HasSubstr((dir / "iso.toml").string()), HasSubstr(sedan + ": body.sprung_mas: unknown key")));
+  EXPECT_THAT(message_of("\"vehicle.sprung_mass\" = [1500.0]\n"),
+              HasSubstr(sedan + ": sprung_mass: unknown key"));
+  EXPECT_THAT(message_of("\"vehicle.body.sprung_mass\" = [\"heavy\"]\n"),
+              HasSubstr("body.sprung_mass: must be a number"));
+  EXPECT_THAT(message_of("\"vehicle.damper.c_min\" = [-300.0]\n"), HasSubstr("c_min"));
+  EXPECT_THAT(message_of("\"fault.0.mass_change\" = [0.1]\n"), HasSubstr("[[fault]]"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "results.csv"));
 }
 
 TEST(Sweep, ResultsHaveOneRowPerRunAndResumeSkipsTheDoneRuns) {

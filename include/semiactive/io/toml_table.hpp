@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -21,6 +22,16 @@ toml::table parse_toml_file(const std::filesystem::path& file);
 /// A view of one table of a parsed file that remembers which keys were read.
 class TomlTable {
  public:
+  /// A key the reader asked for: read (required), read with a default (the *_or readers), or only tested
+  /// with has(). What a reader asks of an empty table is the list of the keys it accepts, with their
+  /// defaults: no second list to keep in step with the reader.
+  struct AskedKey {
+    std::string key;
+    /// The default it was read with; monostate when it is required or was only tested with has().
+    using Default = std::variant<std::monostate, double, std::int64_t, std::string, bool>;
+    Default fallback;
+  };
+
   /// `path` is the dotted name of the table in the file ("" for the root).
   TomlTable(const toml::table& table, std::string file, std::string path);
 
@@ -45,13 +56,18 @@ class TomlTable {
 
   const std::string& file() const { return file_; }
   std::string key_path(std::string_view key) const;
+  /// Every key asked for so far, in the order first asked (keys of sub-tables are their own tables').
+  const std::vector<AskedKey>& asked() const { return asked_; }
 
  private:
   const toml::node& require(std::string_view key);
+  /// Notes `key` (once) and, when given, the default it is read with.
+  void ask(std::string_view key, AskedKey::Default fallback = {}) const;
   const toml::table* table_;
   std::string file_;
   std::string path_;
   std::set<std::string, std::less<>> read_;
+  mutable std::vector<AskedKey> asked_;  ///< has() is const, and asks too
 };
 
 }  // namespace semiactive::io

@@ -9,6 +9,9 @@
 /// Every key is required unless a default is given; unknown keys, wrong types and non-physical values are
 /// errors naming the file, the key and the reason.
 #include <filesystem>
+#include <string>
+
+#include <toml++/toml.h>
 
 #include "semiactive/model/vehicle_parameters.hpp"
 
@@ -16,6 +19,9 @@ namespace semiactive::io {
 
 /// Throws std::invalid_argument / std::runtime_error with "file: key: reason".
 model::VehicleParameters load_vehicle(const std::filesystem::path& file);
+/// The same for a vehicle document parsed elsewhere (a file with changed keys, say); `file` names it in
+/// errors.
+model::VehicleParameters parse_vehicle(const toml::table& document, const std::string& file);
 
 /// The project's data folder (SEMIACTIVE_DATA_DIR in the environment, else the source tree's data/).
 std::filesystem::path data_directory();
