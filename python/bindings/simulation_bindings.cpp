@@ -64,11 +64,12 @@ py::dict log_columns(const sim::SimulationLog& log) {
 
 /// A law's settings keys with their defaults ({key: default}; None for a key the law only tests for):
 /// what the factory's reader asks of an empty settings table, so the list is the reader's own. The defaults
-/// are those of `car` at the control period `ts` [s] (the MPC presets scale with the car).
+/// are those of `car` (the MPC presets scale with the car); `discrete` is its model at the control period.
 py::dict controller_settings(const std::string& name, const model::FullCarModel& car,
                              const model::DiscreteModel& discrete) {
   const toml::table empty;
   io::TomlTable table(empty, "controllers()", "controllers." + name);
+  // The speed is read only by a look-ahead preview, which a default never asks for.
   const control::ControllerContext context{&car, &discrete, 20.0, 0.0, 0.0};
   {
     const std::unique_lock<std::mutex> lock = sweep::lock_if_not_reentrant(name);

@@ -124,6 +124,24 @@ void write_payload_scenario(const std::filesystem::path& dir, const std::string&
   write(dir / "payload.toml", t.str());
 }
 
+/// The metrics without the controller's measured times (wall clock, not physics).
+nlohmann::json physical(const nlohmann::json& metrics) {
+  nlohmann::json out;
+  for (const auto& item : metrics.items()) {
+    if (!item.key().starts_with("controller_time")) out[item.key()] = item.value();
+  }
+  return out;
+}
+
+/// The run's value of `key` (a number).
+double value_of(const SweepRun& run, const std::string& key) {
+  for (const sim::ScenarioOverride& o : run.overrides) {
+    if (o.key() == key) return o.value().value<double>().value();
+  }
+  ADD_FAILURE() << "the run has no key " << key;
+  return 0.0;
+}
+
 TEST(Sweep, VehicleAndPayloadKeysRunAsIfWrittenInTheFiles) {
   const auto dir = fresh_folder("sweep_vehicle_keys");
   const std::string sedan = (io::data_directory() / "vehicles" / "sedan.toml").string();
@@ -143,8 +161,8 @@ seed = 5
   ASSERT_EQ(runs.size(), 6u);
   for (const SweepRun& run : runs) {
     ASSERT_EQ(run.overrides.size(), 2u);
-    const double mass = run.overrides[0].value().value<double>().value();
-    const double payload = run.overrides[1].value().value<double>().value();
+    const double mass = value_of(run, "vehicle.body.sprung_mass");
+    const double payload = value_of(run, "fault.0.mass_change");
     // The car of the run is the vehicle file with the drawn mass; the plant carries the drawn payload.
     const sim::Scenario s = load_run_scenario(run.scenario_file, run.overrides);
     EXPECT_EQ(s.vehicle.sprung_mass, mass);
@@ -159,17 +177,16 @@ seed = 5
   std::string heavy = vehicle_text.str();
   const std::size_t at = heavy.find("sprung_mass = ");
   std::ostringstream mass;
-  mass << std::setprecision(17) << run.overrides[0].value().value<double>().value();
+  mass << std::setprecision(17) << value_of(run, "vehicle.body.sprung_mass");
   heavy.replace(at, heavy.find(' ', at + 14) - at, "sprung_mass = " + mass.str());
   write(dir / "heavy.toml", heavy);
-  write_payload_scenario(dir, (dir / "heavy.toml").string(),
-                         run.overrides[1].value().value<double>().value());
+  write_payload_scenario(dir, (dir / "heavy.toml").string(), value_of(run, "fault.0.mass_change"));
   SweepRun written = run;
   written.overrides.clear();
   const SweepResult by_keys = run_sweep_task(run), by_files = run_sweep_task(written);
   ASSERT_EQ(by_keys.error, "");
   ASSERT_EQ(by_files.error, "");
-  EXPECT_EQ(by_keys.metrics, by_files.metrics);
+  EXPECT_EQ(physical(by_keys.metrics), physical(by_files.metrics));
   // And not the nominal car's: the keys changed the ride.
   write_payload_scenario(dir, sedan, 0.0);
   EXPECT_NE(run_sweep_task(written).metrics.at("heave_acceleration_rms"),
