@@ -218,6 +218,12 @@ TEST(Sweep, BadVehicleKeysAreRejectedBeforeAnyRunNamingTheKey) {
               HasSubstr("body.sprung_mass: must be a number"));
   EXPECT_THAT(message_of("\"vehicle.damper.c_min\" = [-300.0]\n"), HasSubstr("c_min"));
   EXPECT_THAT(message_of("\"fault.0.mass_change\" = [0.1]\n"), HasSubstr("[[fault]]"));
+  // A Monte Carlo key gets the same checks as a grid key.
+  EXPECT_THAT(
+      message_of(
+          "[monte_carlo]\nsamples = 2\nseed = 1\n[monte_carlo.parameters]\n"
+          "\"vehicle.body.sprung_mas\" = { distribution = \"uniform\", low = 1300.0, high = 1500.0 }\n"),
+      HasSubstr(sedan + ": body.sprung_mas: unknown key"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "results.csv"));
 }
 
