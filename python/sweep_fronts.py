@@ -88,7 +88,9 @@ def main(argv):
         ax.legend(fontsize=8)
     for panel in range(len(scenarios), lines * columns):
         axes[panel // columns][panel % columns].axis("off")
-    fig.suptitle(f"sweep {manifest['name']}: comfort / handling fronts (lower is better on both)")
+    # On two lines when one panel is too narrow for the whole title.
+    sep = ": " if columns > 1 else ":\n"
+    fig.suptitle(f"sweep {manifest['name']}{sep}comfort / handling fronts (lower is better on both)")
     fig.tight_layout()
     for ext in ("png", "svg"):
         path = os.path.join(out_dir, "fronts." + ext)
