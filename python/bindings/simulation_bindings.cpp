@@ -14,6 +14,7 @@
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/run/closed_loop_run.hpp"
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/scenario.hpp"
 #include "semiactive/sweep/run_scenario.hpp"
@@ -72,7 +73,7 @@ py::dict controller_settings(const std::string& name, const model::FullCarModel&
   // The speed is read only by a look-ahead preview, which a default never asks for.
   const control::ControllerContext context{&car, &discrete, 20.0, 0.0, 0.0};
   {
-    const std::unique_lock<std::mutex> lock = sweep::lock_if_not_reentrant(name);
+    const std::unique_lock<std::mutex> lock = run::lock_if_not_reentrant(name);
     (void)control::make_controller(name, context, &table);
   }
   py::dict out;
@@ -143,9 +144,9 @@ void register_simulation(py::module_& m) {
         nlohmann::json metrics;
         {
           const py::gil_scoped_release release;
-          const std::unique_lock<std::mutex> lock = sweep::lock_if_not_reentrant(controller);
-          log.emplace(sim::run_closed_loop(run, controller));
-          metrics = metrics::closed_loop_metrics(*log, run.vehicle).to_json();
+          run::RunRecord record = run::run_scenario(run, controller);
+          metrics = record.metrics.to_json();
+          log.emplace(std::move(record.log));
         }
         py::dict out;
         out["metrics"] = json_text(metrics);
