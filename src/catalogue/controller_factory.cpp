@@ -137,8 +137,6 @@ const std::vector<Entry>& registry() {
         LpvMpcSettings s;
         s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
         s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
-        s.solver = io::read_mpc_solver_settings(t);
-        s.dump = io::read_mpc_dump_settings(t);
         if (t != nullptr && !accurate) {
           const std::string f = t->string_or("formulation", "condensed");
           if (f != "condensed" && f != "stagewise")
@@ -155,6 +153,11 @@ const std::vector<Entry>& registry() {
                     "is FMPC's barrier weight of formulation = \"stagewise\"; the condensed formulation "
                     "takes kappa");
         }
+        s.solver = io::read_mpc_solver_settings(
+            t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
+               : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
+                                                     : io::BarrierWeightKeys::both);
+        s.dump = io::read_mpc_dump_settings(t);
         s.preview = read_road_preview(t, c, s.cost);
         try {
           return make_lpv_mpc(*c.car, *c.discrete, s);

@@ -80,10 +80,11 @@ control::MpcCostSettings read_mpc_cost_settings(TomlTable* t, const model::Vehic
   return s;
 }
 
-control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t) {
+control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t, BarrierWeightKeys barrier) {
   control::MpcSolverSettings s;
-  s.kappa = positive(t, "kappa", s.kappa);
-  s.stagewise_kappa = positive(t, "stagewise_kappa", s.stagewise_kappa);
+  if (barrier != BarrierWeightKeys::stagewise) s.kappa = positive(t, "kappa", s.kappa);
+  if (barrier != BarrierWeightKeys::condensed)
+    s.stagewise_kappa = positive(t, "stagewise_kappa", s.stagewise_kappa);
   s.newton_steps = integer_in(t, "newton_steps", s.newton_steps, 1, 100);
   s.gap_fraction = non_negative(t, "gap_fraction", s.gap_fraction);
   s.tolerance = positive(t, "tolerance", s.tolerance);

@@ -13,8 +13,14 @@ namespace semiactive::io {
 /// preset of key `tuning` (default `default_preset`), then every explicit key over it.
 control::MpcCostSettings read_mpc_cost_settings(TomlTable* table, const model::VehicleParameters& vehicle,
                                                 std::string_view default_preset = "slides");
-/// Keys `kappa`, `stagewise_kappa`, `newton_steps`, `gap_fraction`, `tolerance` (null table: defaults).
-control::MpcSolverSettings read_mpc_solver_settings(TomlTable* table);
+/// Which barrier weight a law's solver takes: the condensed solver's `kappa`, FMPC's `stagewise_kappa`, or
+/// both (a law that runs neither barrier method in real time, or both).
+enum class BarrierWeightKeys { condensed, stagewise, both };
+
+/// Keys `kappa` and/or `stagewise_kappa` (as `barrier`), `newton_steps`, `gap_fraction`, `tolerance`
+/// (null table: defaults). A key of the other barrier weight is not read (the caller refuses it).
+control::MpcSolverSettings read_mpc_solver_settings(TomlTable* table,
+                                                    BarrierWeightKeys barrier = BarrierWeightKeys::both);
 /// Keys `dump_steps`, `dump_dir` (null table: no dump).
 control::MpcDumpSettings read_mpc_dump_settings(TomlTable* table);
 
