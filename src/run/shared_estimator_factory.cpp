@@ -4,6 +4,7 @@
 #include <memory>
 #include <mutex>
 
+#include "semiactive/io/vehicle_json.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::run {
@@ -19,7 +20,10 @@ sim::EstimatorFactory shared_estimator_factory() {
     if (s.estimation == sim::Estimation::true_state) return std::make_unique<sim::TrueStateEstimator>();
     const std::lock_guard lock(cache->mutex);
     if (s.observer == sim::ObserverKind::kalman) return sim::make_state_estimator(s, car);  // no design
-    const std::string key = s.file.string() + "|" + s.name;
+    // The gain depends on the car, the period and the sensors: a scenario changed after reading (overrides)
+    // gets its own design.
+    const std::string key = s.file.string() + "|" + s.name + "|" + io::vehicle_to_json(s.vehicle).dump() +
+                            "|" + std::to_string(s.ts) + "|" + std::string(model::to_string(s.sensors.set));
     auto it = cache->gains.find(key);
     if (it == cache->gains.end()) it = cache->gains.emplace(key, sim::scenario_observer_gain(s, car)).first;
     return std::make_unique<sim::ObserverEstimator>(car, it->second);

@@ -7,7 +7,9 @@
 namespace semiactive::run {
 
 /// The estimator the scenario asks for: the true state, the Kalman filter, or the extended observer with
-/// the gain designed for that scenario (file and name) the first time it is asked for.
+/// the gain designed the first time that scenario (file, name, vehicle, Ts and measurement set) asks for
+/// one. The observer's own settings are the file's: a run whose [observer] table was changed after reading
+/// needs a factory of its own.
 sim::EstimatorFactory shared_estimator_factory();
 
 }  // namespace semiactive::run
