@@ -4,17 +4,12 @@
 #include <fstream>
 #include <string>
 
+#include "../support/fresh_folder.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
 namespace semiactive::sweep::testing {
 
-/// A fresh folder under the temporary directory (removed first if it exists).
-inline std::filesystem::path fresh_folder(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("semiactive_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using semiactive::testing::fresh_folder;
 
 inline void write(const std::filesystem::path& file, const std::string& text) {
   std::ofstream(file) << text;
