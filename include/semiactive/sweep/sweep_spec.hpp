@@ -14,8 +14,9 @@
 ///   "scenario.duration" = [2.0]            # a one-value list: the same change for every run
 ///   "controllers.lpv-mpc.heave_acceleration_weight" = [0.5, 1.0, 2.0]
 ///   "controllers.sh-add.alpha" = [5.0, 10.0]
-///   "vehicle.body.sprung_mass" = [1380.0, 1600.0]   # a key of the scenario's vehicle file (run_scenario.hpp)
-///   "fault.0.mass_change" = [0.0, 0.2]     # a payload only the plant carries, if the scenario has one
+///   "vehicle.body.sprung_mass" = [1380.0, 1600.0]   # a key of the scenario's vehicle file
+///   (run_scenario.hpp) "fault.0.mass_change" = [0.0, 0.2]     # a payload only the plant carries, if the
+///   scenario has one
 ///
 ///   [monte_carlo]                          # optional: random samples next to the grid
 ///   samples = 20                           # how many
