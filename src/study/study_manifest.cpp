@@ -26,14 +26,13 @@ nlohmann::json road_json(const std::vector<road::RoadSegment>& road) {
 }
 
 nlohmann::json scenario_manifest_json(const sim::Scenario& s, const StudyScenario& entry,
-                                      const std::vector<std::string>& excluded) {
-  const double file_duration = entry.duration_s ? sim::load_scenario(entry.file).duration_s : s.duration_s;
+                                      double file_duration_s, const std::vector<std::string>& excluded) {
   return {{"name", s.name},
           {"description", s.description},
           {"file", entry.file.string()},
           {"speed_kmh", s.speed_mps * 3.6},
           {"duration_s", s.duration_s},
-          {"file_duration_s", file_duration},
+          {"file_duration_s", file_duration_s},
           {"damper", s.damper == sim::DamperKind::ideal ? "ideal" : "er"},
           {"er_damper",
            {{"c0", s.er_damper.c0},

@@ -111,8 +111,10 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
   for (const fs::path& f : config.fronts) fronts.push_back(sweep::load_sweep_spec(f));
 
   std::vector<sim::Scenario> scenarios;
+  std::vector<double> file_durations;  // [s], the manifest's: before the study's own duration
   for (const StudyScenario& s : config.scenarios) {
     sim::Scenario sc = sim::load_scenario(s.file);
+    file_durations.push_back(sc.duration_s);
     if (s.duration_s) sc.duration_s = *s.duration_s;
     scenarios.push_back(std::move(sc));
   }
@@ -243,7 +245,8 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
     for (const std::string& c : config.scenarios[i].exclude) {
       if (std::find(controllers.begin(), controllers.end(), c) != controllers.end()) excluded.push_back(c);
     }
-    scenario_list.push_back(scenario_manifest_json(scenarios[i], config.scenarios[i], excluded));
+    scenario_list.push_back(
+        scenario_manifest_json(scenarios[i], config.scenarios[i], file_durations[i], excluded));
   }
   manifest["scenarios"] = scenario_list;
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {

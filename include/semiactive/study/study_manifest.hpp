@@ -17,8 +17,9 @@ namespace semiactive::study {
 nlohmann::json road_json(const std::vector<road::RoadSegment>& road);
 
 /// One scenario as the study ran it (`scenario`, with the study's duration) and as its file gives it
-/// (`entry`); `excluded` lists the controllers of the study it was not run with.
+/// (`entry`, `file_duration_s` the file's own duration [s]); `excluded` lists the controllers of the study
+/// it was not run with.
 nlohmann::json scenario_manifest_json(const sim::Scenario& scenario, const StudyScenario& entry,
-                                      const std::vector<std::string>& excluded);
+                                      double file_duration_s, const std::vector<std::string>& excluded);
 
 }  // namespace semiactive::study
