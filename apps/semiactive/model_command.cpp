@@ -9,6 +9,7 @@
 #include "semiactive/io/vehicle_json.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/model/modal_analysis.hpp"
+#include "semiactive/model/model_matrices.hpp"
 
 namespace semiactive::apps {
 
@@ -37,15 +38,8 @@ void run_model(const ModelOptions& options) {
     out["road_names"] = model::FullCarModel::road_names();
     out["input_names"] = model::FullCarModel::input_names();
     out["output_names"] = discrete.measurements.names;
-    out["A"] = io::matrix_to_json(car.A());
-    out["B1"] = io::matrix_to_json(car.B1());
-    out["B2"] = io::matrix_to_json(car.B2());
-    out["C"] = io::matrix_to_json(discrete.measurements.C);
-    out["D1"] = io::matrix_to_json(discrete.measurements.D1);
-    out["D2"] = io::matrix_to_json(discrete.measurements.D2);
-    out["Ad"] = io::matrix_to_json(discrete.Ad);
-    out["B1d"] = io::matrix_to_json(discrete.B1d);
-    out["B2d"] = io::matrix_to_json(discrete.B2d);
+    for (const model::NamedMatrix& m : model::model_matrices(car, discrete))
+      out[std::string(m.name)] = io::matrix_to_json(m.value);
     std::cout << std::setprecision(17) << out.dump(2) << '\n';
     return;
   }

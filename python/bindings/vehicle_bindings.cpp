@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/model/model_matrices.hpp"
 
 namespace py = pybind11;
 
@@ -65,15 +66,8 @@ void register_vehicle(py::module_& m) {
         out["road_names"] = model::FullCarModel::road_names();
         out["input_names"] = model::FullCarModel::input_names();
         out["output_names"] = discrete.measurements.names;
-        out["A"] = Eigen::MatrixXd(car.A());
-        out["B1"] = Eigen::MatrixXd(car.B1());
-        out["B2"] = Eigen::MatrixXd(car.B2());
-        out["C"] = Eigen::MatrixXd(discrete.measurements.C);
-        out["D1"] = Eigen::MatrixXd(discrete.measurements.D1);
-        out["D2"] = Eigen::MatrixXd(discrete.measurements.D2);
-        out["Ad"] = Eigen::MatrixXd(discrete.Ad);
-        out["B1d"] = Eigen::MatrixXd(discrete.B1d);
-        out["B2d"] = Eigen::MatrixXd(discrete.B2d);
+        for (const model::NamedMatrix& matrix : model::model_matrices(car, discrete))
+          out[py::str(std::string(matrix.name))] = matrix.value;
         return out;
       },
       py::arg("vehicle"), py::arg("ts") = py::none(), py::arg("measurements") = "slides");
