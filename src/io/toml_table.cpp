@@ -195,6 +195,10 @@ std::vector<TomlTable> TomlTable::tables(std::string_view key) {
   return result;
 }
 
+const toml::node& TomlTable::value(std::string_view key) {
+  return require(key);
+}
+
 void TomlTable::finish() const {
   for (const auto& [key, node] : *table_) {
     if (!read_.contains(key.str())) fail(key.str(), "unknown key");

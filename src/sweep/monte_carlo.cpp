@@ -1,9 +1,11 @@
 #include "semiactive/sweep/monte_carlo.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
-#include <stdexcept>
+
+#include "semiactive/io/toml_table.hpp"
 
 namespace semiactive::sweep {
 
@@ -14,58 +16,34 @@ double unit(std::mt19937_64& engine) {
   return static_cast<double>(engine() >> 11) * 0x1.0p-53;
 }
 
-double number(const toml::table& table, const char* name, const std::string& where) {
-  const toml::node* node = table.get(name);
-  if (node == nullptr) throw std::invalid_argument(where + ": missing \"" + name + "\"");
-  if (const auto v = node->value<double>(); v && (node->is_floating_point() || node->is_integer())) return *v;
-  throw std::invalid_argument(where + "." + name + ": must be a number");
-}
-
 }  // namespace
 
 MonteCarloParameter parse_monte_carlo_parameter(const std::string& key, const toml::table& table,
                                                 const std::string& file) {
-  const std::string where = file + ": monte_carlo.parameters.\"" + key + "\"";
+  io::TomlTable t(table, file, "monte_carlo.parameters.\"" + key + "\"");
   MonteCarloParameter p;
   p.key = key;
-  const auto distribution = table["distribution"].value<std::string>();
-  if (!distribution)
-    throw std::invalid_argument(where + ": needs distribution = \"uniform\", \"normal\" or \"choice\"");
-  auto allow = [&](std::initializer_list<std::string_view> keys) {
-    for (const auto& [k, v] : table) {
-      if (k == "distribution") continue;
-      bool known = false;
-      for (std::string_view a : keys) known = known || k == a;
-      if (!known)
-        throw std::invalid_argument(where + "." + std::string(k.str()) + ": unknown key for distribution \"" +
-                                    *distribution + "\"");
-    }
-  };
-  if (*distribution == "uniform") {
-    allow({"low", "high"});
+  const std::string distribution = t.string("distribution");
+  if (distribution == "uniform") {
     p.kind = MonteCarloParameter::Kind::uniform;
-    p.low = number(table, "low", where);
-    p.high = number(table, "high", where);
-    p.integer = table.get("low")->is_integer() && table.get("high")->is_integer();
-    if (!(p.high > p.low) && !(p.integer && p.high == p.low))
-      throw std::invalid_argument(where + ": high must be greater than low");
-  } else if (*distribution == "normal") {
-    allow({"mean", "std"});
+    p.low = t.number("low");
+    p.high = t.number("high");
+    p.integer = t.value("low").is_integer() && t.value("high").is_integer();
+    if (!(p.high > p.low) && !(p.integer && p.high == p.low)) t.fail("high", "must be greater than low");
+  } else if (distribution == "normal") {
     p.kind = MonteCarloParameter::Kind::normal;
-    p.mean = number(table, "mean", where);
-    p.std = number(table, "std", where);
-    if (!(p.std >= 0.0) || !std::isfinite(p.std)) throw std::invalid_argument(where + ".std: must be >= 0");
-  } else if (*distribution == "choice") {
-    allow({"values"});
+    p.mean = t.number("mean");
+    p.std = t.number("std");
+    if (!(p.std >= 0.0)) t.fail("std", "must be >= 0");
+  } else if (distribution == "choice") {
     p.kind = MonteCarloParameter::Kind::choice;
-    const toml::array* values = table["values"].as_array();
-    if (values == nullptr || values->empty())
-      throw std::invalid_argument(where + ".values: must be a non-empty list");
+    const toml::array* values = t.value("values").as_array();
+    if (values == nullptr || values->empty()) t.fail("values", "must be a non-empty list");
     p.values = *values;
   } else {
-    throw std::invalid_argument(where + ".distribution: unknown \"" + *distribution +
-                                "\" (uniform, normal or choice)");
+    t.fail("distribution", "unknown \"" + distribution + "\" (uniform, normal or choice)");
   }
+  t.finish();
   return p;
 }
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <map>
-#include <stdexcept>
+#include <optional>
 
 #include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/toml_table.hpp"
@@ -23,87 +23,95 @@ std::string controller_of(const std::string& key) {
 }
 
 /// The grid's leaves as dotted keys: bare dotted keys make nested tables, quoted ones a single key.
-void flatten(const toml::table& table, const std::string& prefix,
+void flatten(io::TomlTable& table, const std::string& prefix,
              std::vector<std::pair<std::string, const toml::node*>>& leaves) {
-  for (const auto& [key, node] : table) {
-    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
-    if (const toml::table* sub = node.as_table()) {
-      flatten(*sub, path, leaves);
+  for (const std::string& key : table.keys()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    const toml::node& node = table.value(key);
+    if (node.is_table()) {
+      io::TomlTable sub = table.table(key);
+      flatten(sub, path, leaves);
     } else {
       leaves.emplace_back(path, &node);
     }
   }
 }
 
-[[noreturn]] void fail(const std::string& file, const std::string& key, const std::string& reason) {
-  throw std::invalid_argument(file + ": " + key + ": " + reason);
-}
-
+/// A key of [grid] or [monte_carlo.parameters] as written in the file: a dotted key, quoted.
 std::string quoted(const std::string& key) {
-  return "grid.\"" + key + "\"";
+  return "\"" + key + "\"";
 }
 
 /// The parameters of [monte_carlo.parameters]: bare dotted keys make nested tables, so a parameter is the
-/// first table down a path that has a "distribution".
-void monte_carlo_leaves(const toml::table& table, const std::string& prefix,
-                        std::vector<std::pair<std::string, const toml::table*>>& leaves,
-                        const std::string& f) {
-  for (const auto& [key, node] : table) {
-    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
-    const toml::table* sub = node.as_table();
+/// first table down a path that has a "distribution". `parameters` names the key in an error.
+void monte_carlo_leaves(io::TomlTable& table, const std::string& prefix, const io::TomlTable& parameters,
+                        std::vector<std::pair<std::string, const toml::table*>>& leaves) {
+  for (const std::string& key : table.keys()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    const toml::table* sub = table.value(key).as_table();
     if (sub == nullptr)
-      fail(f, "monte_carlo.parameters.\"" + path + "\"",
-           "must be a table { distribution = \"uniform\" | \"normal\" | \"choice\", ... }");
-    if (sub->contains("distribution")) {
+      parameters.fail(quoted(path),
+                      "must be a table { distribution = \"uniform\" | \"normal\" | \"choice\", ... }");
+    io::TomlTable next = table.table(key);
+    if (next.has("distribution")) {
       leaves.emplace_back(path, sub);
     } else {
-      monte_carlo_leaves(*sub, path, leaves, f);
+      monte_carlo_leaves(next, path, parameters, leaves);
     }
   }
 }
 
 /// [monte_carlo]: one more dimension, `samples` points drawn from the seed.
-void add_monte_carlo(const toml::table& document,
-                     const std::map<std::string, std::vector<sim::ScenarioOverride>>& grid, SweepSpec& spec) {
-  if (!document["monte_carlo"]) return;
-  const std::string f = spec.file.string();
-  const toml::table* mc = document["monte_carlo"].as_table();
-  if (mc == nullptr) fail(f, "monte_carlo", "must be a table");
-  for (const auto& [key, node] : *mc) {
-    if (key != "samples" && key != "seed" && key != "parameters")
-      fail(f, "monte_carlo." + std::string(key.str()), "unknown key (expected samples, seed, parameters)");
-  }
-  const auto samples = (*mc)["samples"].value<std::int64_t>();
-  if (!samples || *samples < 1) fail(f, "monte_carlo.samples", "must be an integer >= 1");
-  const auto seed = (*mc)["seed"].value<std::int64_t>();
-  if (!seed || *seed < 0) fail(f, "monte_carlo.seed", "must be an integer >= 0");
-  const toml::table* parameters = (*mc)["parameters"].as_table();
-  if (parameters == nullptr || parameters->empty())
-    fail(f, "monte_carlo.parameters", "must be a table of key = { distribution = ... }");
+void add_monte_carlo(io::TomlTable& mc, const std::map<std::string, std::vector<sim::ScenarioOverride>>& grid,
+                     SweepSpec& spec) {
+  const std::int64_t samples = mc.integer("samples");
+  if (samples < 1) mc.fail("samples", "must be an integer >= 1");
+  const std::int64_t seed = mc.integer("seed");
+  if (seed < 0) mc.fail("seed", "must be an integer >= 0");
+  io::TomlTable parameters = mc.table("parameters");
+  mc.finish();
+  if (parameters.keys().empty()) mc.fail("parameters", "must be a table of key = { distribution = ... }");
   std::vector<std::pair<std::string, const toml::table*>> leaves;
-  monte_carlo_leaves(*parameters, "", leaves, f);
+  monte_carlo_leaves(parameters, "", parameters, leaves);
   SweepDimension d;
   std::vector<MonteCarloParameter> drawn;
   for (const auto& [key, table] : leaves) {
-    const std::string where = "monte_carlo.parameters.\"" + key + "\"";
-    if (grid.contains(key)) fail(f, where, "is also a key of [grid]: a key is varied by one of them");
+    const std::string where = quoted(key);
+    if (grid.contains(key)) parameters.fail(where, "is also a key of [grid]: a key is varied by one of them");
     const std::string controller = controller_of(key);
     if (!controller.empty() &&
         std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
-      fail(f, where,
-           "is a setting of controller \"" + controller + "\", which sweep.controllers does not run");
+      parameters.fail(
+          where, "is a setting of controller \"" + controller + "\", which sweep.controllers does not run");
     if (!d.keys.empty() && controller != d.controller)
-      fail(f, where,
-           "belongs to another controller's table (or to the scenario) than \"" + d.keys.front() +
-               "\": the samples vary the runs of one controller, or all runs");
+      parameters.fail(where, "belongs to another controller's table (or to the scenario) than \"" +
+                                 d.keys.front() +
+                                 "\": the samples vary the runs of one controller, or all runs");
     d.controller = controller;
     d.keys.push_back(key);
-    drawn.push_back(parse_monte_carlo_parameter(key, *table, f));
+    drawn.push_back(parse_monte_carlo_parameter(key, *table, mc.file()));
   }
-  spec.monte_carlo_samples = static_cast<std::size_t>(*samples);
-  spec.monte_carlo_seed = static_cast<std::uint64_t>(*seed);
+  spec.monte_carlo_samples = static_cast<std::size_t>(samples);
+  spec.monte_carlo_seed = static_cast<std::uint64_t>(seed);
   d.points = draw_monte_carlo(drawn, spec.monte_carlo_samples, spec.monte_carlo_seed);
   spec.dimensions.push_back(std::move(d));
+}
+
+/// sweep.zip: groups of grid keys varied together, each a list of at least two strings.
+std::vector<std::vector<std::string>> zip_groups(io::TomlTable& sweep) {
+  std::vector<std::vector<std::string>> groups;
+  if (!sweep.has("zip")) return groups;
+  const toml::array* zip = sweep.value("zip").as_array();
+  if (zip == nullptr) sweep.fail("zip", "must be a list of lists of grid keys");
+  for (const toml::node& g : *zip) {
+    const toml::array* group = g.as_array();
+    if (group == nullptr || group->size() < 2 || !group->is_homogeneous(toml::node_type::string))
+      sweep.fail("zip", "each group must be a list of at least two grid keys (strings)");
+    std::vector<std::string> keys;
+    for (const toml::node& k : *group) keys.push_back(k.as_string()->get());
+    groups.push_back(std::move(keys));
+  }
+  return groups;
 }
 
 }  // namespace
@@ -116,109 +124,81 @@ std::vector<std::string> SweepSpec::varied_keys() const {
 
 SweepSpec load_sweep_spec(const std::filesystem::path& file) {
   const toml::table document = io::parse_toml_file(file);
+  io::TomlTable root(document, file.string(), "");
   SweepSpec spec;
   spec.file = file;
-  const std::string f = file.string();
 
-  for (const auto& [key, node] : document) {
-    if (key != "sweep" && key != "grid" && key != "monte_carlo")
-      fail(f, std::string(key.str()), "unknown table (expected [sweep], [grid] and [monte_carlo])");
-  }
-  const toml::table* sweep = document["sweep"].as_table();
-  if (sweep == nullptr) fail(f, "sweep", "missing table [sweep]");
-  for (const auto& [key, node] : *sweep) {
-    if (key != "name" && key != "scenarios" && key != "controllers" && key != "zip")
-      fail(f, "sweep." + std::string(key.str()), "unknown key (expected name, scenarios, controllers, zip)");
-  }
-  if (document["grid"] && !document["grid"].is_table()) fail(f, "grid", "must be a table of key = [values]");
-  spec.name = file.stem().string();
-  if (document["sweep"]["name"]) {
-    const auto name = document["sweep"]["name"].value<std::string>();
-    if (!name) fail(f, "sweep.name", "must be a string");
-    spec.name = *name;
-  }
-  const toml::array* scenarios = document["sweep"]["scenarios"].as_array();
-  if (scenarios == nullptr || scenarios->empty() || !scenarios->is_homogeneous(toml::node_type::string))
-    fail(f, "sweep.scenarios", "must be a non-empty list of scenario files (strings)");
-  for (const toml::node& s : *scenarios) {
-    const std::string label = s.as_string()->get();
+  io::TomlTable sweep = root.table("sweep");
+  spec.name = sweep.string_or("name", file.stem().string());
+  spec.scenario_labels = sweep.strings("scenarios");
+  if (spec.scenario_labels.empty())
+    sweep.fail("scenarios", "must be a non-empty list of scenario files (strings)");
+  for (const std::string& label : spec.scenario_labels) {
     const std::filesystem::path path = label;
-    spec.scenario_labels.push_back(label);
     spec.scenarios.push_back(path.is_relative() ? file.parent_path() / path : path);
   }
-  const toml::array* controllers = document["sweep"]["controllers"].as_array();
-  if (controllers == nullptr || controllers->empty() || !controllers->is_homogeneous(toml::node_type::string))
-    fail(f, "sweep.controllers", "must be a non-empty list of controller names (strings)");
+  const std::vector<std::string> controllers = sweep.strings("controllers");
+  if (controllers.empty())
+    sweep.fail("controllers", "must be a non-empty list of controller names (strings)");
   const std::vector<catalogue::ControllerInfo> catalogue = catalogue::controller_catalogue();
   std::string known;
   for (const catalogue::ControllerInfo& c : catalogue) known += (known.empty() ? "" : ", ") + c.name;
-  for (const toml::node& c : *controllers) {
-    const std::string name = c.as_string()->get();
+  for (const std::string& name : controllers) {
     if (std::none_of(catalogue.begin(), catalogue.end(),
                      [&](const catalogue::ControllerInfo& i) { return i.name == name; }))
-      fail(f, "sweep.controllers", "unknown controller \"" + name + "\" (known: " + known + ")");
+      sweep.fail("controllers", "unknown controller \"" + name + "\" (known: " + known + ")");
     if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
-      fail(f, "sweep.controllers", "\"" + name + "\" is listed twice");
+      sweep.fail("controllers", "\"" + name + "\" is listed twice");
     spec.controllers.push_back(name);
   }
+  const std::vector<std::vector<std::string>> groups = zip_groups(sweep);
+  sweep.finish();
 
   // The grid's keys and their values.
-  std::vector<std::pair<std::string, const toml::node*>> leaves;
-  if (const toml::table* grid = document["grid"].as_table()) flatten(*grid, "", leaves);
   std::map<std::string, std::vector<sim::ScenarioOverride>> values;
   std::vector<std::string> order;
-  for (const auto& [key, node] : leaves) {
-    const toml::array* list = node->as_array();
-    if (list == nullptr) fail(f, quoted(key), "must be a list of values, e.g. [1, 2, 3]");
-    if (list->empty()) fail(f, quoted(key), "is an empty list: give at least one value");
-    std::vector<sim::ScenarioOverride> v;
-    for (const toml::node& value : *list) {
-      if (value.is_table())
-        fail(f, quoted(key), "values must be numbers, strings, booleans or arrays, not tables");
-      v.emplace_back(key, value);
+  if (std::optional<io::TomlTable> grid = root.optional_table("grid")) {
+    std::vector<std::pair<std::string, const toml::node*>> leaves;
+    flatten(*grid, "", leaves);
+    for (const auto& [key, node] : leaves) {
+      const toml::array* list = node->as_array();
+      if (list == nullptr) grid->fail(quoted(key), "must be a list of values, e.g. [1, 2, 3]");
+      if (list->empty()) grid->fail(quoted(key), "is an empty list: give at least one value");
+      std::vector<sim::ScenarioOverride> v;
+      for (const toml::node& value : *list) {
+        if (value.is_table())
+          grid->fail(quoted(key), "values must be numbers, strings, booleans or arrays, not tables");
+        v.emplace_back(key, value);
+      }
+      const std::string controller = controller_of(key);
+      if (!controller.empty()) {
+        if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
+          grid->fail(quoted(key), "is a setting of controller \"" + controller +
+                                      "\", which sweep.controllers does not run");
+        if (key.size() <= controllers_prefix.size() + controller.size() + 1)
+          grid->fail(quoted(key), "names the controller's table, not one of its settings");
+      }
+      values.emplace(key, std::move(v));
+      order.push_back(key);
     }
-    const std::string controller = controller_of(key);
-    if (!controller.empty()) {
-      if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
-        fail(f, quoted(key),
-             "is a setting of controller \"" + controller + "\", which sweep.controllers does not run");
-      if (key.size() <= controllers_prefix.size() + controller.size() + 1)
-        fail(f, quoted(key), "names the controller's table, not one of its settings");
-    }
-    values.emplace(key, std::move(v));
-    order.push_back(key);
   }
 
   // Zip groups first, then every other key as its own dimension.
   std::map<std::string, std::size_t> group_of;
-  std::vector<std::vector<std::string>> groups;
-  if (document["sweep"]["zip"]) {
-    const toml::array* zip = document["sweep"]["zip"].as_array();
-    if (zip == nullptr) fail(f, "sweep.zip", "must be a list of lists of grid keys");
-    for (const toml::node& g : *zip) {
-      const toml::array* group = g.as_array();
-      if (group == nullptr || group->size() < 2 || !group->is_homogeneous(toml::node_type::string))
-        fail(f, "sweep.zip", "each group must be a list of at least two grid keys (strings)");
-      std::vector<std::string> keys;
-      for (const toml::node& k : *group) {
-        const std::string key = k.as_string()->get();
-        if (!values.contains(key)) fail(f, "sweep.zip", "\"" + key + "\" is not a key of [grid]");
-        if (group_of.contains(key)) fail(f, "sweep.zip", "\"" + key + "\" is in two groups");
-        if (values.at(key).size() != values.at(group->get(0)->as_string()->get()).size())
-          fail(f, "sweep.zip",
-               "the lists of \"" + group->get(0)->as_string()->get() + "\" and \"" + key +
-                   "\" have different lengths (" +
-                   std::to_string(values.at(group->get(0)->as_string()->get()).size()) + " and " +
-                   std::to_string(values.at(key).size()) + ")");
-        if (controller_of(key) != controller_of(group->get(0)->as_string()->get()))
-          fail(f, "sweep.zip",
-               "\"" + key +
-                   "\" belongs to another controller's table (or to the scenario) than the "
-                   "group's first key: a group varies the runs of one controller, or all runs");
-        group_of.emplace(key, groups.size());
-        keys.push_back(key);
-      }
-      groups.push_back(std::move(keys));
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const std::string& first = groups[g].front();
+    for (const std::string& key : groups[g]) {
+      if (!values.contains(key)) sweep.fail("zip", "\"" + key + "\" is not a key of [grid]");
+      if (group_of.contains(key)) sweep.fail("zip", "\"" + key + "\" is in two groups");
+      if (values.at(key).size() != values.at(first).size())
+        sweep.fail("zip", "the lists of \"" + first + "\" and \"" + key + "\" have different lengths (" +
+                              std::to_string(values.at(first).size()) + " and " +
+                              std::to_string(values.at(key).size()) + ")");
+      if (controller_of(key) != controller_of(first))
+        sweep.fail("zip", "\"" + key +
+                              "\" belongs to another controller's table (or to the scenario) than the "
+                              "group's first key: a group varies the runs of one controller, or all runs");
+      group_of.emplace(key, g);
     }
   }
   std::vector<bool> placed(groups.size(), false);
@@ -240,7 +220,9 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
     }
     spec.dimensions.push_back(std::move(d));
   }
-  add_monte_carlo(document, values, spec);
+  if (std::optional<io::TomlTable> mc = root.optional_table("monte_carlo"))
+    add_monte_carlo(*mc, values, spec);
+  root.finish();
   return spec;
 }
 

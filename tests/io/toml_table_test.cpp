@@ -50,5 +50,20 @@ TEST(TomlTable, AskedKeysAreTheReadersKeysWithTheirDefaults) {
   EXPECT_THROW(more.finish(), std::invalid_argument);
 }
 
+TEST(TomlTable, AValueReadAsParsedIsReadAndAMissingOneIsNamed) {
+  const toml::table document{{"seeds", toml::array{1, "two"}}, {"sub", toml::table{{"k", 1}}}};
+  TomlTable t(document, "sweep.toml", "grid");
+  EXPECT_TRUE(t.value("seeds").is_array());
+  EXPECT_EQ(t.value("seeds").as_array()->size(), 2u);
+  EXPECT_TRUE(t.value("sub").is_table());
+  EXPECT_NO_THROW(t.finish());  // both keys were read, whatever their types
+  try {
+    (void)t.value("seed");
+    ADD_FAILURE() << "a missing key was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "sweep.toml: grid.seed: missing key");
+  }
+}
+
 }  // namespace
 }  // namespace semiactive::io

@@ -107,10 +107,13 @@ TEST(MonteCarlo, BadDistributionsAreRejectedNamingTheKey) {
   EXPECT_THAT(error("{ distribution = 'gamma' }"),
               HasSubstr("mc.toml: monte_carlo.parameters.\"sensors.seed\""));
   EXPECT_THAT(error("{ distribution = 'uniform', low = 2.0, high = 1.0 }"),
-              HasSubstr("high must be greater"));
-  EXPECT_THAT(error("{ distribution = 'normal', mean = 0.0 }"), HasSubstr("missing \"std\""));
+              HasSubstr("\"sensors.seed\".high: must be greater than low"));
+  EXPECT_THAT(error("{ distribution = 'normal', mean = 0.0 }"),
+              HasSubstr("\"sensors.seed\".std: missing key"));
   EXPECT_THAT(error("{ distribution = 'normal', mean = 0.0, std = 1.0, low = 3 }"),
-              HasSubstr("low: unknown key"));
+              HasSubstr("\"sensors.seed\".low: unknown key"));
+  EXPECT_THAT(error("{ distribution = 'normal', mean = '0', std = 1.0 }"),
+              HasSubstr("\"sensors.seed\".mean: must be a number, got a string"));
   EXPECT_THAT(error("{ distribution = 'choice', values = [] }"),
               HasSubstr("values: must be a non-empty list"));
 }

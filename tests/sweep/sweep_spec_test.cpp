@@ -122,5 +122,38 @@ TEST(SweepSpec, BadSweepFilesAreRejectedWithFileKeyAndReason) {
   EXPECT_THAT(spec_error(head + "jobs = 3\n"), AllOf(HasSubstr("sweep.jobs"), HasSubstr("unknown key")));
 }
 
+TEST(SweepSpec, UnknownKeysAndWrongTypesAreRejectedNamingFileAndKey) {
+  const std::string head = "[sweep]\nscenarios = [\"a.toml\"]\ncontrollers = [\"passive\"]\n";
+  const std::string mc =
+      "[monte_carlo]\nsamples = 2\nseed = 1\n[monte_carlo.parameters]\n"
+      "\"sensors.seed\" = { distribution = \"uniform\", low = 1, high = 9 }\n";
+  // Every table and key of the file is one the reader knows.
+  EXPECT_THAT(spec_error(head + "[gird]\n\"sensors.seed\" = [1]\n"),
+              HasSubstr("sweep.toml: gird: unknown key"));
+  EXPECT_THAT(spec_error(head + mc + "[monte_carlo.extra]\n"),
+              HasSubstr("sweep.toml: monte_carlo.extra: unknown key"));
+  EXPECT_EQ(spec_error(head + mc), "no error");
+  // Every value has the type its key takes.
+  EXPECT_THAT(spec_error(head + "name = 3\n"),
+              HasSubstr("sweep.toml: sweep.name: must be a string, got an integer"));
+  EXPECT_THAT(spec_error("[sweep]\nscenarios = \"a.toml\"\ncontrollers = [\"passive\"]\n"),
+              HasSubstr("sweep.toml: sweep.scenarios: must be an array of strings, got a string"));
+  EXPECT_THAT(spec_error("[sweep]\nscenarios = [\"a.toml\"]\ncontrollers = [\"passive\", 2]\n"),
+              HasSubstr("sweep.toml: sweep.controllers: element 1 must be a string, got an integer"));
+  EXPECT_THAT(spec_error(head + "zip = \"sensors.seed\"\n"),
+              HasSubstr("sweep.toml: sweep.zip: must be a list"));
+  EXPECT_THAT(spec_error(head + "grid = 3\n"), HasSubstr("sweep.toml: sweep.grid: unknown key"));
+  EXPECT_THAT(spec_error("grid = 3\n" + head),
+              HasSubstr("sweep.toml: grid: must be a table, got an integer"));
+  EXPECT_THAT(spec_error(head + "[monte_carlo]\nsamples = 2.5\nseed = 1\n"),
+              HasSubstr("sweep.toml: monte_carlo.samples: must be an integer, got a number"));
+  EXPECT_THAT(spec_error(head + "[monte_carlo]\nsamples = 2\nseed = 1\nparameters = 4\n"),
+              HasSubstr("sweep.toml: monte_carlo.parameters: must be a table, got an integer"));
+  EXPECT_THAT(
+      spec_error(head +
+                 "[monte_carlo]\nsamples = 2\nseed = 1\n[monte_carlo.parameters]\n\"sensors.seed\" = 3\n"),
+      HasSubstr("sweep.toml: monte_carlo.parameters.\"sensors.seed\": must be a table"));
+}
+
 }  // namespace
 }  // namespace semiactive::sweep

@@ -50,6 +50,9 @@ class TomlTable {
   TomlTable table(std::string_view key);
   std::optional<TomlTable> optional_table(std::string_view key);
   std::vector<TomlTable> tables(std::string_view key);  ///< array of tables ([[key]])
+  /// Any value as parsed, for one whose type the caller checks: a value that takes the type of the key it
+  /// stands for (a sweep's grid values), or a key that may hold a value or a table.
+  const toml::node& value(std::string_view key);
 
   /// Throws when the table holds a key that was never read.
   void finish() const;

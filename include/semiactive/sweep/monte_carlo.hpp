@@ -25,8 +25,9 @@ struct MonteCarloParameter {
   toml::array values;            ///< choice: each equally likely
 };
 
-/// Reads `{ distribution = "uniform" | "normal" | "choice", ... }` for `key`; throws std::invalid_argument
-/// "file: monte_carlo.parameters."key": reason".
+/// Reads `{ distribution = "uniform" | "normal" | "choice", ... }` for `key` (io::TomlTable: each key of the
+/// distribution read, no other); throws std::invalid_argument "file: monte_carlo.parameters."key".low:
+/// reason".
 MonteCarloParameter parse_monte_carlo_parameter(const std::string& key, const toml::table& table,
                                                 const std::string& file);
 

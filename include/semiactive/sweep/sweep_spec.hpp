@@ -14,9 +14,8 @@
 ///   "scenario.duration" = [2.0]            # a one-value list: the same change for every run
 ///   "controllers.lpv-mpc.heave_acceleration_weight" = [0.5, 1.0, 2.0]
 ///   "controllers.sh-add.alpha" = [5.0, 10.0]
-///   "vehicle.body.sprung_mass" = [1380.0, 1600.0]   # a key of the scenario's vehicle file
-///   (run_scenario.hpp) "fault.0.mass_change" = [0.0, 0.2]     # a payload only the plant carries, if the
-///   scenario has one
+///   "vehicle.body.sprung_mass" = [1380.0, 1600.0]   # a key of the scenario's vehicle (run_scenario.hpp)
+///   "fault.0.mass_change" = [0.0, 0.2]     # a payload only the plant carries, if the scenario has one
 ///
 ///   [monte_carlo]                          # optional: random samples next to the grid
 ///   samples = 20                           # how many
@@ -69,10 +68,11 @@ struct SweepSpec {
   std::vector<std::string> varied_keys() const;
 };
 
-/// Reads a sweep file. Throws std::invalid_argument "file: key: reason" for an unknown controller, a grid
-/// value that is not a non-empty list, a zip group with a key not in [grid] or lists of unequal lengths, a
-/// key in two zip groups, a controller key of a controller the sweep does not run, or a Monte Carlo
-/// parameter with an unknown distribution, missing or bad bounds, or also in [grid].
+/// Reads a sweep file with io::TomlTable (every table and key one it knows, each of its type). Throws
+/// std::invalid_argument "file: key: reason" for an unknown key or table, a wrong type, an unknown
+/// controller, a grid value that is not a non-empty list, a zip group with a key not in [grid] or lists of
+/// unequal lengths, a key in two zip groups, a controller key of a controller the sweep does not run, or a
+/// Monte Carlo parameter with an unknown distribution, missing or bad bounds, or also in [grid].
 SweepSpec load_sweep_spec(const std::filesystem::path& file);
 
 }  // namespace semiactive::sweep
