@@ -12,7 +12,7 @@
 #include "commands.hpp"
 #include "semiactive/ecu/ecu_server.hpp"
 #include "semiactive/ecu/realtime.hpp"
-#include "semiactive/sim/simulation_log.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 
 namespace semiactive::apps {
 namespace {
@@ -56,7 +56,7 @@ void run_ecu(const EcuOptions& o) {
                                  {"scenario", scenario.name},
                                  {"listen", socket.local_address().to_string()},
                                  {"counters", server.counters().to_json()}};
-  if (!o.stats.empty()) sim::write_file_atomically(o.stats, report.dump(2));
+  if (!o.stats.empty()) metrics::write_file_atomically(o.stats, report.dump(2));
   std::cout << report.dump() << '\n';
 }
 

@@ -12,6 +12,7 @@
 #include "run_support.hpp"
 #include "semiactive/ecu/hil_bench.hpp"
 #include "semiactive/ecu/realtime.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 
 namespace semiactive::apps {
 namespace {
@@ -58,7 +59,7 @@ void run_hil(const HilOptions& o) {
   hil["scenario"] = scenario.name;
   hil["sched_fifo"] = realtime.fifo;
   hil["mlockall"] = realtime.locked;
-  sim::write_file_atomically(out / "hil.json", hil.dump(2));
+  metrics::write_file_atomically(out / "hil.json", hil.dump(2));
   std::cout << "wrote " << run.csv.string() << ", " << run.json.string() << " and "
             << (out / "hil.json").string() << "\nperiods " << figures.periods << ", missed deadlines "
             << figures.missed_deadlines << ", lost " << figures.lost_packets << ", late "

@@ -10,7 +10,7 @@
 #include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/comparison_table.hpp"
-#include "semiactive/sim/simulation_log.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 
 namespace semiactive::apps {
 
@@ -72,9 +72,9 @@ void run_compare(const CompareOptions& o) {
   const std::string table = metrics::markdown_table(runs);
   std::ostringstream md;
   md << "# " << scenario.name << "\n\n" << scenario.description << "\n\n" << table;
-  sim::write_file_atomically(out / "comparison.md", md.str());
-  sim::write_file_atomically(out / "comparison.json",
-                             nlohmann::json{{"scenario", scenario.name}, {"metrics", all}}.dump(2));
+  metrics::write_file_atomically(out / "comparison.md", md.str());
+  metrics::write_file_atomically(out / "comparison.json",
+                                 nlohmann::json{{"scenario", scenario.name}, {"metrics", all}}.dump(2));
   std::cout << "\n"
             << table << "\nwrote " << (out / "comparison.md").string() << ", "
             << (out / "comparison.json").string() << " and the CSV/JSON of each run in " << out.string()

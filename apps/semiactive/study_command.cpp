@@ -15,7 +15,7 @@
 #include "interrupt.hpp"
 #include "python_support.hpp"
 #include "semiactive/io/vehicle_file.hpp"
-#include "semiactive/sim/simulation_log.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 #include "semiactive/study/study_runner.hpp"
 
 namespace semiactive::apps {
@@ -81,7 +81,7 @@ void run_study_command(const StudyOptions& o) {
       outcome.manifest["interrupted"] =
           "stopped by the user (Ctrl-C) during the report: the runs are complete, "
           "the figures and report.html are not";
-      sim::write_file_atomically(manifest_file, outcome.manifest.dump(2));
+      metrics::write_file_atomically(manifest_file, outcome.manifest.dump(2));
       throw CommandInterrupted("study: stopped by the user (Ctrl-C) during the report; the runs and " +
                                manifest_file.string() + " are written, the report is not");
     }

@@ -8,7 +8,7 @@
 
 #include "child_process.hpp"
 #include "python_support.hpp"
-#include "semiactive/sim/simulation_log.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 
 namespace semiactive::apps {
 
@@ -60,7 +60,7 @@ void DaskExecutor::execute(const std::vector<sweep::SweepRun>& runs,
                           {"indices", nlohmann::json::array()}};
   for (const sweep::SweepRun& r : runs) tasks["indices"].push_back(r.index);
   const std::filesystem::path list = settings_.out / "dask-tasks.json";
-  sim::write_file_atomically(list, tasks.dump());
+  metrics::write_file_atomically(list, tasks.dump());
 
   std::vector<std::string> argv = {python_, "-m", "semiactive.dask_driver", list.string()};
   if (!settings_.scheduler.empty()) argv.insert(argv.end(), {"--scheduler", settings_.scheduler});

@@ -1,6 +1,7 @@
 /// Scenarios, closed-loop runs, the controllers.
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <type_traits>
 #include <variant>
 
@@ -14,6 +15,7 @@
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/optimal/optimal_mpc.hpp"
 #include "semiactive/run/closed_loop_run.hpp"
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/scenario.hpp"
@@ -50,7 +52,7 @@ std::unique_ptr<toml::node> toml_value(const py::handle& value, const std::strin
 }
 
 /// A log as {column: float64 array}.
-py::dict log_columns(const sim::SimulationLog& log) {
+py::dict log_columns(const metrics::SimulationLog& log) {
   py::dict out;
   const std::size_t rows = log.rows();
   const std::size_t n = log.columns().size();
@@ -74,7 +76,12 @@ py::dict controller_settings(const std::string& name, const model::FullCarModel&
   const catalogue::ControllerContext context{&car, &discrete, 20.0, 0.0, 0.0};
   {
     const std::unique_lock<std::mutex> lock = run::lock_if_not_reentrant(name);
-    (void)catalogue::make_controller(name, context, &table);
+    try {
+      (void)catalogue::make_controller(name, context, &table);
+    } catch (const std::runtime_error&) {
+      // Built without IPOPT, optimal-mpc reads its settings and then cannot be made: its keys are known.
+      if (name != "optimal-mpc" || optimal::optimal_mpc_available()) throw;
+    }
   }
   py::dict out;
   for (const io::TomlTable::AskedKey& key : table.asked()) {
@@ -140,7 +147,7 @@ void register_simulation(py::module_& m) {
                                scenario.file.string());
           run.document = std::make_shared<const toml::table>(std::move(document));
         }
-        std::optional<sim::ClosedLoopLog> log;
+        std::optional<metrics::ClosedLoopLog> log;
         nlohmann::json metrics;
         {
           const py::gil_scoped_release release;

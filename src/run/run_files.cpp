@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "semiactive/metrics/simulation_log.hpp"
+
 namespace semiactive::run {
 
 nlohmann::json run_configuration_json(const sim::Scenario& s, const std::string& controller) {
@@ -45,7 +47,7 @@ RunFiles save_run(const sim::Scenario& scenario, const std::string& controller, 
                   const std::filesystem::path& dir) {
   const RunFiles files{dir / (controller + ".csv"), dir / (controller + ".json")};
   (scenario.log_rate == sim::LogRate::plant ? record.log.plant : record.log.control).write_csv(files.csv);
-  sim::write_file_atomically(files.json, run_summary_json(scenario, controller, record).dump(2));
+  metrics::write_file_atomically(files.json, run_summary_json(scenario, controller, record).dump(2));
   return files;
 }
 

@@ -124,8 +124,8 @@ std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& sc
   return catalogue::make_controller(name, context, settings ? &*settings : nullptr);
 }
 
-ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
-                              const RunOptions& options) {
+metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
+                                       const RunOptions& options) {
   const model::FullCarModel car(scenario.vehicle);
   const model::DiscreteModel discrete = model::discretise(car, scenario.ts, scenario.sensors.set);
   const model::DampingBounds bounds = model::DampingBounds::of(scenario.vehicle);
@@ -177,9 +177,9 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
   const long steps = scenario.steps();
   const long substeps = std::lround(scenario.ts / scenario.plant.step);
   const std::vector<std::string> columns = log_columns();
-  ClosedLoopLog out{SimulationLog(columns, static_cast<std::size_t>(steps)),
-                    SimulationLog(columns, static_cast<std::size_t>(steps * substeps)), scenario.ts,
-                    scenario.plant.step, plant_car.parameters().static_tyre_load()};
+  metrics::ClosedLoopLog out{metrics::SimulationLog(columns, static_cast<std::size_t>(steps)),
+                             metrics::SimulationLog(columns, static_cast<std::size_t>(steps * substeps)),
+                             scenario.ts, scenario.plant.step, plant_car.parameters().static_tyre_load()};
   std::vector<double> row(columns.size());
   model::CornerVector applied = plant.damping();
   long next_report = steps / 10;

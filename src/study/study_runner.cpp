@@ -13,6 +13,7 @@
 
 #include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/vehicle_json.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 #include "semiactive/run/run_files.hpp"
 #include "semiactive/run/shared_estimator_factory.hpp"
 #include "semiactive/study/study_manifest.hpp"
@@ -267,7 +268,7 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
     if (outcome.interrupted)
       manifest["interrupted"] = "stopped by the user (Ctrl-C) during the front sweeps: there is no report";
   }
-  sim::write_file_atomically(out / "study.json", manifest.dump(2));
+  metrics::write_file_atomically(out / "study.json", manifest.dump(2));
   return outcome;
 }
 

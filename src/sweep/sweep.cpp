@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "semiactive/metrics/simulation_log.hpp"
 #include "semiactive/sim/scenario.hpp"
-#include "semiactive/sim/simulation_log.hpp"
 #include "semiactive/sweep/sweep_results.hpp"
 
 namespace semiactive::sweep {
@@ -107,7 +107,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const std::filesystem::path& out, 
   if (options.validated) options.validated(runs.size(), summary.skipped);
 
   std::filesystem::create_directories(out);
-  sim::write_file_atomically(out / "sweep.json", manifest(spec, runs.size()).dump(2));
+  metrics::write_file_atomically(out / "sweep.json", manifest(spec, runs.size()).dump(2));
   SweepResultsWriter writer(summary.results, columns);
   SweepProgress progress;
   progress.total = todo.size();

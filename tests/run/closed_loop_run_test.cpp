@@ -45,7 +45,7 @@ TEST(ClosedLoopRun, SavedFilesHoldWhatTheRunComputed) {
   EXPECT_EQ(saved.at("metrics"), nlohmann::json::parse(record.metrics.to_json().dump()));
   EXPECT_EQ(saved.at("configuration").at("controller"), "skyhook");
   EXPECT_EQ(saved.at("configuration").at("scenario"), scenario.name);
-  const sim::SimulationLog& logged =
+  const metrics::SimulationLog& logged =
       scenario.log_rate == sim::LogRate::plant ? record.log.plant : record.log.control;
   EXPECT_EQ(lines_of(files.csv), logged.rows() + 1);  // a header and one line per row
 }

@@ -3,8 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <stdexcept>
 
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/metrics/closed_loop_metrics.hpp"
@@ -12,6 +11,7 @@
 #include "semiactive/metrics/signal_statistics.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer_design/gain_file.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::sim {
@@ -24,7 +24,7 @@ Scenario slides() {
 TEST(ClosedLoop, LogHoldsOneRowPerStepAndTheRoadReachesTheRearAfterTheWheelbase) {
   Scenario s = slides();
   s.duration_s = 2.0;
-  const SimulationLog log = run_closed_loop(s, "passive").control;
+  const metrics::SimulationLog log = run_closed_loop(s, "passive").control;
   ASSERT_EQ(log.rows(), 400u);
   EXPECT_EQ(log.columns(), log_columns());
   const std::vector<double> t = log.column("time"), front = log.column("z_r_fl"), rear = log.column("z_r_rl");
@@ -39,10 +39,10 @@ TEST(ClosedLoop, LogHoldsOneRowPerStepAndTheRoadReachesTheRearAfterTheWheelbase)
 
 TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
   for (const char* controller : {"skyhook", "groundhook", "add", "sh-add", "hybrid", "skyhook-continuous"}) {
-    const ClosedLoopLog run = run_closed_loop(slides(), controller);
+    const metrics::ClosedLoopLog run = run_closed_loop(slides(), controller);
     const model::VehicleParameters& p = slides().vehicle;
     // Between control instants too: the plant-rate log sees every integration step.
-    for (const SimulationLog* log : {&run.control, &run.plant}) {
+    for (const metrics::SimulationLog* log : {&run.control, &run.plant}) {
       for (int c = 0; c < 4; ++c) {
         const std::string corner(model::kCornerNames[c]);
         const auto command = log->column("command_" + corner), force = log->column("damper_force_" + corner),
@@ -61,7 +61,7 @@ TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
 }
 
 TEST(ClosedLoop, EnergyBalanceHoldsOverTheRun) {
-  const SimulationLog log = run_closed_loop(slides(), "skyhook").plant;
+  const metrics::SimulationLog log = run_closed_loop(slides(), "skyhook").plant;
   const std::size_t last = log.rows() - 1;
   const double work = log.at(last, log.index("road_work"));
   const double stored = log.at(last, log.index("energy")) - log.at(0, log.index("energy"));
@@ -86,8 +86,8 @@ TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
   s.estimation = Estimation::observer;
   s.sensors.acceleration_noise = 0.05;
   s.sensors.position_noise = 5e-4;
-  const ClosedLoopLog run = run_closed_loop(s, "sh-add");
-  const SimulationLog& log = run.control;
+  const metrics::ClosedLoopLog run = run_closed_loop(s, "sh-add");
+  const metrics::SimulationLog& log = run.control;
   const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
   for (double ok : log.column("estimate_ok")) ASSERT_EQ(ok, 1.0);
   EXPECT_EQ(m.commands_outside_bounds, 0);
@@ -97,7 +97,7 @@ TEST(ClosedLoop, RunsOnTheObserversEstimatesWithNoisySensors) {
   EXPECT_GT(m.road_error_rms, 0.0);
   EXPECT_LT(m.roll_error_rms, m.roll_peak);
   // Same seed, same run.
-  const SimulationLog again = run_closed_loop(s, "sh-add").control;
+  const metrics::SimulationLog again = run_closed_loop(s, "sh-add").control;
   EXPECT_EQ(again.column("command_fl"), log.column("command_fl"));
 }
 
@@ -112,8 +112,8 @@ TEST(ClosedLoop, RunsOnTheKalmanFiltersEstimatesAndTheyBeatTheDefaultGainsOnTheB
   const metrics::ClosedLoopMetrics gain =
       metrics::closed_loop_metrics(run_closed_loop(s, "clipped-mpc"), s.vehicle);
   s.observer = ObserverKind::kalman;
-  const ClosedLoopLog run = run_closed_loop(s, "clipped-mpc");
-  const SimulationLog& log = run.control;
+  const metrics::ClosedLoopLog run = run_closed_loop(s, "clipped-mpc");
+  const metrics::SimulationLog& log = run.control;
   const metrics::ClosedLoopMetrics kalman = metrics::closed_loop_metrics(run, s.vehicle);
   for (double ok : log.column("estimate_ok")) ASSERT_EQ(ok, 1.0);
   EXPECT_EQ(kalman.commands_outside_bounds, 0);
@@ -136,7 +136,11 @@ TEST(ObserverGainForScenario, IsTheShippedDefaultGainWhenTheSettingsMatchElseADe
   EXPECT_EQ(g.damping, observer::DampingDesign::nominal);
   EXPECT_DOUBLE_EQ(g.radius, 0.6);
   EXPECT_EQ((g.L - shipped.L).cwiseAbs().maxCoeff(), 0.0);
-  s.sensors.acceleration_noise = 0.2;  // four times noisier accelerometers: a slower, different gain
+  s.sensors.acceleration_noise = 0.2;       // four times noisier accelerometers: a slower, different gain
+  if (!observer::lmi_design_available()) {  // no shipped gain for these settings, and no design
+    EXPECT_THROW((void)scenario_observer_gain(s, car), std::runtime_error);
+    return;
+  }
   const observer::ObserverGain other = scenario_observer_gain(s, car);
   EXPECT_DOUBLE_EQ(other.noise_accel, 0.2);
   EXPECT_GT((other.L - shipped.L).cwiseAbs().maxCoeff(), 1e-3 * shipped.L.cwiseAbs().maxCoeff());
@@ -147,7 +151,8 @@ TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
   // Synthetic logs of 10 s: heave acceleration a sine of amplitude 2 m/s^2 at 5 Hz at the plant rate (1 kHz),
   // roll 1 mrad constant; one control row per 5 ms with the controller's time.
   const std::vector<std::string> columns = log_columns();
-  ClosedLoopLog run{SimulationLog(columns, 2000), SimulationLog(columns, 10000), 0.005, 0.001};
+  metrics::ClosedLoopLog run{metrics::SimulationLog(columns, 2000), metrics::SimulationLog(columns, 10000),
+                             0.005, 0.001};
   std::vector<double> row(columns.size(), 0.0);
   const std::size_t time = run.plant.index("time"), heave = run.plant.index("heave_acceleration"),
                     roll = run.plant.index("theta"), step_time = run.plant.index("controller_time_us");
@@ -175,14 +180,15 @@ TEST(ClosedLoopMetrics, KnownSignalsGiveKnownIndices) {
   EXPECT_EQ(m.steps, 2000);
   EXPECT_DOUBLE_EQ(m.plant_rate_hz, 1000.0);
   EXPECT_FALSE(m.travel_limit_exceeded);
-  ClosedLoopLog empty{SimulationLog(columns), SimulationLog(columns), 0.005, 0.001};
+  metrics::ClosedLoopLog empty{metrics::SimulationLog(columns), metrics::SimulationLog(columns), 0.005,
+                               0.001};
   EXPECT_THROW(metrics::closed_loop_metrics(empty, p), std::invalid_argument);
 }
 
 TEST(ClosedLoop, PlantLogHoldsEveryIntegrationStepAndMeetsTheControlLogAtTheInstants) {
   Scenario s = slides();
   s.duration_s = 1.5;
-  const ClosedLoopLog run = run_closed_loop(s, "sh-add");
+  const metrics::ClosedLoopLog run = run_closed_loop(s, "sh-add");
   const long substeps = std::lround(s.ts / s.plant.step);
   ASSERT_EQ(run.plant.rows(), run.control.rows() * static_cast<std::size_t>(substeps));
   EXPECT_EQ(run.plant.columns(), run.control.columns());
@@ -228,7 +234,7 @@ TEST(ClosedLoopMetrics, ComfortOfASwitchingLawIsTheContinuousSignalsNotASampleAP
   s.duration_s = 5.5;
   s.vehicle.damper.time_constant = 0.0;
   for (const char* law : {"skyhook", "add", "clipped-mpc", "lpv-mpc"}) {
-    const ClosedLoopLog run = run_closed_loop(s, law);
+    const metrics::ClosedLoopLog run = run_closed_loop(s, law);
     std::vector<model::CornerVector> commands;
     for (std::size_t k = 0; k < run.control.rows(); ++k) {
       model::CornerVector c;
@@ -242,7 +248,7 @@ TEST(ClosedLoopMetrics, ComfortOfASwitchingLawIsTheContinuousSignalsNotASampleAP
     replay.controller = [&](const Scenario&, const model::FullCarModel&, const model::DiscreteModel&) {
       return std::make_unique<ReplayController>(commands);
     };
-    const ClosedLoopLog reference = run_closed_loop(fine, "replay", replay);
+    const metrics::ClosedLoopLog reference = run_closed_loop(fine, "replay", replay);
     const double continuous = metrics::rms(reference.plant.column("heave_acceleration"));
     const double plant_rate = metrics::closed_loop_metrics(run, s.vehicle).heave_acceleration_rms;
     const double sampled = metrics::rms(run.control.column("heave_acceleration"));
@@ -250,27 +256,6 @@ TEST(ClosedLoopMetrics, ComfortOfASwitchingLawIsTheContinuousSignalsNotASampleAP
     EXPECT_NEAR(plant_rate, continuous, 0.02 * continuous) << law;
     EXPECT_LT(std::fabs(plant_rate - continuous), 0.25 * std::fabs(sampled - continuous)) << law;
   }
-}
-
-TEST(SimulationLog, CsvIsWrittenWholeOrNotAtAll) {
-  SimulationLog log({"a", "b"}, 2);
-  const double r1[] = {1.0, 2.5}, r2[] = {-3.0, 1e-300};
-  log.append(r1);
-  log.append(r2);
-  const auto file = std::filesystem::temp_directory_path() / "semiactive_log_test" / "log.csv";
-  log.write_csv(file);
-  std::ifstream in(file);
-  std::string header, first, second;
-  std::getline(in, header);
-  std::getline(in, first);
-  std::getline(in, second);
-  EXPECT_EQ(header, "a,b");
-  EXPECT_EQ(first, "1,2.5");
-  EXPECT_EQ(second, "-3,1e-300");
-  EXPECT_FALSE(std::filesystem::exists(file.string() + ".partial"));
-  const double bad[] = {1.0};
-  EXPECT_THROW(log.append(bad), std::invalid_argument);
-  EXPECT_THROW(log.column("c"), std::out_of_range);
 }
 
 }  // namespace

@@ -183,7 +183,7 @@ TEST(ClosedLoopFaults, EveryFaultAtOnceLeavesTheCommandsFiniteAndAdmissible) {
   payload.mass_change = 0.3;
   s.faults = {nan, spikes, drift, stuck, payload, fault(FaultKind::delay, 3.0, 4.0)};
   for (const char* controller : {"lpv-mpc", "skyhook", "add"}) {
-    const ClosedLoopLog run = run_closed_loop(s, controller);
+    const metrics::ClosedLoopLog run = run_closed_loop(s, controller);
     const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
     EXPECT_EQ(m.commands_outside_bounds, 0) << controller;
     const std::vector<double> time = run.control.column("time"), fallback = run.control.column("fallback");
@@ -223,7 +223,7 @@ TEST(ClosedLoopFaults, APayloadRunReadsTheTyreLoadsAgainstThePlantsCar) {
   payload.mass_change = 0.3;
   payload.cog_shift_m = 0.1;
   s.faults = {payload};
-  const ClosedLoopLog run = run_closed_loop(s, "passive");
+  const metrics::ClosedLoopLog run = run_closed_loop(s, "passive");
   const model::CornerValues plant_load = faulty_vehicle(s.vehicle, s.faults).static_tyre_load();
   const model::CornerValues nominal_load = s.vehicle.static_tyre_load();
   double total = 0.0;
@@ -316,7 +316,7 @@ TEST(ClosedLoopFaults, ADivergedEstimateIsResetAndCounted) {
   drift.sensor = 0;
   drift.drift = 5.0;
   s.faults = {drift};
-  const ClosedLoopLog run = run_closed_loop(s, "skyhook");
+  const metrics::ClosedLoopLog run = run_closed_loop(s, "skyhook");
   const metrics::ClosedLoopMetrics m = metrics::closed_loop_metrics(run, s.vehicle);
   EXPECT_GE(m.estimator_resets, 1);
   EXPECT_EQ(m.commands_outside_bounds, 0);

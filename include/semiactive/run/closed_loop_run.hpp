@@ -12,7 +12,7 @@
 namespace semiactive::run {
 
 struct RunRecord {
-  sim::ClosedLoopLog log;
+  metrics::ClosedLoopLog log;
   metrics::ClosedLoopMetrics metrics;
   double wall_time_s = 0.0;  ///< of the closed loop and the metrics
 };

@@ -14,9 +14,9 @@
 #include <string_view>
 
 #include "semiactive/control/controller.hpp"
+#include "semiactive/metrics/simulation_log.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/sim/scenario.hpp"
-#include "semiactive/sim/simulation_log.hpp"
 #include "semiactive/sim/state_estimator.hpp"
 
 namespace semiactive::sim {
@@ -45,8 +45,8 @@ std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& sc
                                                               const model::DiscreteModel& discrete);
 
 /// Runs the scenario with the named controller (settings from the scenario's [controllers.<name>]).
-ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller,
-                              const RunOptions& options = {});
+metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller,
+                                       const RunOptions& options = {});
 
 /// The column names of the logs, in order.
 std::vector<std::string> log_columns();
