@@ -49,6 +49,11 @@ endif()
 message(STATUS "semiactive: IPOPT ${SEMIACTIVE_WITH_IPOPT}, CSDP ${SEMIACTIVE_WITH_CSDP}")
 
 include(GNUInstallDirs)
+# The shipped data, installed in share/semiactive/data: an installed program finds it at this path from
+# its own folder (io::data_directory()), the same for any prefix given to `cmake --install`.
+set(SEMIACTIVE_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/semiactive/data)
+file(RELATIVE_PATH SEMIACTIVE_DATA_FROM_PROGRAM ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/semiactive/data)
 
 include(cmake/semiactive_helpers.cmake)
 
@@ -128,13 +133,17 @@ if(SEMIACTIVE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# `cmake --install`: headers, libraries, the program and the CMake package semiactive (find_package:
+# `cmake --install`: headers, libraries, the program, its data and the CMake package semiactive (find_package:
 # targets semiactive::<component> and semiactive::semiactive, cmake/semiactiveConfig.cmake.in).
 include(CMakePackageConfigHelpers)
 set(SEMIACTIVE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/semiactive)
 install(DIRECTORY include/semiactive DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS semiactive semiactive_options EXPORT semiactiveTargets)
 install(TARGETS semiactive_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The data the program reads by default (vehicles, scenarios, observer gains, studies, sweeps) and, beside
+# it, the report scripts `semiactive study` and `semiactive sweep --plot` run (python_support.cpp).
+install(DIRECTORY data/ DESTINATION ${SEMIACTIVE_DATA_INSTALL_DIR})
+install(FILES python/study_report.py python/sweep_fronts.py DESTINATION ${CMAKE_INSTALL_DATADIR}/semiactive/python)
 install(EXPORT semiactiveTargets NAMESPACE semiactive:: DESTINATION ${SEMIACTIVE_CMAKE_INSTALL_DIR})
 configure_package_config_file(cmake/semiactiveConfig.cmake.in ${PROJECT_BINARY_DIR}/semiactiveConfig.cmake
                               INSTALL_DESTINATION ${SEMIACTIVE_CMAKE_INSTALL_DIR})

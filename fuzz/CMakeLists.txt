@@ -99,6 +99,9 @@ foreach(component IN ITEMS io model road solver observer_design sim)
   list(TRANSFORM fuzz_readers_${component} PREPEND ${PROJECT_SOURCE_DIR}/src/ OUTPUT_VARIABLE sources)
   add_library(fuzz_readers_${component} OBJECT ${sources})
   target_link_libraries(fuzz_readers_${component} PRIVATE semiactive_${component})
+  # The component's own definitions too (io's install layout, observer_design's back end).
+  target_compile_definitions(fuzz_readers_${component}
+                             PRIVATE $<TARGET_PROPERTY:semiactive_${component},COMPILE_DEFINITIONS>)
   target_compile_options(fuzz_readers_${component} PRIVATE ${fuzz_flags})
   set_target_properties(fuzz_readers_${component} PROPERTIES RULE_LAUNCH_COMPILE "${fuzz_launcher}")
 endforeach()

@@ -63,6 +63,15 @@ model::VehicleParameters parse_vehicle(const toml::table& document, const std::s
 
 std::filesystem::path data_directory() {
   if (const char* env = std::getenv("SEMIACTIVE_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  // The install tree keeps the data at a fixed place from the program (bin/ -> share/semiactive/data),
+  // whatever the prefix: an installed program needs neither the source tree nor the environment.
+  std::error_code error;
+  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        (program.parent_path() / SEMIACTIVE_DATA_FROM_PROGRAM).lexically_normal();
+    if (std::filesystem::is_directory(installed, error)) return installed;
+  }
   return SEMIACTIVE_DATA_DIR;
 }
 

@@ -23,7 +23,10 @@ model::VehicleParameters load_vehicle(const std::filesystem::path& file);
 /// errors.
 model::VehicleParameters parse_vehicle(const toml::table& document, const std::string& file);
 
-/// The project's data folder (SEMIACTIVE_DATA_DIR in the environment, else the source tree's data/).
+/// The project's data folder (vehicles, scenarios, observer gains, studies, sweeps): SEMIACTIVE_DATA_DIR in
+/// the environment; else, for an installed program, the data installed with it (share/semiactive/data of
+/// its install prefix, found from the program's own path); else the source tree's data/ (a program run
+/// from its build tree).
 std::filesystem::path data_directory();
 
 }  // namespace semiactive::io
