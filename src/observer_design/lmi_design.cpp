@@ -38,9 +38,6 @@ constexpr int p = kOutputs;
 constexpr int kPVars = n * (n + 1) / 2;
 constexpr int kYVars = n * p;
 constexpr int kRVars = p * (p + 1) / 2;
-int variable_count(int gains) {
-  return kPVars + gains * kYVars + kRVars;
-}
 
 struct Variables {
   AugmentedMatrix P = AugmentedMatrix::Zero();
@@ -50,41 +47,6 @@ struct Variables {
 
 int gain_count(const ScaledModel& s) {
   return std::max(1, s.gains);
-}
-
-Variables zero_variables(const ScaledModel& s) {
-  Variables x;
-  x.Y.assign(static_cast<std::size_t>(gain_count(s)), GainMatrix::Zero());
-  return x;
-}
-
-/// Sets variable k (0-based) of x to `value` (x otherwise untouched).
-void set_variable(Variables& x, int k, double value) {
-  if (k < kPVars) {
-    int j = 0;
-    while ((j + 1) * (j + 2) / 2 <= k) ++j;
-    const int i = k - j * (j + 1) / 2;
-    x.P(i, j) = x.P(j, i) = value;
-    return;
-  }
-  k -= kPVars;
-  const int gains = static_cast<int>(x.Y.size());
-  if (k < gains * kYVars) {
-    const int g = k / kYVars, r = k % kYVars;
-    x.Y[static_cast<std::size_t>(g)](r % n, r / n) = value;
-    return;
-  }
-  k -= gains * kYVars;
-  int j = 0;
-  while ((j + 1) * (j + 2) / 2 <= k) ++j;
-  const int i = k - j * (j + 1) / 2;
-  x.R(i, j) = x.R(j, i) = value;
-}
-
-Variables unpack(const ScaledModel& s, const Eigen::VectorXd& v) {
-  Variables x = zero_variables(s);
-  for (int k = 0; k < v.size(); ++k) set_variable(x, k, v(k));
-  return x;
 }
 
 /// The model instances the disk LMIs are written at: the damping vertices, or the nominal model.
@@ -153,6 +115,46 @@ std::vector<Block> blocks(const ScaledModel& s, double mu, double radius, const 
 }
 
 #if SEMIACTIVE_WITH_CSDP
+// The packing of the variables into CSDP's vector: only the CSDP solve needs it.
+int variable_count(int gains) {
+  return kPVars + gains * kYVars + kRVars;
+}
+
+Variables zero_variables(const ScaledModel& s) {
+  Variables x;
+  x.Y.assign(static_cast<std::size_t>(gain_count(s)), GainMatrix::Zero());
+  return x;
+}
+
+/// Sets variable k (0-based) of x to `value` (x otherwise untouched).
+void set_variable(Variables& x, int k, double value) {
+  if (k < kPVars) {
+    int j = 0;
+    while ((j + 1) * (j + 2) / 2 <= k) ++j;
+    const int i = k - j * (j + 1) / 2;
+    x.P(i, j) = x.P(j, i) = value;
+    return;
+  }
+  k -= kPVars;
+  const int gains = static_cast<int>(x.Y.size());
+  if (k < gains * kYVars) {
+    const int g = k / kYVars, r = k % kYVars;
+    x.Y[static_cast<std::size_t>(g)](r % n, r / n) = value;
+    return;
+  }
+  k -= gains * kYVars;
+  int j = 0;
+  while ((j + 1) * (j + 2) / 2 <= k) ++j;
+  const int i = k - j * (j + 1) / 2;
+  x.R(i, j) = x.R(j, i) = value;
+}
+
+Variables unpack(const ScaledModel& s, const Eigen::VectorXd& v) {
+  Variables x = zero_variables(s);
+  for (int k = 0; k < v.size(); ++k) set_variable(x, k, v(k));
+  return x;
+}
+
 const char* csdp_meaning(int code) {
   switch (code) {
     case 0:

@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <string_view>
 
 #include "../support/allocation_counter.hpp"
 #include "mpc_test_support.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
+#include "semiactive/optimal/optimal_mpc.hpp"
 #include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::control {
@@ -313,6 +315,10 @@ TEST(LpvMpc, DumpWritesTheSolvedQpsAsOcpQpFiles) {
 TEST(MpcFactory, BuildsEveryMpcLawByName) {
   SedanFixture f;
   for (const char* name : {"lpv-mpc", "lpv-mpc-exact", "clipped-mpc", "optimal-mpc"}) {
+    if (std::string_view(name) == "optimal-mpc" && !optimal::optimal_mpc_available()) {
+      EXPECT_THROW((void)make_controller(name, f.context), std::runtime_error);  // built without IPOPT
+      continue;
+    }
     auto law = make_controller(name, f.context);
     ASSERT_NE(law, nullptr);
     EXPECT_EQ(law->name(), name);

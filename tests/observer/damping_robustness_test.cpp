@@ -51,6 +51,7 @@ TEST(DampingVertices, AreTheModelAtTheCornerDampings) {
 // The diagnosis (docs/observer.md): the nominal designs leave damping vertices outside the disk (and,
 // for the faster disks, outside the unit circle); the figures are printed for the record.
 TEST(DampingVertices, NominalDesignIsNotGuaranteedAtTheVertices) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   struct Disk {
     double mu, radius;
   };
@@ -77,6 +78,7 @@ const observer::ObserverGain& robust_slides_gain() {
 }
 
 TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   observer::DesignSettings s = testing::settings_for(MeasurementSet::slides, DesignMethod::lmi);
   s.damping = observer::DampingDesign::robust;
   try {
@@ -89,6 +91,7 @@ TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
 }
 
 TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();
     ASSERT_TRUE(g.robust_damping()) << g.solver_status;
@@ -108,6 +111,7 @@ TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
 }
 
 TEST(DampingVertices, RobustGainConvergesWhileTheDampingSwitchesRandomly) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   // slides with lambda 1, three seeds (production with lambda 0.98 not yet: see docs/observer.md).
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();

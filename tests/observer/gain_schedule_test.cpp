@@ -65,6 +65,7 @@ TEST(GainSchedule, AffineWeightsAreTheNormalisedDampingOffsets) {
 
 // The SDP's solution satisfies every LMI block at every vertex, recomputed here from P, Y_g, R.
 TEST(GainSchedule, LmiResidualsArePositiveAtEveryVertex) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   const MeasurementSet set = MeasurementSet::slides;
   const observer::DesignSettings s = testing::scheduled_settings(set);
   const observer::AugmentedModel m = augmented(set, s.lambda);
@@ -166,6 +167,7 @@ TEST(GainSchedule, EstimateConvergesWhileTheDampingSwitchesRandomlyEveryStep) {
 }
 
 TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   // The same test must be able to fail: the nominal design in the faster disk (0.2, 0.5), whose error
   // matrix is unstable at the c_max vertex (spectral radius 2.86), diverges. (The default nominal gain
   // passes it, see the next test: its worst vertex radius is 0.98 < 1; the divergence seen in closed

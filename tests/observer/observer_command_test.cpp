@@ -7,11 +7,14 @@
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/observer/extended_observer.hpp"
 #include "semiactive/observer_design/gain_file.hpp"
+#include "semiactive/observer_design/observer_design.hpp"
 
 namespace semiactive {
 namespace {
 
 TEST(ObserverCommand, DesignWritesAUsableGainAndASummary) {
+  if (!observer::lmi_design_available())
+    GTEST_SKIP() << "semiactive was built without CSDP: the LMI design is unavailable";
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / "semiactive_observer_cli_gain.json";
   std::filesystem::remove(out);

@@ -17,6 +17,7 @@ observer::AugmentedModel augmented(MeasurementSet set, double lambda) {
 }
 
 TEST(ObserverDesign, LmiSolutionSatisfiesTheLmisAndPlacesThePoles) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::DesignSettings s = testing::settings_for(set, DesignMethod::lmi);
     const observer::AugmentedModel m = augmented(set, s.lambda);
@@ -38,6 +39,7 @@ TEST(ObserverDesign, LmiSolutionSatisfiesTheLmisAndPlacesThePoles) {
 }
 
 TEST(ObserverDesign, BothMethodsStabiliseTheErrorWithinTheH2BoundAndRoughlyAgree) {
+  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::ObserverGain& lmi = testing::sedan_gain(set, DesignMethod::lmi);
     const observer::ObserverGain& ric = testing::sedan_gain(set, DesignMethod::riccati);

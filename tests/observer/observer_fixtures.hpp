@@ -9,6 +9,10 @@
 
 namespace semiactive::testing {
 
+/// Why a test of the LMI design is skipped in a build without CSDP (observer::lmi_design_available()).
+inline constexpr const char* kWithoutCsdp =
+    "semiactive was built without CSDP: the LMI design is unavailable";
+
 inline const model::FullCarModel& sedan() {
   static const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
   return car;
