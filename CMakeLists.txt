@@ -92,14 +92,18 @@ target_compile_definitions(semiactive_options INTERFACE
 
 # One library per component (src/<component>/CMakeLists.txt), in layers, each using only those before it
 # (docs/architecture.md):
-#   real-time core (Eigen): model, solver, control (the real-time laws), observer (the online estimators);
-#   configuration: io (TOML and JSON readers that build the core's settings);
+#   real-time core (Eigen): model, solver, control (the real-time laws), observer (the online estimators),
+#   ecu (the control unit, its packets and UDP link);
+#   configuration: io (TOML and JSON readers that build the core's settings), realtime_catalogue (the
+#   real-time laws by name);
 #   offline tools: optimal (optimal-mpc, IPOPT), observer_design (LMI and Riccati design, gain files,
-#   CSDP), catalogue (every law by name), metrics (the indices of a run's logs);
+#   CSDP), control_setup (the controller side of a file, the estimator and the ECU's unit built from it),
+#   catalogue (every law by name), metrics (the indices of a run's logs);
 #   simulator: road, damper, plant, sim (scenario and closed loop);
-#   applications: run (one closed-loop run and its files), sweep, study, ecu, capi (the C interface).
-set(SEMIACTIVE_COMPONENTS model solver control observer io optimal observer_design catalogue metrics road
-                          damper plant sim run sweep study ecu capi)
+#   applications: run (one closed-loop run and its files), sweep, study, hil (the bench and the unit of a
+#   scenario), capi (the C interface).
+set(SEMIACTIVE_COMPONENTS model solver control observer ecu io realtime_catalogue optimal observer_design
+                          control_setup catalogue metrics road damper plant sim run sweep study hil capi)
 add_library(semiactive INTERFACE)
 set_target_properties(semiactive PROPERTIES EXPORT_NAME semiactive)
 foreach(component IN LISTS SEMIACTIVE_COMPONENTS)

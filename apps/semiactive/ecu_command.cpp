@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "semiactive/ecu/ecu_server.hpp"
 #include "semiactive/ecu/realtime.hpp"
+#include "semiactive/hil/scenario_control_unit.hpp"
 #include "semiactive/sim/simulation_log.hpp"
 
 namespace semiactive::apps {
@@ -34,7 +35,8 @@ void run_ecu(const EcuOptions& o) {
   if (o.watchdog_periods < 1) throw std::invalid_argument("--watchdog-periods: must be >= 1");
   if (!(o.idle_exit_s >= 0.0)) throw std::invalid_argument("--idle-exit: must be >= 0 [s]");
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
-  ecu::ControlUnit unit(scenario, o.controller);
+  const std::unique_ptr<ecu::ControlUnit> owner = ecu::make_scenario_control_unit(scenario, o.controller);
+  ecu::ControlUnit& unit = *owner;
   ecu::EcuServerSettings settings;
   settings.watchdog_periods = o.watchdog_periods;
   settings.idle_exit_s = o.idle_exit_s;

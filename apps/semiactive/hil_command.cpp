@@ -10,8 +10,8 @@
 
 #include "commands.hpp"
 #include "run_support.hpp"
-#include "semiactive/ecu/hil_bench.hpp"
 #include "semiactive/ecu/realtime.hpp"
+#include "semiactive/hil/hil_bench.hpp"
 
 namespace semiactive::apps {
 namespace {

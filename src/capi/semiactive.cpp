@@ -1,5 +1,6 @@
-/// The C interface (include/semiactive/semiactive.h) over ecu::ControlUnit. Every entry catches
-/// everything: no exception crosses into C.
+/// The C interface (include/semiactive/semiactive.h) over ecu::ControlUnit, built by the control setup's
+/// reader with the real-time laws: no simulator and no IPOPT behind it. Every entry catches everything: no
+/// exception crosses into C.
 #include "semiactive/semiactive.h"
 
 #include <cmath>
@@ -11,10 +12,11 @@
 #include <string>
 #include <string_view>
 
-#include "semiactive/ecu/control_unit.hpp"
+#include "semiactive/control_setup/control_unit_setup.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/observer/augmented_model.hpp"
+#include "semiactive/realtime_catalogue/realtime_laws.hpp"
 
 struct semiactive_controller {
   std::unique_ptr<semiactive::ecu::ControlUnit> unit;
@@ -23,9 +25,8 @@ struct semiactive_controller {
 
 namespace {
 
-using semiactive::ecu::ControlUnit;
+namespace control_setup = semiactive::control_setup;
 namespace model = semiactive::model;
-namespace sim = semiactive::sim;
 
 // Fixed storage: recording an error in the step must not allocate.
 thread_local char last_error[1024] = "";
@@ -54,10 +55,12 @@ semiactive_status guarded(const char* what, F&& f) noexcept {
   }
 }
 
-semiactive_status adopt(const sim::Scenario& scenario, const char* controller, semiactive_controller** out) {
+semiactive_status adopt(const control_setup::ControlSetup& setup, const char* vehicle_file,
+                        const char* controller, double speed_mps, semiactive_controller** out) {
   auto handle = std::make_unique<semiactive_controller>();
-  handle->unit = std::make_unique<ControlUnit>(scenario, controller);
-  handle->measurements = scenario.sensors.set == model::MeasurementSet::production
+  handle->unit = control_setup::make_control_unit(setup, semiactive::io::load_vehicle(vehicle_file),
+                                                  controller, speed_mps);
+  handle->measurements = setup.measurements == model::MeasurementSet::production
                              ? SEMIACTIVE_MEASUREMENTS_PRODUCTION
                              : SEMIACTIVE_MEASUREMENTS_SLIDES;
   *out = handle.release();
@@ -104,29 +107,25 @@ semiactive_status semiactive_create(const char* vehicle_file, const char* settin
                                     std::string(e.description()));
       }
     }
-    if (document->contains("scenario"))
-      throw std::invalid_argument(
-          "settings text: scenario: not a setting (the vehicle is the vehicle_file argument)");
-    // The scenario reader needs the car, a speed and a duration; the ECU runs as long as it is called.
-    double speed_kmh = 0.0;
-    if (const toml::node* speed = document->get("speed_kmh")) {
+    semiactive::io::TomlTable root(*document, "settings text", "");
+    if (root.has("scenario"))
+      root.fail("scenario", "not a setting (the vehicle is the vehicle_file argument)");
+    double speed_kmh = 0.0;  // unknown until semiactive_set_speed
+    if (root.has("speed_kmh")) {
+      const toml::node* speed = document->get("speed_kmh");
       const std::optional<double> value = speed->value<double>();
-      if (!value || !(*value >= 0.0))
-        throw std::invalid_argument("settings text: speed_kmh: must be a number >= 0 [km/h]");
-      speed_kmh = *value;
-      document->erase("speed_kmh");
+      if (!value || !(*value >= 0.0)) root.fail("speed_kmh", "must be a number >= 0 [km/h]");
+      speed_kmh = root.number("speed_kmh");
     }
-    document->insert("scenario", toml::table{{"name", "ecu"},
-                                             {"vehicle", std::filesystem::absolute(vehicle_file).string()},
-                                             {"speed_kmh", speed_kmh > 0.0 ? speed_kmh : 1.0},
-                                             {"duration", 1.0}});
     // An ECU estimates: "observer" unless the text says otherwise (and is then told why not).
-    if (!document->contains("control")) document->insert("control", toml::table{});
-    toml::table& control = *(*document)["control"].as_table();
-    if (!control.contains("estimation")) control.insert("estimation", "observer");
-    sim::Scenario scenario = sim::parse_scenario(std::move(document), "settings text");
-    scenario.speed_mps = speed_kmh / 3.6;  // 0 (unknown) is not a scenario's speed, but is the ECU's
-    return adopt(scenario, controller, out);
+    control_setup::ControlSetupReading reading;
+    reading.estimation = control_setup::Estimation::observer;
+    for (const auto& law : semiactive::catalogue::realtime_controller_catalogue())
+      reading.laws.push_back(law.name);
+    control_setup::ControlSetup setup = control_setup::read_control_setup(root, document, reading);
+    root.finish();
+    setup.vehicle_file = std::filesystem::absolute(vehicle_file);
+    return adopt(setup, vehicle_file, controller, speed_kmh / 3.6, out);
   });
 }
 
@@ -159,23 +158,20 @@ semiactive_status semiactive_create_from_config(const semiactive_config* config,
                 "semiactive_create_from_config: config.observer_gain_file: a gain file, not used by the "
                 "Kalman filter");
   return guarded("semiactive_create_from_config", [&] {
-    sim::Scenario s;
-    s.name = "ecu";
-    s.file = "config";
-    s.vehicle_file = config->vehicle_file;
-    s.vehicle = semiactive::io::load_vehicle(s.vehicle_file);
-    s.ts = config->ts;
-    s.speed_mps = config->speed_mps;
-    s.sensors.set = config->measurements == SEMIACTIVE_MEASUREMENTS_PRODUCTION
-                        ? model::MeasurementSet::production
-                        : model::MeasurementSet::slides;
-    s.sensors.acceleration_noise = config->acceleration_noise;
-    s.sensors.position_noise = config->position_noise;
-    s.estimation = sim::Estimation::observer;
-    s.observer =
-        config->observer == SEMIACTIVE_OBSERVER_GAIN ? sim::ObserverKind::gain : sim::ObserverKind::kalman;
-    if (config->observer_gain_file != nullptr) s.observer_gain = config->observer_gain_file;
-    s.observer_design.lambda = semiactive::observer::default_lambda(s.sensors.set);
+    control_setup::ControlSetup setup;
+    setup.file = "config";
+    setup.vehicle_file = config->vehicle_file;
+    setup.ts = config->ts;
+    setup.measurements = config->measurements == SEMIACTIVE_MEASUREMENTS_PRODUCTION
+                             ? model::MeasurementSet::production
+                             : model::MeasurementSet::slides;
+    setup.acceleration_noise = config->acceleration_noise;
+    setup.position_noise = config->position_noise;
+    setup.estimation = control_setup::Estimation::observer;
+    setup.observer = config->observer == SEMIACTIVE_OBSERVER_GAIN ? control_setup::ObserverKind::gain
+                                                                  : control_setup::ObserverKind::kalman;
+    if (config->observer_gain_file != nullptr) setup.observer_gain = config->observer_gain_file;
+    setup.observer_design.lambda = semiactive::observer::default_lambda(setup.measurements);
     if (config->controller_settings != nullptr) {
       toml::table law;
       try {
@@ -186,10 +182,10 @@ semiactive_status semiactive_create_from_config(const semiactive_config* config,
                                     std::to_string(e.source().begin.line) + ": " +
                                     std::string(e.description()));
       }
-      s.document = std::make_shared<const toml::table>(
+      setup.document = std::make_shared<const toml::table>(
           toml::table{{"controllers", toml::table{{config->controller, std::move(law)}}}});
     }
-    return adopt(s, config->controller, out);
+    return adopt(setup, config->vehicle_file, config->controller, config->speed_mps, out);
   });
 }
 

@@ -1,2 +1,2 @@
-# Every control law by name, built from its TOML table.
-semiactive_add_component(catalogue DEPENDS semiactive_control semiactive_io semiactive_optimal)
+# Every control law by name: the real-time ones and the offline optimal-mpc (IPOPT when built with it).
+semiactive_add_component(catalogue DEPENDS semiactive_realtime_catalogue semiactive_optimal)

@@ -6,6 +6,7 @@
 
 #include "semiactive/io/vehicle_json.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
+#include "semiactive/sim/true_state_estimator.hpp"
 
 namespace semiactive::run {
 
@@ -16,7 +17,7 @@ sim::EstimatorFactory shared_estimator_factory() {
   };
   auto cache = std::make_shared<Cache>();
   return [cache](const sim::Scenario& s,
-                 const model::FullCarModel& car) -> std::unique_ptr<sim::StateEstimator> {
+                 const model::FullCarModel& car) -> std::unique_ptr<observer::StateEstimator> {
     if (s.estimation == sim::Estimation::true_state) return std::make_unique<sim::TrueStateEstimator>();
     const std::lock_guard lock(cache->mutex);
     if (s.observer == sim::ObserverKind::kalman) return sim::make_state_estimator(s, car);  // no design
@@ -26,7 +27,7 @@ sim::EstimatorFactory shared_estimator_factory() {
                             "|" + std::to_string(s.ts) + "|" + std::string(model::to_string(s.sensors.set));
     auto it = cache->gains.find(key);
     if (it == cache->gains.end()) it = cache->gains.emplace(key, sim::scenario_observer_gain(s, car)).first;
-    return std::make_unique<sim::ObserverEstimator>(car, it->second);
+    return std::make_unique<observer::ObserverEstimator>(car, it->second);
   };
 }
 

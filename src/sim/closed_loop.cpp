@@ -44,7 +44,7 @@ namespace {
 
 /// What the log records of the controller side of one period: held over the period's plant steps.
 struct PeriodRecord {
-  const StateEstimator* estimator = nullptr;
+  const observer::StateEstimator* estimator = nullptr;
   control::DampingCommand command;
   double controller_time_us = 0.0;
   bool estimator_reset = false;  ///< the divergence test reset the estimate this period
@@ -77,7 +77,7 @@ void fill_row(std::vector<double>& row, const model::FullCarModel& car, const pl
   const model::StateVector& x = plant.state();
   const model::StateVector xdot = plant.derivative();
   const model::CornerVector w = plant.road();
-  const StateEstimator& estimator = *period.estimator;
+  const observer::StateEstimator& estimator = *period.estimator;
   std::size_t j = 0;
   row[j++] = plant.time();
   for (int i = 0; i < model::kStates; ++i) row[j++] = x(i);
@@ -159,7 +159,7 @@ ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view control
     controller = make_scenario_controller(scenario, controller_name, car, discrete);
   }
 
-  std::unique_ptr<StateEstimator> estimator =
+  std::unique_ptr<observer::StateEstimator> estimator =
       options.estimator ? options.estimator(scenario, car) : make_state_estimator(scenario, car);
   DivergenceGuard* guard = nullptr;
   if (scenario.estimation == Estimation::observer) {

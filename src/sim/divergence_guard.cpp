@@ -5,9 +5,9 @@
 
 namespace semiactive::sim {
 
-DivergenceGuard::DivergenceGuard(std::unique_ptr<StateEstimator> inner, const model::FullCarModel& car,
-                                 model::MeasurementSet set, const model::MeasurementVector& noise,
-                                 DivergenceSettings settings)
+DivergenceGuard::DivergenceGuard(std::unique_ptr<observer::StateEstimator> inner,
+                                 const model::FullCarModel& car, model::MeasurementSet set,
+                                 const model::MeasurementVector& noise, DivergenceSettings settings)
     : inner_(std::move(inner)),
       map_(car.measurements(set)),
       deflection_map_(car.deflection_map()),

@@ -7,7 +7,6 @@
 
 #include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/io/vehicle_file.hpp"
-#include "semiactive/observer/augmented_model.hpp"
 
 namespace semiactive::sim {
 
@@ -99,22 +98,6 @@ void check_name(io::TomlTable& t, const std::string& name) {
                name + "\"");
 }
 
-/// Every [controllers.<name>] table must name a law make_controller knows: a misspelt table would
-/// otherwise be ignored and the law run with its defaults.
-void check_controller_tables(io::TomlTable controllers) {
-  std::string known;
-  std::vector<std::string> names;
-  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
-    names.push_back(c.name);
-    known += (known.empty() ? "" : ", ") + c.name;
-  }
-  for (const std::string& key : controllers.keys()) {
-    if (std::find(names.begin(), names.end(), key) == names.end())
-      controllers.fail(key, "no controller of this name (known: " + known + ")");
-    controllers.table(key);
-  }
-}
-
 }  // namespace
 
 long Scenario::steps() const {
@@ -122,12 +105,24 @@ long Scenario::steps() const {
 }
 
 std::optional<io::TomlTable> Scenario::controller_settings(std::string_view controller) const {
-  if (!document) return std::nullopt;
-  const toml::table* controllers = (*document)["controllers"].as_table();
-  if (controllers == nullptr) return std::nullopt;
-  const toml::table* own = (*controllers)[controller].as_table();
-  if (own == nullptr) return std::nullopt;
-  return io::TomlTable(*own, file.string(), "controllers." + std::string(controller));
+  return control_setup::controller_settings(document, file, controller);
+}
+
+control_setup::ControlSetup Scenario::control_setup() const {
+  control_setup::ControlSetup c;
+  c.file = file;
+  c.vehicle_file = vehicle_file;
+  c.ts = ts;
+  c.measurements = sensors.set;
+  c.acceleration_noise = sensors.acceleration_noise;
+  c.position_noise = sensors.position_noise;
+  c.estimation = estimation;
+  c.observer = observer;
+  c.observer_gain = observer_gain;
+  c.observer_design = observer_design;
+  c.kalman = kalman;
+  c.document = document;
+  return c;
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
@@ -162,82 +157,27 @@ Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::
     throw std::invalid_argument(file.string() + ": scenario.vehicle: " + e.what());
   }
 
-  if (auto control = root.optional_table("control")) {
-    s.ts = positive(*control, "ts", control->number_or("ts", s.ts));
-    const std::string set = control->string_or("measurements", "slides");
-    try {
-      s.sensors.set = model::parse_measurement_set(set);
-    } catch (const std::exception& e) {
-      control->fail("measurements", e.what());
-    }
-    const std::string estimation = control->string_or("estimation", "true-state");
-    if (estimation == "true-state") {
-      s.estimation = Estimation::true_state;
-    } else if (estimation == "observer") {
-      s.estimation = Estimation::observer;
-    } else {
-      control->fail("estimation", "must be \"true-state\" or \"observer\", got \"" + estimation + "\"");
-    }
-    // Default: the Kalman filter, which in the loop keeps the MPC within a point or two of its true-state
-    // indices where the fixed LMI gain loses most of them (docs/observer.md); a gain file means the gain.
-    const std::string observer =
-        control->string_or("observer", control->has("observer_gain") ? "gain" : "kalman");
-    if (observer == "gain") {
-      s.observer = ObserverKind::gain;
-    } else if (observer == "kalman") {
-      s.observer = ObserverKind::kalman;
-    } else {
-      control->fail("observer", "must be \"gain\" or \"kalman\", got \"" + observer + "\"");
-    }
-    if (control->has("observer_gain")) {
-      if (s.observer == ObserverKind::kalman)
-        control->fail("observer_gain",
-                      "is a gain file, not used by observer = \"kalman\" (its gain is computed online)");
-      const std::filesystem::path gain = control->string("observer_gain");
-      s.observer_gain = gain.is_relative() ? base / gain : gain;
-    }
-    for (const char* key : {"kalman_road_noise", "kalman_state_noise", "kalman_force_noise"}) {
-      if (control->has(key) && s.observer != ObserverKind::kalman)
-        control->fail(
-            key, "is a setting of observer = \"kalman\", the scenario has observer = \"" + observer + "\"");
-    }
-    observer::KalmanSettings& k = s.kalman;
-    k.road_noise = control->number_or("kalman_road_noise", k.road_noise);
-    if (!(std::isfinite(k.road_noise) && k.road_noise > 0.0))
-      control->fail("kalman_road_noise", "must be > 0 (m per step), got " + std::to_string(k.road_noise));
-    k.state_noise = control->number_or("kalman_state_noise", k.state_noise);
-    if (!(std::isfinite(k.state_noise) && k.state_noise >= 0.0))
-      control->fail("kalman_state_noise", "must be >= 0, got " + std::to_string(k.state_noise));
-    k.force_noise = control->number_or("kalman_force_noise", k.force_noise);
-    if (!(std::isfinite(k.force_noise) && k.force_noise >= 0.0))
-      control->fail("kalman_force_noise", "must be >= 0 (N), got " + std::to_string(k.force_noise));
-    control->finish();
-  }
-
-  s.observer_design.lambda = observer::default_lambda(s.sensors.set);
-  if (auto design = root.optional_table("observer")) {
-    observer::DesignSettings& d = s.observer_design;
-    d.lambda = design->number_or("lambda", d.lambda);
-    d.mu = design->number_or("mu", d.mu);
-    d.radius = design->number_or("radius", d.radius);
-    const std::string method = design->string_or("method", std::string(observer::to_string(d.method)));
-    try {
-      d.method = observer::parse_design_method(method);
-    } catch (const std::exception& e) {
-      design->fail("method", e.what());
-    }
-    try {
-      d.validate();
-    } catch (const std::exception& e) {
-      // The message names the setting it is about; the disk's condition is about mu and radius.
-      const std::string why = e.what();
-      design->fail(why.find("lambda must") != std::string::npos ? "lambda"
-                   : why.find("mu must") != std::string::npos   ? "mu"
-                                                                : "radius",
-                   why);
-    }
-    design->finish();
-  }
+  // The controller side, with the simulator's own keys of [sensors] (bias and seed).
+  control_setup::ControlSetupReading reading;
+  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) reading.laws.push_back(c.name);
+  reading.other_sensor_keys = [&s](io::TomlTable& sensors) {
+    plant::SensorSettings& n = s.sensors;
+    n.acceleration_bias = sensors.number_or("acceleration_bias", n.acceleration_bias);
+    n.position_bias = sensors.number_or("position_bias", n.position_bias);
+    const std::int64_t seed = sensors.integer_or("seed", 1);
+    if (seed < 0) sensors.fail("seed", "must be >= 0");
+    n.seed = static_cast<std::uint64_t>(seed);
+  };
+  const control_setup::ControlSetup control = control_setup::read_control_setup(root, s.document, reading);
+  s.ts = control.ts;
+  s.sensors.set = control.measurements;
+  s.sensors.acceleration_noise = control.acceleration_noise;
+  s.sensors.position_noise = control.position_noise;
+  s.estimation = control.estimation;
+  s.observer = control.observer;
+  s.observer_gain = control.observer_gain;
+  s.observer_design = control.observer_design;
+  s.kalman = control.kalman;
 
   if (auto plant = root.optional_table("plant")) {
     s.plant.step = positive(*plant, "step", plant->number_or("step", s.plant.step));
@@ -284,20 +224,6 @@ Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::
                                 " s, must give 1 to " + std::to_string(kMaxControlSteps));
   }
 
-  if (auto sensors = root.optional_table("sensors")) {
-    plant::SensorSettings& n = s.sensors;
-    n.acceleration_noise = sensors->number_or("acceleration_noise", n.acceleration_noise);
-    n.position_noise = sensors->number_or("position_noise", n.position_noise);
-    n.acceleration_bias = sensors->number_or("acceleration_bias", n.acceleration_bias);
-    n.position_bias = sensors->number_or("position_bias", n.position_bias);
-    const std::int64_t seed = sensors->integer_or("seed", 1);
-    if (seed < 0) sensors->fail("seed", "must be >= 0");
-    n.seed = static_cast<std::uint64_t>(seed);
-    if (n.acceleration_noise < 0.0) sensors->fail("acceleration_noise", "must be >= 0");
-    if (n.position_noise < 0.0) sensors->fail("position_noise", "must be >= 0");
-    sensors->finish();
-  }
-
   if (auto preview = root.optional_table("preview")) {
     RoadPreviewSettings& p = s.preview;
     p.distance_m = preview->number_or("distance", 0.0);
@@ -325,8 +251,6 @@ Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::
   if (root.has("fault")) {
     for (io::TomlTable& fault : root.tables("fault")) s.faults.push_back(parse_fault(fault, s.duration_s));
   }
-  // Controllers' tables are read by the laws themselves (make_controller finishes them).
-  if (root.has("controllers")) check_controller_tables(root.table("controllers"));
   root.finish();
   return s;
 }

@@ -26,5 +26,5 @@ if(soak_python3)
                        ENVIRONMENT "SEMIACTIVE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()
 semiactive_add_test(hil_command_test SOURCES hil_command_test.cpp
-                    LIBS semiactive_ecu semiactive_io semiactive_cli_runner nlohmann_json::nlohmann_json)
+                    LIBS semiactive_hil semiactive_io semiactive_cli_runner nlohmann_json::nlohmann_json)
 add_dependencies(hil_command_test semiactive_cli)

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "../support/allocation_counter.hpp"
+#include "semiactive/hil/scenario_control_unit.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
 namespace semiactive::ecu {
@@ -29,7 +31,7 @@ TEST(ControlUnit, RefusesAScenarioWithTheTrueState) {
   sim::Scenario s = observer_scenario();
   s.estimation = sim::Estimation::true_state;
   try {
-    ControlUnit unit(s, "skyhook");
+    const std::unique_ptr<ControlUnit> unit = make_scenario_control_unit(s, "skyhook");
     FAIL() << "accepted the true state";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("control.estimation"), std::string::npos) << e.what();
@@ -37,7 +39,8 @@ TEST(ControlUnit, RefusesAScenarioWithTheTrueState) {
 }
 
 TEST(ControlUnit, StepAllocatesNothingAndCommandsStayAdmissible) {
-  ControlUnit unit(observer_scenario(), "lpv-mpc");
+  const std::unique_ptr<ControlUnit> owner = make_scenario_control_unit(observer_scenario(), "lpv-mpc");
+  ControlUnit& unit = *owner;
   unit.step(raised(0.0), 0.0);  // first call: whatever a lazy first use may do
   testing::AllocationCounter counter;
   for (int k = 1; k < 200; ++k) {
@@ -58,14 +61,16 @@ TEST(ControlUnit, StepAllocatesNothingAndCommandsStayAdmissible) {
 TEST(ControlUnit, EstimateFindsARaisedRoadAtRest) {
   // A car at rest on a road 3 cm higher: once the transient is over, every measurement agrees with the
   // road at 3 cm (body and wheels up by as much, no acceleration), and the estimate must get there.
-  ControlUnit unit(observer_scenario(), "passive");
+  const std::unique_ptr<ControlUnit> owner = make_scenario_control_unit(observer_scenario(), "passive");
+  ControlUnit& unit = *owner;
   for (int k = 0; k < 1000; ++k) unit.step(raised(0.03), k * unit.ts());
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(unit.road()(i), 0.03, 1e-3) << "corner " << i;
   EXPECT_NEAR(unit.state()(model::state::heave), 0.03, 1e-3);
 }
 
 TEST(ControlUnit, ResetRepeatsTheSameCommands) {
-  ControlUnit unit(observer_scenario(), "lpv-mpc");
+  const std::unique_ptr<ControlUnit> owner = make_scenario_control_unit(observer_scenario(), "lpv-mpc");
+  ControlUnit& unit = *owner;
   std::vector<model::CornerVector> first, second;
   for (int pass = 0; pass < 2; ++pass) {
     ASSERT_TRUE(unit.reset());
@@ -79,7 +84,9 @@ TEST(ControlUnit, ResetRepeatsTheSameCommands) {
 TEST(ControlUnit, MeasuredDampingEntersTheEstimate) {
   // The damping in force enters the observer's model: a different (measured) damping gives a different
   // estimate for the same measurements, and a NaN entry means "the last command".
-  ControlUnit a(observer_scenario(), "skyhook"), b(observer_scenario(), "skyhook");
+  const std::unique_ptr<ControlUnit> unit_a = make_scenario_control_unit(observer_scenario(), "skyhook");
+  const std::unique_ptr<ControlUnit> unit_b = make_scenario_control_unit(observer_scenario(), "skyhook");
+  ControlUnit &a = *unit_a, &b = *unit_b;
   const model::CornerVector unknown = model::CornerVector::Constant(std::nan(""));
   const model::CornerVector stiff = model::CornerVector::Constant(a.bounds().c_max);
   for (int k = 0; k < 60; ++k) {

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <memory>
 #include <thread>
 
+#include "semiactive/hil/scenario_control_unit.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
 namespace semiactive::ecu {
@@ -17,12 +19,12 @@ struct Link {
     s.estimation = sim::Estimation::observer;
     return s;
   }();
-  ControlUnit unit{scenario, "skyhook"};
+  std::unique_ptr<ControlUnit> unit = make_scenario_control_unit(scenario, "skyhook");
   UdpSocket ecu_socket{SocketAddress::parse("127.0.0.1:0")};
   UdpSocket car{SocketAddress::parse("127.0.0.1:0")};
   SocketAddress ecu_address = ecu_socket.local_address();
   std::atomic<bool> stop{false};
-  EcuServer server{unit, ecu_socket, EcuServerSettings{}};
+  EcuServer server{*unit, ecu_socket, EcuServerSettings{}};
   std::thread thread{[this] { server.run(stop); }};
   std::array<std::byte, kMaxPacketSize> buffer{};
 
@@ -59,8 +61,8 @@ TEST(EcuServer, AnswersEachValidMeasurementWithItsSequenceAndAnAdmissibleCommand
     EXPECT_EQ(c->sequence, k);
     EXPECT_EQ(c->flags & command_flag::watchdog, 0u);
     for (int i = 0; i < 4; ++i) {
-      EXPECT_GE(c->damping(i), link.unit.bounds().c_min);
-      EXPECT_LE(c->damping(i), link.unit.bounds().c_max);
+      EXPECT_GE(c->damping(i), link.unit->bounds().c_min);
+      EXPECT_LE(c->damping(i), link.unit->bounds().c_max);
     }
   }
 }
@@ -118,7 +120,7 @@ TEST(EcuServer, WatchdogCommandsNominalDampingAfterTheStatedPeriodsOfSilence) {
   const double waited_ms = static_cast<double>(monotonic_ns() - last) * 1e-6;
   ASSERT_TRUE(w) << "no watchdog command within 2 s";
   EXPECT_NE(w->flags & command_flag::watchdog, 0u);
-  EXPECT_EQ(w->damping, link.unit.bounds().nominal);
+  EXPECT_EQ(w->damping, link.unit->bounds().nominal);
   // Never before the stated number of periods (3 x 5 ms) since the last valid packet.
   EXPECT_GE(link.server.counters().last_watchdog_reaction_ms, 15.0);
   EXPECT_GE(waited_ms, 14.0);

@@ -14,6 +14,7 @@
 #include "semiactive/sim/closed_loop.hpp"
 #include "semiactive/sim/divergence_guard.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
+#include "semiactive/sim/true_state_estimator.hpp"
 
 namespace semiactive::sim {
 namespace {

@@ -237,7 +237,7 @@ TEST(Scenario, ReadsTheKalmanObserverAndItsNoiseSettings) {
   // A caller that would build the gain observer for it is stopped, not silently given another estimator.
   const model::FullCarModel car(s.vehicle);
   EXPECT_THROW(scenario_observer_gain(s, car), std::invalid_argument);
-  EXPECT_NE(dynamic_cast<KalmanEstimator*>(make_state_estimator(s, car).get()), nullptr);
+  EXPECT_NE(dynamic_cast<observer::KalmanEstimator*>(make_state_estimator(s, car).get()), nullptr);
   // The Kalman filter is the default; a gain file means the gain observer.
   EXPECT_EQ(load_scenario(scenario_path("slides-bumps.toml")).observer, ObserverKind::kalman);
   const std::string with_gain_text = std::regex_replace(

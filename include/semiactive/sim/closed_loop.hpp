@@ -15,15 +15,15 @@
 
 #include "semiactive/control/controller.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/observer/state_estimator.hpp"
 #include "semiactive/sim/scenario.hpp"
 #include "semiactive/sim/simulation_log.hpp"
-#include "semiactive/sim/state_estimator.hpp"
 
 namespace semiactive::sim {
 
 /// Builds the estimator a scenario asks for (true state, or an observer).
 using EstimatorFactory =
-    std::function<std::unique_ptr<StateEstimator>(const Scenario&, const model::FullCarModel&)>;
+    std::function<std::unique_ptr<observer::StateEstimator>(const Scenario&, const model::FullCarModel&)>;
 /// Builds the control law of a run (the car and its discrete model at Ts outlive the controller).
 using ControllerFactory = std::function<std::unique_ptr<control::Controller>(
     const Scenario&, const model::FullCarModel&, const model::DiscreteModel&)>;

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "semiactive/model/damping_bounds.hpp"
-#include "semiactive/sim/state_estimator.hpp"
+#include "semiactive/observer/state_estimator.hpp"
 
 namespace semiactive::sim {
 
@@ -18,10 +18,10 @@ struct DivergenceSettings {
   int window = 40;          ///< periods (0.2 s at Ts = 5 ms); also the periods after a reset before the next
 };
 
-class DivergenceGuard final : public StateEstimator {
+class DivergenceGuard final : public observer::StateEstimator {
  public:
   /// `noise`: each measurement's noise level (8, > 0, in its unit).
-  DivergenceGuard(std::unique_ptr<StateEstimator> inner, const model::FullCarModel& car,
+  DivergenceGuard(std::unique_ptr<observer::StateEstimator> inner, const model::FullCarModel& car,
                   model::MeasurementSet set, const model::MeasurementVector& noise,
                   DivergenceSettings settings = {});
   void reset(const model::StateVector& x0, const model::CornerVector& w0) override;
@@ -41,7 +41,7 @@ class DivergenceGuard final : public StateEstimator {
   double statistic() const noexcept { return share_; }
 
  private:
-  std::unique_ptr<StateEstimator> inner_;
+  std::unique_ptr<observer::StateEstimator> inner_;
   model::MeasurementMap map_;
   model::DeflectionMap deflection_map_;
   model::CornerVector c_nom_;

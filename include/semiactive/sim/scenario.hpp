@@ -4,27 +4,19 @@
 ///
 ///   [scenario]  name, description, vehicle (path, relative to the scenario file), speed_kmh, duration (s),
 ///               start_distance (m, default 0)
-///   [control]   ts (s, 0.005), measurements ("slides" | "production"),
-///               estimation ("true-state" | "observer"),
-///               observer ("kalman" | "gain"; default "kalman", or "gain" when observer_gain is given): the
-///               time-varying Kalman filter with kalman_road_noise (m per step), kalman_state_noise (-) and
-///               kalman_force_noise (N) (kalman_settings.hpp), or the extended H2 observer with a fixed or
-///               scheduled LMI gain,
-///               observer_gain (path, optional with observer = "gain": designed at start-up when absent)
-///   [observer]  lambda (default: 1 for slides, 0.98 for production measurements), mu, radius,
-///               method ("lmi" | "riccati"): the design at start-up when no gain file is given
+///   [control], [observer], the noise of [sensors], [controllers.<name>]: the controller side, read by
+///               control_setup::read_control_setup (control_setup.hpp)
 ///   [plant]     step (s, 0.001), damper ("ideal" | "er"), tyre_contact (true: wheels can leave the road),
 ///               bump_stops (true: elastic stops beyond the travel limit), log ("control": a CSV row per
 ///               control period, the default; "plant": a row per plant step), [plant.er_damper] c0, k0, fc,
 ///               c1, k1, reference_rate
-///   [sensors]   acceleration_noise (m/s^2), position_noise (m), acceleration_bias, position_bias, seed
+///   [sensors]   acceleration_bias, position_bias, seed (besides the noise)
 ///   [preview]   distance (m), noise (m), delay (s), spacing (m), seed: a look-ahead road sensor
 ///               (road_preview_sensor.hpp), for the laws that preview the road
 ///   [[road]]    type = "bump" (start, length, height, tracks = "both" | "left" | "right"),
 ///               "iso" (class, start, length, seed, spacing, min_frequency, max_frequency, fade_in,
 ///               fade_out), "csv" (file, start)
 ///   [[fault]]   type, start, end (s) and the fault's own keys (fault.hpp)
-///   [controllers.<name>]  that law's settings (see each law)
 /// Unknown keys, wrong types and bad values are errors naming the file, the key and the reason; so are a
 /// name that is not a plain folder name, a [controllers.<name>] table of no known law, and a run longer
 /// than the stated limits (kMaxDurationS, kMaxControlSteps).
@@ -33,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "semiactive/control_setup/control_setup.hpp"
 #include "semiactive/damper/er_damper.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
@@ -51,10 +44,9 @@ enum class DamperKind { ideal, er };
 /// The rows of a run's CSV log: one per control period, or one per plant integration step (the
 /// metrics always read the plant-rate signals).
 enum class LogRate { control, plant };
-enum class Estimation { true_state, observer };
-/// With Estimation::observer: the extended observer with a fixed or scheduled gain (designed offline or
-/// at start-up), or the time-varying Kalman filter whose gain follows the applied damping.
-enum class ObserverKind { gain, kalman };
+/// A scenario's estimation and observer are those of its controller side.
+using control_setup::Estimation;
+using control_setup::ObserverKind;
 
 /// Limits on the size of a run, so that a typing error is an error, not an exhausted memory: the logs
 /// hold about 1 kB per control step and per plant step (6 kB a period at the default rates).
@@ -76,7 +68,7 @@ struct Scenario {
   observer::DesignSettings observer_design;  ///< [observer]: lambda, mu, radius, method
   ObserverKind observer = ObserverKind::kalman;
   /// observer = "kalman": road_noise, state_noise and force_noise from [control]; the road model (lambda) and
-  /// the sensor noise are the scenario's (scenario_kalman_settings).
+  /// the sensor noise are the scenario's (control_setup::kalman_settings).
   observer::KalmanSettings kalman;
   plant::PlantSettings plant;
   DamperKind damper = DamperKind::ideal;
@@ -91,6 +83,8 @@ struct Scenario {
 
   /// The [controllers.<name>] table if the scenario has one (strict reader), else nullopt.
   std::optional<io::TomlTable> controller_settings(std::string_view controller) const;
+  /// The controller side as it stands now (a caller may have changed a field since the file was read).
+  control_setup::ControlSetup control_setup() const;
   /// Number of control steps.
   long steps() const;
 };

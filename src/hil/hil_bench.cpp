@@ -1,4 +1,4 @@
-#include "semiactive/ecu/hil_bench.hpp"
+#include "semiactive/hil/hil_bench.hpp"
 
 #include <cmath>
 #include <limits>
@@ -45,7 +45,7 @@ class HilBench::Forwarder final : public control::Controller {
 };
 
 /// The loop's estimator: the ECU's estimate from its last answer; keeps the damping in force for the packet.
-class HilBench::Estimate final : public sim::StateEstimator {
+class HilBench::Estimate final : public observer::StateEstimator {
  public:
   explicit Estimate(HilBench& bench) : bench_(bench) {}
   void reset(const model::StateVector& x0, const model::CornerVector& w0) override {
@@ -84,7 +84,7 @@ HilBench::~HilBench() = default;
 std::unique_ptr<control::Controller> HilBench::controller() {
   return std::make_unique<Forwarder>(*this);
 }
-std::unique_ptr<sim::StateEstimator> HilBench::estimator() {
+std::unique_ptr<observer::StateEstimator> HilBench::estimator() {
   return std::make_unique<Estimate>(*this);
 }
 

@@ -3,7 +3,8 @@
 /// loop (sim::run_closed_loop) as two parts that share one link:
 ///  - controller(): a control::Controller that sends each period's measurement (and the damping in force)
 ///    to the ECU and returns the ECU's command;
-///  - estimator(): a sim::StateEstimator that hands the loop's log the ECU's estimate (the ECU estimates)
+///  - estimator(): an observer::StateEstimator that hands the loop's log the ECU's estimate (the ECU
+///  estimates)
 ///    and passes the damping in force of the simulated dampers to the packet.
 /// Real time: period k starts at t0 + k Ts on CLOCK_MONOTONIC; the command must be back before the next
 /// period starts, else the deadline is missed and the previous command is held (a damper keeps its valve
@@ -19,7 +20,7 @@
 #include "semiactive/ecu/packet.hpp"
 #include "semiactive/ecu/udp_socket.hpp"
 #include "semiactive/model/damping_bounds.hpp"
-#include "semiactive/sim/state_estimator.hpp"
+#include "semiactive/observer/state_estimator.hpp"
 
 namespace semiactive::ecu {
 
@@ -68,7 +69,7 @@ class HilBench {
 
   /// The two halves for sim::RunOptions; both refer to this bench, which must outlive the run.
   std::unique_ptr<control::Controller> controller();
-  std::unique_ptr<sim::StateEstimator> estimator();
+  std::unique_ptr<observer::StateEstimator> estimator();
 
   /// Collects the answers still on the way (for `linger_s`), counts the lost ones, and returns the figures.
   const LinkFigures& finish(double linger_s);

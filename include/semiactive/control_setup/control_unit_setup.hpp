@@ -1,0 +1,29 @@
+#pragma once
+/// The ECU's control unit a control setup describes: its car, period and sensors, the online estimator
+/// and a law by name with the setup's [controllers.<name>] table.
+#include <functional>
+#include <memory>
+#include <string_view>
+
+#include "semiactive/control_setup/control_setup.hpp"
+#include "semiactive/ecu/control_unit.hpp"
+#include "semiactive/model/vehicle_parameters.hpp"
+#include "semiactive/realtime_catalogue/realtime_laws.hpp"
+
+namespace semiactive::control_setup {
+
+/// A law by name, its context and its settings table (null: defaults); the real-time catalogue's
+/// catalogue::make_realtime_controller, or the catalogue of every law a layer up.
+using LawByName = std::function<std::unique_ptr<control::Controller>(
+    std::string_view name, const catalogue::ControllerContext& context, io::TomlTable* settings)>;
+
+/// The unit for `vehicle` with the setup's estimator (make_online_estimator) and the law `controller`
+/// built by `make_law`, told the speed `speed_mps` [m/s] at the start (0: unknown). Throws
+/// std::invalid_argument when the setup asks for the true state (an ECU has only its measurements:
+/// control.estimation must be "observer"), for an unknown law or a bad setting, and whatever the
+/// observer's design or gain file throws.
+std::unique_ptr<ecu::ControlUnit> make_control_unit(
+    const ControlSetup& setup, const model::VehicleParameters& vehicle, std::string_view controller,
+    double speed_mps, const LawByName& make_law = catalogue::make_realtime_controller);
+
+}  // namespace semiactive::control_setup

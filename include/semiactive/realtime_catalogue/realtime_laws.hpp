@@ -1,0 +1,44 @@
+#pragma once
+/// The real-time control laws by name with their settings (a table of a configuration file; defaults when
+/// absent), each table read by io/: what an ECU can run. No offline law (optimal-mpc, IPOPT) is here:
+/// catalogue::make_controller (catalogue/controller_factory.hpp) adds it one layer up.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "semiactive/control/controller.hpp"
+#include "semiactive/io/toml_table.hpp"
+#include "semiactive/model/discretisation.hpp"
+
+namespace semiactive::catalogue {
+
+/// What a law may use at set-up: the car, its discrete model at the control period, the measurement set.
+/// The law keeps pointers to the car and the discrete model: both must outlive it.
+struct ControllerContext {
+  const model::FullCarModel* car = nullptr;
+  const model::DiscreteModel* discrete = nullptr;  ///< at Ts, with the configuration's measurement set
+  double speed_mps = 0.0;                          ///< the vehicle speed [m/s] (0: unknown)
+  /// The look-ahead road sensor of the car: distance ahead of the front axle [m] (0: none) and the
+  /// delay of its readings [s]. A law that previews the road checks that it reaches far enough.
+  double preview_distance_m = 0.0;
+  double preview_delay_s = 0.0;
+};
+
+/// A law's name with a one-line description.
+struct ControllerInfo {
+  std::string name;
+  std::string description;
+};
+
+/// Throws std::invalid_argument for a name that is no real-time law (listing them) or a bad setting
+/// (naming the file and key). `settings` may be null: every setting takes its default; when given, every
+/// key of it must be one the law reads.
+std::unique_ptr<control::Controller> make_realtime_controller(std::string_view name,
+                                                              const ControllerContext& context,
+                                                              io::TomlTable* settings = nullptr);
+
+/// The names make_realtime_controller accepts, in the catalogue's order.
+std::vector<ControllerInfo> realtime_controller_catalogue();
+
+}  // namespace semiactive::catalogue

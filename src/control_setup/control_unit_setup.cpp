@@ -1,0 +1,32 @@
+#include "semiactive/control_setup/control_unit_setup.hpp"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "semiactive/control_setup/estimator_setup.hpp"
+
+namespace semiactive::control_setup {
+
+std::unique_ptr<ecu::ControlUnit> make_control_unit(const ControlSetup& setup,
+                                                    const model::VehicleParameters& vehicle,
+                                                    std::string_view controller, double speed_mps,
+                                                    const LawByName& make_law) {
+  if (setup.estimation != Estimation::observer) {
+    throw std::invalid_argument(
+        setup.file.string() +
+        ": control.estimation: an ECU has only its measurements, it needs \"observer\" "
+        "(the scenario asks for \"true-state\")");
+  }
+  const auto estimator = [&setup](const model::FullCarModel& car, const model::DiscreteModel&) {
+    return make_online_estimator(setup, car);
+  };
+  const auto law = [&](const model::FullCarModel& car, const model::DiscreteModel& discrete) {
+    const catalogue::ControllerContext context{&car, &discrete, speed_mps, 0.0, 0.0};
+    std::optional<io::TomlTable> settings = setup.controller_settings(controller);
+    return make_law(controller, context, settings ? &*settings : nullptr);
+  };
+  return std::make_unique<ecu::ControlUnit>(vehicle, setup.ts, setup.measurements, estimator, law, speed_mps);
+}
+
+}  // namespace semiactive::control_setup

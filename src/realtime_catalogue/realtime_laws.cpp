@@ -1,0 +1,211 @@
+#include "semiactive/realtime_catalogue/realtime_laws.hpp"
+
+#include <cstdio>
+#include <functional>
+#include <stdexcept>
+
+#include "semiactive/control/classic_laws.hpp"
+#include "semiactive/control/clipped_mpc.hpp"
+#include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/io/mpc_settings_file.hpp"
+
+namespace semiactive::catalogue {
+
+using control::Controller;
+using control::GroundhookSettings;
+using control::HybridSettings;
+using control::LpvMpcMethod;
+using control::LpvMpcSettings;
+using control::make_add;
+using control::make_clipped_mpc;
+using control::make_groundhook;
+using control::make_hybrid;
+using control::make_lpv_mpc;
+using control::make_passive;
+using control::make_sh_add;
+using control::make_skyhook;
+using control::MpcCostSettings;
+using control::PassiveSettings;
+using control::RoadPreviewKind;
+using control::ShAddSettings;
+using control::SkyhookSettings;
+
+namespace {
+
+// lpv-mpc, lpv-mpc-exact and clipped-mpc solve the same QP by default (the offline optimal-mpc keeps the
+// slides' horizon).
+constexpr std::string_view kDefaultTuning = "balanced";
+
+using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
+
+/// Key `preview` of an lpv-mpc table; a look-ahead preview must reach over the horizon at the run's speed.
+RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, const MpcCostSettings& cost) {
+  const std::string kind = t != nullptr ? t->string_or("preview", "none") : "none";
+  if (kind == "none") return RoadPreviewKind::none;
+  if (kind == "wheelbase") return RoadPreviewKind::wheelbase;
+  if (kind != "look-ahead")
+    t->fail("preview", "must be \"none\", \"wheelbase\" or \"look-ahead\", got \"" + kind + "\"");
+  if (!(c.preview_distance_m > 0.0))
+    t->fail("preview",
+            "\"look-ahead\" needs a road sensor: a [preview] table with a distance in the scenario");
+  // The front wheels reach the last period's road (N - 1) Ts from now; the sensor saw it delay earlier.
+  const double needed = c.speed_mps * ((cost.horizon - 1) * c.discrete->ts + c.preview_delay_s);
+  if (c.preview_distance_m < needed - 1e-9) {
+    char text[256];
+    std::snprintf(
+        text, sizeof text,
+        "\"look-ahead\" with horizon %d at %.3g m/s needs the sensor to see %.3g m ahead of the front "
+        "axle (v ((N - 1) Ts + delay)); [preview] distance is %.3g m",
+        cost.horizon, c.speed_mps, needed, c.preview_distance_m);
+    t->fail("preview", text);
+  }
+  return RoadPreviewKind::look_ahead;
+}
+
+struct Entry {
+  ControllerInfo info;
+  Factory make;
+};
+
+double setting(io::TomlTable* t, std::string_view key, double fallback) {
+  return t != nullptr ? t->number_or(key, fallback) : fallback;
+}
+
+void require_range(io::TomlTable* t, std::string_view key, double value, double lo, double hi) {
+  if (value < lo || value > hi) {
+    const std::string reason = "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (t != nullptr) t->fail(key, reason);
+    throw std::invalid_argument(std::string(key) + ": " + reason);
+  }
+}
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries = [] {
+    std::vector<Entry> e;
+    auto passive = [](PassiveSettings::Level level) {
+      return [level](const ControllerContext& c, io::TomlTable*) { return make_passive(*c.car, {level}); };
+    };
+    e.push_back({{"passive", "constant nominal damping (the passive car)"},
+                 passive(PassiveSettings::Level::nominal)});
+    e.push_back({{"soft", "constant c_min"}, passive(PassiveSettings::Level::soft)});
+    e.push_back({{"hard", "constant c_max"}, passive(PassiveSettings::Level::hard)});
+    auto skyhook = [](bool continuous) {
+      return [continuous](const ControllerContext& c, io::TomlTable* t) {
+        SkyhookSettings s;
+        s.continuous = continuous;
+        s.sky_damping = setting(t, "sky_damping", s.sky_damping);
+        s.epsilon = setting(t, "epsilon", s.epsilon);
+        require_range(t, "sky_damping", s.sky_damping, 0.0, 1e6);
+        return make_skyhook(*c.car, s);
+      };
+    };
+    e.push_back({{"skyhook", "two-state Skyhook (Karnopp 1974)"}, skyhook(false)});
+    e.push_back(
+        {{"skyhook-continuous", "continuous Skyhook, c = c_sky z_s_dot / z_def_dot clamped"}, skyhook(true)});
+    auto groundhook = [](bool continuous) {
+      return [continuous](const ControllerContext& c, io::TomlTable* t) {
+        GroundhookSettings s;
+        s.continuous = continuous;
+        s.ground_damping = setting(t, "ground_damping", s.ground_damping);
+        s.epsilon = setting(t, "epsilon", s.epsilon);
+        require_range(t, "ground_damping", s.ground_damping, 0.0, 1e6);
+        return make_groundhook(*c.car, s);
+      };
+    };
+    e.push_back({{"groundhook", "two-state Groundhook"}, groundhook(false)});
+    e.push_back({{"groundhook-continuous", "continuous Groundhook"}, groundhook(true)});
+    e.push_back({{"hybrid", "hybrid Skyhook-Groundhook, weight alpha on Skyhook"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   HybridSettings s;
+                   s.alpha = setting(t, "alpha", s.alpha);
+                   require_range(t, "alpha", s.alpha, 0.0, 1.0);
+                   return make_hybrid(*c.car, s);
+                 }});
+    e.push_back({{"add", "acceleration-driven damper (Savaresi 2005)"},
+                 [](const ControllerContext& c, io::TomlTable*) { return make_add(*c.car); }});
+    e.push_back({{"sh-add", "mixed Skyhook-ADD (Savaresi 2007), crossover alpha [rad/s]"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   ShAddSettings s;
+                   s.alpha = setting(t, "alpha", s.alpha);
+                   require_range(t, "alpha", s.alpha, 0.0, 1e4);
+                   return make_sh_add(*c.car, s);
+                 }});
+    // The MPC laws; keys and defaults in mpc_settings.hpp and lpv_mpc.hpp.
+    auto lpv_mpc = [](bool accurate) {
+      return [accurate](const ControllerContext& c, io::TomlTable* t) {
+        LpvMpcSettings s;
+        s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
+        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
+        if (t != nullptr && !accurate) {
+          const std::string f = t->string_or("formulation", "condensed");
+          if (f != "condensed" && f != "stagewise")
+            t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
+          if (f == "stagewise") s.method = LpvMpcMethod::stagewise;
+          // The two solvers scale their barrier weights differently: each key is one solver's.
+          if (s.method == LpvMpcMethod::stagewise && t->has("kappa"))
+            t->fail("kappa",
+                    "is the condensed solver's barrier weight (relative to the mean diagonal of its scaled "
+                    "Hessian); formulation = \"stagewise\" takes stagewise_kappa, FMPC's barrier weight in "
+                    "its scaled objective units");
+          if (s.method == LpvMpcMethod::condensed && t->has("stagewise_kappa"))
+            t->fail("stagewise_kappa",
+                    "is FMPC's barrier weight of formulation = \"stagewise\"; the condensed formulation "
+                    "takes kappa");
+        }
+        s.solver = io::read_mpc_solver_settings(
+            t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
+               : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
+                                                     : io::BarrierWeightKeys::both);
+        s.dump = io::read_mpc_dump_settings(t);
+        s.preview = read_road_preview(t, c, s.cost);
+        try {
+          return make_lpv_mpc(*c.car, *c.discrete, s);
+        } catch (const std::invalid_argument& error) {
+          if (t != nullptr && std::string_view(error.what()).starts_with("formulation"))
+            t->fail("formulation", error.what());
+          throw;
+        }
+      };
+    };
+    e.push_back(
+        {{"lpv-mpc",
+          "LPV MPC, real-time barrier Newton steps on the condensed QP (formulation \"stagewise\": FMPC "
+          "real-time mode); the product's controller"},
+         lpv_mpc(false)});
+    e.push_back(
+        {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"}, lpv_mpc(true)});
+    e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   return make_clipped_mpc(
+                       *c.car, *c.discrete,
+                       io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
+                 }});
+    return e;
+  }();
+  return entries;
+}
+
+}  // namespace
+
+std::unique_ptr<Controller> make_realtime_controller(std::string_view name, const ControllerContext& context,
+                                                     io::TomlTable* settings) {
+  for (const Entry& e : registry()) {
+    if (e.info.name == name) {
+      auto controller = e.make(context, settings);
+      if (settings != nullptr) settings->finish();
+      return controller;
+    }
+  }
+  std::string known;
+  for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + e.info.name;
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (the real-time laws: " + known +
+                              ")");
+}
+
+std::vector<ControllerInfo> realtime_controller_catalogue() {
+  std::vector<ControllerInfo> list;
+  for (const Entry& e : registry()) list.push_back(e.info);
+  return list;
+}
+
+}  // namespace semiactive::catalogue
