@@ -14,16 +14,17 @@ set(GRAPHVIZ_GRAPH_NAME "semiactive")
 set(GRAPHVIZ_EXECUTABLES FALSE)
 set(GRAPHVIZ_GENERATE_PER_TARGET FALSE)
 set(GRAPHVIZ_GENERATE_DEPENDERS FALSE)
-# Eigen (linked by every library) and the libraries IPOPT brings are left out: the picture is of layers.
-set(GRAPHVIZ_IGNORE_TARGETS "^semiactive$" "^semiactive_options$" "^Eigen3::Eigen$" "^CLI11::CLI11$"
+# Eigen (linked by every library), the libraries IPOPT brings and the fuzz harnesses' instrumented copies
+# of the readers are left out: the picture is of layers.
+set(GRAPHVIZ_IGNORE_TARGETS "^semiactive$" "^semiactive_options$" "^Eigen3::Eigen$" "^CLI11::CLI11$" "^fuzz_readers_"
     "/libm[.]" "/libdl[.]" "dmumps" "gfortran" "quadmath" "libipopt" "libblas")
 CMAKE
 cmake -S . -B "$work" -DSEMIACTIVE_BUILD_TESTS=OFF -DSEMIACTIVE_BUILD_BENCHMARKS=OFF \
   -DSEMIACTIVE_BUILD_PYTHON=OFF --graphviz="$work/semiactive.dot" > "$work/configure.log"
 
 # Short names (the components without the semiactive_ prefix, external libraries by file name), no
-# legend, and one colour per layer: real-time core green, configuration blue, offline tools yellow,
-# simulator orange, applications grey.
+# legend, and one colour per layer: real-time core green, configuration blue, set-up and offline tools
+# yellow, simulator orange, applications grey.
 layer() {  # layer <colour> <component>...
   local colour=$1
   shift
@@ -32,11 +33,11 @@ layer() {  # layer <colour> <component>...
   done
 }
 {
-  layer "#c8e6c9" model solver control observer
-  layer "#bbdefb" io
-  layer "#fff59d" optimal observer_design catalogue metrics
+  layer "#c8e6c9" model solver control observer ecu
+  layer "#bbdefb" io realtime_catalogue
+  layer "#fff59d" optimal observer_design control_setup catalogue metrics
   layer "#ffe0b2" road damper plant sim
-  layer "#e0e0e0" run sweep study ecu capi
+  layer "#e0e0e0" run sweep study hil capi
 } > "$work/layers.sed"
 sed -E -e '/^subgraph clusterLegend \{/,/^\}/d' -e 's/"semiactive_([a-z_]+)"/"\1"/g' \
   -e 's#"/[^"]*/lib([A-Za-z0-9_]+)\.(so|a)[^"]*"#"\1"#g' "$work/semiactive.dot" |

@@ -6,8 +6,10 @@
 #include <memory>
 
 #include "../support/allocation_counter.hpp"
+#include "semiactive/control/classic_laws.hpp"
 #include "semiactive/hil/scenario_control_unit.hpp"
 #include "semiactive/io/vehicle_file.hpp"
+#include "semiactive/sim/observer_estimator.hpp"
 
 namespace semiactive::ecu {
 namespace {
@@ -95,6 +97,32 @@ TEST(ControlUnit, MeasuredDampingEntersTheEstimate) {
     b.step(y, stiff, k * b.ts());
   }
   EXPECT_GT((a.state() - b.state()).norm(), 1e-6);
+}
+
+TEST(ControlUnit, BuiltFromTheCoreAloneCommandsAsTheScenariosUnit) {
+  // The unit needs no configuration: the car, the period, the sensors, a Kalman filter and Skyhook given in
+  // code command what the unit a scenario describes commands, step for step.
+  const sim::Scenario scenario = observer_scenario();
+  const observer::KalmanSettings kalman = sim::scenario_kalman_settings(scenario);
+  ControlUnit core(
+      scenario.vehicle, scenario.ts, scenario.sensors.set,
+      [&kalman](const model::FullCarModel& car, const model::DiscreteModel& discrete) {
+        return std::make_unique<observer::KalmanEstimator>(car, discrete, kalman);
+      },
+      [](const model::FullCarModel& car, const model::DiscreteModel&) {
+        return control::make_skyhook(car, control::SkyhookSettings{});
+      },
+      scenario.speed_mps);
+  const std::unique_ptr<ControlUnit> configured = make_scenario_control_unit(scenario, "skyhook");
+  for (int k = 0; k < 200; ++k) {
+    const model::MeasurementVector y = raised(k > 30 ? 0.02 * std::sin(0.1 * k) : 0.0);
+    ASSERT_EQ(core.step(y, k * core.ts()).damping, configured->step(y, k * configured->ts()).damping)
+        << "step " << k;
+  }
+  EXPECT_EQ(core.state(), configured->state());
+  EXPECT_EQ(core.measurements(), model::MeasurementSet::slides);
+  EXPECT_THROW(ControlUnit(scenario.vehicle, 0.0, scenario.sensors.set, nullptr, nullptr),
+               std::invalid_argument);
 }
 
 }  // namespace

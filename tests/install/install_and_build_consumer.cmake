@@ -1,9 +1,11 @@
-# Installs the build tree into a fresh prefix, configures and builds tests/install/consumer against it
-# (find_package(semiactive)), runs the consumer, and checks the consumer's link line: linking the
-# real-time core must bring neither IPOPT, CSDP nor toml++.
+# Installs the build tree into a fresh prefix, configures and builds a consumer project against it
+# (find_package(semiactive)), runs the consumer, and checks the consumer's link line: it must hold
+# EXPECTED and none of FORBIDDEN (the libraries the target it links must not bring).
 #   cmake -DBUILD_DIR=<semiactive build> -DCONSUMER_DIR=<source> -DWORK_DIR=<scratch> -DGENERATOR=<g>
-#         -DCXX_COMPILER=<c++> -P install_and_build_consumer.cmake
-foreach(var IN ITEMS BUILD_DIR CONSUMER_DIR WORK_DIR GENERATOR CXX_COMPILER)
+#         -DCXX_COMPILER=<c++> -DLINKED=<the target it links> -DEXPECTED=<a library>
+#         "-DFORBIDDEN=<a;b;...>" ["-DCONSUMER_OPTIONS=<-D...;...>"] ["-DCONSUMER_ARGS=<arg;...>"]
+#         -P install_and_build_consumer.cmake
+foreach(var IN ITEMS BUILD_DIR CONSUMER_DIR WORK_DIR GENERATOR CXX_COMPILER LINKED EXPECTED FORBIDDEN)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "install_and_build_consumer.cmake: -D${var}=... missing")
   endif()
@@ -29,9 +31,9 @@ foreach(file IN ITEMS lib/cmake/semiactive/semiactiveConfig.cmake lib/cmake/semi
 endforeach()
 
 run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${consumer_build} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
-    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix} ${CONSUMER_OPTIONS})
 run(${CMAKE_COMMAND} --build ${consumer_build})
-run(${consumer_build}/consumer)
+run(${consumer_build}/consumer ${CONSUMER_ARGS})
 message(STATUS "consumer: ${run_output}")
 
 # The link line the generator wrote (Makefiles: link.txt; Ninja: build.ninja).
@@ -45,10 +47,13 @@ foreach(f IN LISTS link_files)
   string(APPEND link_line "${text}")
 endforeach()
 message(STATUS "consumer link line: ${link_line}")
-foreach(forbidden IN ITEMS ipopt libsdp csdp toml coinmumps lapack)
-  string(TOLOWER "${link_line}" lower)
+string(TOLOWER "${link_line}" lower)
+if(NOT lower MATCHES "${EXPECTED}")
+  message(FATAL_ERROR "the consumer's link line has no '${EXPECTED}': ${link_line}")
+endif()
+foreach(forbidden IN LISTS FORBIDDEN)
   if(lower MATCHES "${forbidden}")
-    message(FATAL_ERROR "linking semiactive::control brings '${forbidden}' into the consumer: ${link_line}")
+    message(FATAL_ERROR "linking ${LINKED} brings '${forbidden}' into the consumer: ${link_line}")
   endif()
 endforeach()
 # The package's targets do not hand toml++ to the core: no core target lists it.
