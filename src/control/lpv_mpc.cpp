@@ -14,37 +14,6 @@ namespace semiactive::control {
 
 namespace {
 
-solver::FmpcSettings fmpc_settings(const LpvMpcSettings& s) {
-  if (s.method == LpvMpcMethod::exact) return solver::FmpcSettings::accurate(s.solver.tolerance);
-  // The stage Hessians are sums of squares: PSD by construction (mpc_prediction_model_test checks it),
-  // and rank deficient, which the solver's check (Schur complement Q - S'R^-1 S, one eigen-decomposition
-  // per stage) accepts. S and R change with rho every period, so the check would run in every solve;
-  // the real-time path skips it (R > 0 is still checked), the accurate yardstick keeps it.
-  solver::FmpcSettings f = solver::FmpcSettings::real_time(s.solver.stagewise_kappa, s.solver.newton_steps);
-  f.check_convexity = false;
-  return f;
-}
-
-Eigen::VectorXd repeat(const model::CornerVector& v, int n) {
-  return v.replicate(n, 1);
-}
-
-CondensedBarrierSettings condensed_settings(const LpvMpcSettings& s) {
-  CondensedBarrierSettings c;
-  c.kappa = s.solver.kappa;
-  c.newton_steps = s.solver.newton_steps;
-  c.gap_fraction = s.solver.gap_fraction;
-  if (s.method == LpvMpcMethod::exact) {  // each barrier problem of the path solved to convergence
-    c.newton_steps = 100;
-    c.gap_fraction = 0.0;
-    c.tolerance = 1e-13;
-  }
-  return c;
-}
-
-// The barrier path of the accurate condensed mode: kappa = 1e-2, 1e-3, ..., 1e-10.
-constexpr double kPathStart = 1e-2, kPathEnd = 1e-10;
-
 // Linear interpolation in a ring buffer of columns: the value `back` periods before the newest one.
 template <typename Ring>
 Eigen::Vector2d ring_at(const Ring& ring, std::int64_t count, double back) noexcept {
@@ -60,27 +29,28 @@ Eigen::Vector2d ring_at(const Ring& ring, std::int64_t count, double back) noexc
 
 }  // namespace
 
+MpcFormulation formulation_of(LpvMpcMethod method, bool blocked) noexcept {
+  const bool stagewise = method == LpvMpcMethod::stagewise || (method == LpvMpcMethod::exact && !blocked);
+  return stagewise ? MpcFormulation::stagewise : MpcFormulation::condensed;
+}
+
+MpcSolveMode mode_of(LpvMpcMethod method) noexcept {
+  return method == LpvMpcMethod::exact ? MpcSolveMode::accurate : MpcSolveMode::real_time;
+}
+
 LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete, LpvMpcSettings settings)
     : settings_(std::move(settings)),
       prediction_(car, discrete, settings_.cost),
-      qp_(prediction_.make_qp()),
-      solver_(qp_.dims, fmpc_settings(settings_)),
-      warm_(qp_.dims),
-      condensed_(repeat(prediction_.lower(), prediction_.blocks()),
-                 repeat(prediction_.upper(), prediction_.blocks()), condensed_settings(settings_)),
-      h_(Eigen::MatrixXd::Zero(prediction_.variables(), prediction_.variables())),
-      g_(Eigen::VectorXd::Zero(prediction_.variables())),
-      u_(Eigen::VectorXd::Zero(prediction_.variables())),
+      qp_solver_(make_mpc_qp_solver(prediction_, formulation_of(settings_.method, prediction_.blocked()),
+                                    mode_of(settings_.method), settings_.solver)),
       road_(RoadSequence::Zero(4, prediction_.horizon())),
       front_history_(Eigen::Matrix<double, 2, kWheelbaseHistory>::Zero()) {
-  if (prediction_.blocked() && settings_.method == LpvMpcMethod::stagewise)
-    throw std::invalid_argument(
-        "formulation: \"stagewise\" has one move per period; input blocking (input_blocks < horizon) needs "
-        "\"condensed\"");
   std::vector<std::int64_t> steps = settings_.dump.steps;
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  for (std::int64_t k : steps) dumps_.push_back({k, qp_, warm_, {}, false, false});
+  if (steps.empty()) return;
+  const solver::OcpQp qp = prediction_.make_qp();
+  for (std::int64_t k : steps) dumps_.push_back({k, qp, solver::OcpQpSolution(qp.dims), {}, false, false});
 }
 
 LpvMpc::~LpvMpc() {
@@ -95,7 +65,7 @@ void LpvMpc::reset() {
   write_dumps();
   for (Dump& d : dumps_) d.captured = d.written = false;
   has_warm_ = false;
-  u_.setZero();
+  qp_solver_->reset();
   step_ = 0;
   history_count_ = 0;
 }
@@ -132,9 +102,10 @@ DampingCommand LpvMpc::compute(const ControllerInput& input) noexcept {
   const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
   if (!w.allFinite() || !prediction_.scheduling(x, rho_)) return fail(command);
   predict_road(input, w);
-  const bool ok = condensed() ? solve_condensed(x, command) : solve_stagewise(x, command);
-  if (!ok) return fail(command);
-  command.damping = prediction_.bounds().nominal + u_.head<4>();
+  report_ = qp_solver_->solve(x, road_, rho_, has_warm_);
+  command.solver_iterations = report_.iterations;
+  if (!solver::usable_as_command(report_.status)) return fail(command);
+  command.damping = prediction_.bounds().nominal + qp_solver_->plan().head<4>();
   if (!command.damping.allFinite()) return fail(command);
   prediction_.bounds().clamp(command.damping);
   has_warm_ = true;
@@ -175,78 +146,10 @@ void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVecto
   }
 }
 
-bool LpvMpc::solve_condensed(const model::StateVector& x, DampingCommand& command) noexcept {
-  prediction_.condense(x, road_, rho_, h_, g_);
-  const std::vector<int>& lengths = prediction_.block_lengths();
-  if (has_warm_) {
-    // Shift by one period: a one-period block takes the next block's move; a longer block, which the
-    // next period still mostly covers, keeps its own.
-    for (std::size_t b = 0; b + 1 < lengths.size(); ++b) {
-      if (lengths[b] == 1)
-        u_.segment<4>(4 * static_cast<Eigen::Index>(b)) = u_.segment<4>(4 * static_cast<Eigen::Index>(b + 1));
-    }
-  } else {
-    u_.setZero();  // nominal damping (inside the box: c_min < c_nom < c_max)
-  }
-  if (settings_.method != LpvMpcMethod::exact) {
-    condensed_info_ = condensed_.solve(h_, g_, u_);
-    command.solver_iterations = condensed_info_.iterations;
-    return condensed_info_.ok;
-  }
-  int iterations = 0;
-  for (double kappa = kPathStart; kappa >= 0.5 * kPathEnd; kappa *= 0.1) {
-    condensed_info_ = condensed_.solve(h_, g_, u_, kappa);
-    iterations += condensed_info_.iterations;
-    if (!condensed_info_.ok) break;
-  }
-  condensed_info_.iterations = iterations;
-  command.solver_iterations = iterations;
-  return condensed_info_.ok;
-}
-
-bool LpvMpc::solve_stagewise(const model::StateVector& x, DampingCommand& command) noexcept {
-  prediction_.update(qp_, x, road_, rho_);
-  // Accurate mode starts cold: warm-starting FMPC's primal-dual mode with the shifted duals ends at
-  // the iteration limit (reported to the solver's owner); the real-time mode warm starts.
-  // The scheduling rewrites B, S and R (and the vectors) each period; A and Q are those of make_qp().
-  solver::MatrixChanges scheduled = solver::MatrixChanges::none();
-  scheduled.B = scheduled.S = scheduled.R = true;
-  info_ = has_warm_ && settings_.method != LpvMpcMethod::exact ? solver_.solve(qp_, warm_, scheduled)
-                                                               : solver_.solve(qp_, scheduled);
-  command.solver_iterations = info_.iterations;
-  if (!solver::usable_as_command(info_.status)) return false;
-  const solver::OcpQpSolution& solution = solver_.solution();
-  for (int k = 0; k < prediction_.horizon(); ++k) u_.segment<4>(4 * k) = solution.u[k].head<4>();
-  warm_ = solution;  // same sizes: no allocation
-  warm_.shift();
-  return true;
-}
-
 void LpvMpc::capture(std::int64_t step, const model::StateVector& x) noexcept {
   for (Dump& d : dumps_) {
     if (d.step != step || d.captured) continue;
-    if (condensed()) {  // the stage-wise form of the QP just solved, and the plan simulated through it
-      prediction_.update(qp_, x, road_, rho_);
-      d.solution.x[0] = qp_.x0;
-      const std::vector<int>& lengths = prediction_.block_lengths();
-      for (int k = 0, b = 0, left = lengths[0]; k < prediction_.horizon(); ++k) {
-        if (left == 0) left = lengths[static_cast<std::size_t>(++b)];
-        --left;
-        d.solution.u[k] = u_.segment<4>(4 * b);
-        d.solution.x[k + 1].noalias() = qp_.A[k] * d.solution.x[k];
-        d.solution.x[k + 1].noalias() += qp_.B[k] * d.solution.u[k];
-        d.solution.x[k + 1] += qp_.b[k];
-      }
-      d.solution.has_duals = false;
-      d.info = {};
-      d.info.status = solver::SolverStatus::IterationLimit;
-      d.info.iterations = condensed_info_.iterations;
-      d.info.objective = solver::objective(qp_, d.solution);
-    } else {
-      d.solution = solver_.solution();
-      d.info = info_;
-    }
-    d.qp = qp_;  // same sizes: element-wise copies, no allocation
+    qp_solver_->stagewise_form(x, road_, rho_, d.qp, d.solution, d.info);
     d.captured = true;
   }
 }

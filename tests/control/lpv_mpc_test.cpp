@@ -10,6 +10,8 @@
 #include "../support/allocation_counter.hpp"
 #include "mpc_test_support.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
+#include "semiactive/control/condensed_mpc_qp_solver.hpp"
+#include "semiactive/control/stagewise_mpc_qp_solver.hpp"
 #include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::control {
@@ -59,12 +61,12 @@ TEST(LpvMpc, ExactEqualsClippedWhenBoundsAreInactive) {
       mpc.reset();
       const DampingCommand b = mpc.compute(in);
       ASSERT_FALSE(b.fallback);
-      EXPECT_EQ(mpc.info().status, solver::SolverStatus::Solved);
+      EXPECT_EQ(mpc.report().status, solver::SolverStatus::Solved);
       EXPECT_LT((a.damping - b.damping).cwiseAbs().maxCoeff(), 1e-3)
           << "steps " << steps << " height " << height;
       // and the whole horizon, not only the first move
       for (int k = 0; k < m.horizon(); ++k)
-        EXPECT_LT((mpc.solver().solution().u[k] - U.segment(4 * k, 4)).cwiseAbs().maxCoeff(), 1e-3);
+        EXPECT_LT((mpc.plan().segment(4 * k, 4) - U.segment(4 * k, 4)).cwiseAbs().maxCoeff(), 1e-3);
       ++checked;
     }
   }
@@ -131,6 +133,22 @@ TEST(LpvMpc, NonFiniteEstimateFallsBackToNominal) {
   EXPECT_FALSE(mpc.compute({0.0, nullptr, &x, &w}).fallback);
 }
 
+/// The stage-wise QP lpv-mpc solved in its last compute() at the state x, from its prediction model,
+/// road sequence and scheduling.
+solver::OcpQp last_qp(const LpvMpc& mpc, const model::StateVector& x) {
+  solver::OcpQp qp = mpc.prediction().make_qp();
+  mpc.prediction().update(qp, x, mpc.road_sequence(), mpc.scheduling());
+  return qp;
+}
+
+const CondensedMpcQpSolver& condensed_solver(const LpvMpc& mpc) {
+  return dynamic_cast<const CondensedMpcQpSolver&>(mpc.qp_solver());
+}
+
+const StagewiseMpcQpSolver& stagewise_solver(const LpvMpc& mpc) {
+  return dynamic_cast<const StagewiseMpcQpSolver&>(mpc.qp_solver());
+}
+
 /// Objective of a plan U (4N) in the stage-wise QP, states simulated through its dynamics.
 double plan_objective(const solver::OcpQp& qp, const Eigen::VectorXd& U) {
   solver::OcpQpSolution s(qp.dims);
@@ -158,8 +176,8 @@ TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
     ASSERT_FALSE(a.fallback);
     ASSERT_FALSE(b.fallback);
     // Both stopped on the Newton-decrement tolerance (1e-10, scaled): the plans agree to that level.
-    ASSERT_LT(warm.condensed_info().decrement, s.solver.newton_steps > 0 ? 1e-10 : 0.0);
-    ASSERT_LT(cold.condensed_info().decrement, 1e-10);
+    ASSERT_LT(condensed_solver(warm).barrier_info().decrement, 1e-10);
+    ASSERT_LT(condensed_solver(cold).barrier_info().decrement, 1e-10);
     // Compare by cost and by force: where |rho| ~ 0 a damping is nearly free, so the plans may differ
     // there by more than the tolerance in N s/m without any difference in cost or force.
     Eigen::MatrixXd H(warm.prediction().variables(), warm.prediction().variables());
@@ -167,7 +185,7 @@ TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
     warm.prediction().condense(x, w, warm.scheduling(), H, g);
     auto J = [&](const Eigen::VectorXd& U) { return 0.5 * U.dot(H * U) + g.dot(U); };
     // The solver's tolerance on the cost: the barrier problem's duality gap 2 n kappa' (both converged).
-    EXPECT_NEAR(J(warm.plan()), J(cold.plan()), cold.condensed_info().duality_gap) << k;
+    EXPECT_NEAR(J(warm.plan()), J(cold.plan()), cold.report().duality_gap) << k;
     // Forces: measured at most 0.024 N apart (the integrated cost, at the transient's start), against
     // damper forces of hundreds of newtons.
     const model::CornerVector df = (a.damping - b.damping).cwiseProduct(warm.scheduling());
@@ -191,15 +209,18 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
     const DampingCommand c = sw.compute({0.0, nullptr, &x, &w});
     expect_admissible(a, rt.prediction().bounds());
     expect_admissible(c, rt.prediction().bounds());
-    ASSERT_EQ(ex.info().status, solver::SolverStatus::Solved);
+    ASSERT_EQ(ex.report().status, solver::SolverStatus::Solved);
+    ASSERT_FALSE(ex.condensed());
     // Compare plans by the cost they achieve: where |rho| ~ 0 the damping is nearly free (the force
     // c rho is ~0 whatever c), so the commands themselves may differ without any cost to speak of.
-    const double optimum = plan_objective(ex.qp(), ex.plan());
+    const solver::OcpQp qp = last_qp(ex, x);
+    EXPECT_TRUE(qp.B[0].isApprox(stagewise_solver(ex).qp().B[0]));
+    const double optimum = plan_objective(qp, ex.plan());
     const double scale = std::fabs(optimum) + 1e-3;
-    worst_rt = std::max(worst_rt, (plan_objective(ex.qp(), rt.plan()) - optimum) / scale);
-    mean_rt += (plan_objective(ex.qp(), rt.plan()) - optimum) / scale / 99.0;
-    worst_sw = std::max(worst_sw, (plan_objective(ex.qp(), sw.plan()) - optimum) / scale);
-    EXPECT_GE(plan_objective(ex.qp(), rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
+    worst_rt = std::max(worst_rt, (plan_objective(qp, rt.plan()) - optimum) / scale);
+    mean_rt += (plan_objective(qp, rt.plan()) - optimum) / scale / 99.0;
+    worst_sw = std::max(worst_sw, (plan_objective(qp, sw.plan()) - optimum) / scale);
+    EXPECT_GE(plan_objective(qp, rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
   }
   // Measured (the defaults: kappa 1e-4, at most 10 Newton steps, early stop at 1 % of the gap, integrated
   // cost): mean 0.41 %, worst 11 % at the very first steps of the transient, where the optimal cost is
@@ -225,8 +246,9 @@ TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
     const model::StateVector x = f.passive_state_after_step(k, 0.03);
     condensed.compute({0.0, nullptr, &x, &w});
     fmpc.compute({0.0, nullptr, &x, &w});
-    const double optimum = plan_objective(fmpc.qp(), fmpc.plan());
-    EXPECT_NEAR(plan_objective(fmpc.qp(), condensed.plan()), optimum, 1e-6 * std::fabs(optimum) + 1e-9) << k;
+    const double optimum = plan_objective(last_qp(fmpc, x), fmpc.plan());
+    EXPECT_NEAR(plan_objective(last_qp(fmpc, x), condensed.plan()), optimum, 1e-6 * std::fabs(optimum) + 1e-9)
+        << k;
     // and the forces of the first move agree (the damping itself is free where rho ~ 0)
     const model::CornerVector rho = condensed.scheduling();
     const model::CornerVector df = (condensed.plan().head<4>() - fmpc.plan().head<4>()).cwiseProduct(rho);
@@ -284,11 +306,11 @@ TEST(LpvMpc, DumpWritesTheSolvedQpsAsOcpQpFiles) {
   auto law = make_controller("lpv-mpc", f.context, &t.table);
   auto& mpc = dynamic_cast<LpvMpc&>(*law);
   const model::CornerVector w = f.step_road(0.03);
-  solver::OcpQp at5 = mpc.qp();
+  solver::OcpQp at5 = mpc.prediction().make_qp();
   for (int k = 0; k < 8; ++k) {
     const model::StateVector x = f.passive_state_after_step(10 + k, 0.03);
     mpc.compute({0.0, nullptr, &x, &w});
-    if (k == 5) at5 = mpc.qp();
+    if (k == 5) at5 = last_qp(mpc, x);
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "lpv-mpc-step-000005.json"));  // nothing written in compute()
   mpc.write_dumps();
@@ -335,10 +357,11 @@ TEST(MpcFactory, ReadsSettings) {
   EXPECT_EQ(mpc.prediction().horizon(), 6);
   EXPECT_DOUBLE_EQ(mpc.prediction().settings().roll_weight, 3.0);
   EXPECT_DOUBLE_EQ(mpc.prediction().settings().travel_max, 0.05);
-  EXPECT_EQ(mpc.solver().settings().max_newton_steps, 3);
-  EXPECT_DOUBLE_EQ(mpc.solver().settings().kappa, 0.05);
-  EXPECT_DOUBLE_EQ(mpc.condensed_solver().settings().gap_fraction, 0.2);
   EXPECT_FALSE(mpc.condensed());
+  EXPECT_EQ(stagewise_solver(mpc).fmpc().settings().max_newton_steps, 3);
+  EXPECT_DOUBLE_EQ(stagewise_solver(mpc).fmpc().settings().kappa, 0.05);
+  EXPECT_DOUBLE_EQ(mpc.settings().solver.gap_fraction, 0.2);
+  EXPECT_DOUBLE_EQ(mpc.settings().solver.tolerance, 1e-7);
 }
 
 TEST(MpcFactory, EachBarrierWeightKeyReachesItsOwnSolver) {
@@ -349,13 +372,13 @@ TEST(MpcFactory, EachBarrierWeightKeyReachesItsOwnSolver) {
   auto a = make_controller("lpv-mpc", f.context, &condensed.table);
   const auto& ca = dynamic_cast<const LpvMpc&>(*a);
   EXPECT_TRUE(ca.condensed());
-  EXPECT_DOUBLE_EQ(ca.condensed_solver().settings().kappa, 3e-4);
+  EXPECT_DOUBLE_EQ(condensed_solver(ca).barrier_solver().settings().kappa, 3e-4);
   testing::ParsedSettings stagewise(
       "tuning = \"slides\"\nformulation = \"stagewise\"\nstagewise_kappa = 2e-3\n");
   auto b = make_controller("lpv-mpc", f.context, &stagewise.table);
   const auto& cb = dynamic_cast<const LpvMpc&>(*b);
   EXPECT_FALSE(cb.condensed());
-  EXPECT_DOUBLE_EQ(cb.solver().settings().kappa, 2e-3);
+  EXPECT_DOUBLE_EQ(stagewise_solver(cb).fmpc().settings().kappa, 2e-3);
   auto message = [&](const std::string& text) -> std::string {
     testing::ParsedSettings t(text);
     try {

@@ -1,19 +1,17 @@
 #pragma once
-/// The LPV MPC of the four dampers (the product's controller): the QP of
-/// mpc_prediction_model.hpp,
-///   - `lpv-mpc`:       real-time barrier Newton method of Wang and Boyd (fixed barrier weight, at
-///                      most `newton_steps` Newton steps, warm start). `formulation = "condensed"`
-///                      (default): on the condensed QP (40 variables, CondensedBarrierSolver, the faster
-///                      one, docs/mpc.md), barrier weight `kappa`; `formulation = "stagewise"`: the OcpQp
-///                      in FMPC real-time mode, barrier weight `stagewise_kappa` (MpcSolverSettings);
-///   - `lpv-mpc-exact`: the same QP, stage-wise, FMPC accurate mode (primal-dual interior point to
-///                      `tolerance`).
+/// The LPV MPC of the four dampers (the product's controller): the QP of mpc_prediction_model.hpp, solved
+/// through the one interface of mpc_qp_solver.hpp,
+///   - `lpv-mpc`:       real time (fixed barrier weight, at most `newton_steps` Newton steps, warm
+///                      start). `formulation = "condensed"` (default): the condensed QP (40 variables,
+///                      CondensedMpcQpSolver, the faster one, docs/mpc.md), barrier weight `kappa`;
+///                      `formulation = "stagewise"`: the OcpQp in FMPC real-time mode
+///                      (StagewiseMpcQpSolver), barrier weight `stagewise_kappa` (MpcSolverSettings);
+///   - `lpv-mpc-exact`: the same QP solved to `tolerance`: stage-wise by FMPC's accurate mode, or with
+///                      input blocking (`input_blocks` < `horizon`, which needs the condensed form) by
+///                      the condensed barrier path.
 /// Command c = c_nom + delta_c[0]; the next period is warm started with the solution shifted by one period
-/// (with input blocking: the one-period blocks shift, the longer ones are kept).
-///
-/// With input blocking (`input_blocks` < `horizon`) both modes solve the condensed QP: lpv-mpc-exact then
-/// follows the barrier path (kappa divided by 10 from 1e-2 down to 1e-10, each barrier problem solved to
-/// convergence), a primal interior-point method, instead of FMPC's stage-wise primal-dual one.
+/// (with input blocking: the one-period blocks shift, the longer ones are kept). Whether a solve's move
+/// may be applied is solver::usable_as_command of its status, whatever the formulation.
 ///
 /// Road over the horizon (`preview`):
 ///   - "none": held at the current estimate (the slides);
@@ -26,23 +24,23 @@
 /// prediction. Without the speed, or a sensor reading too short for the horizon, the road is held.
 ///
 /// Fallback (nominal damping, fallback = true, next solve cold): no state, NaN/Inf in the state or road
-/// estimate, a solver error (bad data, numerical failure), or a non-finite first move.
+/// estimate, a status not usable as a command (bad data, numerical failure), or a non-finite first move.
 ///
 /// QP dump: with `dump_steps = [10, 200]` and `dump_dir = "out"` in the settings, the QP
-/// solved at those control steps (0 = first compute() after construction or reset()) is copied into
-/// buffers preallocated at set-up (no allocation in compute()) and written as ocp-qp/1 files
-/// `<dir>/<name>-step-<k>.json`, with the solver's result in `<dir>/<name>-step-<k>.solution.json`,
-/// by write_dumps(), which reset() and the destructor call. Writing allocates and does file I/O: it
-/// never happens inside compute().
+/// solved at those control steps (0 = first compute() after construction or reset()) is copied, in
+/// stage-wise form, into buffers preallocated at set-up (no allocation in compute()) and written as
+/// ocp-qp/1 files `<dir>/<name>-step-<k>.json`, with the solver's result in
+/// `<dir>/<name>-step-<k>.solution.json`, by write_dumps(), which reset() and the destructor call.
+/// Writing allocates and does file I/O: it never happens inside compute().
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "semiactive/control/controller.hpp"
-#include "semiactive/control/mpc_condensed_solver.hpp"
 #include "semiactive/control/mpc_prediction_model.hpp"
-#include "semiactive/solver/fmpc_solver.hpp"
+#include "semiactive/control/mpc_qp_solver.hpp"
+#include "semiactive/solver/ocp_qp.hpp"
 
 namespace semiactive::control {
 
@@ -51,10 +49,14 @@ enum class RoadPreviewKind { none, wheelbase, look_ahead };
 
 /// How the QP is solved: the law's name and, for lpv-mpc, key `formulation`.
 enum class LpvMpcMethod {
-  condensed,  ///< lpv-mpc, "condensed" (default): CondensedBarrierSolver in real time
-  stagewise,  ///< lpv-mpc, "stagewise": FMPC real-time mode on the OcpQp (one move per period)
-  exact,      ///< lpv-mpc-exact: FMPC accurate mode (with input blocking: the condensed barrier path)
+  condensed,  ///< lpv-mpc, "condensed" (default): the condensed QP in real time
+  stagewise,  ///< lpv-mpc, "stagewise": the stage-wise QP in real time (one move per period)
+  exact,      ///< lpv-mpc-exact: the stage-wise QP solved accurately (input blocking: the condensed one)
 };
+
+/// The formulation and mode of a method for a prediction with or without input blocking.
+MpcFormulation formulation_of(LpvMpcMethod method, bool blocked) noexcept;
+MpcSolveMode mode_of(LpvMpcMethod method) noexcept;
 
 /// The settings of lpv-mpc and lpv-mpc-exact.
 struct LpvMpcSettings {
@@ -89,39 +91,27 @@ class LpvMpc final : public Controller {
   /// Writes the QPs captured so far and not yet written (allocates; throws std::runtime_error on I/O errors).
   void write_dumps();
 
+  const LpvMpcSettings& settings() const noexcept { return settings_; }
   const MpcPredictionModel& prediction() const noexcept { return prediction_; }
-  /// The stage-wise QP of the last compute() (in condensed mode: of the last dump step only).
-  const solver::OcpQp& qp() const noexcept { return qp_; }
-  /// The first move's plan U (4N, delta_c [N s/m]) of the last compute(), whichever the formulation.
-  const Eigen::VectorXd& plan() const noexcept { return u_; }
-  bool condensed() const noexcept {
-    return prediction_.blocked() || settings_.method == LpvMpcMethod::condensed;
-  }
+  /// The QP solver (CondensedMpcQpSolver or StagewiseMpcQpSolver) and the report of its last solve.
+  const MpcQpSolver& qp_solver() const noexcept { return *qp_solver_; }
+  const MpcSolveReport& report() const noexcept { return report_; }
+  /// The plan of the last compute(): the block moves delta_c (4B) [N s/m], whichever the formulation.
+  const Eigen::VectorXd& plan() const noexcept { return qp_solver_->plan(); }
+  bool condensed() const noexcept { return qp_solver_->formulation() == MpcFormulation::condensed; }
   /// The road sequence of the last compute() (4 x N) [m].
   const RoadSequence& road_sequence() const noexcept { return road_; }
-  const solver::FmpcInfo& info() const noexcept { return info_; }  ///< stage-wise solves
-  const CondensedBarrierInfo& condensed_info() const noexcept { return condensed_info_; }
-  const solver::FmpcSolver& solver() const noexcept { return solver_; }
-  const CondensedBarrierSolver& condensed_solver() const noexcept { return condensed_; }
   const model::CornerVector& scheduling() const noexcept { return rho_; }  ///< rho of the last step [m/s]
 
  private:
   DampingCommand fail(DampingCommand command) noexcept;
   void predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept;
-  bool solve_condensed(const model::StateVector& x, DampingCommand& c) noexcept;
-  bool solve_stagewise(const model::StateVector& x, DampingCommand& c) noexcept;
   void capture(std::int64_t step, const model::StateVector& x) noexcept;
 
   LpvMpcSettings settings_;
   MpcPredictionModel prediction_;
-  solver::OcpQp qp_;
-  solver::FmpcSolver solver_;
-  solver::OcpQpSolution warm_;
-  solver::FmpcInfo info_;
-  CondensedBarrierSolver condensed_;
-  CondensedBarrierInfo condensed_info_;
-  Eigen::MatrixXd h_;
-  Eigen::VectorXd g_, u_;
+  std::unique_ptr<MpcQpSolver> qp_solver_;  // of prediction_
+  MpcSolveReport report_;
   model::CornerVector rho_ = model::CornerVector::Zero();
   RoadSequence road_;
   Eigen::Matrix<double, 2, kWheelbaseHistory> front_history_;  // (fl, fr) estimates, ring buffer

@@ -1,4 +1,4 @@
-#include "semiactive/control/mpc_condensed_solver.hpp"
+#include "semiactive/control/condensed_barrier_solver.hpp"
 
 #include <cmath>
 #include <stdexcept>

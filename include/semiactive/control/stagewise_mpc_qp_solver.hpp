@@ -1,0 +1,45 @@
+#pragma once
+/// The MPC QP in stage-wise form (solver::OcpQp over the N stages, one move per period) solved by FMPC:
+///   - real time: FMPC's real-time mode, barrier weight `stagewise_kappa` (in FMPC's scaled objective
+///     units), at most `newton_steps` Newton steps, warm started from the last primal-dual solution
+///     shifted by one period;
+///   - accurate: FMPC's primal-dual interior point to `tolerance`, from a cold start (warm-starting it
+///     with the shifted duals ends at the iteration limit).
+/// The status is FMPC's. The scheduling rewrites B, S and R (and the vectors) every period, and the
+/// solver is told so (solver::MatrixChanges); A and Q are those of make_qp().
+#include "semiactive/control/mpc_qp_solver.hpp"
+#include "semiactive/solver/fmpc_solver.hpp"
+
+namespace semiactive::control {
+
+class StagewiseMpcQpSolver final : public MpcQpSolver {
+ public:
+  /// Throws std::invalid_argument for a blocked prediction (input blocking needs the condensed form).
+  StagewiseMpcQpSolver(const MpcPredictionModel& prediction, MpcSolveMode mode,
+                       const MpcSolverSettings& settings);
+
+  MpcFormulation formulation() const noexcept override { return MpcFormulation::stagewise; }
+  MpcSolveMode mode() const noexcept override { return mode_; }
+  MpcSolveReport solve(const model::StateVector& x, const RoadSequence& road, const model::CornerVector& rho,
+                       bool warm) noexcept override;
+  const Eigen::VectorXd& plan() const noexcept override { return u_; }
+  void reset() noexcept override { u_.setZero(); }
+  void stagewise_form(const model::StateVector& x, const RoadSequence& road, const model::CornerVector& rho,
+                      solver::OcpQp& qp, solver::OcpQpSolution& solution,
+                      solver::FmpcInfo& info) const noexcept override;
+
+  const solver::FmpcSolver& fmpc() const noexcept { return solver_; }
+  const solver::FmpcInfo& info() const noexcept { return info_; }  ///< of the last solve
+  const solver::OcpQp& qp() const noexcept { return qp_; }         ///< of the last solve
+
+ private:
+  const MpcPredictionModel& prediction_;
+  MpcSolveMode mode_;
+  solver::OcpQp qp_;
+  solver::FmpcSolver solver_;
+  solver::OcpQpSolution warm_;
+  solver::FmpcInfo info_;
+  Eigen::VectorXd u_;
+};
+
+}  // namespace semiactive::control
