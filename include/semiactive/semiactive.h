@@ -102,8 +102,9 @@ void semiactive_default_config(semiactive_config* config);
 /** From a vehicle file and a settings text in the scenario format (docs/realtime.md): the tables
  *  [control] (ts, measurements, estimation = "observer", observer, observer_gain, kalman_*), [observer],
  *  [sensors] (the noise levels the estimator assumes) and [controllers.<controller>], and the key
- *  speed_kmh (the vehicle speed at the start; absent: unknown); NULL or "": defaults.
- *  *out is NULL on failure. */
+ *  speed_kmh (the vehicle speed at the start; absent: unknown); NULL or "": defaults. Any other table or
+ *  key (a simulator's [plant], [[road]], a sensor's bias) is an error naming it. The laws are the real-time
+ *  ones (optimal-mpc, solved by IPOPT offline, is not among them). *out is NULL on failure. */
 semiactive_status semiactive_create(const char* vehicle_file, const char* settings_toml,
                                     const char* controller, semiactive_controller** out);
 semiactive_status semiactive_create_from_config(const semiactive_config* config, semiactive_controller** out);
