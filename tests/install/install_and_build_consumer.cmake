@@ -58,7 +58,7 @@ foreach(forbidden IN LISTS FORBIDDEN)
 endforeach()
 # The package's targets do not hand toml++ to the core: no core target lists it.
 file(READ ${prefix}/lib/cmake/semiactive/semiactiveTargets.cmake targets)
-foreach(core IN ITEMS model solver control observer)
+foreach(core IN ITEMS model solver control observer ecu)
   string(REGEX MATCH "set_target_properties\\(semiactive::${core} PROPERTIES[^)]*\\)" block "${targets}")
   if(NOT block)
     message(FATAL_ERROR "the package has no target semiactive::${core}")
