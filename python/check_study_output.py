@@ -18,7 +18,7 @@ import sys
 from html.parser import HTMLParser
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from study_report import COLUMNS  # noqa: E402  (label, key and scale of each column)
+from report_study import COLUMNS  # noqa: E402  (label, key and scale of each column)
 
 FIGURES = ["road_estimate", "chassis", "damper_forces", "force_vs_rate_rr", "timing", "psd_heave",
            "comfort_handling"]
