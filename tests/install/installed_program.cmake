@@ -32,7 +32,8 @@ endif()
 # The program finds its data from its own path, symbolic links resolved.
 file(REAL_PATH ${prefix}/share/semiactive/data data)
 foreach(file IN ITEMS vehicles/sedan.toml scenarios/iso-c-50kmh-payload.toml study/study.toml
-                      observers/sedan_slides_lambda1.json ../python/study_report.py)
+                      observers/sedan_slides_lambda1.json ../python/study_report.py ../python/report_study.py
+                      ../python/report_figures.py ../python/report_document.py ../python/sweep_fronts.py)
   if(NOT EXISTS ${data}/${file})
     message(FATAL_ERROR "the install tree has no ${data}/${file}")
   endif()
