@@ -12,7 +12,7 @@ namespace {
 class CornerLaw : public Controller {
  public:
   CornerLaw(const model::FullCarModel& car, std::string_view name)
-      : car_(&car), bounds_(DampingBounds::of(car.parameters())), name_(name) {}
+      : car_(&car), bounds_(model::DampingBounds::of(car.parameters())), name_(name) {}
   std::string_view name() const override { return name_; }
   DampingCommand compute(const ControllerInput& in) noexcept override {
     DampingCommand command;
@@ -39,7 +39,7 @@ class CornerLaw : public Controller {
     return c <= bounds_.c_min ? bounds_.c_min : std::fmin(c, bounds_.c_max);
   }
   const model::FullCarModel* car_;
-  DampingBounds bounds_;
+  model::DampingBounds bounds_;
 
  private:
   std::string_view name_;

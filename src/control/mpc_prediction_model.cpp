@@ -46,7 +46,10 @@ std::vector<int> input_block_lengths(int horizon, int blocks) {
 
 MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                                        const MpcCostSettings& settings)
-    : car_(&car), discrete_(discrete), settings_(settings), bounds_(DampingBounds::of(car.parameters())) {
+    : car_(&car),
+      discrete_(discrete),
+      settings_(settings),
+      bounds_(model::DampingBounds::of(car.parameters())) {
   validate(settings_);
   const MpcCostSettings& s = settings_;
   const int n = s.horizon;

@@ -5,7 +5,7 @@
 #include <exception>
 #include <stdexcept>
 
-#include "semiactive/control/damping_bounds.hpp"
+#include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/model/sampled_data_cost.hpp"
 
 #if SEMIACTIVE_WITH_IPOPT
@@ -23,7 +23,7 @@ namespace semiactive::optimal {
 using control::AccelerationCost;
 using control::Controller;
 using control::ControllerInput;
-using control::DampingBounds;
+using model::DampingBounds;
 using control::DampingCommand;
 using control::MpcCostSettings;
 

@@ -33,7 +33,7 @@ DampingCommand run(Controller& law, const model::StateVector& x, double body_acc
 
 struct Laws : ::testing::Test {
   SedanFixture f;
-  DampingBounds b = DampingBounds::of(f.car.parameters());
+  model::DampingBounds b = model::DampingBounds::of(f.car.parameters());
   std::unique_ptr<Controller> make(const char* name) { return make_controller(name, f.context); }
 };
 

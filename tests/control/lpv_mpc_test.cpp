@@ -24,7 +24,7 @@ using catalogue::ControllerInfo;
 using catalogue::make_controller;
 using testing::SedanFixture;
 
-void expect_admissible(const DampingCommand& c, const DampingBounds& b) {
+void expect_admissible(const DampingCommand& c, const model::DampingBounds& b) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_TRUE(std::isfinite(c.damping(i)));
     EXPECT_GE(c.damping(i), b.c_min);
@@ -88,7 +88,7 @@ TEST(LpvMpc, CommandAdmissibleForZeroRho) {
     EXPECT_FALSE(c.fallback);
     // No input has any effect at rho = 0: the input weight keeps it at nominal (the real-time barrier
     // pulls it towards the box centre by about kappa of the range).
-    const DampingBounds& b = mpc.prediction().bounds();
+    const model::DampingBounds& b = mpc.prediction().bounds();
     EXPECT_LT((c.damping - b.nominal).cwiseAbs().maxCoeff(), accurate ? 1.0 : 0.01 * (b.c_max - b.c_min));
   }
 }

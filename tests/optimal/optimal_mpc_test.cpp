@@ -5,12 +5,12 @@
 #include <cmath>
 
 #include "../control/mpc_test_support.hpp"
-#include "semiactive/control/damping_bounds.hpp"
+#include "semiactive/model/damping_bounds.hpp"
 
 namespace semiactive::optimal {
 namespace {
 
-using control::DampingBounds;
+using model::DampingBounds;
 using control::DampingCommand;
 using testing::SedanFixture;
 

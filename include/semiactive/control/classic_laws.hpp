@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "semiactive/control/controller.hpp"
-#include "semiactive/control/damping_bounds.hpp"
+#include "semiactive/model/damping_bounds.hpp"
 
 namespace semiactive::control {
 

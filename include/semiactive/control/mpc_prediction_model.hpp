@@ -29,7 +29,7 @@
 
 #include <Eigen/Dense>
 
-#include "semiactive/control/damping_bounds.hpp"
+#include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/control/mpc_settings.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
@@ -59,7 +59,7 @@ class MpcPredictionModel {
   const std::vector<int>& block_lengths() const noexcept { return block_lengths_; }
   int variables() const noexcept { return 4 * blocks(); }  ///< condensed size, 4 B
   const MpcCostSettings& settings() const noexcept { return settings_; }
-  const DampingBounds& bounds() const noexcept { return bounds_; }
+  const model::DampingBounds& bounds() const noexcept { return bounds_; }
   const model::FullCarModel& car() const noexcept { return *car_; }
   const model::DiscreteModel& discrete() const noexcept { return discrete_; }
   /// Box of delta_c per corner [N s/m]: c_min - c_nom and c_max - c_nom.
@@ -106,7 +106,7 @@ class MpcPredictionModel {
   const model::FullCarModel* car_;
   model::DiscreteModel discrete_;
   MpcCostSettings settings_;
-  DampingBounds bounds_;
+  model::DampingBounds bounds_;
   std::vector<int> block_lengths_;
   model::CornerVector lower_, upper_, qu_;
   Eigen::MatrixXd m_;  // 22 x 22 weighted comfort matrix
