@@ -23,9 +23,9 @@ namespace semiactive::optimal {
 using control::AccelerationCost;
 using control::Controller;
 using control::ControllerInput;
-using model::DampingBounds;
 using control::DampingCommand;
 using control::MpcCostSettings;
+using model::DampingBounds;
 
 namespace {
 

@@ -10,8 +10,8 @@
 namespace semiactive::optimal {
 namespace {
 
-using model::DampingBounds;
 using control::DampingCommand;
+using model::DampingBounds;
 using testing::SedanFixture;
 
 TEST(OptimalMpc, CommandIsDissipativeAndSolutionSatisfiesTheBilinearConstraints) {

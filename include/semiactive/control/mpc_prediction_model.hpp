@@ -29,8 +29,8 @@
 
 #include <Eigen/Dense>
 
-#include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/control/mpc_settings.hpp"
+#include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 
