@@ -23,6 +23,15 @@ RoadSequence held(const model::CornerVector& w, int horizon) {
   return w.replicate(1, horizon);
 }
 
+/// A horizon of 40 periods (0.2 s) in 8 blocks: a blocked prediction, which only the condensed
+/// form can hold.
+MpcCostSettings blocked_cost() {
+  MpcCostSettings cost;
+  cost.horizon = 40;
+  cost.input_blocks = 8;
+  return cost;
+}
+
 /// J(U) = 1/2 U'HU + g'U.
 double condensed_objective(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& U) {
   return 0.5 * U.dot(H * U) + g.dot(U);
@@ -67,14 +76,11 @@ TEST(MpcQpSolver, EveryFormulationAndModeReportsThroughOneInterface) {
 }
 
 TEST(MpcQpSolver, CondensedAccurateSolvedIsTheBoxQpsOptimum) {
-  // A horizon that sees the body with input blocking: only the condensed form has blocks. Its Solved is
+  // A long horizon with input blocking: only the condensed form has blocks. Its Solved is
   // checked against an independent method: the active set read off the barrier solution, the free
   // moves solved exactly from H_ff U_f = -(g_f + H_fa U_a), then the box and the multipliers' signs.
   SedanFixture f;
-  MpcCostSettings cost;
-  cost.horizon = 40;
-  cost.input_blocks = 8;
-  const MpcPredictionModel prediction(f.car, f.discrete, cost);
+  const MpcPredictionModel prediction(f.car, f.discrete, blocked_cost());
   ASSERT_TRUE(prediction.blocked());
   CondensedMpcQpSolver qp_solver(prediction, MpcSolveMode::accurate, MpcSolverSettings{});
   const Eigen::Index n = prediction.variables();
@@ -163,10 +169,7 @@ TEST(MpcQpSolver, ANonFiniteProblemIsNeverUsableAsACommand) {
 
 TEST(MpcQpSolver, TheStagewiseFormHasOneMovePerPeriod) {
   SedanFixture f;
-  MpcCostSettings cost;
-  cost.horizon = 40;
-  cost.input_blocks = 8;
-  const MpcPredictionModel prediction(f.car, f.discrete, cost);
+  const MpcPredictionModel prediction(f.car, f.discrete, blocked_cost());
   try {
     make_mpc_qp_solver(prediction, MpcFormulation::stagewise, MpcSolveMode::real_time, MpcSolverSettings{});
     FAIL() << "a blocked prediction in stage-wise form was accepted";
