@@ -100,12 +100,7 @@ semiactive_status semiactive_create(const char* vehicle_file, const char* settin
   return guarded("semiactive_create", [&] {
     auto document = std::make_shared<toml::table>();
     if (settings_toml != nullptr && *settings_toml != '\0') {
-      try {
-        *document = toml::parse(std::string_view(settings_toml), std::string_view("settings text"));
-      } catch (const toml::parse_error& e) {
-        throw std::invalid_argument("settings text: line " + std::to_string(e.source().begin.line) + ": " +
-                                    std::string(e.description()));
-      }
+      *document = semiactive::io::parse_toml_text(settings_toml, "settings text");
     }
     semiactive::io::TomlTable root(*document, "settings text", "");
     if (root.has("scenario"))
@@ -173,15 +168,8 @@ semiactive_status semiactive_create_from_config(const semiactive_config* config,
     if (config->observer_gain_file != nullptr) setup.observer_gain = config->observer_gain_file;
     setup.observer_design.lambda = semiactive::observer::default_lambda(setup.measurements);
     if (config->controller_settings != nullptr) {
-      toml::table law;
-      try {
-        law = toml::parse(std::string_view(config->controller_settings),
-                          std::string_view("controller_settings"));
-      } catch (const toml::parse_error& e) {
-        throw std::invalid_argument("config.controller_settings: line " +
-                                    std::to_string(e.source().begin.line) + ": " +
-                                    std::string(e.description()));
-      }
+      toml::table law =
+          semiactive::io::parse_toml_text(config->controller_settings, "config.controller_settings");
       setup.document = std::make_shared<const toml::table>(
           toml::table{{"controllers", toml::table{{config->controller, std::move(law)}}}});
     }

@@ -106,11 +106,12 @@ std::optional<io::TomlTable> controller_settings(const std::shared_ptr<const tom
                                                  const std::filesystem::path& file,
                                                  std::string_view controller) {
   if (!document) return std::nullopt;
-  const toml::table* controllers = (*document)["controllers"].as_table();
-  if (controllers == nullptr) return std::nullopt;
-  const toml::table* own = (*controllers)[controller].as_table();
-  if (own == nullptr) return std::nullopt;
-  return io::TomlTable(*own, file.string(), "controllers." + std::string(controller));
+  // A view of the whole document for this one lookup: a `controllers` or `controllers.<name>` that is not
+  // a table is an error naming it, not a law left at its defaults.
+  io::TomlTable root(*document, file.string(), "");
+  std::optional<io::TomlTable> controllers = root.optional_table("controllers");
+  if (!controllers) return std::nullopt;
+  return controllers->optional_table(controller);
 }
 
 std::optional<io::TomlTable> ControlSetup::controller_settings(std::string_view controller) const {

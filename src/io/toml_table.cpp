@@ -27,6 +27,17 @@ std::string type_name(const toml::node& node) {
 }
 }  // namespace
 
+namespace {
+
+std::string syntax_error(const std::string& name, const toml::parse_error& e) {
+  std::ostringstream message;
+  message << name << ":" << e.source().begin.line << ":" << e.source().begin.column
+          << ": TOML syntax error: " << e.description();
+  return message.str();
+}
+
+}  // namespace
+
 toml::table parse_toml_file(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw std::runtime_error(file.string() + ": file not found");
   // A directory or a device would read as an empty document ("missing key"): say what it is instead.
@@ -35,10 +46,15 @@ toml::table parse_toml_file(const std::filesystem::path& file) {
   try {
     return toml::parse_file(file.string());
   } catch (const toml::parse_error& e) {
-    std::ostringstream message;
-    message << file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column
-            << ": TOML syntax error: " << e.description();
-    throw std::runtime_error(message.str());
+    throw std::runtime_error(syntax_error(file.string(), e));
+  }
+}
+
+toml::table parse_toml_text(std::string_view text, const std::string& name) {
+  try {
+    return toml::parse(text, std::string_view(name));
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(syntax_error(name, e));
   }
 }
 

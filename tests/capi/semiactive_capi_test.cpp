@@ -89,7 +89,7 @@ TEST(CApi, EveryFailingCallGivesAReason) {
   failed_with(semiactive_create("/nonexistent/car.toml", kSettings, "lpv-mpc", &c), "car.toml");
   failed_with(semiactive_create(sedan().c_str(), "[control]\nts = -1\n", "lpv-mpc", &c), "control.ts");
   failed_with(semiactive_create(sedan().c_str(), "[control]\ntss = 0.005\n", "lpv-mpc", &c), "tss");
-  failed_with(semiactive_create(sedan().c_str(), "[control\n", "lpv-mpc", &c), "line 1");
+  failed_with(semiactive_create(sedan().c_str(), "[control\n", "lpv-mpc", &c), "settings text:1:");
   failed_with(semiactive_create(sedan().c_str(), "[control]\nestimation = \"true-state\"\n", "lpv-mpc", &c),
               "control.estimation");
   failed_with(semiactive_create(sedan().c_str(), kSettings, "no-such-law", &c), "no-such-law");

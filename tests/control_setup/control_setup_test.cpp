@@ -131,5 +131,23 @@ TEST(ControlSetup, DefaultsAreTheScenariosDefaults) {
   EXPECT_FALSE(setup.controller_settings("skyhook").has_value());
 }
 
+TEST(ControlSetup, ALawsTableThatIsNotATableIsAnErrorNotTheDefaults) {
+  // A document built in code (as the C interface builds one from its config) has not been through the
+  // reader's check: the lookup of a law's table itself refuses a value that is not a table.
+  for (const char* text : {"controllers = 3\n", "[controllers]\nskyhook = \"soft\"\n"}) {
+    const auto document = std::make_shared<const toml::table>(toml::parse(text));
+    try {
+      controller_settings(document, "settings text", "skyhook");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("settings text: controllers")) << text;
+      EXPECT_THAT(e.what(), HasSubstr("table")) << text;
+    }
+  }
+  const auto none = std::make_shared<const toml::table>(toml::parse("[controllers.hybrid]\nalpha = 0.5\n"));
+  EXPECT_FALSE(controller_settings(none, "settings text", "skyhook").has_value());
+  EXPECT_TRUE(controller_settings(none, "settings text", "hybrid").has_value());
+}
+
 }  // namespace
 }  // namespace semiactive::control_setup

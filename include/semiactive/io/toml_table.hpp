@@ -18,6 +18,9 @@ namespace semiactive::io {
 /// Parses a TOML file; throws std::runtime_error with the file, line and reason on a missing file or a
 /// syntax error.
 toml::table parse_toml_file(const std::filesystem::path& file);
+/// Parses a TOML text handed over in memory (a settings string of the C interface); `name` stands for the
+/// file in errors. Throws std::invalid_argument "name:line:column: TOML syntax error: reason".
+toml::table parse_toml_text(std::string_view text, const std::string& name);
 
 /// A view of one table of a parsed file that remembers which keys were read.
 class TomlTable {
