@@ -54,6 +54,12 @@ include(GNUInstallDirs)
 set(SEMIACTIVE_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/semiactive/data)
 file(RELATIVE_PATH SEMIACTIVE_DATA_FROM_PROGRAM ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/semiactive/data)
+# The Python module's install folder (relative to the prefix); the installed program's Dask driver
+# imports the module from there, found the same way from the program's folder.
+set(SEMIACTIVE_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where `cmake --install` puts the semiactive package (relative to the prefix)")
+file(RELATIVE_PATH SEMIACTIVE_PYTHON_FROM_PROGRAM ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${SEMIACTIVE_PYTHON_INSTALL_DIR})
 
 include(cmake/semiactive_helpers.cmake)
 

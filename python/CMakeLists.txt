@@ -32,8 +32,7 @@ endforeach()
 add_custom_target(semiactive_python_package ALL DEPENDS ${package_outputs})
 add_dependencies(semiactive_python semiactive_python_package)
 
-set(SEMIACTIVE_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-    "Where `cmake --install` puts the semiactive package (relative to the prefix)")
+# SEMIACTIVE_PYTHON_INSTALL_DIR (the top-level CMakeLists.txt): where `cmake --install` puts the package.
 install(TARGETS semiactive_python LIBRARY DESTINATION ${SEMIACTIVE_PYTHON_INSTALL_DIR}/semiactive)
 install(FILES ${package_sources} DESTINATION ${SEMIACTIVE_PYTHON_INSTALL_DIR}/semiactive)
 

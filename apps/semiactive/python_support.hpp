@@ -17,7 +17,8 @@ std::optional<std::string> find_python(std::string& tried, const std::string& mo
 std::optional<std::string> find_python(const std::string& modules = "numpy, matplotlib",
                                        const std::string& environment = "");
 
-/// The folder of the `semiactive` Python module built with this program (build/python).
+/// The folder of the `semiactive` Python module of this program: the one installed with it (its prefix's
+/// SEMIACTIVE_PYTHON_INSTALL_DIR) for an installed program, else the one built beside it (build/python).
 std::filesystem::path python_module_directory();
 
 /// python/<name> of the source tree.

@@ -48,9 +48,12 @@ unsigned DaskExecutor::concurrency() const {
 }
 
 std::string DaskExecutor::where() const {
-  if (!settings_.scheduler.empty()) return "the Dask cluster at " + settings_.scheduler;
+  // Which module the workers import matters as much as where they are: an installed program and a
+  // build tree each bring their own.
+  const std::string module = " (module semiactive from " + python_module_directory().string() + ")";
+  if (!settings_.scheduler.empty()) return "the Dask cluster at " + settings_.scheduler + module;
   const unsigned workers = settings_.workers > 0 ? settings_.workers : concurrency();
-  return "a Dask LocalCluster of " + std::to_string(workers) + " workers";
+  return "a Dask LocalCluster of " + std::to_string(workers) + " workers" + module;
 }
 
 void DaskExecutor::execute(const std::vector<sweep::SweepRun>& runs,

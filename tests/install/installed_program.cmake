@@ -22,6 +22,7 @@ function(run_program)
     message(FATAL_ERROR "the installed program failed (${rc}): semiactive ${ARGN}\n${out}\n${err}")
   endif()
   set(program_output "${out}" PARENT_SCOPE)
+  set(program_errors "${err}" PARENT_SCOPE)
 endfunction()
 
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} RESULT_VARIABLE rc
@@ -62,3 +63,20 @@ if(NOT EXISTS ${run_dir}/out/sh-add.json OR NOT EXISTS ${run_dir}/out/sh-add.csv
   message(FATAL_ERROR "`semiactive simulate` wrote no sh-add.json/.csv in ${run_dir}/out:\n${program_output}")
 endif()
 message(STATUS "installed program: ${program_output}")
+
+# A sweep on Dask: the installed program's driver imports the Python module installed with it (a
+# LocalCluster of one worker, two runs of a fifth of a second).
+file(WRITE ${run_dir}/tiny.toml "[sweep]\nname = \"tiny\"\nscenarios = [\"${data}/scenarios/slides-bumps.toml\"]\n"
+                                "controllers = [\"passive\", \"skyhook\"]\n\n[grid]\n\"scenario.duration\" = [0.2]\n")
+run_program(sweep --config tiny.toml --out tiny --executor dask --jobs 1)
+file(REAL_PATH ${prefix}/lib/python3/dist-packages installed_module)
+string(FIND "${program_errors}" "(module semiactive from ${installed_module})" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the installed program's Dask sweep did not import ${installed_module}:\n${program_errors}")
+endif()
+file(STRINGS ${run_dir}/tiny/results.csv rows)
+list(LENGTH rows count)
+if(NOT count EQUAL 3)
+  message(FATAL_ERROR "the installed program's Dask sweep wrote ${count} lines, not a header and 2 runs:\n"
+                      "${program_output}")
+endif()
