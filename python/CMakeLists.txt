@@ -35,6 +35,17 @@ add_dependencies(semiactive_python semiactive_python_package)
 # SEMIACTIVE_PYTHON_INSTALL_DIR (the top-level CMakeLists.txt): where `cmake --install` puts the package.
 install(TARGETS semiactive_python LIBRARY DESTINATION ${SEMIACTIVE_PYTHON_INSTALL_DIR}/semiactive)
 install(FILES ${package_sources} DESTINATION ${SEMIACTIVE_PYTHON_INSTALL_DIR}/semiactive)
+# Where the installed module finds the shipped data, from its own folder (semiactive/_install.py): the
+# installed package gets the path to share/semiactive/data of its prefix, the build tree's none (its
+# library falls back on the source tree's data/).
+file(RELATIVE_PATH data_from_module ${CMAKE_INSTALL_PREFIX}/${SEMIACTIVE_PYTHON_INSTALL_DIR}/semiactive
+     ${CMAKE_INSTALL_PREFIX}/${SEMIACTIVE_DATA_INSTALL_DIR})
+set(SEMIACTIVE_DATA_FROM_MODULE "\"${data_from_module}\"")
+configure_file(install_paths.py.in ${CMAKE_CURRENT_BINARY_DIR}/installed/_install.py @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/installed/_install.py
+        DESTINATION ${SEMIACTIVE_PYTHON_INSTALL_DIR}/semiactive)
+set(SEMIACTIVE_DATA_FROM_MODULE None)
+configure_file(install_paths.py.in ${SEMIACTIVE_PYTHON_DIR}/semiactive/_install.py @ONLY)
 
 if(SEMIACTIVE_BUILD_TESTS)
   # The module's suite (python/tests), run by pytest on the interpreter the module was built for.

@@ -16,9 +16,25 @@ import os as _os
 
 import numpy as _np
 
-from . import _core
-from ._core import AxleParameters, DamperParameters, Scenario, SweepPlan, Vehicle, load_scenario
-from ._core import log_columns
+from . import _install
+
+
+def _use_installed_data():
+    """An installed package reads the data installed beside it (share/semiactive/data of its prefix)
+    unless SEMIACTIVE_DATA_DIR says otherwise: the library looks there through that variable, and so do
+    the processes this one starts (Dask workers)."""
+    if _install.DATA_FROM_MODULE is None or _os.environ.get("SEMIACTIVE_DATA_DIR"):
+        return
+    data = _os.path.normpath(_os.path.join(_os.path.dirname(_os.path.realpath(__file__)), _install.DATA_FROM_MODULE))
+    if _os.path.isdir(data):
+        _os.environ["SEMIACTIVE_DATA_DIR"] = data
+
+
+_use_installed_data()
+
+from . import _core  # noqa: E402
+from ._core import AxleParameters, DamperParameters, Scenario, SweepPlan, Vehicle, load_scenario  # noqa: E402
+from ._core import log_columns  # noqa: E402
 
 __all__ = [
     "AxleParameters", "DamperParameters", "Log", "Scenario", "SimulationResult", "SweepPlan", "Vehicle",

@@ -32,5 +32,6 @@ set_tests_properties(Install.CInterfaceLinksNeitherTheSimulatorNorIpopt PROPERTI
 # The installed program reads the data installed with it, run from outside the source tree.
 add_test(NAME Install.ProgramReadsItsInstalledData
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/program-test
+                 -DPYTHON_INSTALL_DIR=${SEMIACTIVE_PYTHON_INSTALL_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_program.cmake)
 set_tests_properties(Install.ProgramReadsItsInstalledData PROPERTIES TIMEOUT 300)

@@ -80,3 +80,28 @@ if(NOT count EQUAL 3)
   message(FATAL_ERROR "the installed program's Dask sweep wrote ${count} lines, not a header and 2 runs:\n"
                       "${program_output}")
 endif()
+
+# The installed Python module reads the data installed with it too, without SEMIACTIVE_DATA_DIR: the
+# default vehicle of semiactive.controllers() is the installed one (semiactive/_install.py).
+if(NOT DEFINED PYTHON)
+  set(PYTHON /usr/bin/python3)
+endif()
+if(NOT DEFINED PYTHON_INSTALL_DIR)
+  set(PYTHON_INSTALL_DIR lib/python3/dist-packages)
+endif()
+set(module_dir ${prefix}/${PYTHON_INSTALL_DIR})
+if(NOT EXISTS ${module_dir}/semiactive/__init__.py OR NOT EXISTS ${module_dir}/semiactive/_install.py)
+  message(FATAL_ERROR "the install tree has no Python module in ${module_dir}/semiactive")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=SEMIACTIVE_DATA_DIR PYTHONPATH=${module_dir}
+                        ${PYTHON} -c "import os, semiactive; semiactive.controllers(); print(os.environ['SEMIACTIVE_DATA_DIR'])"
+                WORKING_DIRECTORY ${run_dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the installed Python module failed (${rc}):\n${out}\n${err}")
+endif()
+file(REAL_PATH "${out}" module_data)
+if(NOT module_data STREQUAL data)
+  message(FATAL_ERROR "the installed Python module reads ${module_data}, not the installed ${data}")
+endif()
+
