@@ -42,13 +42,8 @@ std::filesystem::path python_script(const std::string& name) {
 std::filesystem::path python_module_directory() {
   // An installed program imports the module installed with it (the same prefix), a program run from its
   // build tree the one built beside it.
-  std::error_code error;
-  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const std::filesystem::path installed =
-        (program.parent_path() / SEMIACTIVE_PYTHON_FROM_PROGRAM).lexically_normal();
-    if (std::filesystem::is_directory(installed / "semiactive", error)) return installed;
-  }
+  if (auto installed = io::installed_beside_program(SEMIACTIVE_PYTHON_FROM_PROGRAM, "semiactive"))
+    return *installed;
   return SEMIACTIVE_PYTHON_MODULE_DIR;
 }
 

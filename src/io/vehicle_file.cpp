@@ -63,16 +63,21 @@ model::VehicleParameters parse_vehicle(const toml::table& document, const std::s
 
 std::filesystem::path data_directory() {
   if (const char* env = std::getenv("SEMIACTIVE_DATA_DIR"); env != nullptr && *env != '\0') return env;
-  // The install tree keeps the data at a fixed place from the program (bin/ -> share/semiactive/data),
-  // whatever the prefix: an installed program needs neither the source tree nor the environment.
+  // The install tree keeps the data at a fixed place from the program (bin/ -> share/semiactive/data):
+  // an installed program needs neither the source tree nor the environment.
+  if (auto installed = installed_beside_program(SEMIACTIVE_DATA_FROM_PROGRAM)) return *installed;
+  return SEMIACTIVE_DATA_DIR;
+}
+
+std::optional<std::filesystem::path> installed_beside_program(const std::filesystem::path& from_program,
+                                                              const std::filesystem::path& marker) {
   std::error_code error;
   const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const std::filesystem::path installed =
-        (program.parent_path() / SEMIACTIVE_DATA_FROM_PROGRAM).lexically_normal();
-    if (std::filesystem::is_directory(installed, error)) return installed;
-  }
-  return SEMIACTIVE_DATA_DIR;
+  if (error) return std::nullopt;
+  const std::filesystem::path installed = (program.parent_path() / from_program).lexically_normal();
+  if (!std::filesystem::is_directory(marker.empty() ? installed : installed / marker, error))
+    return std::nullopt;
+  return installed;
 }
 
 }  // namespace semiactive::io

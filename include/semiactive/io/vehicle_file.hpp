@@ -9,6 +9,7 @@
 /// Every key is required unless a default is given; unknown keys, wrong types and non-physical values are
 /// errors naming the file, the key and the reason.
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <toml++/toml.h>
@@ -28,5 +29,12 @@ model::VehicleParameters parse_vehicle(const toml::table& document, const std::s
 /// its install prefix, found from the program's own path); else the source tree's data/ (a program run
 /// from its build tree).
 std::filesystem::path data_directory();
+
+/// The folder `from_program` (relative) from the running program's folder (/proc/self/exe, links resolved)
+/// when it holds the folder `marker` (empty: when it exists itself): how an installed
+/// program finds what was installed with it, whatever the prefix. nullopt otherwise (a program in its
+/// build tree).
+std::optional<std::filesystem::path> installed_beside_program(const std::filesystem::path& from_program,
+                                                              const std::filesystem::path& marker = {});
 
 }  // namespace semiactive::io
