@@ -66,7 +66,7 @@ double FmpcWorkspace::realtime_line_search(double t, double kappa, bool& accepte
     if (!x_bounded[k]) scaled2 += cur.rx[k].squaredNorm();
   if (has_general)
     for (std::size_t k = 0; k <= N; ++k) scaled2 += cur.eg[k].squaredNorm();
-  auto shift_of = [this](Kind kind, std::size_t k) { return kind == Kind::Input ? input_shift(k) : 0.0; };
+  auto shift_of = [this](Kind kind, std::size_t k) { return kind == Kind::input ? input_shift(k) : 0.0; };
   double t_tried = t;
   accepted = false;
   for (int ls = 0; ls < settings.max_line_search_steps; ++ls) {
@@ -92,7 +92,7 @@ double FmpcWorkspace::realtime_line_search(double t, double kappa, bool& accepte
 }
 
 void FmpcWorkspace::realtime_move(double t, double kappa) {
-  auto shift_of = [this](Kind kind, std::size_t k) { return kind == Kind::Input ? input_shift(k) : 0.0; };
+  auto shift_of = [this](Kind kind, std::size_t k) { return kind == Kind::input ? input_shift(k) : 0.0; };
   for_each_bounded_block([&](Kind kind, std::size_t k) {
     VectorXd &z = cur.z(kind)[k], &res = cur.r(kind)[k], &gb = barrier_gradient(kind)[k], &h = sigma(kind)[k];
     const VectorXd &dz = step(kind)[k], &lo = lb(kind)[k], &hi = ub(kind)[k];
@@ -107,7 +107,7 @@ void FmpcWorkspace::realtime_move(double t, double kappa) {
   });
   double n2 = 0.0, rp = 0.0, rd = 0.0;
   for (std::size_t k = 0; k < N; ++k) {
-    cur.pi[k] += t * pin[k];
+    cur.pi[k] += t * dpi[k];
     cur.e[k] *= 1.0 - t;
     n2 += cur.ru[k].squaredNorm() + cur.e[k].squaredNorm();
     rp = std::max(rp, cur.e[k].lpNorm<Eigen::Infinity>());

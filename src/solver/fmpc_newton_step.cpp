@@ -24,17 +24,17 @@ void weighted_product(const MatrixXd& M1, const VectorXd& s, const MatrixXd& M2,
 }  // namespace
 
 // Partial condensing when the settings ask for it, it saves flops at these sizes, no eliminated state has a
-// bound (their barrier Hessian would change the condensed Hessian at every step) and no stage has general
+// bound (their barrier Hessian would change the pairs' Hessians at every step) and no stage has general
 // rows (their C'Sigma C likewise): otherwise the stage-wise recursion, which takes everything.
 void FmpcWorkspace::choose_newton_step() {
-  use_condensed =
-      settings.partial_condensing && !has_general && detail::CondensedRiccati::pays_off(dims.nx, dims.nu);
-  for (std::size_t k = 1; k < N && use_condensed; ++k)
-    if (x_bounded[k] && detail::CondensedRiccati::eliminated(static_cast<Index>(k), dims.N))
-      use_condensed = false;
-  if (use_condensed && !condensed_current) {
-    condensed.condense(pd);
-    condensed_current = true;
+  use_pairs =
+      settings.partial_condensing && !has_general && detail::PairedRiccati::pays_off(dims.nx, dims.nu);
+  for (std::size_t k = 1; k < N && use_pairs; ++k)
+    if (x_bounded[k] && detail::PairedRiccati::eliminated(static_cast<Index>(k), dims.N))
+      use_pairs = false;
+  if (use_pairs && !pairs_current) {
+    paired.pair_stages(pd);
+    pairs_current = true;
   }
 }
 
@@ -55,50 +55,51 @@ bool FmpcWorkspace::factor_newton() {
     }
   }
   for (const double regularisation : {0.0, 1e-12, 1e-8}) {
-    const bool ok = use_condensed
-                        ? condensed.factor(sx, su, regularisation)
+    const bool ok = use_pairs
+                        ? paired.factor(sx, su, regularisation)
                         : riccati.factor(pd, sx, su, regularisation, has_general ? &general_terms : nullptr);
     if (ok) return true;
   }
   return false;
 }
 
-void FmpcWorkspace::solve_newton(const Vectors& hx, const Vectors& hu, const Vectors& ht,
-                                 const Vectors& defects, const Vectors& row_defects, Vectors& step_x,
-                                 Vectors& step_u, Vectors& step_t, Vectors& step_pi, Vectors& step_y) {
-  if (use_condensed) {
-    condensed.solve(pd, hx, hu, defects, step_x, step_u, step_pi);
+void FmpcWorkspace::solve_newton(const Vectors& gradient_x, const Vectors& gradient_u,
+                                 const Vectors& gradient_t, const Vectors& defects,
+                                 const Vectors& row_defects, Vectors& step_x, Vectors& step_u,
+                                 Vectors& step_t, Vectors& step_pi, Vectors& step_y) {
+  if (use_pairs) {
+    paired.solve(pd, gradient_x, gradient_u, defects, step_x, step_u, step_pi);
     return;
   }
   if (!has_general) {
-    riccati.solve(pd, hx, hu, defects, step_x, step_u, step_pi);
+    riccati.solve(pd, gradient_x, gradient_u, defects, step_x, step_u, step_pi);
     return;
   }
   // The gradient with the rows' terms C'(Sigma_t e_g + h_t), then the slacks' and multipliers' steps.
   for (std::size_t k = 0; k <= N; ++k) {
-    row_scratch[k] = st[k].cwiseProduct(row_defects[k]) + ht[k];
+    row_scratch[k] = st[k].cwiseProduct(row_defects[k]) + gradient_t[k];
     if (k > 0) {
-      lq_gx[k] = hx[k];
-      add_transposed_product(lq_gx[k], Cs[k], row_scratch[k]);
+      hx_rows[k] = gradient_x[k];
+      add_transposed_product(hx_rows[k], Cs[k], row_scratch[k]);
     }
     if (k < N) {
-      lq_gu[k] = hu[k];
-      add_transposed_product(lq_gu[k], Ds[k], row_scratch[k]);
+      hu_rows[k] = gradient_u[k];
+      add_transposed_product(hu_rows[k], Ds[k], row_scratch[k]);
     }
   }
-  riccati.solve(pd, lq_gx, lq_gu, defects, step_x, step_u, step_pi);
+  riccati.solve(pd, hx_rows, hu_rows, defects, step_x, step_u, step_pi);
   for (std::size_t k = 0; k <= N; ++k) {
     if (step_t[k].size() == 0) continue;
     step_t[k] = row_defects[k];
     add_product(step_t[k], Cs[k], step_x[k]);
     if (k < N) add_product(step_t[k], Ds[k], step_u[k]);
-    step_y[k] = st[k].cwiseProduct(step_t[k]) + ht[k];
+    step_y[k] = st[k].cwiseProduct(step_t[k]) + gradient_t[k];
   }
 }
 
 bool FmpcWorkspace::step_finite() const {
   for (std::size_t k = 0; k < N; ++k)
-    if (!finite(du[k]) || !finite(dx[k + 1]) || !finite(pin[k])) return false;
+    if (!finite(du[k]) || !finite(dx[k + 1]) || !finite(dpi[k])) return false;
   if (has_general)
     for (std::size_t k = 0; k <= N; ++k)
       if (!finite(dt[k]) || !finite(dy[k])) return false;

@@ -89,7 +89,22 @@ bool FmpcWorkspace::check_convexity(FmpcInfo& info) {
 }
 
 void FmpcWorkspace::scale_data(const OcpQp& p) {
-  const Index nx = dims.nx, nu = dims.nu;
+  update_scaling(p);
+  // A matrix is rewritten only when the caller changed it or the scaling changed (in closed loop x0 and
+  // some of A, B change; the weights and usually the scaling do not).
+  const bool same_scale =
+      scaled_valid && x_scale == written_x_scale && u_scale == written_u_scale && cost == written_cost;
+  scale_stage_matrices(p, same_scale);
+  if (has_general && (changed.C || changed.D || !same_scale)) scale_general_rows(p);
+  scale_vectors(p);
+  written_x_scale = x_scale;
+  written_u_scale = u_scale;
+  written_cost = cost;
+  scaled_valid = true;
+  find_bounded_blocks();
+}
+
+void FmpcWorkspace::update_scaling(const OcpQp& p) {
   // The scales depend on the matrices (and the bounds) only: recomputed when one of them or the setting
   // changed.
   const bool stage_matrices_changed = changed.Q || changed.A || changed.B || changed.S || changed.R;
@@ -101,18 +116,20 @@ void FmpcWorkspace::scale_data(const OcpQp& p) {
       equilibration.set_identity();
     scaled_with_scaling = settings.scale;
   }
-  dxs = equilibration.state_scale();
-  dus = equilibration.input_scale();
+  x_scale = equilibration.state_scale();
+  u_scale = equilibration.input_scale();
   cost = equilibration.cost_scale();
+  x_scale_inv = x_scale.cwiseInverse();
+}
+
+void FmpcWorkspace::scale_stage_matrices(const OcpQp& p, bool same_scale) {
+  const Index nx = dims.nx, nu = dims.nu;
   // Scaled data, written straight into the padded blocks (and their transposes); Hessian blocks symmetrised.
-  // A matrix is rewritten only when the caller changed it or the scaling changed (in closed loop x0 and
-  // some of A, B change; the weights and usually the scaling do not), and then a stage with the same matrix
-  // as the one before shares its block (a time-invariant model is stored once).
-  const bool same_scale = scaled_valid && dxs == scaled_dxs && dus == scaled_dus && cost == scaled_cost;
+  // A stage with the same matrix as the one before shares its block (a time-invariant model is stored once).
   auto rewrite = [this, same_scale](const Matrices& source, bool source_changed, detail::StageBlocks& blocks,
                                     detail::StageBlocks* transposes, auto write) {
     if (!source_changed && same_scale) return;
-    condensed_current = false;
+    pairs_current = false;
     for (std::size_t k = 0; k < source.size(); ++k) {
       if (k > 0 && same_bits(source[k], source[k - 1])) {
         blocks.share_previous(k);
@@ -122,65 +139,71 @@ void FmpcWorkspace::scale_data(const OcpQp& p) {
       write(source[k], blocks.own(k), transposes ? &transposes->own(k) : nullptr);
     }
   };
-  dxinv = dxs.cwiseInverse();
   hessians_rewritten = hessians_rewritten || changed.Q || changed.S || changed.R || !same_scale;
   rewrite(p.Q, changed.Q, pd.Q, nullptr, [&](const MatrixXd& pQ, MatrixXd& sQ, MatrixXd*) {
     for (Index j = 0; j < nx; ++j)
       for (Index i = 0; i < nx; ++i)
-        sQ(i, j) = cost * dxs[i] * dxs[j] * (0.5 * pQ(i, j) + 0.5 * pQ(j, i));  // no overflow at 1e308
+        sQ(i, j) =
+            cost * x_scale[i] * x_scale[j] * (0.5 * pQ(i, j) + 0.5 * pQ(j, i));  // no overflow at 1e308
   });
   rewrite(p.A, changed.A, pd.A, &pd.At, [&](const MatrixXd& pA, MatrixXd& sA, MatrixXd* sAt) {
     for (Index j = 0; j < nx; ++j)
-      for (Index i = 0; i < nx; ++i) (*sAt)(j, i) = sA(i, j) = dxinv[i] * pA(i, j) * dxs[j];
+      for (Index i = 0; i < nx; ++i) (*sAt)(j, i) = sA(i, j) = x_scale_inv[i] * pA(i, j) * x_scale[j];
   });
   rewrite(p.B, changed.B, pd.B, &pd.Bt, [&](const MatrixXd& pB, MatrixXd& sB, MatrixXd* sBt) {
     for (Index j = 0; j < nu; ++j)
-      for (Index i = 0; i < nx; ++i) (*sBt)(j, i) = sB(i, j) = dxinv[i] * pB(i, j) * dus[j];
+      for (Index i = 0; i < nx; ++i) (*sBt)(j, i) = sB(i, j) = x_scale_inv[i] * pB(i, j) * u_scale[j];
   });
   rewrite(p.S, changed.S, pd.S, &pd.St, [&](const MatrixXd& pS, MatrixXd& sS, MatrixXd* sSt) {
     for (Index j = 0; j < nx; ++j)
-      for (Index i = 0; i < nu; ++i) (*sSt)(j, i) = sS(i, j) = cost * dus[i] * pS(i, j) * dxs[j];
+      for (Index i = 0; i < nu; ++i) (*sSt)(j, i) = sS(i, j) = cost * u_scale[i] * pS(i, j) * x_scale[j];
   });
   rewrite(p.R, changed.R, pd.R, nullptr, [&](const MatrixXd& pR, MatrixXd& sR, MatrixXd*) {
     for (Index j = 0; j < nu; ++j)
-      for (Index i = 0; i < nu; ++i) sR(i, j) = cost * dus[i] * dus[j] * (0.5 * pR(i, j) + 0.5 * pR(j, i));
+      for (Index i = 0; i < nu; ++i)
+        sR(i, j) = cost * u_scale[i] * u_scale[j] * (0.5 * pR(i, j) + 0.5 * pR(j, i));
   });
-  // General rows: each row of [C diag(dxs), D diag(dus)] divided by its largest magnitude (a row of zeros,
-  // or of rounding-level entries only, keeps the scale one), so that its slack is of the order of the
-  // scaled variables.
-  if (has_general && (changed.C || changed.D || !same_scale)) {
-    for (std::size_t k = 0; k <= N; ++k) {
-      for (Index i = 0; i < p.C[k].rows(); ++i) {
-        double m = 0.0;
-        for (Index j = 0; j < nx; ++j) m = std::max(m, std::abs(p.C[k](i, j)) * dxs[j]);
-        if (k < N)
-          for (Index j = 0; j < nu; ++j) m = std::max(m, std::abs(p.D[k](i, j)) * dus[j]);
-        dg[k][i] = m > 1e-150 ? std::exp2(std::round(std::log2(m))) : 1.0;
-        for (Index j = 0; j < nx; ++j) Cs[k](i, j) = p.C[k](i, j) * dxs[j] / dg[k][i];
-        if (k < N)
-          for (Index j = 0; j < nu; ++j) Ds[k](i, j) = p.D[k](i, j) * dus[j] / dg[k][i];
-      }
+}
+
+void FmpcWorkspace::scale_general_rows(const OcpQp& p) {
+  const Index nx = dims.nx, nu = dims.nu;
+  // Each row of [C diag(x_scale), D diag(u_scale)] divided by its largest magnitude (a row of zeros, or of
+  // rounding-level entries only, keeps the scale one), so that its slack is of the order of the scaled
+  // variables.
+  for (std::size_t k = 0; k <= N; ++k) {
+    for (Index i = 0; i < p.C[k].rows(); ++i) {
+      double m = 0.0;
+      for (Index j = 0; j < nx; ++j) m = std::max(m, std::abs(p.C[k](i, j)) * x_scale[j]);
+      if (k < N)
+        for (Index j = 0; j < nu; ++j) m = std::max(m, std::abs(p.D[k](i, j)) * u_scale[j]);
+      row_scale[k][i] = m > 1e-150 ? std::exp2(std::round(std::log2(m))) : 1.0;
+      for (Index j = 0; j < nx; ++j) Cs[k](i, j) = p.C[k](i, j) * x_scale[j] / row_scale[k][i];
+      if (k < N)
+        for (Index j = 0; j < nu; ++j) Ds[k](i, j) = p.D[k](i, j) * u_scale[j] / row_scale[k][i];
     }
   }
+}
+
+void FmpcWorkspace::scale_vectors(const OcpQp& p) {
   for (std::size_t k = 0; k <= N; ++k) {
-    q[k] = cost * dxs.cwiseProduct(p.q[k]);
-    lbx[k] = p.lbx[k].cwiseQuotient(dxs);
-    ubx[k] = p.ubx[k].cwiseQuotient(dxs);
+    q[k] = cost * x_scale.cwiseProduct(p.q[k]);
+    lbx[k] = p.lbx[k].cwiseQuotient(x_scale);
+    ubx[k] = p.ubx[k].cwiseQuotient(x_scale);
     if (has_general) {
-      lg[k] = p.lg[k].cwiseQuotient(dg[k]);
-      ug[k] = p.ug[k].cwiseQuotient(dg[k]);
+      lg[k] = p.lg[k].cwiseQuotient(row_scale[k]);
+      ug[k] = p.ug[k].cwiseQuotient(row_scale[k]);
     }
     if (k == N) break;
-    b[k] = p.b[k].cwiseProduct(dxinv);
-    r[k] = cost * dus.cwiseProduct(p.r[k]);
-    lbu[k] = p.lbu[k].cwiseQuotient(dus);
-    ubu[k] = p.ubu[k].cwiseQuotient(dus);
+    b[k] = p.b[k].cwiseProduct(x_scale_inv);
+    r[k] = cost * u_scale.cwiseProduct(p.r[k]);
+    lbu[k] = p.lbu[k].cwiseQuotient(u_scale);
+    ubu[k] = p.ubu[k].cwiseQuotient(u_scale);
   }
-  scaled_dxs = dxs;
-  scaled_dus = dus;
-  scaled_cost = cost;
-  scaled_valid = true;
-  x0 = p.x0.cwiseQuotient(dxs);
+  x0 = p.x0.cwiseQuotient(x_scale);
+}
+
+void FmpcWorkspace::find_bounded_blocks() {
+  const Index nx = dims.nx;
   n_bounds = 0;
   for (std::size_t k = 1; k <= N; ++k) {
     x_bounded[k] = false;

@@ -27,8 +27,8 @@ FmpcInfo FmpcWorkspace::solve_realtime() {
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
-    // The residual as gradient: pin and dy are the multiplier steps.
-    solve_newton(cur.rx, cur.ru, cur.rt, cur.e, cur.eg, dx, du, dt, pin, dy);
+    // The residual as gradient: dpi and dy are the multiplier steps.
+    solve_newton(cur.rx, cur.ru, cur.rt, cur.e, cur.eg, dx, du, dt, dpi, dy);
     if (!step_finite()) {
       info.status = SolverStatus::NumericalFailure;
       info.detail = "Newton step not finite";
@@ -49,16 +49,17 @@ FmpcInfo FmpcWorkspace::solve_realtime() {
   // Barrier estimates of the bound multipliers: lam = kappa / slack (0 on unbounded blocks).
   for (std::size_t k = 1; k <= N; ++k)
     if (!x_bounded[k]) {
-      best.llx[k].setZero();
-      best.lux[k].setZero();
+      best.lam_lbx[k].setZero();
+      best.lam_ubx[k].setZero();
     }
   for_each_bounded_block([&](Kind kind, std::size_t k) {
-    VectorXd &ll = best.ll(kind)[k], &lu = best.lu(kind)[k];
+    VectorXd &lam_lower = best.lam_lower(kind)[k], &lam_upper = best.lam_upper(kind)[k];
     const VectorXd& z = best.z(kind)[k];
-    ll.setZero();
-    lu.setZero();
-    for_each_finite_bound(lb(kind)[k], ub(kind)[k],
-                          [&](Index i, Side side) { (side.lower ? ll : lu)[i] = kappa / side.slack(z[i]); });
+    lam_lower.setZero();
+    lam_upper.setZero();
+    for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index i, Side side) {
+      (side.lower ? lam_lower : lam_upper)[i] = kappa / side.slack(z[i]);
+    });
   });
   // The returned residuals are evaluated (the bound multipliers do not enter the barrier residual).
   evaluate(best, kappa);

@@ -15,19 +15,19 @@ void copy_point(const Iterate& from, Iterate& to, bool bound_duals) {
       to.y[k] = from.y[k];
     }
     if (bound_duals) {
-      to.llx[k] = from.llx[k];
-      to.lux[k] = from.lux[k];
+      to.lam_lbx[k] = from.lam_lbx[k];
+      to.lam_ubx[k] = from.lam_ubx[k];
       if (from.general) {
-        to.llt[k] = from.llt[k];
-        to.lut[k] = from.lut[k];
+        to.lam_lg[k] = from.lam_lg[k];
+        to.lam_ug[k] = from.lam_ug[k];
       }
     }
     if (k + 1 == from.x.size()) break;
     to.u[k] = from.u[k];
     to.pi[k] = from.pi[k];
     if (bound_duals) {
-      to.llu[k] = from.llu[k];
-      to.luu[k] = from.luu[k];
+      to.lam_lbu[k] = from.lam_lbu[k];
+      to.lam_ubu[k] = from.lam_ubu[k];
     }
   }
   to.norm2 = from.norm2;
@@ -54,16 +54,16 @@ void FmpcWorkspace::evaluate(Iterate& it, double kappa) {
   const Index nx = dims.nx, nu = dims.nu, nxp = pd.nxp, nup = pd.nup;
   for (std::size_t k = 0; k < N; ++k) {
     it.e[k] = b[k] - it.x[k + 1];
-    gemv<Op::Add>(it.e[k].data(), nx, pd.A[k].data(), nxp, it.x[k].data(), nx);
-    gemv<Op::Add>(it.e[k].data(), nx, pd.B[k].data(), nxp, it.u[k].data(), nu);
+    gemv<Op::add>(it.e[k].data(), nx, pd.A[k].data(), nxp, it.x[k].data(), nx);
+    gemv<Op::add>(it.e[k].data(), nx, pd.B[k].data(), nxp, it.u[k].data(), nu);
     it.gu[k] = r[k];
-    gemv<Op::Add>(it.gu[k].data(), nu, pd.R[k].data(), nup, it.u[k].data(), nu);
-    gemv<Op::Add>(it.gu[k].data(), nu, pd.S[k].data(), nup, it.x[k].data(), nx);
+    gemv<Op::add>(it.gu[k].data(), nu, pd.R[k].data(), nup, it.u[k].data(), nu);
+    gemv<Op::add>(it.gu[k].data(), nu, pd.S[k].data(), nup, it.x[k].data(), nx);
   }
   for (std::size_t k = 1; k <= N; ++k) {
     it.gx[k] = q[k];
-    gemv<Op::Add>(it.gx[k].data(), nx, pd.Q[k].data(), nxp, it.x[k].data(), nx);
-    if (k < N) gemv<Op::Add>(it.gx[k].data(), nx, pd.St[k].data(), nxp, it.u[k].data(), nu);
+    gemv<Op::add>(it.gx[k].data(), nx, pd.Q[k].data(), nxp, it.x[k].data(), nx);
+    if (k < N) gemv<Op::add>(it.gx[k].data(), nx, pd.St[k].data(), nxp, it.u[k].data(), nu);
   }
   if (has_general) {
     general_rows(it);
@@ -72,7 +72,7 @@ void FmpcWorkspace::evaluate(Iterate& it, double kappa) {
   if (kappa > 0) {
     // The barrier's gradient goes into g (inputs, states) or r (slacks), its Hessian into sigma.
     for_each_bounded_block([&](Kind kind, std::size_t k) {
-      VectorXd& g = kind == Kind::Input ? it.gu[k] : (kind == Kind::State ? it.gx[k] : it.rt[k]);
+      VectorXd& g = kind == Kind::input ? it.gu[k] : (kind == Kind::state ? it.gx[k] : it.rt[k]);
       VectorXd& bg = barrier_gradient(kind)[k];
       VectorXd& h = sigma(kind)[k];
       const VectorXd& z = it.z(kind)[k];
@@ -89,7 +89,7 @@ void FmpcWorkspace::evaluate(Iterate& it, double kappa) {
   double n2 = 0.0, rp = 0.0, rd = 0.0;
   for (std::size_t k = 0; k < N; ++k) {
     it.ru[k] = it.gu[k];
-    gemv<Op::Add>(it.ru[k].data(), nu, pd.Bt[k].data(), nup, it.pi[k].data(), nx);
+    gemv<Op::add>(it.ru[k].data(), nu, pd.Bt[k].data(), nup, it.pi[k].data(), nx);
     if (has_general) add_transposed_product(it.ru[k], Ds[k], it.y[k]);
     n2 += it.ru[k].squaredNorm() + it.e[k].squaredNorm();
     rp = std::max(rp, it.e[k].lpNorm<Eigen::Infinity>());
@@ -97,7 +97,7 @@ void FmpcWorkspace::evaluate(Iterate& it, double kappa) {
   }
   for (std::size_t k = 1; k <= N; ++k) {
     it.rx[k] = it.gx[k] - it.pi[k - 1];
-    if (k < N) gemv<Op::Add>(it.rx[k].data(), nx, pd.At[k].data(), nxp, it.pi[k].data(), nx);
+    if (k < N) gemv<Op::add>(it.rx[k].data(), nx, pd.At[k].data(), nxp, it.pi[k].data(), nx);
     if (has_general) add_transposed_product(it.rx[k], Cs[k], it.y[k]);
     n2 += it.rx[k].squaredNorm();
     rd = std::max(rd, it.rx[k].lpNorm<Eigen::Infinity>());
@@ -116,16 +116,16 @@ void FmpcWorkspace::evaluate(Iterate& it, double kappa) {
 void FmpcWorkspace::add_bound_multipliers(Iterate& it) {
   double rd = 0.0;
   for (std::size_t k = 0; k < N; ++k) {
-    it.ru[k] += it.luu[k] - it.llu[k];
+    it.ru[k] += it.lam_ubu[k] - it.lam_lbu[k];
     rd = std::max(rd, it.ru[k].lpNorm<Eigen::Infinity>());
   }
   for (std::size_t k = 1; k <= N; ++k) {
-    it.rx[k] += it.lux[k] - it.llx[k];
+    it.rx[k] += it.lam_ubx[k] - it.lam_lbx[k];
     rd = std::max(rd, it.rx[k].lpNorm<Eigen::Infinity>());
   }
   if (has_general)
     for (std::size_t k = 0; k <= N; ++k) {
-      it.rt[k] += it.lut[k] - it.llt[k];
+      it.rt[k] += it.lam_ug[k] - it.lam_lg[k];
       rd = std::max(rd, it.rt[k].lpNorm<Eigen::Infinity>());
     }
   it.rd_inf = rd;
@@ -136,9 +136,9 @@ double FmpcWorkspace::complementarity(const Iterate& it) const {
   if (n_bounds == 0) return 0.0;
   double sum = 0.0;
   for_each_bounded_block([&](Kind kind, std::size_t k) {
-    const VectorXd &z = it.z(kind)[k], &ll = it.ll(kind)[k], &lu = it.lu(kind)[k];
+    const VectorXd &z = it.z(kind)[k], &lam_lower = it.lam_lower(kind)[k], &lam_upper = it.lam_upper(kind)[k];
     for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index i, Side side) {
-      sum += side.slack(z[i]) * (side.lower ? ll[i] : lu[i]);
+      sum += side.slack(z[i]) * (side.lower ? lam_lower[i] : lam_upper[i]);
     });
   });
   return sum / static_cast<double>(n_bounds);
@@ -150,8 +150,8 @@ double FmpcWorkspace::complementarity(const Iterate& it) const {
 double FmpcWorkspace::scaled_objective(const Iterate& it) {
   const bool barrier = settings.mode == FmpcMode::RealTime;
   gx0 = q[0];
-  detail::gemv<detail::Op::Add>(gx0.data(), dims.nx, pd.Q[0].data(), pd.nxp, it.x[0].data(), dims.nx);
-  detail::gemv<detail::Op::Add>(gx0.data(), dims.nx, pd.St[0].data(), pd.nxp, it.u[0].data(), dims.nu);
+  detail::gemv<detail::Op::add>(gx0.data(), dims.nx, pd.Q[0].data(), pd.nxp, it.x[0].data(), dims.nx);
+  detail::gemv<detail::Op::add>(gx0.data(), dims.nx, pd.St[0].data(), pd.nxp, it.u[0].data(), dims.nu);
   double f = 0.5 * it.x[0].dot(gx0 + q[0]);
   for (std::size_t k = 0; k < N; ++k)
     f += 0.5 * (barrier ? it.u[k].dot(it.gu[k] - bu[k] + r[k]) : it.u[k].dot(it.gu[k] + r[k]));
@@ -166,17 +166,17 @@ double FmpcWorkspace::scaled_objective(const Iterate& it) {
 // the caller's stationarity residual is rs / (cost d) and the defect of a row scaled by d is d * es.
 Kkt FmpcWorkspace::unscaled_kkt(const Iterate& it, bool barrier) {
   Kkt kkt;
-  double x_size = dxs.cwiseProduct(it.x[0]).lpNorm<Eigen::Infinity>(), b_size = 0.0;
+  double x_size = x_scale.cwiseProduct(it.x[0]).lpNorm<Eigen::Infinity>(), b_size = 0.0;
   for (std::size_t k = 0; k < N; ++k) {
-    kkt.primal = std::max(kkt.primal, it.e[k].cwiseAbs().cwiseProduct(dxs).maxCoeff());
-    x_size = std::max(x_size, it.x[k + 1].cwiseAbs().cwiseProduct(dxs).maxCoeff());
-    b_size = std::max(b_size, b[k].cwiseAbs().cwiseProduct(dxs).maxCoeff());
+    kkt.primal = std::max(kkt.primal, it.e[k].cwiseAbs().cwiseProduct(x_scale).maxCoeff());
+    x_size = std::max(x_size, it.x[k + 1].cwiseAbs().cwiseProduct(x_scale).maxCoeff());
+    b_size = std::max(b_size, b[k].cwiseAbs().cwiseProduct(x_scale).maxCoeff());
   }
   if (has_general)
     for (std::size_t k = 0; k <= N; ++k)
       for (Index i = 0; i < it.eg[k].size(); ++i) {
-        kkt.primal = std::max(kkt.primal, std::abs(it.eg[k][i]) * dg[k][i]);
-        x_size = std::max(x_size, std::abs(it.t[k][i]) * dg[k][i]);
+        kkt.primal = std::max(kkt.primal, std::abs(it.eg[k][i]) * row_scale[k][i]);
+        x_size = std::max(x_size, std::abs(it.t[k][i]) * row_scale[k][i]);
       }
   // Stationarity r = g + C'pi + (bound terms), g = H z + q the objective's own gradient. Its size is that of
   // the largest of its terms (H z, q, the multiplier terms B'pi, A'pi, pi, C'y and the bound multipliers), as
@@ -198,29 +198,29 @@ Kkt FmpcWorkspace::unscaled_kkt(const Iterate& it, bool barrier) {
   // The bound term of the stationarity, lam_u - lam_l (accurate mode) or the barrier gradient (real time,
   // whose evaluated gradient includes it), and the objective's own gradient.
   auto split = [barrier](VectorXd& bound_term, VectorXd& grad, const VectorXd& evaluated, const VectorXd& bar,
-                         const VectorXd& ll, const VectorXd& lu) {
+                         const VectorXd& lam_lower, const VectorXd& lam_upper) {
     if (barrier) {
       bound_term = bar;
       grad = evaluated - bar;
     } else {
-      bound_term = lu - ll;
+      bound_term = lam_upper - lam_lower;
       grad = evaluated;
     }
   };
   for (std::size_t k = 0; k < N; ++k) {
-    split(bound_scratch_u, grad_scratch_u, it.gu[k], bu[k], it.llu[k], it.luu[k]);
-    stationarity(it.u[k], it.ru[k], grad_scratch_u, r[k], bound_scratch_u, nullptr, dus);
+    split(bound_scratch_u, grad_scratch_u, it.gu[k], bu[k], it.lam_lbu[k], it.lam_ubu[k]);
+    stationarity(it.u[k], it.ru[k], grad_scratch_u, r[k], bound_scratch_u, nullptr, u_scale);
   }
   for (std::size_t k = 1; k <= N; ++k) {
-    split(bound_scratch_x, grad_scratch_x, it.gx[k], bx[k], it.llx[k], it.lux[k]);
-    stationarity(it.x[k], it.rx[k], grad_scratch_x, q[k], bound_scratch_x, &it.pi[k - 1], dxs);
+    split(bound_scratch_x, grad_scratch_x, it.gx[k], bx[k], it.lam_lbx[k], it.lam_ubx[k]);
+    stationarity(it.x[k], it.rx[k], grad_scratch_x, q[k], bound_scratch_x, &it.pi[k - 1], x_scale);
   }
   // Slacks: r_t = -y + bound term (no objective).
   if (has_general)
     for (std::size_t k = 0; k <= N; ++k)
       for (Index i = 0; i < it.rt[k].size(); ++i) {
-        const double to_caller = 1.0 / (cost * dg[k][i]);
-        const double bound_term = barrier ? bt[k][i] : it.lut[k][i] - it.llt[k][i];
+        const double to_caller = 1.0 / (cost * row_scale[k][i]);
+        const double bound_term = barrier ? bt[k][i] : it.lam_ug[k][i] - it.lam_lg[k][i];
         kkt.dual = std::max(kkt.dual, std::abs(it.rt[k][i]) * to_caller);
         term_size = std::max({term_size, std::abs(it.y[k][i]) * to_caller, std::abs(bound_term) * to_caller});
       }
@@ -228,10 +228,10 @@ Kkt FmpcWorkspace::unscaled_kkt(const Iterate& it, bool barrier) {
   const double f = scaled_objective(it) / cost;
   auto relative = [](double v, double of) { return v == 0.0 ? 0.0 : v / std::max(of, 1e-300); };
   // Each residual is relative to the larger of the iterate's own sizes and the problem's: the scaling makes
-  // the data of order one, so a state of unit scaled size is dxs (caller's units) and the objective over
+  // the data of order one, so a state of unit scaled size is x_scale (caller's units) and the objective over
   // unit scaled variables is 1 / cost. An optimum at zero (x0 = 0, b = 0: f* = 0) is then judged against the
   // problem's scale, not against the rounding left in an objective of 1e-17.
-  const double state_scale = dxs.size() > 0 ? dxs.maxCoeff() : 1.0;
+  const double state_scale = x_scale.size() > 0 ? x_scale.maxCoeff() : 1.0;
   kkt.rel_primal = relative(kkt.primal, std::max({x_size, b_size, state_scale}));
   kkt.rel_dual = relative(kkt.dual, term_size);
   kkt.rel_gap = relative(kkt.gap, std::max({std::abs(f), std::abs(zg / cost), 1.0 / cost}));
@@ -249,9 +249,9 @@ bool FmpcWorkspace::primal_infeasibility_certificate(const Iterate& it) {
   double D = 0.0, H = 0.0, size = x0.lpNorm<Eigen::Infinity>();
   Index n = 0;
   for_each_bounded_block([&](Kind kind, std::size_t k) {
-    const VectorXd &ll = it.ll(kind)[k], &lu = it.lu(kind)[k];
+    const VectorXd &lam_lower = it.lam_lower(kind)[k], &lam_upper = it.lam_upper(kind)[k];
     for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index i, Side side) {
-      D += side.sign * (side.lower ? ll[i] : lu[i]) * side.bound;
+      D += side.sign * (side.lower ? lam_lower[i] : lam_upper[i]) * side.bound;
       size = std::max(size, std::abs(side.bound));
     });
   });
@@ -272,7 +272,7 @@ bool FmpcWorkspace::primal_infeasibility_certificate(const Iterate& it) {
     for (Index i = 0; i < it.y[0].size(); ++i) D += it.y[0][i] * Cs[0].row(i).dot(it.x[0]);
   }
   ax0.setZero();
-  detail::gemv<detail::Op::Add>(ax0.data(), dims.nx, pd.A[0].data(), pd.nxp, it.x[0].data(), dims.nx);
+  detail::gemv<detail::Op::add>(ax0.data(), dims.nx, pd.A[0].data(), pd.nxp, it.x[0].data(), dims.nx);
   D += it.pi[0].dot(ax0);
   const double z_max = 1e6 * std::max(1.0, size);
   return D > 0 && D > static_cast<double>(n) * z_max * H;

@@ -51,10 +51,10 @@ FmpcWorkspace::FmpcWorkspace(const QpDimensions& d, const FmpcSettings& s)
       lg(row_vectors(d)),
       ug(row_vectors(d)),
       x0(d.nx),
-      dxs(VectorXd::Ones(d.nx)),
-      dus(VectorXd::Ones(d.nu)),
-      dxinv(VectorXd::Ones(d.nx)),
-      dg(row_vectors(d)),
+      x_scale(VectorXd::Ones(d.nx)),
+      u_scale(VectorXd::Ones(d.nu)),
+      x_scale_inv(VectorXd::Ones(d.nx)),
+      row_scale(row_vectors(d)),
       Cs(),
       Ds(),
       has_general(d.ng > 0 || d.ng_terminal > 0),
@@ -62,8 +62,8 @@ FmpcWorkspace::FmpcWorkspace(const QpDimensions& d, const FmpcSettings& s)
       pd(d.N, d.nx, d.nu),
       hessian_check(d.nx, d.nu),
       equilibration(d.nx, d.nu),
-      scaled_dxs(d.nx),
-      scaled_dus(d.nu),
+      written_x_scale(d.nx),
+      written_u_scale(d.nu),
       cur(d),
       trial(d),
       best(d),
@@ -76,19 +76,19 @@ FmpcWorkspace::FmpcWorkspace(const QpDimensions& d, const FmpcSettings& s)
       dxa(vectors(N + 1, d.nx)),
       dua(vectors(N, d.nu)),
       dta(row_vectors(d)),
-      pin(vectors(N, d.nx)),
+      dpi(vectors(N, d.nx)),
       dy(row_vectors(d)),
-      gx(vectors(N + 1, d.nx)),
-      gu(vectors(N, d.nu)),
-      gt(row_vectors(d)),
+      hx(vectors(N + 1, d.nx)),
+      hu(vectors(N, d.nu)),
+      ht(row_vectors(d)),
       bx(vectors(N + 1, d.nx)),
       bu(vectors(N, d.nu)),
       bt(row_vectors(d)),
       riccati(d.N, d.nx, d.nu),
-      condensed(d.N, d.nx, d.nu),
+      paired(d.N, d.nx, d.nu),
       general_terms(has_general ? d.N : 0, has_general ? d.nx : 0, has_general ? d.nu : 0),
-      lq_gx(vectors(has_general ? N + 1 : 0, d.nx)),
-      lq_gu(vectors(has_general ? N : 0, d.nu)),
+      hx_rows(vectors(has_general ? N + 1 : 0, d.nx)),
+      hu_rows(vectors(has_general ? N : 0, d.nu)),
       row_scratch(row_vectors(d)),
       gx0(d.nx),
       ax0(d.nx),
@@ -100,28 +100,40 @@ FmpcWorkspace::FmpcWorkspace(const QpDimensions& d, const FmpcSettings& s)
   for (std::size_t k = 0; k <= N; ++k) {
     Cs.push_back(MatrixXd::Zero(d.rows(static_cast<Index>(k)), d.nx));
     if (k < N) Ds.push_back(MatrixXd::Zero(d.ng, d.nu));
-    dg[k].setOnes();
+    row_scale[k].setOnes();
   }
 }
 
 void FmpcWorkspace::initial_point(const OcpQpSolution* warm) {
-  Iterate& it = cur;
-  const bool accurate = settings.mode == FmpcMode::Accurate;
   const double margin = warm ? settings.interior_margin : std::max(settings.interior_margin, 0.1);
+  const OcpQpSolution* warm_duals = warm && warm->has_duals ? warm : nullptr;
+  initial_primal(warm, margin);
+  initial_equality_multipliers(warm_duals);
+  initial_bound_multipliers(warm_duals);
+  // Centring of warm duals: the multipliers of the bounds a warm solution had active are large, the others
+  // small, so after the primal projection the products slack * multiplier spread over orders of magnitude and
+  // the first steps are short. Raising the small ones to a fraction of the mean keeps the active set's
+  // information (the large multipliers) and centres the rest.
+  if (warm_duals && settings.mode == FmpcMode::Accurate && settings.warm_dual_floor > 0 && n_bounds > 0)
+    raise_bound_multipliers(settings.warm_dual_floor * complementarity(cur));
+}
+
+void FmpcWorkspace::initial_primal(const OcpQpSolution* warm, double margin) {
+  Iterate& it = cur;
   it.x[0] = x0;
   if (warm) {
     for (std::size_t k = 0; k < N; ++k) {
-      it.u[k] = warm->u[k].cwiseQuotient(dus);
-      it.x[k + 1] = warm->x[k + 1].cwiseQuotient(dxs);
+      it.u[k] = warm->u[k].cwiseQuotient(u_scale);
+      it.x[k + 1] = warm->x[k + 1].cwiseQuotient(x_scale);
     }
   } else {
     for (std::size_t k = 0; k < N; ++k) {
       it.u[k].setZero();
       project_inside(it.u[k], lbu[k], ubu[k], margin);
       it.x[k + 1] = b[k];
-      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.A[k].data(), pd.nxp, it.x[k].data(),
+      detail::gemv<detail::Op::add>(it.x[k + 1].data(), dims.nx, pd.A[k].data(), pd.nxp, it.x[k].data(),
                                     dims.nx);
-      detail::gemv<detail::Op::Add>(it.x[k + 1].data(), dims.nx, pd.B[k].data(), pd.nxp, it.u[k].data(),
+      detail::gemv<detail::Op::add>(it.x[k + 1].data(), dims.nx, pd.B[k].data(), pd.nxp, it.u[k].data(),
                                     dims.nu);
     }
   }
@@ -129,95 +141,101 @@ void FmpcWorkspace::initial_point(const OcpQpSolution* warm) {
   for (std::size_t k = 1; k <= N; ++k) project_inside(it.x[k], lbx[k], ubx[k], margin);
   // Slacks of the general rows: their values at (x, u), pushed inside their bounds (infeasible start: the
   // rows' defects C x + D u - t need not vanish, as the dynamics' need not).
-  const bool duals = warm && warm->has_duals;
   if (has_general)
     for (std::size_t k = 0; k <= N; ++k) {
       it.t[k].setZero();
       add_product(it.t[k], Cs[k], it.x[k]);
       if (k < N) add_product(it.t[k], Ds[k], it.u[k]);
       project_inside(it.t[k], lg[k], ug[k], margin);
-      if (duals)  // at a solution y = lam_ug - lam_lg
-        it.y[k] = cost * dg[k].cwiseProduct(warm->lam_ug[k] - warm->lam_lg[k]);
+    }
+}
+
+void FmpcWorkspace::initial_equality_multipliers(const OcpQpSolution* warm) {
+  Iterate& it = cur;
+  if (has_general)
+    for (std::size_t k = 0; k <= N; ++k) {
+      if (warm)  // at a solution y = lam_ug - lam_lg
+        it.y[k] = cost * row_scale[k].cwiseProduct(warm->lam_ug[k] - warm->lam_lg[k]);
       else
         it.y[k].setZero();
     }
   for (std::size_t k = 0; k < N; ++k) {
-    if (duals) {
-      it.pi[k] = cost * dxs.cwiseProduct(warm->pi[k]);
+    if (warm) {
+      it.pi[k] = cost * x_scale.cwiseProduct(warm->pi[k]);
     } else {
       it.pi[k].setZero();
     }
   }
+}
+
+void FmpcWorkspace::initial_bound_multipliers(const OcpQpSolution* warm) {
   // Bound multipliers (used by accurate mode): warm duals floored, else centred at mu0. A scaled multiplier
   // of a variable of scale d is cost * d times the caller's.
+  Iterate& it = cur;
+  const bool accurate = settings.mode == FmpcMode::Accurate;
   auto warm_lam = [&](Kind kind, std::size_t k, bool lower) -> const VectorXd* {
-    if (!duals) return nullptr;
+    if (!warm) return nullptr;
     switch (kind) {
-      case Kind::Input:
+      case Kind::input:
         return lower ? &warm->lam_lbu[k] : &warm->lam_ubu[k];
-      case Kind::State:
+      case Kind::state:
         return lower ? &warm->lam_lbx[k] : &warm->lam_ubx[k];
-      case Kind::General:
+      case Kind::general:
         return lower ? &warm->lam_lg[k] : &warm->lam_ug[k];
     }
     return nullptr;
   };
   for (std::size_t k = 0; k <= N; ++k) {
-    it.llx[k].setZero();
-    it.lux[k].setZero();
+    it.lam_lbx[k].setZero();
+    it.lam_ubx[k].setZero();
   }
   for_each_bounded_block([&](Kind kind, std::size_t k) {
-    VectorXd &ll = it.ll(kind)[k], &lu = it.lu(kind)[k];
+    VectorXd &lam_lower = it.lam_lower(kind)[k], &lam_upper = it.lam_upper(kind)[k];
     const VectorXd& z = it.z(kind)[k];
-    ll.setZero();
-    lu.setZero();
+    lam_lower.setZero();
+    lam_upper.setZero();
     const VectorXd *wl = warm_lam(kind, k, true), *wu = warm_lam(kind, k, false);
     for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index i, Side side) {
       const double centred = (accurate ? 0.1 : settings.kappa) / side.slack(z[i]);
       const VectorXd* w = side.lower ? wl : wu;
-      double& l = (side.lower ? ll : lu)[i];
+      double& l = bound_multiplier(it, kind, k, i, side);
       l = w ? std::max(cost * scale(kind, k, i) * (*w)[i], std::min(centred, settings.interior_margin))
             : centred;
       if (!(l > 0) || !std::isfinite(l)) l = centred;
     });
   });
-  // Centring of warm duals: the multipliers of the bounds a warm solution had active are large, the others
-  // small, so after the primal projection the products slack * multiplier spread over orders of magnitude and
-  // the first steps are short. Raising the small ones to a fraction of the mean keeps the active set's
-  // information (the large multipliers) and centres the rest.
-  if (duals && accurate && settings.warm_dual_floor > 0 && n_bounds > 0) {
-    const double floor = settings.warm_dual_floor * complementarity(it);
-    for_each_bounded_block([&](Kind kind, std::size_t k) {
-      VectorXd &ll = it.ll(kind)[k], &lu = it.lu(kind)[k];
-      const VectorXd& z = it.z(kind)[k];
-      for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index i, Side side) {
-        double& l = (side.lower ? ll : lu)[i];
-        l = std::max(l, floor / side.slack(z[i]));
-      });
+}
+
+void FmpcWorkspace::raise_bound_multipliers(double floor) {
+  for_each_bounded_block([&](Kind kind, std::size_t k) {
+    const VectorXd& z = cur.z(kind)[k];
+    for_each_finite_bound(lb(kind)[k], ub(kind)[k], [&](Index i, Side side) {
+      double& l = bound_multiplier(cur, kind, k, i, side);
+      l = std::max(l, floor / side.slack(z[i]));
     });
-  }
+  });
 }
 
 void FmpcWorkspace::write_solution(const Iterate& it) {
   const double inv_cost = 1.0 / cost;
   for (std::size_t k = 0; k <= N; ++k) {
-    solution.x[k] = dxs.cwiseProduct(it.x[k]);
+    solution.x[k] = x_scale.cwiseProduct(it.x[k]);
     if (k >= 1) {
-      solution.lam_lbx[k] = inv_cost * it.llx[k].cwiseQuotient(dxs);
-      solution.lam_ubx[k] = inv_cost * it.lux[k].cwiseQuotient(dxs);
+      solution.lam_lbx[k] = inv_cost * it.lam_lbx[k].cwiseQuotient(x_scale);
+      solution.lam_ubx[k] = inv_cost * it.lam_ubx[k].cwiseQuotient(x_scale);
     } else {
       solution.lam_lbx[0].setZero();
       solution.lam_ubx[0].setZero();
     }
     if (has_general) {
-      solution.lam_lg[k] = inv_cost * it.llt[k].cwiseQuotient(dg[k]);
-      solution.lam_ug[k] = inv_cost * it.lut[k].cwiseQuotient(dg[k]);
+      solution.lam_lg[k] = inv_cost * it.lam_lg[k].cwiseQuotient(row_scale[k]);
+      solution.lam_ug[k] = inv_cost * it.lam_ug[k].cwiseQuotient(row_scale[k]);
     }
     if (k < N) {
-      solution.u[k] = dus.cwiseProduct(it.u[k]);
-      solution.pi[k] = inv_cost * it.pi[k].cwiseQuotient(dxs);
-      solution.lam_lbu[k] = inv_cost * it.llu[k].cwiseQuotient(dus);
-      solution.lam_ubu[k] = inv_cost * it.luu[k].cwiseQuotient(dus);
+      solution.u[k] = u_scale.cwiseProduct(it.u[k]);
+      solution.pi[k] = inv_cost * it.pi[k].cwiseQuotient(x_scale);
+      solution.lam_lbu[k] = inv_cost * it.lam_lbu[k].cwiseQuotient(u_scale);
+      solution.lam_ubu[k] = inv_cost * it.lam_ubu[k].cwiseQuotient(u_scale);
     }
   }
   solution.has_duals = true;

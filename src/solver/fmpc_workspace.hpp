@@ -3,7 +3,7 @@
 /// manner of HPIPM's ocp_qp_{dim,res,kkt,ipm}:
 ///   fmpc_problem_data.cpp  validation, scaling (Ruiz equilibration, general rows), convexity check
 ///   fmpc_residuals.cpp     objective, residuals, complementarity, the caller's KKT conditions, certificates
-///   fmpc_newton_step.cpp   the Newton step (stage-wise Riccati or condensed pairs, general-row terms)
+///   fmpc_newton_step.cpp   the Newton step (stage-wise Riccati or paired stages, general-row terms)
 ///   fmpc_line_search.cpp   steps to the boundary, the real-time line search on predicted residuals
 ///   fmpc_realtime.cpp      the real-time driver (Wang & Boyd)
 ///   fmpc_accurate.cpp      the accurate driver (Mehrotra predictor-corrector)
@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "condensed_riccati.hpp"
+#include "paired_riccati.hpp"
 #include "riccati_recursion.hpp"
 #include "ruiz_equilibration.hpp"
 #include "semiactive/solver/fmpc_info.hpp"
@@ -76,12 +76,12 @@ inline void for_each_finite_bound(const VectorXd& lb, const VectorXd& ub, F&& f)
 }
 
 /// Kinds of bounded variables: inputs u_k (k < N), states x_k (1 <= k <= N), general-row slacks t_k (k <= N).
-enum class Kind { Input, State, General };
+enum class Kind { input, state, general };
 
 /// Selects one of three members by kind.
 template <typename T>
 T& by_kind(Kind kind, T& input, T& state, T& general) {
-  return kind == Kind::Input ? input : (kind == Kind::State ? state : general);
+  return kind == Kind::input ? input : (kind == Kind::state ? state : general);
 }
 
 /// A primal-dual point of the scaled problem and what is evaluated at it.
@@ -92,12 +92,12 @@ struct Iterate {
         t(row_vectors(d)),
         pi(vectors(static_cast<std::size_t>(d.N), d.nx)),
         y(row_vectors(d)),
-        llx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
-        lux(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
-        llu(vectors(static_cast<std::size_t>(d.N), d.nu)),
-        luu(vectors(static_cast<std::size_t>(d.N), d.nu)),
-        llt(row_vectors(d)),
-        lut(row_vectors(d)),
+        lam_lbx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        lam_ubx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
+        lam_lbu(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        lam_ubu(vectors(static_cast<std::size_t>(d.N), d.nu)),
+        lam_lg(row_vectors(d)),
+        lam_ug(row_vectors(d)),
         gx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
         gu(vectors(static_cast<std::size_t>(d.N), d.nu)),
         rx(vectors(static_cast<std::size_t>(d.N) + 1, d.nx)),
@@ -109,23 +109,28 @@ struct Iterate {
   Vectors x, u, t;  // primal: states, inputs, general-row slacks
   Vectors pi, y;    // multipliers of the dynamics and of C x + D u - t = 0
   // Bound multipliers (accurate mode; real time: kappa / slack at the end).
-  Vectors llx, lux, llu, luu, llt, lut;
+  Vectors lam_lbx, lam_ubx, lam_lbu, lam_ubu, lam_lg, lam_ug;
   Vectors gx, gu;      // gradient of the objective (+ barrier in real-time mode)
   Vectors rx, ru, rt;  // stationarity residuals
   Vectors e;           // dynamics defects A x + B u + b - x+
   Vectors eg;          // general-row defects C x + D u - t
-  bool general;        // has general rows (t, y, llt, lut, rt, eg not empty)
+  bool general;        // has general rows (t, y, lam_lg, lam_ug, rt, eg not empty)
   double norm2 = 0.0;  // real time: ||(r, e)||_2
   double rd_inf = 0.0, rp_inf = 0.0, mu = 0.0;
 
   Vectors& z(Kind k) { return by_kind(k, u, x, t); }
   const Vectors& z(Kind k) const { return const_cast<Iterate*>(this)->z(k); }
-  Vectors& ll(Kind k) { return by_kind(k, llu, llx, llt); }
-  const Vectors& ll(Kind k) const { return const_cast<Iterate*>(this)->ll(k); }
-  Vectors& lu(Kind k) { return by_kind(k, luu, lux, lut); }
-  const Vectors& lu(Kind k) const { return const_cast<Iterate*>(this)->lu(k); }
+  Vectors& lam_lower(Kind k) { return by_kind(k, lam_lbu, lam_lbx, lam_lg); }
+  const Vectors& lam_lower(Kind k) const { return const_cast<Iterate*>(this)->lam_lower(k); }
+  Vectors& lam_upper(Kind k) { return by_kind(k, lam_ubu, lam_ubx, lam_ug); }
+  const Vectors& lam_upper(Kind k) const { return const_cast<Iterate*>(this)->lam_upper(k); }
   Vectors& r(Kind k) { return by_kind(k, ru, rx, rt); }
 };
+
+/// The multiplier of one side (lower or upper) of the bound of entry i of block (kind, k).
+inline double& bound_multiplier(Iterate& it, Kind kind, std::size_t k, Index i, const Side& side) {
+  return (side.lower ? it.lam_lower(kind) : it.lam_upper(kind))[k][i];
+}
 
 /// Copies the point (and its residual norms); the bound multipliers only if bound_duals (real-time mode has
 /// none: they are formed from the barrier at the end).
@@ -138,6 +143,23 @@ struct Kkt {
   bool met(double tol) const { return rel_primal <= tol && rel_dual <= tol && rel_gap <= tol; }
 };
 
+/// Accurate mode's stopping tolerances on the scaled residuals, tightened until the caller's KKT conditions
+/// (tolerance tol, relative, caller's units) hold.
+struct AccurateTolerances {
+  double tol;                           // the caller's tolerance
+  double rd = tol, rp = tol, mu = tol;  // on the scaled dual and primal residuals and complementarity
+  int first_tightening = -1;            // iteration of the first tightening after the scaled ones were met
+  /// Iterations allowed after the first tightening before the solve is stopped at its accuracy limit.
+  static constexpr int kIterationsAfterTightening = 8;
+
+  bool met(const Iterate& it) const { return it.rd_inf <= rd && it.rp_inf <= rp && it.mu <= mu; }
+  /// Tightens each scaled tolerance whose condition `kkt` misses, by the ratio of the miss times margin.
+  void tighten_to(const Iterate& it, const Kkt& kkt, double margin = 0.5);
+
+ private:
+  void tighten(double& scaled_tol, double scaled, double relative, double margin) const;
+};
+
 struct FmpcWorkspace {
   FmpcWorkspace(const QpDimensions& d, const FmpcSettings& s);
 
@@ -145,12 +167,13 @@ struct FmpcWorkspace {
   FmpcSettings settings;
   std::size_t N;
   // ---------------------------------------------------------------- scaled data (fmpc_problem_data.cpp)
-  // x = dxs .* xs, u = dus .* us, t = dg .* ts (per row and stage), objective multiplied by cost. The stage
-  // matrices are in pd; the general rows in Cs, Ds (diag(dg)^-1 C diag(dxs), diag(dg)^-1 D diag(dus)).
+  // x = x_scale .* xs, u = u_scale .* us, t = row_scale .* ts (per row and stage), objective multiplied by
+  // cost. The stage matrices are in pd; the general rows in Cs, Ds (diag(row_scale)^-1 C diag(x_scale),
+  // diag(row_scale)^-1 D diag(u_scale)).
   Vectors b, q, r, lbx, ubx, lbu, ubu, lg, ug;
   VectorXd x0;
-  VectorXd dxs, dus, dxinv;
-  Vectors dg;
+  VectorXd x_scale, u_scale, x_scale_inv;
+  Vectors row_scale;
   Matrices Cs, Ds;
   double cost = 1.0;
   Index n_bounds = 0;
@@ -159,10 +182,10 @@ struct FmpcWorkspace {
   detail::PaddedStageData pd;   // A, B, Q, S, R as padded blocks, with transposes (the kernels' input)
   detail::StageHessianCheck hessian_check;
   detail::RuizEquilibration equilibration;
-  bool scaled_valid = false;        // a problem was scaled (the next one may reuse its blocks)
-  bool scaled_with_scaling = true;  // settings.scale when the equilibration was last computed
-  VectorXd scaled_dxs, scaled_dus;  // the scaling the blocks of pd were last written with
-  double scaled_cost = 0.0;
+  bool scaled_valid = false;                  // a problem was scaled (the next one may reuse its blocks)
+  bool scaled_with_scaling = true;            // settings.scale when the equilibration was last computed
+  VectorXd written_x_scale, written_u_scale;  // the scaling the blocks of pd were last written with
+  double written_cost = 0.0;
   MatrixChanges changed;           // of the problem being solved (all on the first solve)
   bool hessians_rewritten = true;  // since convexity was last established
   bool checked_valid = false, checked_full = false;
@@ -171,18 +194,18 @@ struct FmpcWorkspace {
   Vectors sx, su, st;     // barrier / complementarity Hessian diagonal
   Vectors dx, du, dt;     // step
   Vectors dxa, dua, dta;  // affine step (accurate mode)
-  Vectors pin, dy;        // multiplier steps of the dynamics and of the general rows
-  Vectors gx, gu, gt;     // LQ gradient (accurate mode)
+  Vectors dpi, dy;        // multiplier steps of the dynamics and of the general rows
+  Vectors hx, hu, ht;     // LQ gradient h (accurate mode), the right-hand side of the Newton step
   Vectors bx, bu, bt;     // barrier gradient at the point last evaluated (real-time mode; with sx, su, st)
   // ---------------------------------------------------------------- the Newton step (fmpc_newton_step.cpp)
   detail::RiccatiRecursion riccati;
   // The Newton step by partial condensing (pairs of stages) when it pays off for (nx, nu) and the states it
-  // eliminates have no bounds and no stage has general rows; condensed_current: its condensed data are those
+  // eliminates have no bounds and no stage has general rows; pairs_current: its pair data are those
   // of the blocks in pd.
-  detail::CondensedRiccati condensed;
-  bool use_condensed = false, condensed_current = false;
+  detail::PairedRiccati paired;
+  bool use_pairs = false, pairs_current = false;
   detail::StageHessianTerms general_terms;  // C'Sigma C, C'Sigma D, D'Sigma D of the general rows
-  Vectors lq_gx, lq_gu, row_scratch;        // the LQ gradient with the general rows' terms
+  Vectors hx_rows, hu_rows, row_scratch;    // the LQ gradient with the general rows' terms
   // ---------------------------------------------------------------- scratch of the residuals
   VectorXd gx0;  // the objective gradient of x_0 (scaled_objective)
   VectorXd ax0;  // A_0 x_0 (primal_infeasibility_certificate)
@@ -195,15 +218,15 @@ struct FmpcWorkspace {
   Vectors& sigma(Kind k) { return by_kind(k, su, sx, st); }
   Vectors& step(Kind k) { return by_kind(k, du, dx, dt); }
   Vectors& affine_step(Kind k) { return by_kind(k, dua, dxa, dta); }
-  Vectors& lq_gradient(Kind k) { return by_kind(k, gu, gx, gt); }
+  Vectors& lq_gradient(Kind k) { return by_kind(k, hu, hx, ht); }
   Vectors& barrier_gradient(Kind k) { return by_kind(k, bu, bx, bt); }
   /// The scale of entry i of a variable of kind k at stage s (caller's value = scale * scaled value).
   double scale(Kind k, std::size_t s, Index i) const {
-    return k == Kind::Input ? dus[i] : (k == Kind::State ? dxs[i] : dg[s][i]);
+    return k == Kind::input ? u_scale[i] : (k == Kind::state ? x_scale[i] : row_scale[s][i]);
   }
   /// What the last factorisation added to the diagonal of stage k's reduced input Hessian.
   double input_shift(std::size_t k) const {
-    return use_condensed ? condensed.input_shift(static_cast<Index>(k))
+    return use_pairs ? paired.input_shift(static_cast<Index>(k))
                          : riccati.input_shift(static_cast<Index>(k));
   }
 
@@ -211,18 +234,24 @@ struct FmpcWorkspace {
   /// general-row slacks of every stage with rows.
   template <typename F>
   void for_each_bounded_block(F&& f) const {
-    for (std::size_t k = 0; k < N; ++k) f(Kind::Input, k);
+    for (std::size_t k = 0; k < N; ++k) f(Kind::input, k);
     for (std::size_t k = 1; k <= N; ++k)
-      if (x_bounded[k]) f(Kind::State, k);
+      if (x_bounded[k]) f(Kind::state, k);
     if (has_general)
       for (std::size_t k = 0; k <= N; ++k)
-        if (lg[k].size() > 0) f(Kind::General, k);
+        if (lg[k].size() > 0) f(Kind::general, k);
   }
 
   // ---------------------------------------------------------------- fmpc_problem_data.cpp
   bool check_data(const OcpQp& p, FmpcInfo& info);
   bool check_convexity(FmpcInfo& info);
   void scale_data(const OcpQp& p);
+  void update_scaling(
+      const OcpQp& p);  // x_scale, u_scale, cost (and x_scale_inv): recomputed when the data ask for it
+  void scale_stage_matrices(const OcpQp& p, bool same_scale);  // pd's blocks
+  void scale_general_rows(const OcpQp& p);                     // row_scale, Cs, Ds
+  void scale_vectors(const OcpQp& p);                          // b, q, r, the bounds, x0
+  void find_bounded_blocks();                                  // x_bounded, n_bounds
   // ---------------------------------------------------------------- fmpc_residuals.cpp
   void general_rows(Iterate& it) const;  // it.eg = Cs x + Ds u - t
   void evaluate(Iterate& it, double kappa);
@@ -234,11 +263,11 @@ struct FmpcWorkspace {
   // ---------------------------------------------------------------- fmpc_newton_step.cpp
   void choose_newton_step();
   bool factor_newton();
-  /// The Newton step for the LQ gradients (hx, hu, ht) and defects (e, eg): writes (step_x, step_u, step_t),
-  /// the dynamics multipliers step_pi and the general rows' step_y.
-  void solve_newton(const Vectors& hx, const Vectors& hu, const Vectors& ht, const Vectors& defects,
-                    const Vectors& row_defects, Vectors& step_x, Vectors& step_u, Vectors& step_t,
-                    Vectors& step_pi, Vectors& step_y);
+  /// The Newton step for the LQ gradients (gradient_x, gradient_u, gradient_t) and defects (e, eg): writes
+  /// (step_x, step_u, step_t), the dynamics multipliers step_pi and the general rows' step_y.
+  void solve_newton(const Vectors& gradient_x, const Vectors& gradient_u, const Vectors& gradient_t,
+                    const Vectors& defects, const Vectors& row_defects, Vectors& step_x, Vectors& step_u,
+                    Vectors& step_t, Vectors& step_pi, Vectors& step_y);
   bool step_finite() const;
   // ---------------------------------------------------------------- fmpc_line_search.cpp
   /// Largest step in (0, t] along (du, dx, dt) (bounded blocks) keeping the iterate inside the bounds.
@@ -248,10 +277,37 @@ struct FmpcWorkspace {
   double realtime_line_search(double t, double kappa, bool& accepted);
   /// Real time: moves cur by step t, with its residuals predicted.
   void realtime_move(double t, double kappa);
-  // ---------------------------------------------------------------- drivers and solution
+  // ---------------------------------------------------------------- start point (fmpc_solver.cpp)
+  /// cur from the warm start (or cold: inputs inside their bounds, states simulated), inside the bounds.
   void initial_point(const OcpQpSolution* warm);
+  void initial_primal(const OcpQpSolution* warm, double margin);
+  void initial_equality_multipliers(const OcpQpSolution* warm_duals);  // pi, y
+  void initial_bound_multipliers(const OcpQpSolution* warm_duals);
+  void raise_bound_multipliers(double floor);  // to at least floor / slack (centring of warm duals)
+  // ---------------------------------------------------------------- real-time driver (fmpc_realtime.cpp)
   FmpcInfo solve_realtime();
+  // ---------------------------------------------------------------- accurate driver (fmpc_accurate.cpp)
   FmpcInfo solve_accurate();
+  /// Evaluates the start point (it is the best so far) and the scaled tolerances that match the caller's.
+  AccurateTolerances start_accurate();
+  /// The stopping test at iteration it: true with info.status set when the iterations end (Solved, or
+  /// stopped at the accuracy limit); evaluates cur first if its residuals were predicted and look converged.
+  bool accurate_converged(AccurateTolerances& tol, bool& cur_exact, int it, FmpcInfo& info);
+  /// The complementarity Hessian (sigma) and the predictor's LQ gradient (hx, hu, ht) at cur.
+  void predictor_system();
+  /// The largest step in (0, 1] along the affine (predictor) direction keeping slacks and multipliers >= 0.
+  double affine_step_length();
+  /// Mehrotra's centring target sigma mu, sigma = (mu_aff / mu)^3 (not below a tenth of tol_mu).
+  double centring_target(double alpha_aff, double tol_mu);
+  /// The corrector's LQ gradient: the predictor's with the complementarity targets of `target`.
+  void corrector_gradient(double target);
+  /// Forms the corrector's bound multiplier steps (in trial's multipliers) and returns its step length.
+  double corrector_step_length(double target);
+  /// cur += a (step), residuals predicted; keeps the best iterate.
+  void accurate_update(double a);
+  /// The certificate check, the best iterate evaluated and reported, its final status.
+  void finish_accurate(FmpcInfo& info);
+  // ---------------------------------------------------------------- solution
   void write_solution(const Iterate& it);
   void report(FmpcInfo& info, const Kkt& kkt) const;
 };

@@ -24,7 +24,7 @@ constexpr Eigen::Index padded(Eigen::Index n) {
   return (n + kPacket - 1) / kPacket * kPacket;
 }
 
-enum class Op { Set, Add, Sub };
+enum class Op { set, add, sub };
 
 namespace kernels {
 
@@ -34,12 +34,12 @@ using Eigen::internal::pmadd;
 using Eigen::internal::pset1;
 using Eigen::internal::psub;
 
-/// c = v (Set), c0 + v (Add) or c0 - v (Sub); c0 may be c.
+/// c = v (set), c0 + v (add) or c0 - v (sub); c0 may be c.
 template <Op op>
 inline void store(double* c, const double* c0, const Packet& v) {
-  if constexpr (op == Op::Set)
+  if constexpr (op == Op::set)
     Eigen::internal::pstoreu(c, v);
-  else if constexpr (op == Op::Add)
+  else if constexpr (op == Op::add)
     Eigen::internal::pstoreu(c, padd(Eigen::internal::ploadu<Packet>(c0), v));
   else
     Eigen::internal::pstoreu(c, psub(Eigen::internal::ploadu<Packet>(c0), v));
@@ -162,9 +162,9 @@ inline void gemv_block(double* y, Index rows, const double* X, Index ldx, const 
       alignas(64) double t[kPacket];
       Eigen::internal::pstoreu(t, acc[p]);
       for (Index i = 0; i < r; ++i) {
-        if constexpr (op == Op::Set)
+        if constexpr (op == Op::set)
           y[p * kPacket + i] = t[i];
-        else if constexpr (op == Op::Add)
+        else if constexpr (op == Op::add)
           y[p * kPacket + i] += t[i];
         else
           y[p * kPacket + i] -= t[i];
@@ -183,7 +183,7 @@ inline void gemm(double* C, Eigen::Index ldc, const double* X, Eigen::Index ldx,
   kernels::gemm_rows<op>(C, C, ldc, X, ldx, Y, yr, yc, mp, K, N);
 }
 
-/// C = C0 op X Y (op Add or Sub), C0 a block with the leading dimension of C: saves copying C0 into C first.
+/// C = C0 op X Y (op add or sub), C0 a block with the leading dimension of C: saves copying C0 into C first.
 template <Op op>
 inline void gemm(double* C, const double* C0, Eigen::Index ldc, const double* X, Eigen::Index ldx,
                  const double* Y, Eigen::Index yr, Eigen::Index yc, Eigen::Index mp, Eigen::Index K,
@@ -245,9 +245,9 @@ inline void gemv_transposed(double* y, Eigen::Index n, const double* X, Eigen::I
       acc = pmadd(ploadu<Packet>(c + i), ploadu<Packet>(x + i), acc);
     double v = Eigen::internal::predux(acc);
     for (Eigen::Index i = whole; i < K; ++i) v += c[i] * x[i];
-    if constexpr (op == Op::Set)
+    if constexpr (op == Op::set)
       y[j] = v;
-    else if constexpr (op == Op::Add)
+    else if constexpr (op == Op::add)
       y[j] += v;
     else
       y[j] -= v;

@@ -196,9 +196,9 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
   for (std::size_t k = N; k-- > 0;) {
     const bool extra = terms && terms->active[k];
     const double* P = P_[k + 1].data();  // symmetric: P B = P' B
-    gemm<Op::Set>(PB_.data(), nxp, P, nxp, d.B[k].data(), 1, nxp, mpx, nx, nu);
+    gemm<Op::set>(PB_.data(), nxp, P, nxp, d.B[k].data(), 1, nxp, mpx, nx, nu);
     Eigen::MatrixXd& L = L_;
-    gemm<Op::Add>(L.data(), d.R[k].data(), nup, d.Bt[k].data(), nup, PB_.data(), 1, nxp, mpu, nx, nu);
+    gemm<Op::add>(L.data(), d.R[k].data(), nup, d.Bt[k].data(), nup, PB_.data(), 1, nxp, mpu, nx, nu);
     for (Index i = 0; i < nu; ++i) L(i, i) += su[k][i];
     if (extra) L += terms->R[k];
     shift_[static_cast<Index>(k)] = 0.0;
@@ -211,15 +211,15 @@ bool RiccatiRecursion::factor(const PaddedStageData& d, const Vectors& sx, const
     substitution_coefficients(L.data(), nup, nu, coefficients_[k].data());
     if (k == 0) break;  // x_0 is fixed: neither K_0 nor P_0 is needed
     // G = S' + A'PB; Z = G L^-T, W = Z D^-1, K' = -W L^-1 (= -G Ruu^-1).
-    gemm<Op::Add>(Zt_.data(), d.St[k].data(), nxp, d.At[k].data(), nxp, PB_.data(), 1, nxp, mpx, nx, nu);
+    gemm<Op::add>(Zt_.data(), d.St[k].data(), nxp, d.At[k].data(), nxp, PB_.data(), 1, nxp, mpx, nx, nu);
     if (extra) Zt_ += terms->St[k];
     gains(Zt_.data(), Wt_.data(), Kt_[k].data(), nxp, mpx, c, dinv, nu);
     // P_k = Q + sx + A'(PA) - G Ruu^-1 G' (= W Z'), both triangles (cheaper than computing one and mirroring
     // it; P_k is then symmetric to rounding only, which the products above do not mind).
-    gemm<Op::Set>(PA_.data(), nxp, P, nxp, d.A[k].data(), 1, nxp, mpx, nx, nx);
+    gemm<Op::set>(PA_.data(), nxp, P, nxp, d.A[k].data(), 1, nxp, mpx, nx, nx);
     Eigen::MatrixXd& Pk = P_[k];
-    gemm<Op::Add>(Pk.data(), d.Q[k].data(), nxp, d.At[k].data(), nxp, PA_.data(), 1, nxp, mpx, nx, nx);
-    gemm<Op::Sub>(Pk.data(), nxp, Wt_.data(), nxp, Zt_.data(), nxp, 1, mpx, nu, nx);
+    gemm<Op::add>(Pk.data(), d.Q[k].data(), nxp, d.At[k].data(), nxp, PA_.data(), 1, nxp, mpx, nx, nx);
+    gemm<Op::sub>(Pk.data(), nxp, Wt_.data(), nxp, Zt_.data(), nxp, 1, mpx, nu, nx);
     for (Index i = 0; i < nx; ++i) Pk(i, i) += sx[k][i];
     if (extra) Pk += terms->Q[k];
   }
@@ -234,26 +234,26 @@ void RiccatiRecursion::solve(const PaddedStageData& d, const Vectors& gx, const 
   for (std::size_t k = N; k-- > 0;) {
     // w = p_{k+1} + P_{k+1} e_k, ru = gu + B'w, kff = -Ruu^{-1} ru, p_k = gx + A'w + K'ru.
     w_ = p_[k + 1];
-    gemv<Op::Add>(w_.data(), nxp, P_[k + 1].data(), nxp, e[k].data(), nx);
+    gemv<Op::add>(w_.data(), nxp, P_[k + 1].data(), nxp, e[k].data(), nx);
     ru_.head(nu) = gu[k];
-    gemv<Op::Add>(ru_.data(), nu, d.Bt[k].data(), nup, w_.data(), nx);
+    gemv<Op::add>(ru_.data(), nu, d.Bt[k].data(), nup, w_.data(), nx);
     double* kff = kff_[k].data();  // kff = -Ruu^-1 ru
     for (Index i = 0; i < nu; ++i) kff[i] = ru_[i];
     substitute_negated(coefficients_[k].data(), dinv_[k].data(), nu, kff);
     if (k == 0) break;
     p_[k].head(nx) = gx[k];
-    gemv<Op::Add>(p_[k].data(), nx, d.At[k].data(), nxp, w_.data(), nx);
-    gemv<Op::Add>(p_[k].data(), nx, Kt_[k].data(), nxp, ru_.data(), nu);
+    gemv<Op::add>(p_[k].data(), nx, d.At[k].data(), nxp, w_.data(), nx);
+    gemv<Op::add>(p_[k].data(), nx, Kt_[k].data(), nxp, ru_.data(), nu);
   }
   dx[0].setZero();
   for (std::size_t k = 0; k < N; ++k) {
     du[k] = kff_[k].head(nu);
-    if (k > 0) gemv_transposed<Op::Add>(du[k].data(), nu, Kt_[k].data(), nxp, dx[k].data(), nx);
+    if (k > 0) gemv_transposed<Op::add>(du[k].data(), nu, Kt_[k].data(), nxp, dx[k].data(), nx);
     dx[k + 1] = e[k];
-    if (k > 0) gemv<Op::Add>(dx[k + 1].data(), nx, d.A[k].data(), nxp, dx[k].data(), nx);
-    gemv<Op::Add>(dx[k + 1].data(), nx, d.B[k].data(), nxp, du[k].data(), nu);
+    if (k > 0) gemv<Op::add>(dx[k + 1].data(), nx, d.A[k].data(), nxp, dx[k].data(), nx);
+    gemv<Op::add>(dx[k + 1].data(), nx, d.B[k].data(), nxp, du[k].data(), nu);
     pi[k] = p_[k + 1].head(nx);
-    gemv<Op::Add>(pi[k].data(), nx, P_[k + 1].data(), nxp, dx[k + 1].data(), nx);
+    gemv<Op::add>(pi[k].data(), nx, P_[k + 1].data(), nxp, dx[k + 1].data(), nx);
   }
 }
 

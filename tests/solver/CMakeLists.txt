@@ -29,6 +29,6 @@ semiactive_add_test(stage_hessian_check_test SOURCES stage_hessian_check_test.cp
 target_include_directories(stage_hessian_check_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
 semiactive_add_test(ruiz_equilibration_test SOURCES ruiz_equilibration_test.cpp LIBS semiactive_solver)
 target_include_directories(ruiz_equilibration_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
-semiactive_add_test(condensed_riccati_test SOURCES condensed_riccati_test.cpp LIBS semiactive_solver)
-target_include_directories(condensed_riccati_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
+semiactive_add_test(paired_riccati_test SOURCES paired_riccati_test.cpp LIBS semiactive_solver)
+target_include_directories(paired_riccati_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)
 semiactive_add_test(fmpc_status_test SOURCES fmpc_status_test.cpp LIBS semiactive_solver)

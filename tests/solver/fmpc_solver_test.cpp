@@ -368,14 +368,14 @@ TEST(FmpcSolver, PartialCondensingTakesTheSameStepsAsTheStageWiseRecursion) {
       }
     }
     for (FmpcSettings s : {FmpcSettings::accurate(1e-9), FmpcSettings::real_time()}) {
-      FmpcSolver condensed(d, s);
+      FmpcSolver paired(d, s);
       s.partial_condensing = false;
       FmpcSolver stage_wise(d, s);
-      const FmpcInfo a = condensed.solve(qp), b = stage_wise.solve(qp);
+      const FmpcInfo a = paired.solve(qp), b = stage_wise.solve(qp);
       ASSERT_EQ(a.status, b.status) << "N=" << c.N << " nx=" << c.nx;
       EXPECT_EQ(a.iterations, b.iterations) << "N=" << c.N << " nx=" << c.nx;
       EXPECT_LT(relative(a.objective, b.objective), 1e-9) << "N=" << c.N << " nx=" << c.nx;
-      EXPECT_LT(max_relative_difference(condensed.solution(), stage_wise.solution()), 1e-7)
+      EXPECT_LT(max_relative_difference(paired.solution(), stage_wise.solution()), 1e-7)
           << "N=" << c.N << " nx=" << c.nx << " " << to_string(s.mode);
     }
   }

@@ -47,7 +47,7 @@ struct FmpcSettings {
   /// Newton step by partial condensing: stages paired, the state inside each pair eliminated, the Riccati
   /// recursion on ceil(N/2) stages of 2 nu inputs. Used when it saves flops for (nx, nu) (nu small against
   /// nx), the eliminated states x_1, x_3, ... have no finite bounds and no stage has general rows (their
-  /// C'Sigma C changes the condensed Hessians at every step); otherwise the stage-wise recursion.
+  /// C'Sigma C changes the pairs' Hessians at every step); otherwise the stage-wise recursion.
   /// The same Newton step either way, to rounding.
   bool partial_condensing = true;
 

@@ -20,7 +20,7 @@
 /// recursion then runs on N/2 stages of 2 nu inputs: about a third fewer flops, still linear in N), and
 /// stages with equal matrices share one copy of them. General rows add C'Sigma C (and the D terms) to the
 /// stage Hessians of the recursion, so a problem with general rows always takes the stage-wise recursion
-/// (the pairs' condensed Hessians would change at every step). Real-time mode
+/// (the pairs' Hessians would change at every step). Real-time mode
 /// keeps kappa fixed and takes at most K steps (bounded, deterministic work); accurate mode drives
 /// the barrier to zero by Mehrotra predictor-corrector steps (one factorisation, two solves each).
 /// Iterates always stay strictly inside the bounds; the dynamics hold at convergence.

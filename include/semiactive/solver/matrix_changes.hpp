@@ -1,6 +1,6 @@
 #pragma once
 /// Which matrices of an OcpQp the caller changed since the previous solve (OSQP's update_data_* made a
-/// flag per matrix): the solver rescales, re-checks and re-condenses only what it is told changed, and
+/// flag per matrix): the solver rescales, re-checks and re-pairs only what it is told changed, and
 /// compares nothing with stored copies. The vectors (x0, b, q, r, all bounds) are read at every solve.
 namespace semiactive::solver {
 

@@ -1,7 +1,7 @@
 // The Newton step by partial condensing against the dense KKT solve of the same LQ problem: every stage's
 // dx, du and pi, for even and odd N (a last single stage), barrier Hessians on the kept states, badly
 // conditioned input Hessians, and the regularised step.
-#include "condensed_riccati.hpp"
+#include "paired_riccati.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ using namespace testing;
 /// Zero barrier Hessian on the states the pairing eliminates (the condition under which it applies).
 void clear_eliminated(Lq& p, Index N) {
   for (Index k = 1; k < N; ++k)
-    if (CondensedRiccati::eliminated(k, N)) p.sx[static_cast<std::size_t>(k)].setZero();
+    if (PairedRiccati::eliminated(k, N)) p.sx[static_cast<std::size_t>(k)].setZero();
 }
 
 struct Step {
@@ -25,18 +25,18 @@ struct Step {
       : dx(N + 1, VectorXd::Zero(nx)), du(N, VectorXd::Zero(nu)), pi(N, VectorXd::Zero(nx)) {}
 };
 
-/// The condensed Newton step of p (stage data loaded, condensed, factorised with the given regularisation).
+/// The paired Newton step of p (stage data loaded, paired, factorised with the given regularisation).
 struct CondensedStep {
   PaddedStageData d;
-  CondensedRiccati condensed;
+  PairedRiccati paired;
   Step s;
   bool factored;
   CondensedStep(const Lq& p, Index N, Index nx, Index nu, double regularisation = 0.0)
-      : d(N, nx, nu), condensed(N, nx, nu), s(N, nx, nu) {
+      : d(N, nx, nu), paired(N, nx, nu), s(N, nx, nu) {
     d.load(p.A, p.B, p.Q, p.S, p.R);
-    condensed.condense(d);
-    factored = condensed.factor(p.sx, p.su, regularisation);
-    if (factored) condensed.solve(d, p.gx, p.gu, p.e, s.dx, s.du, s.pi);
+    paired.pair_stages(d);
+    factored = paired.factor(p.sx, p.su, regularisation);
+    if (factored) paired.solve(d, p.gx, p.gu, p.e, s.dx, s.du, s.pi);
   }
 };
 
@@ -48,7 +48,7 @@ void expect_agrees_with_dense(const Lq& p, const Step& s, Index N, Index nx, Ind
   EXPECT_LT(max_abs_diff(s.pi, rpi) / max_abs(rpi), tol) << "N " << N << " nx " << nx << " nu " << nu;
 }
 
-TEST(CondensedRiccati, AgreesWithDenseKktSolveForEvenAndOddHorizons) {
+TEST(PairedRiccati, AgreesWithDenseKktSolveForEvenAndOddHorizons) {
   unsigned seed = 1;
   for (bool spread : {false, true})
     for (Index N : {1, 2, 3, 4, 7, 10})
@@ -62,32 +62,32 @@ TEST(CondensedRiccati, AgreesWithDenseKktSolveForEvenAndOddHorizons) {
         }
 }
 
-TEST(CondensedRiccati, RegularisedStepSolvesTheShiftedProblem) {
+TEST(PairedRiccati, RegularisedStepSolvesTheShiftedProblem) {
   // As for the stage-wise recursion: the regularisation must change exactly R_k + input_shift(k) I.
   const Index N = 5, nx = 9, nu = 2;
   Lq p = random_lq(N, nx, nu, 21);
   clear_eliminated(p, N);
   const CondensedStep exact(p, N, nx, nu);
   ASSERT_TRUE(exact.factored);
-  for (Index k = 0; k < N; ++k) EXPECT_EQ(exact.condensed.input_shift(k), 0.0);
+  for (Index k = 0; k < N; ++k) EXPECT_EQ(exact.paired.input_shift(k), 0.0);
   const CondensedStep c(p, N, nx, nu, 1e-3);
   ASSERT_TRUE(c.factored);
   Lq shifted = p;
   for (Index k = 0; k < N; ++k) {
-    EXPECT_GT(c.condensed.input_shift(k), 1e-3);
-    shifted.su[static_cast<std::size_t>(k)].array() += c.condensed.input_shift(k);
+    EXPECT_GT(c.paired.input_shift(k), 1e-3);
+    shifted.su[static_cast<std::size_t>(k)].array() += c.paired.input_shift(k);
   }
   expect_agrees_with_dense(shifted, c.s, N, nx, nu, 1e-9);
 }
 
-TEST(CondensedRiccati, FollowsTheStageDataWhenCondensedAgain) {
+TEST(PairedRiccati, FollowsTheStageDataWhenPairedAgain) {
   const Index N = 6, nx = 10, nu = 3;
   Lq p = random_lq(N, nx, nu, 5);
   clear_eliminated(p, N);
   PaddedStageData d(N, nx, nu);
   d.load(p.A, p.B, p.Q, p.S, p.R);
-  CondensedRiccati condensed(N, nx, nu);
-  condensed.condense(d);
+  PairedRiccati paired(N, nx, nu);
+  paired.pair_stages(d);
   Lq q = random_lq(N, nx, nu, 6);  // new stage data, same barrier Hessians and right-hand sides
   q.sx = p.sx;
   q.su = p.su;
@@ -95,21 +95,21 @@ TEST(CondensedRiccati, FollowsTheStageDataWhenCondensedAgain) {
   q.gu = p.gu;
   q.e = p.e;
   d.load(q.A, q.B, q.Q, q.S, q.R);
-  condensed.condense(d);
-  ASSERT_TRUE(condensed.factor(q.sx, q.su));
+  paired.pair_stages(d);
+  ASSERT_TRUE(paired.factor(q.sx, q.su));
   Step s(N, nx, nu);
-  condensed.solve(d, q.gx, q.gu, q.e, s.dx, s.du, s.pi);
+  paired.solve(d, q.gx, q.gu, q.e, s.dx, s.du, s.pi);
   expect_agrees_with_dense(q, s, N, nx, nu, 1e-9);
 }
 
-TEST(CondensedRiccati, PaysOffWhenInputsAreFewAgainstStates) {
-  EXPECT_TRUE(CondensedRiccati::pays_off(14, 4));
-  EXPECT_TRUE(CondensedRiccati::pays_off(18, 4));
-  EXPECT_FALSE(CondensedRiccati::pays_off(2, 6));
-  EXPECT_FALSE(CondensedRiccati::pays_off(4, 4));
+TEST(PairedRiccati, PaysOffWhenInputsAreFewAgainstStates) {
+  EXPECT_TRUE(PairedRiccati::pays_off(14, 4));
+  EXPECT_TRUE(PairedRiccati::pays_off(18, 4));
+  EXPECT_FALSE(PairedRiccati::pays_off(2, 6));
+  EXPECT_FALSE(PairedRiccati::pays_off(4, 4));
 }
 
-TEST(CondensedRiccati, ReportsIndefiniteReducedHessian) {
+TEST(PairedRiccati, ReportsIndefiniteReducedHessian) {
   const Index N = 4, nx = 5, nu = 2;
   Lq p = random_lq(N, nx, nu, 7);
   clear_eliminated(p, N);

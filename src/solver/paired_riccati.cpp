@@ -1,4 +1,4 @@
-#include "condensed_riccati.hpp"
+#include "paired_riccati.hpp"
 
 namespace semiactive::solver::detail {
 namespace {
@@ -21,11 +21,11 @@ void transpose_into(Eigen::MatrixXd& to, const Eigen::MatrixXd& from, Index r, I
 
 }  // namespace
 
-bool CondensedRiccati::pays_off(Eigen::Index nx, Eigen::Index nu) {
+bool PairedRiccati::pays_off(Eigen::Index nx, Eigen::Index nu) {
   return factor_flops(nx, 2 * nu) <= 0.8 * 2.0 * factor_flops(nx, nu);
 }
 
-CondensedRiccati::CondensedRiccati(Eigen::Index N, Eigen::Index nx, Eigen::Index nu)
+PairedRiccati::PairedRiccati(Eigen::Index N, Eigen::Index nx, Eigen::Index nu)
     : N_(N),
       nx_(nx),
       nu_(nu),
@@ -44,11 +44,11 @@ CondensedRiccati::CondensedRiccati(Eigen::Index N, Eigen::Index nx, Eigen::Index
       QB_(Eigen::MatrixXd::Zero(padded(nx), nu)),
       h_(Eigen::VectorXd::Zero(padded(nx))) {}
 
-void CondensedRiccati::condense(const PaddedStageData& d) {
+void PairedRiccati::pair_stages(const PaddedStageData& d) {
   const Index nx = nx_, nu = nu_, nxp = d.nxp, mpx = nxp / kPacket;
   for (Index j = 0; j < blocks_; ++j) {
     const auto b = static_cast<std::size_t>(j), k = static_cast<std::size_t>(2 * j);
-    // A pair made of the same stage data as the pair before has the same condensed stage: share its blocks.
+    // A pair made of the same stage data as the pair before has the same pair stage: share its blocks.
     if (j > 0 && paired(j) && d.same_stage(k, k - 2) && d.same_stage(k + 1, k - 1)) {
       for (StageBlocks* m : {&c_.A, &c_.At, &c_.B, &c_.Bt, &c_.Q, &c_.S, &c_.St, &c_.R}) m->share_previous(b);
       continue;
@@ -67,13 +67,13 @@ void CondensedRiccati::condense(const PaddedStageData& d) {
       for (Index i = nu; i < 2 * nu; ++i) Rb(i, i) = 1.0;
     } else {
       const Eigen::MatrixXd &A0 = d.A[k], &At0 = d.At[k], &B0 = d.B[k], &Q1 = d.Q[k + 1], &St1 = d.St[k + 1];
-      gemm<Op::Set>(QA_.data(), nxp, Q1.data(), nxp, A0.data(), 1, nxp, mpx, nx, nx);
-      gemm<Op::Set>(QB_.data(), nxp, Q1.data(), nxp, B0.data(), 1, nxp, mpx, nx, nu);
+      gemm<Op::set>(QA_.data(), nxp, Q1.data(), nxp, A0.data(), 1, nxp, mpx, nx, nx);
+      gemm<Op::set>(QB_.data(), nxp, Q1.data(), nxp, B0.data(), 1, nxp, mpx, nx, nu);
       // Qb = Q_2j + A'(Q A): the first block's is not used (x_0 is fixed), but the next block may share it.
-      gemm<Op::Add>(Qb.data(), d.Q[k].data(), nxp, At0.data(), nxp, QA_.data(), 1, nxp, mpx, nx, nx);
+      gemm<Op::add>(Qb.data(), d.Q[k].data(), nxp, At0.data(), nxp, QA_.data(), 1, nxp, mpx, nx, nx);
       // Sb' = [S_2j' + A'(Q B), A' S_2j+1'].
-      gemm<Op::Add>(Stb.data(), d.St[k].data(), nxp, At0.data(), nxp, QB_.data(), 1, nxp, mpx, nx, nu);
-      gemm<Op::Set>(Stb.data() + nu * nxp, nxp, At0.data(), nxp, St1.data(), 1, nxp, mpx, nx, nu);
+      gemm<Op::add>(Stb.data(), d.St[k].data(), nxp, At0.data(), nxp, QB_.data(), 1, nxp, mpx, nx, nu);
+      gemm<Op::set>(Stb.data() + nu * nxp, nxp, At0.data(), nxp, St1.data(), 1, nxp, mpx, nx, nu);
       // Rb: small blocks, element-wise.
       for (Index c = 0; c < nu; ++c) {
         for (Index r = 0; r < nu; ++r) {
@@ -89,8 +89,8 @@ void CondensedRiccati::condense(const PaddedStageData& d) {
         }
       }
       // Ab = A_2j+1 A_2j, Bb = [A_2j+1 B_2j, B_2j+1].
-      gemm<Op::Set>(Ab.data(), nxp, d.A[k + 1].data(), nxp, A0.data(), 1, nxp, mpx, nx, nx);
-      gemm<Op::Set>(Bb.data(), nxp, d.A[k + 1].data(), nxp, B0.data(), 1, nxp, mpx, nx, nu);
+      gemm<Op::set>(Ab.data(), nxp, d.A[k + 1].data(), nxp, A0.data(), 1, nxp, mpx, nx, nx);
+      gemm<Op::set>(Bb.data(), nxp, d.A[k + 1].data(), nxp, B0.data(), 1, nxp, mpx, nx, nu);
       Bb.middleCols(nu, nu) = d.B[k + 1];
     }
     transpose_into(c_.At.own(b), Ab, nx, nx);
@@ -100,7 +100,7 @@ void CondensedRiccati::condense(const PaddedStageData& d) {
   c_.Q.own(static_cast<std::size_t>(blocks_)) = d.Q[static_cast<std::size_t>(N_)];
 }
 
-bool CondensedRiccati::factor(const Vectors& sx, const Vectors& su, double regularisation) {
+bool PairedRiccati::factor(const Vectors& sx, const Vectors& su, double regularisation) {
   const Index nu = nu_;
   for (Index j = 0; j < blocks_; ++j) {
     const auto b = static_cast<std::size_t>(j), k = static_cast<std::size_t>(2 * j);
@@ -115,10 +115,10 @@ bool CondensedRiccati::factor(const Vectors& sx, const Vectors& su, double regul
   return inner_.factor(c_, csx_, csu_, regularisation);
 }
 
-void CondensedRiccati::solve(const PaddedStageData& d, const Vectors& gx, const Vectors& gu, const Vectors& e,
+void PairedRiccati::solve(const PaddedStageData& d, const Vectors& gx, const Vectors& gu, const Vectors& e,
                              Vectors& dx, Vectors& du, Vectors& pi) {
   const Index nx = nx_, nu = nu_, nxp = d.nxp, nup = d.nup;
-  // Gradients and defects of the condensed stages: with dx_{k+1} = A dx_k + B du_k + e_k (k = 2j), stage k+1
+  // Gradients and defects of the pair stages: with dx_{k+1} = A dx_k + B du_k + e_k (k = 2j), stage k+1
   // adds h = gx_{k+1} + Q_{k+1} e_k to the gradient of dx_{k+1} and S_{k+1} e_k to that of du_{k+1}.
   for (Index j = 0; j < blocks_; ++j) {
     const auto b = static_cast<std::size_t>(j), k = static_cast<std::size_t>(2 * j);
@@ -131,17 +131,17 @@ void CondensedRiccati::solve(const PaddedStageData& d, const Vectors& gx, const 
       continue;
     }
     h_.head(nx) = gx[k + 1];
-    gemv<Op::Add>(h_.data(), nx, d.Q[k + 1].data(), nxp, e[k].data(), nx);
+    gemv<Op::add>(h_.data(), nx, d.Q[k + 1].data(), nxp, e[k].data(), nx);
     ce_[b] = e[k + 1];
-    gemv<Op::Add>(ce_[b].data(), nx, d.A[k + 1].data(), nxp, e[k].data(), nx);
+    gemv<Op::add>(ce_[b].data(), nx, d.A[k + 1].data(), nxp, e[k].data(), nx);
     if (j > 0) {
       g = gx[k];
-      gemv<Op::Add>(g.data(), nx, d.At[k].data(), nxp, h_.data(), nx);
+      gemv<Op::add>(g.data(), nx, d.At[k].data(), nxp, h_.data(), nx);
     }
     gb.head(nu) = gu[k];
     gb.tail(nu) = gu[k + 1];
-    gemv<Op::Add>(gb.data(), nu, d.Bt[k].data(), nup, h_.data(), nx);
-    gemv<Op::Add>(gb.data() + nu, nu, d.S[k + 1].data(), nup, e[k].data(), nx);
+    gemv<Op::add>(gb.data(), nu, d.Bt[k].data(), nup, h_.data(), nx);
+    gemv<Op::add>(gb.data() + nu, nu, d.S[k + 1].data(), nup, e[k].data(), nx);
   }
   cgx_[static_cast<std::size_t>(blocks_)] = gx[static_cast<std::size_t>(N_)];
   inner_.solve(c_, cgx_, cgu_, ce_, cdx_, cdu_, cpi_);
@@ -157,13 +157,13 @@ void CondensedRiccati::solve(const PaddedStageData& d, const Vectors& gx, const 
     }
     du[k + 1] = cdu_[b].tail(nu);
     dx[k + 1] = e[k];
-    if (j > 0) gemv<Op::Add>(dx[k + 1].data(), nx, d.A[k].data(), nxp, dx[k].data(), nx);
-    gemv<Op::Add>(dx[k + 1].data(), nx, d.B[k].data(), nxp, du[k].data(), nu);
+    if (j > 0) gemv<Op::add>(dx[k + 1].data(), nx, d.A[k].data(), nxp, dx[k].data(), nx);
+    gemv<Op::add>(dx[k + 1].data(), nx, d.B[k].data(), nxp, du[k].data(), nu);
     pi[k + 1] = cpi_[b];
     pi[k] = gx[k + 1];
-    gemv<Op::Add>(pi[k].data(), nx, d.Q[k + 1].data(), nxp, dx[k + 1].data(), nx);
-    gemv<Op::Add>(pi[k].data(), nx, d.St[k + 1].data(), nxp, du[k + 1].data(), nu);
-    gemv<Op::Add>(pi[k].data(), nx, d.At[k + 1].data(), nxp, pi[k + 1].data(), nx);
+    gemv<Op::add>(pi[k].data(), nx, d.Q[k + 1].data(), nxp, dx[k + 1].data(), nx);
+    gemv<Op::add>(pi[k].data(), nx, d.St[k + 1].data(), nxp, du[k + 1].data(), nu);
+    gemv<Op::add>(pi[k].data(), nx, d.At[k + 1].data(), nxp, pi[k + 1].data(), nx);
   }
   dx[static_cast<std::size_t>(N_)] = cdx_[static_cast<std::size_t>(blocks_)];
 }
