@@ -105,6 +105,7 @@ target_compile_definitions(semiactive_options INTERFACE
 # (docs/architecture.md):
 #   real-time core (Eigen): model, solver, control (the real-time laws), observer (the online estimators),
 #   ecu (the control unit, its packets and UDP link);
+#   ocp_qp_io: the solver's problems as ocp-qp/1 (JSON) files, above the solver;
 #   configuration: io (TOML and JSON readers that build the core's settings), realtime_catalogue (the
 #   real-time laws by name);
 #   offline tools: optimal (optimal-mpc, IPOPT), observer_design (LMI and Riccati design, gain files,
@@ -113,7 +114,7 @@ target_compile_definitions(semiactive_options INTERFACE
 #   simulator: road, damper, plant, sim (scenario and closed loop);
 #   applications: run (one closed-loop run and its files), limit (the clairvoyant optimum), sweep, study,
 #   hil (the bench and the unit of a scenario), capi (the C interface).
-set(SEMIACTIVE_COMPONENTS model solver control observer ecu io realtime_catalogue optimal observer_design
+set(SEMIACTIVE_COMPONENTS model solver ocp_qp_io control observer ecu io realtime_catalogue optimal observer_design
                           control_setup catalogue metrics road damper plant sim run limit sweep study hil capi)
 add_library(semiactive INTERFACE)
 set_target_properties(semiactive PROPERTIES EXPORT_NAME semiactive)

@@ -116,7 +116,7 @@ void run(benchmark::State& state, FmpcSettings settings, bool scheduled = false)
     excess_max = std::max(excess_max, e);
     newton += info.iterations;
     solves += 1;
-    failures += info.status == SolverStatus::NumericalFailure ? 1.0 : 0.0;
+    failures += info.status == SolverStatus::numerical_failure ? 1.0 : 0.0;
     ++i;
   }
   // Percentiles of the single solves (the Time column is their mean).
@@ -172,7 +172,7 @@ void BM_FmpcCorpusAccurate(benchmark::State& state) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     state.SetIterationTime(seconds);
     fastest[p] = std::min(fastest[p], 1e6 * seconds);
-    if (i < kCorpusProblems) solved += info.status == SolverStatus::Solved ? 1.0 : 0.0;
+    if (i < kCorpusProblems) solved += info.status == SolverStatus::solved ? 1.0 : 0.0;
     ++i;
   }
   for (unsigned p = 0; p < kCorpusProblems; ++p) (problems[p].general ? general : box).push_back(fastest[p]);

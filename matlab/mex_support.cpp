@@ -8,10 +8,10 @@
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/model/model_matrices.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 #include "semiactive/run/closed_loop_run.hpp"
 #include "semiactive/sim/scenario.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::mex {
 
@@ -55,6 +55,7 @@ Run simulate(const std::string& scenario_file, const std::string& controller) {
 nlohmann::json solve_qp(const std::string& problem, const std::string& mode, double kappa, int iterations,
                         double tolerance) {
   using namespace semiactive::solver;
+  using namespace semiactive::ocp_qp_io;
   if (mode != "realtime" && mode != "accurate")
     throw std::invalid_argument("mode: must be \"realtime\" or \"accurate\", got \"" + mode + "\"");
   const OcpQp qp = problem.find('{') != std::string::npos

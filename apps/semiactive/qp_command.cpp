@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::apps {
 namespace {
@@ -31,6 +31,7 @@ struct QpSolveOptions {
 
 void run_qp_solve(const QpSolveOptions& o) {
   using namespace semiactive::solver;
+  using namespace semiactive::ocp_qp_io;
   const OcpQp qp = read_ocp_qp(o.file);
   FmpcSettings settings =
       o.mode == "accurate" ? FmpcSettings::accurate(o.tolerance) : FmpcSettings::real_time(o.kappa);
@@ -52,12 +53,12 @@ void run_qp_solve(const QpSolveOptions& o) {
   // Real-time mode stops after its Newton steps, its multipliers of the barrier's size: they carry no
   // certificate. When its iterate leaves the constraints unmet, the accurate mode's Farkas test (its
   // multipliers grow into one on an infeasible problem) decides whether the problem has any solution.
-  if (settings.mode == FmpcMode::RealTime && info.status == SolverStatus::Approximate &&
+  if (settings.mode == SolveMode::real_time && info.status == SolverStatus::approximate &&
       !(info.relative_primal_residual <= std::max(1e-8, o.tolerance))) {
     FmpcSolver farkas(qp.dims, FmpcSettings::accurate(o.tolerance));
     const FmpcInfo check = farkas.solve(qp, MatrixChanges::all());
-    if (check.status == SolverStatus::PrimalInfeasible) {
-      info.status = SolverStatus::PrimalInfeasible;
+    if (check.status == SolverStatus::primal_infeasible) {
+      info.status = SolverStatus::primal_infeasible;
       info.detail =
           "the real-time iterate leaves the constraints unmet and the accurate mode's Farkas test "
           "proves that no point satisfies them";
@@ -70,8 +71,8 @@ void run_qp_solve(const QpSolveOptions& o) {
   const std::string what = "qp solve: " + std::string(to_string(info.status)) +
                            (info.detail.empty() ? "" : ": " + std::string(info.detail));
   if (!has_solution(info.status)) throw std::runtime_error(what);  // the data checks refused the problem
-  const bool usable = info.status == SolverStatus::Solved ||
-                      (info.status == SolverStatus::Approximate && settings.mode == FmpcMode::RealTime);
+  const bool usable = info.status == SolverStatus::solved ||
+                      (info.status == SolverStatus::approximate && settings.mode == SolveMode::real_time);
   if (!usable) {
     std::cout.flush();
     std::cerr << "semiactive: " << what << '\n';

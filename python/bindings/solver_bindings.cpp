@@ -3,8 +3,8 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace py = pybind11;
 
@@ -16,6 +16,7 @@ namespace {
 std::string solve(const solver::OcpQp& qp, const std::string& mode, double kappa, int iterations,
                   double tolerance) {
   using namespace semiactive::solver;
+  using namespace semiactive::ocp_qp_io;
   if (mode != "realtime" && mode != "accurate")
     throw std::invalid_argument("solve_qp: mode: must be \"realtime\" or \"accurate\", got \"" + mode + "\"");
   FmpcSettings settings =
@@ -46,14 +47,16 @@ void register_solver(py::module_& m) {
   m.def(
       "_solve_qp_file",
       [](const std::filesystem::path& file, const std::string& mode, double kappa, int iterations,
-         double tolerance) { return solve(solver::read_ocp_qp(file), mode, kappa, iterations, tolerance); },
+         double tolerance) {
+        return solve(ocp_qp_io::read_ocp_qp(file), mode, kappa, iterations, tolerance);
+      },
       py::arg("file"), py::arg("mode"), py::arg("kappa"), py::arg("iterations"), py::arg("tolerance"));
   m.def(
       "_solve_qp_json",
       [](const std::string& document, const std::string& mode, double kappa, int iterations,
          double tolerance) {
         const nlohmann::json j = nlohmann::json::parse(document);
-        return solve(solver::ocp_qp_from_json(j, "problem"), mode, kappa, iterations, tolerance);
+        return solve(ocp_qp_io::ocp_qp_from_json(j, "problem"), mode, kappa, iterations, tolerance);
       },
       py::arg("document"), py::arg("mode"), py::arg("kappa"), py::arg("iterations"), py::arg("tolerance"));
 }

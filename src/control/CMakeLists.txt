@@ -1,1 +1,1 @@
-semiactive_add_component(control DEPENDS semiactive_model semiactive_solver)
+semiactive_add_component(control DEPENDS semiactive_model semiactive_solver PRIVATE_DEPENDS semiactive_ocp_qp_io)

@@ -12,7 +12,7 @@ CondensedBarrierSolver::CondensedBarrierSolver(const Eigen::VectorXd& lb, const 
   if (n < 1 || ub.size() != n) throw std::invalid_argument("condensed solver: bound sizes");
   if (!lb.allFinite() || !ub.allFinite() || !(width_.minCoeff() > 0.0))
     throw std::invalid_argument("condensed solver: bounds must be finite with lb < ub");
-  if (!(s.kappa > 0.0) || s.newton_steps < 1 || !(s.tolerance > 0.0) || !(s.gap_fraction >= 0.0) ||
+  if (!(s.relative_kappa > 0.0) || s.newton_steps < 1 || !(s.tolerance > 0.0) || !(s.gap_fraction >= 0.0) ||
       !(s.margin > 0.0 && s.margin < 0.5))
     throw std::invalid_argument("condensed solver: settings out of range");
   hz_.setZero(n, n);
@@ -57,14 +57,14 @@ bool CondensedBarrierSolver::factorise_and_solve() noexcept {
 }
 
 CondensedBarrierInfo CondensedBarrierSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                                                   Eigen::VectorXd& u, double kappa) noexcept {
+                                                   Eigen::VectorXd& u, double relative_kappa) noexcept {
   CondensedBarrierInfo info;
   const Eigen::Index n = size();
   // U = lb + W z:  Hz = W H W,  gz = W (g + H lb).
   hz_ = width_.asDiagonal() * H * width_.asDiagonal();
   hzz_.noalias() = H * lb_;
   gz_ = width_.cwiseProduct(g + hzz_);
-  const double k = kappa * hz_.diagonal().mean();
+  const double k = relative_kappa * hz_.diagonal().mean();
   if (!(std::isfinite(k) && k > 0.0) || !gz_.allFinite()) return info;
   info.duality_gap = 2.0 * static_cast<double>(n) * k;
   for (Eigen::Index i = 0; i < n; ++i) {

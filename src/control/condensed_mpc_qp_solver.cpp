@@ -8,15 +8,15 @@ namespace semiactive::control {
 
 namespace {
 
-// The barrier path of the accurate mode: kappa = 1e-2, 1e-3, ..., 1e-10.
+// The barrier path of the accurate mode: relative_kappa = 1e-2, 1e-3, ..., 1e-10.
 constexpr double kPathStart = 1e-2, kPathEnd = 1e-10;
 
-CondensedBarrierSettings barrier_settings(MpcSolveMode mode, const MpcSolverSettings& s) {
+CondensedBarrierSettings barrier_settings(solver::SolveMode mode, const MpcSolverSettings& s) {
   CondensedBarrierSettings c;
-  c.kappa = s.kappa;
+  c.relative_kappa = s.relative_kappa;
   c.newton_steps = s.newton_steps;
   c.gap_fraction = s.gap_fraction;
-  if (mode == MpcSolveMode::accurate) {  // each barrier problem of the path solved to convergence
+  if (mode == solver::SolveMode::accurate) {  // each barrier problem of the path solved to convergence
     c.newton_steps = 100;
     c.gap_fraction = 0.0;
     c.tolerance = 1e-13;
@@ -30,7 +30,7 @@ Eigen::VectorXd repeat(const model::CornerVector& v, int n) {
 
 }  // namespace
 
-CondensedMpcQpSolver::CondensedMpcQpSolver(const MpcPredictionModel& prediction, MpcSolveMode mode,
+CondensedMpcQpSolver::CondensedMpcQpSolver(const MpcPredictionModel& prediction, solver::SolveMode mode,
                                            const MpcSolverSettings& settings)
     : prediction_(prediction),
       mode_(mode),
@@ -57,7 +57,7 @@ MpcSolveReport CondensedMpcQpSolver::solve(MpcPredictionModel::State x, const Ro
                                            const SchedulingSequence& rho, bool warm) noexcept {
   if (rho.cols() != prediction_.horizon() || road.cols() != prediction_.horizon() ||
       x.size() != prediction_.states()) {
-    report_ = MpcSolveReport{};  // InvalidData: a schedule, road or state of the wrong size
+    report_ = MpcSolveReport{};  // invalid_data: a schedule, road or state of the wrong size
     return report_;
   }
   prediction_.condense(x, road, rho, h_, g_, work_);
@@ -66,24 +66,24 @@ MpcSolveReport CondensedMpcQpSolver::solve(MpcPredictionModel::State x, const Ro
   else
     u_.setZero();  // nominal damping (inside the box: c_min < c_nom < c_max)
   MpcSolveReport report;
-  if (mode_ == MpcSolveMode::real_time) {
+  if (mode_ == solver::SolveMode::real_time) {
     barrier_info_ = barrier_.solve(h_, g_, u_);
     report.status =
-        barrier_info_.ok ? solver::SolverStatus::Approximate : solver::SolverStatus::NumericalFailure;
+        barrier_info_.ok ? solver::SolverStatus::approximate : solver::SolverStatus::numerical_failure;
   } else {
     int iterations = 0;
-    for (double kappa = kPathStart; kappa >= 0.5 * kPathEnd; kappa *= 0.1) {
-      barrier_info_ = barrier_.solve(h_, g_, u_, kappa);
+    for (double relative_kappa = kPathStart; relative_kappa >= 0.5 * kPathEnd; relative_kappa *= 0.1) {
+      barrier_info_ = barrier_.solve(h_, g_, u_, relative_kappa);
       iterations += barrier_info_.iterations;
       if (!barrier_info_.ok) break;
     }
     barrier_info_.iterations = iterations;
-    report.status = !barrier_info_.ok       ? solver::SolverStatus::NumericalFailure
-                    : kkt_conditions_hold() ? solver::SolverStatus::Solved
-                                            : solver::SolverStatus::IterationLimit;
+    report.status = !barrier_info_.ok       ? solver::SolverStatus::numerical_failure
+                    : kkt_conditions_hold() ? solver::SolverStatus::solved
+                                            : solver::SolverStatus::iteration_limit;
   }
   report.iterations = barrier_info_.iterations;
-  report.duality_gap = mode_ == MpcSolveMode::accurate ? certified_gap_ : barrier_info_.duality_gap;
+  report.duality_gap = mode_ == solver::SolveMode::accurate ? certified_gap_ : barrier_info_.duality_gap;
   report_ = report;
   return report;
 }
@@ -132,7 +132,7 @@ void CondensedMpcQpSolver::stagewise_form(MpcPredictionModel::State x, const Roa
   // stationarity by construction; the real-time mode's KKT conditions were not evaluated: not known
   // rather than zero.
   const double unknown = std::numeric_limits<double>::quiet_NaN();
-  const bool checked = mode_ == MpcSolveMode::accurate;
+  const bool checked = mode_ == solver::SolveMode::accurate;
   info.dual_residual = info.relative_dual_residual = checked ? 0.0 : unknown;
   info.relative_duality_gap = checked ? relative_gap_ : unknown;
 }

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "semiactive/solver/ocp_qp_json.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 
 namespace semiactive::control {
 
@@ -30,12 +30,12 @@ Eigen::Vector2d ring_at(const Ring& ring, std::int64_t count, double back) noexc
 }  // namespace
 
 MpcFormulation formulation_of(LpvMpcMethod method, bool blocked) noexcept {
-  const bool stagewise = method == LpvMpcMethod::stagewise || (method == LpvMpcMethod::exact && !blocked);
+  const bool stagewise = method == LpvMpcMethod::stagewise || (method == LpvMpcMethod::accurate && !blocked);
   return stagewise ? MpcFormulation::stagewise : MpcFormulation::condensed;
 }
 
-MpcSolveMode mode_of(LpvMpcMethod method) noexcept {
-  return method == LpvMpcMethod::exact ? MpcSolveMode::accurate : MpcSolveMode::real_time;
+solver::SolveMode mode_of(LpvMpcMethod method) noexcept {
+  return method == LpvMpcMethod::accurate ? solver::SolveMode::accurate : solver::SolveMode::real_time;
 }
 
 LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete, LpvMpcSettings settings)
@@ -85,9 +85,9 @@ void LpvMpc::write_dumps() {
     char stem[64];
     std::snprintf(stem, sizeof stem, "%s-step-%06lld", std::string(name()).c_str(),
                   static_cast<long long>(d.step));
-    solver::write_ocp_qp(d.qp, dir / (std::string(stem) + ".json"));
+    ocp_qp_io::write_ocp_qp(d.qp, dir / (std::string(stem) + ".json"));
     std::ofstream out(dir / (std::string(stem) + ".solution.json"));
-    out << solver::solution_to_json(d.qp, d.solution, d.info).dump(2) << '\n';
+    out << ocp_qp_io::solution_to_json(d.qp, d.solution, d.info).dump(2) << '\n';
     if (!out)
       throw std::runtime_error("cannot write " + (dir / (std::string(stem) + ".solution.json")).string());
     d.written = true;

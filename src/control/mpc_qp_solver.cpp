@@ -6,7 +6,7 @@
 namespace semiactive::control {
 
 std::unique_ptr<MpcQpSolver> make_mpc_qp_solver(const MpcPredictionModel& prediction,
-                                                MpcFormulation formulation, MpcSolveMode mode,
+                                                MpcFormulation formulation, solver::SolveMode mode,
                                                 const MpcSolverSettings& settings) {
   if (formulation == MpcFormulation::stagewise)
     return std::make_unique<StagewiseMpcQpSolver>(prediction, mode, settings);

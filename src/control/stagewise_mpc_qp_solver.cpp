@@ -6,8 +6,8 @@ namespace semiactive::control {
 
 namespace {
 
-solver::FmpcSettings fmpc_settings(MpcSolveMode mode, const MpcSolverSettings& s) {
-  if (mode == MpcSolveMode::accurate) return solver::FmpcSettings::accurate(s.tolerance);
+solver::FmpcSettings fmpc_settings(solver::SolveMode mode, const MpcSolverSettings& s) {
+  if (mode == solver::SolveMode::accurate) return solver::FmpcSettings::accurate(s.tolerance);
   // The stage Hessians are sums of squares: PSD by construction (mpc_prediction_model_test checks it),
   // and rank deficient, which the solver's check (Schur complement Q - S'R^-1 S, one eigen-decomposition
   // per stage) accepts. S and R change with rho every period, so the check would run in every solve;
@@ -27,7 +27,7 @@ const MpcPredictionModel& unblocked(const MpcPredictionModel& prediction) {
 
 }  // namespace
 
-StagewiseMpcQpSolver::StagewiseMpcQpSolver(const MpcPredictionModel& prediction, MpcSolveMode mode,
+StagewiseMpcQpSolver::StagewiseMpcQpSolver(const MpcPredictionModel& prediction, solver::SolveMode mode,
                                            const MpcSolverSettings& settings)
     : prediction_(unblocked(prediction)),
       mode_(mode),
@@ -40,13 +40,13 @@ MpcSolveReport StagewiseMpcQpSolver::solve(MpcPredictionModel::State x, const Ro
                                            const SchedulingSequence& rho, bool warm) noexcept {
   if (rho.cols() != prediction_.horizon() || road.cols() != prediction_.horizon() ||
       x.size() != prediction_.states()) {
-    return MpcSolveReport{};  // InvalidData: a schedule, road or state of the wrong size
+    return MpcSolveReport{};  // invalid_data: a schedule, road or state of the wrong size
   }
   prediction_.update(qp_, x, road, rho);
   solver::MatrixChanges scheduled = solver::MatrixChanges::none();
   scheduled.B = scheduled.S = scheduled.R = true;
-  info_ = warm && mode_ == MpcSolveMode::real_time ? solver_.solve(qp_, warm_, scheduled)
-                                                   : solver_.solve(qp_, scheduled);
+  info_ = warm && mode_ == solver::SolveMode::real_time ? solver_.solve(qp_, warm_, scheduled)
+                                                        : solver_.solve(qp_, scheduled);
   MpcSolveReport report{info_.status, info_.iterations, info_.duality_gap};
   if (!solver::usable_as_command(info_.status)) return report;
   const solver::OcpQpSolution& solution = solver_.solution();

@@ -107,7 +107,7 @@ control::MpcCostSettings read_mpc_cost_settings(TomlTable* t, const model::Vehic
 
 control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t, BarrierWeightKeys barrier) {
   control::MpcSolverSettings s;
-  if (barrier != BarrierWeightKeys::stagewise) s.kappa = positive(t, "kappa", s.kappa);
+  if (barrier != BarrierWeightKeys::stagewise) s.relative_kappa = positive(t, "kappa", s.relative_kappa);
   if (barrier != BarrierWeightKeys::condensed)
     s.stagewise_kappa = positive(t, "stagewise_kappa", s.stagewise_kappa);
   s.newton_steps = integer_in(t, "newton_steps", s.newton_steps, 1, 100);

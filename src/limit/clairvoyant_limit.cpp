@@ -130,7 +130,7 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
       candidate[k] = (out.commands[k] + step.u[k]).cwiseMax(b.c_min).cwiseMin(b.c_max);
       largest = std::max(largest, step.u[k].cwiseAbs().maxCoeff());
     }
-    const bool solved = qp_info.status == solver::SolverStatus::Solved;
+    const bool solved = qp_info.status == solver::SolverStatus::solved;
     if (!solved) ++info.qp_failures;
     if (!(predicted > settings.tolerance * 1e-2 * info.cost)) {
       if (solved) {

@@ -168,7 +168,7 @@ const std::vector<Entry>& registry() {
     auto lpv_mpc = [](bool accurate) {
       return [accurate](const ControllerContext& c, io::TomlTable* t) {
         LpvMpcSettings s;
-        s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
+        s.method = accurate ? LpvMpcMethod::accurate : LpvMpcMethod::condensed;
         s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
         if (t != nullptr && !accurate) {
           const std::string f = t->string_or("formulation", "condensed");

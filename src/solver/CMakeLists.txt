@@ -1,2 +1,2 @@
 # The FMPC solver of linear MPC QPs (ocp-qp/1), knows nothing of cars.
-semiactive_add_component(solver DEPENDS nlohmann_json::nlohmann_json)
+semiactive_add_component(solver)

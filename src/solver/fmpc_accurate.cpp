@@ -62,12 +62,12 @@ bool FmpcWorkspace::accurate_converged(AccurateTolerances& tol, bool& cur_exact,
     cur_exact = true;
     if (merit(cur) < merit(best)) copy_point(cur, best);
   }
-  // The iterations stop on the scaled residuals; Solved needs the caller's KKT conditions (unscaled_kkt).
+  // The iterations stop on the scaled residuals; solved needs the caller's KKT conditions (unscaled_kkt).
   // When the scaled ones are met first, the scaled tolerances are tightened and the iterations go on.
   if (tol.met(cur)) {
     const Kkt kkt = unscaled_kkt(cur, false);
     if (kkt.met(tol.tol)) {
-      info.status = SolverStatus::Solved;
+      info.status = SolverStatus::solved;
       return true;
     }
     tol.tighten_to(cur, kkt);
@@ -77,7 +77,7 @@ bool FmpcWorkspace::accurate_converged(AccurateTolerances& tol, bool& cur_exact,
   // resolve on these data (their accuracy is bounded by the conditioning): stop rather than circle.
   if (tol.first_tightening >= 0 &&
       it - tol.first_tightening >= AccurateTolerances::kIterationsAfterTightening) {
-    info.status = SolverStatus::NumericalFailure;
+    info.status = SolverStatus::numerical_failure;
     info.detail = "the KKT conditions in the caller's units stay above the tolerance (accuracy limit)";
     return true;
   }
@@ -215,13 +215,13 @@ void FmpcWorkspace::accurate_update(double a) {
 }
 
 void FmpcWorkspace::finish_accurate(FmpcInfo& info) {
-  if (info.status == SolverStatus::Solved) copy_point(cur, best);
-  if (info.status != SolverStatus::Solved) {
+  if (info.status == SolverStatus::solved) copy_point(cur, best);
+  if (info.status != SolverStatus::solved) {
     // The last iterate carries the largest multipliers: the certificate, if any, is there.
     evaluate(cur, 0.0);
     add_bound_multipliers(cur);
     if (primal_infeasibility_certificate(cur)) {
-      info.status = SolverStatus::PrimalInfeasible;
+      info.status = SolverStatus::primal_infeasible;
       info.detail = "dynamics and bounds admit no solution (multipliers form an infeasibility certificate)";
     }
   }
@@ -230,18 +230,18 @@ void FmpcWorkspace::finish_accurate(FmpcInfo& info) {
   const Kkt kkt = unscaled_kkt(best, false);
   report(info, kkt);
   // A failure near the optimum (a factorisation at slacks of rounding size, say) may leave a best iterate
-  // that meets the criteria: it is then what Solved means.
-  if (info.status != SolverStatus::Solved && info.status != SolverStatus::PrimalInfeasible &&
+  // that meets the criteria: it is then what solved means.
+  if (info.status != SolverStatus::solved && info.status != SolverStatus::primal_infeasible &&
       kkt.met(settings.tolerance)) {
-    info.status = SolverStatus::Solved;
+    info.status = SolverStatus::solved;
     info.detail = {};
   }
-  info.best_iterate_returned = info.status != SolverStatus::Solved;
+  info.best_iterate_returned = info.status != SolverStatus::solved;
 }
 
 FmpcInfo FmpcWorkspace::solve_accurate() {
   FmpcInfo info;
-  info.status = SolverStatus::IterationLimit;
+  info.status = SolverStatus::iteration_limit;
   AccurateTolerances tol = start_accurate();
   bool cur_exact = true;
   int it = 0;
@@ -250,7 +250,7 @@ FmpcInfo FmpcWorkspace::solve_accurate() {
     predictor_system();  // the Newton matrix and the predictor's right-hand side at cur
     ++info.factorizations;
     if (!factor_newton()) {
-      info.status = SolverStatus::NumericalFailure;
+      info.status = SolverStatus::numerical_failure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
@@ -259,7 +259,7 @@ FmpcInfo FmpcWorkspace::solve_accurate() {
     corrector_gradient(target);
     solve_newton(hx, hu, ht, cur.e, cur.eg, dx, du, dt, dpi, dy);  // corrector (combined) direction
     if (!step_finite()) {
-      info.status = SolverStatus::NumericalFailure;
+      info.status = SolverStatus::numerical_failure;
       info.detail = "Newton step not finite";
       break;
     }

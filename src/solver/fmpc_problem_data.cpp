@@ -31,34 +31,34 @@ bool FmpcWorkspace::check_data(const OcpQp& p, FmpcInfo& info) {
     return false;
   };
   if (!(p.dims == dims) || !p.has_consistent_sizes())
-    return fail(SolverStatus::InvalidDimensions, "problem sizes differ from the solver's dimensions", 0) ||
+    return fail(SolverStatus::invalid_dimensions, "problem sizes differ from the solver's dimensions", 0) ||
            (info.stage = -1, false);
-  if (!finite(p.x0)) return fail(SolverStatus::InvalidData, "x0: NaN or Inf", 0) || (info.stage = -1, false);
+  if (!finite(p.x0)) return fail(SolverStatus::invalid_data, "x0: NaN or Inf", 0) || (info.stage = -1, false);
   // A lower and an upper bound list: no NaN, an interior, and no +inf lower or -inf upper side.
   auto bounds = [&](const VectorXd& lo, const VectorXd& hi, const char* nan, const char* infinite,
                     const char* empty, std::size_t k) {
-    if (!no_nan(lo) || !no_nan(hi)) return fail(SolverStatus::InvalidData, nan, k);
+    if (!no_nan(lo) || !no_nan(hi)) return fail(SolverStatus::invalid_data, nan, k);
     for (Index i = 0; i < lo.size(); ++i) {
       if (lo[i] == kInfinity || hi[i] == -kInfinity)
-        return fail(SolverStatus::EmptyBoundInterval, infinite, k);
-      if (!(lo[i] < hi[i])) return fail(SolverStatus::EmptyBoundInterval, empty, k);
+        return fail(SolverStatus::empty_bound_interval, infinite, k);
+      if (!(lo[i] < hi[i])) return fail(SolverStatus::empty_bound_interval, empty, k);
     }
     return true;
   };
   // Matrices the caller did not change were checked when they were given.
   for (std::size_t k = 0; k <= N; ++k) {
-    if (changed.Q && !finite(p.Q[k])) return fail(SolverStatus::InvalidData, "Q: NaN or Inf", k);
-    if (!finite(p.q[k])) return fail(SolverStatus::InvalidData, "q: NaN or Inf", k);
-    if (changed.C && !finite(p.C[k])) return fail(SolverStatus::InvalidData, "C: NaN or Inf", k);
+    if (changed.Q && !finite(p.Q[k])) return fail(SolverStatus::invalid_data, "Q: NaN or Inf", k);
+    if (!finite(p.q[k])) return fail(SolverStatus::invalid_data, "q: NaN or Inf", k);
+    if (changed.C && !finite(p.C[k])) return fail(SolverStatus::invalid_data, "C: NaN or Inf", k);
     if (!bounds(p.lg[k], p.ug[k], "lg/ug: NaN", "lg = +inf or ug = -inf", "lg >= ug", k)) return false;
     if (k < N) {
-      if (changed.A && !finite(p.A[k])) return fail(SolverStatus::InvalidData, "A: NaN or Inf", k);
-      if (changed.B && !finite(p.B[k])) return fail(SolverStatus::InvalidData, "B: NaN or Inf", k);
-      if (!finite(p.b[k])) return fail(SolverStatus::InvalidData, "b: NaN or Inf", k);
-      if (changed.S && !finite(p.S[k])) return fail(SolverStatus::InvalidData, "S: NaN or Inf", k);
-      if (changed.R && !finite(p.R[k])) return fail(SolverStatus::InvalidData, "R: NaN or Inf", k);
-      if (changed.D && !finite(p.D[k])) return fail(SolverStatus::InvalidData, "D: NaN or Inf", k);
-      if (!finite(p.r[k])) return fail(SolverStatus::InvalidData, "r: NaN or Inf", k);
+      if (changed.A && !finite(p.A[k])) return fail(SolverStatus::invalid_data, "A: NaN or Inf", k);
+      if (changed.B && !finite(p.B[k])) return fail(SolverStatus::invalid_data, "B: NaN or Inf", k);
+      if (!finite(p.b[k])) return fail(SolverStatus::invalid_data, "b: NaN or Inf", k);
+      if (changed.S && !finite(p.S[k])) return fail(SolverStatus::invalid_data, "S: NaN or Inf", k);
+      if (changed.R && !finite(p.R[k])) return fail(SolverStatus::invalid_data, "R: NaN or Inf", k);
+      if (changed.D && !finite(p.D[k])) return fail(SolverStatus::invalid_data, "D: NaN or Inf", k);
+      if (!finite(p.r[k])) return fail(SolverStatus::invalid_data, "r: NaN or Inf", k);
       if (!bounds(p.lbu[k], p.ubu[k], "lbu/ubu: NaN", "lbu = +inf or ubu = -inf", "lbu >= ubu", k))
         return false;
     }
@@ -70,7 +70,7 @@ bool FmpcWorkspace::check_data(const OcpQp& p, FmpcInfo& info) {
 
 bool FmpcWorkspace::check_convexity(FmpcInfo& info) {
   auto fail = [&info](const char* what, std::size_t k) {
-    info.status = SolverStatus::NonConvex;
+    info.status = SolverStatus::non_convex;
     info.detail = what;
     info.stage = static_cast<Index>(k);
     return false;

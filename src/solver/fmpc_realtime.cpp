@@ -12,7 +12,7 @@ FmpcInfo FmpcWorkspace::solve_realtime() {
   // The best iterate (smallest residual) is kept in `best` only when it is not the current one: an accepted
   // step decreases the residual, so the copy is needed only before a step the line search did not accept.
   bool best_is_cur = true;
-  info.status = SolverStatus::Approximate;
+  info.status = SolverStatus::approximate;
   int it = 0;
   for (; it < settings.max_newton_steps; ++it) {
     if (cur.norm2 <= settings.realtime_tolerance && !cur_exact) {
@@ -23,14 +23,14 @@ FmpcInfo FmpcWorkspace::solve_realtime() {
     if (cur.norm2 <= settings.realtime_tolerance) break;  // the barrier problem is solved
     ++info.factorizations;
     if (!factor_newton()) {
-      info.status = SolverStatus::NumericalFailure;
+      info.status = SolverStatus::numerical_failure;
       info.detail = "Riccati factorisation failed (reduced Hessian not positive definite)";
       break;
     }
     // The residual as gradient: dpi and dy are the multiplier steps.
     solve_newton(cur.rx, cur.ru, cur.rt, cur.e, cur.eg, dx, du, dt, dpi, dy);
     if (!step_finite()) {
-      info.status = SolverStatus::NumericalFailure;
+      info.status = SolverStatus::numerical_failure;
       info.detail = "Newton step not finite";
       break;
     }
@@ -66,10 +66,10 @@ FmpcInfo FmpcWorkspace::solve_realtime() {
   const Kkt kkt = unscaled_kkt(best, true);
   report(info, kkt);
   // Without bounds the barrier problem is the QP itself, and a converged iterate may meet the accurate
-  // criteria; with bounds its gap m kappa keeps it Approximate.
-  if (info.status == SolverStatus::Approximate && kkt.met(settings.tolerance))
-    info.status = SolverStatus::Solved;
-  info.best_iterate_returned = info.status == SolverStatus::NumericalFailure;
+  // criteria; with bounds its gap m kappa keeps it approximate.
+  if (info.status == SolverStatus::approximate && kkt.met(settings.tolerance))
+    info.status = SolverStatus::solved;
+  info.best_iterate_returned = info.status == SolverStatus::numerical_failure;
   return info;
 }
 

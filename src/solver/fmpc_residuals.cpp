@@ -148,7 +148,7 @@ double FmpcWorkspace::complementarity(const Iterate& it) const {
 // 1/2 u'(g_u + r), g the objective's own gradient (real-time mode's evaluate() adds the barrier's to it),
 // and for the fixed x_0 its gradient Q_0 x_0 + S_0'u_0 + q_0 formed here.
 double FmpcWorkspace::scaled_objective(const Iterate& it) {
-  const bool barrier = settings.mode == FmpcMode::RealTime;
+  const bool barrier = settings.mode == SolveMode::real_time;
   gx0 = q[0];
   detail::gemv<detail::Op::add>(gx0.data(), dims.nx, pd.Q[0].data(), pd.nxp, it.x[0].data(), dims.nx);
   detail::gemv<detail::Op::add>(gx0.data(), dims.nx, pd.St[0].data(), pd.nxp, it.u[0].data(), dims.nu);

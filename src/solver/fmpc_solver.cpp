@@ -114,7 +114,7 @@ void FmpcWorkspace::initial_point(const OcpQpSolution* warm) {
   // small, so after the primal projection the products slack * multiplier spread over orders of magnitude and
   // the first steps are short. Raising the small ones to a fraction of the mean keeps the active set's
   // information (the large multipliers) and centres the rest.
-  if (warm_duals && settings.mode == FmpcMode::Accurate && settings.warm_dual_floor > 0 && n_bounds > 0)
+  if (warm_duals && settings.mode == SolveMode::accurate && settings.warm_dual_floor > 0 && n_bounds > 0)
     raise_bound_multipliers(settings.warm_dual_floor * complementarity(cur));
 }
 
@@ -172,7 +172,7 @@ void FmpcWorkspace::initial_bound_multipliers(const OcpQpSolution* warm) {
   // Bound multipliers (used by accurate mode): warm duals floored, else centred at mu0. A scaled multiplier
   // of a variable of scale d is cost * d times the caller's.
   Iterate& it = cur;
-  const bool accurate = settings.mode == FmpcMode::Accurate;
+  const bool accurate = settings.mode == SolveMode::accurate;
   auto warm_lam = [&](Kind kind, std::size_t k, bool lower) -> const VectorXd* {
     if (!warm) return nullptr;
     switch (kind) {
@@ -296,7 +296,7 @@ void FmpcSolver::set_settings(const FmpcSettings& settings) {
 
 FmpcInfo FmpcSolver::check(const OcpQp& problem) noexcept {
   FmpcInfo info;
-  info.status = SolverStatus::Solved;
+  info.status = SolverStatus::solved;
   w_->changed = MatrixChanges::all();
   if (!w_->check_data(problem, info)) return info;
   w_->scale_data(problem);
@@ -305,17 +305,22 @@ FmpcInfo FmpcSolver::check(const OcpQp& problem) noexcept {
   return info;
 }
 
-FmpcInfo validate(const OcpQp& problem, bool check_convexity) {
+void validate(const OcpQp& problem, bool check_convexity) {
   FmpcInfo info;
   if (!problem.dims.valid()) {
-    info.status = SolverStatus::InvalidDimensions;
+    info.status = SolverStatus::invalid_dimensions;
     info.detail = "N, nx, nu must be >= 1, ng and ng_terminal >= 0";
-    return info;
+  } else {
+    FmpcSettings settings;
+    settings.check_convexity = check_convexity;
+    FmpcSolver solver(problem.dims, settings);
+    info = solver.check(problem);
   }
-  FmpcSettings settings;
-  settings.check_convexity = check_convexity;
-  FmpcSolver solver(problem.dims, settings);
-  return solver.check(problem);
+  if (info.status == SolverStatus::solved) return;
+  std::string what = "OcpQp: " + std::string(to_string(info.status));
+  if (!info.detail.empty()) what += ": " + std::string(info.detail);
+  if (info.stage >= 0) what += " (stage " + std::to_string(info.stage) + ")";
+  throw std::invalid_argument(what);
 }
 
 FmpcInfo FmpcSolver::solve(const OcpQp& problem, const MatrixChanges& changed) noexcept {
@@ -347,7 +352,7 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm,
   }
   if (warm) {
     if (!warm->has_sizes(w.dims)) {
-      info.status = SolverStatus::InvalidDimensions;
+      info.status = SolverStatus::invalid_dimensions;
       info.detail = "warm start sizes differ from the solver's dimensions";
       return finish(info);
     }
@@ -361,7 +366,7 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm,
     for (std::size_t k = 0; k <= w.N && ok && warm->has_duals; ++k)
       ok = finite(warm->lam_lg[k]) && finite(warm->lam_ug[k]);
     if (!ok) {
-      info.status = SolverStatus::InvalidData;
+      info.status = SolverStatus::invalid_data;
       info.detail = "warm start: NaN or Inf";
       return finish(info);
     }
@@ -376,12 +381,12 @@ FmpcInfo FmpcSolver::solve_impl(const OcpQp& problem, const OcpQpSolution* warm,
   }
   w.initial_point(warm);
   w.choose_newton_step();
-  FmpcInfo result = w.settings.mode == FmpcMode::RealTime ? w.solve_realtime() : w.solve_accurate();
+  FmpcInfo result = w.settings.mode == SolveMode::real_time ? w.solve_realtime() : w.solve_accurate();
   w.write_solution(w.best);
   result.objective = w.scaled_objective(w.best) / w.cost;  // both modes end with evaluate(best)
   result.max_bound_violation = max_bound_violation(problem, w.solution);
   if (!std::isfinite(result.objective)) {
-    result.status = SolverStatus::NumericalFailure;
+    result.status = SolverStatus::numerical_failure;
     result.objective = 0.0;
   }
   return finish(result);

@@ -226,8 +226,7 @@ struct FmpcWorkspace {
   }
   /// What the last factorisation added to the diagonal of stage k's reduced input Hessian.
   double input_shift(std::size_t k) const {
-    return use_pairs ? paired.input_shift(static_cast<Index>(k))
-                         : riccati.input_shift(static_cast<Index>(k));
+    return use_pairs ? paired.input_shift(static_cast<Index>(k)) : riccati.input_shift(static_cast<Index>(k));
   }
 
   /// Calls f(kind, k) for every block that has bounds: the inputs of every stage, the bounded states, the
@@ -290,7 +289,7 @@ struct FmpcWorkspace {
   FmpcInfo solve_accurate();
   /// Evaluates the start point (it is the best so far) and the scaled tolerances that match the caller's.
   AccurateTolerances start_accurate();
-  /// The stopping test at iteration it: true with info.status set when the iterations end (Solved, or
+  /// The stopping test at iteration it: true with info.status set when the iterations end (solved, or
   /// stopped at the accuracy limit); evaluates cur first if its residuals were predicted and look converged.
   bool accurate_converged(AccurateTolerances& tol, bool& cur_exact, int it, FmpcInfo& info);
   /// The complementarity Hessian (sigma) and the predictor's LQ gradient (hx, hu, ht) at cur.

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "semiactive/solver/fmpc_settings.hpp"
 #include "semiactive/solver/ocp_qp_solution.hpp"
-#include "semiactive/solver/solver_status.hpp"
 
 namespace semiactive::solver {
 namespace {
@@ -163,34 +161,6 @@ bool OcpQpSolution::has_sizes(const QpDimensions& d) const noexcept {
          all_sized(lam_lbu, n, d.nu, 1) && all_sized(lam_ubu, n, d.nu, 1) &&
          all_sized(lam_lbx, n + 1, d.nx, 1) && all_sized(lam_ubx, n + 1, d.nx, 1) &&
          rows_sized(lam_lg, n + 1, d, 1) && rows_sized(lam_ug, n + 1, d, 1);
-}
-
-std::string_view to_string(SolverStatus status) noexcept {
-  switch (status) {
-    case SolverStatus::Solved:
-      return "solved";
-    case SolverStatus::Approximate:
-      return "approximate";
-    case SolverStatus::IterationLimit:
-      return "iteration_limit";
-    case SolverStatus::NumericalFailure:
-      return "numerical_failure";
-    case SolverStatus::PrimalInfeasible:
-      return "primal_infeasible";
-    case SolverStatus::InvalidDimensions:
-      return "invalid_dimensions";
-    case SolverStatus::InvalidData:
-      return "invalid_data";
-    case SolverStatus::NonConvex:
-      return "non_convex";
-    case SolverStatus::EmptyBoundInterval:
-      return "empty_bound_interval";
-  }
-  return "unknown";
-}
-
-std::string_view to_string(FmpcMode mode) noexcept {
-  return mode == FmpcMode::RealTime ? "realtime" : "accurate";
 }
 
 }  // namespace semiactive::solver

@@ -267,7 +267,7 @@ TEST(DamperPrediction, LpvMpcKnowsTheDampingItsValveGives) {
 TEST(DamperPrediction, ComputeDoesNotAllocateWithTheValveAndTheErLaw) {
   SedanFixture f;
   for (const DamperPrediction& d : {lagged(0.01), er_damper(0.01)}) {
-    for (LpvMpcMethod method : {LpvMpcMethod::condensed, LpvMpcMethod::stagewise, LpvMpcMethod::exact}) {
+    for (LpvMpcMethod method : {LpvMpcMethod::condensed, LpvMpcMethod::stagewise, LpvMpcMethod::accurate}) {
       LpvMpcSettings s;
       s.damper = d;
       s.method = method;

@@ -13,8 +13,8 @@
 #include "semiactive/control/clipped_mpc.hpp"
 #include "semiactive/control/condensed_mpc_qp_solver.hpp"
 #include "semiactive/control/stagewise_mpc_qp_solver.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 #include "semiactive/optimal/optimal_mpc.hpp"
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::control {
 namespace {
@@ -36,7 +36,7 @@ void expect_admissible(const DampingCommand& c, const model::DampingBounds& b) {
 /// default) leaves the minimiser 3e-3 N s/m from the closed form.
 LpvMpcSettings exact() {
   LpvMpcSettings s;
-  s.method = LpvMpcMethod::exact;
+  s.method = LpvMpcMethod::accurate;
   s.solver.tolerance = 1e-10;
   return s;
 }
@@ -63,7 +63,7 @@ TEST(LpvMpc, ExactEqualsClippedWhenBoundsAreInactive) {
       mpc.reset();
       const DampingCommand b = mpc.compute(in);
       ASSERT_FALSE(b.fallback);
-      EXPECT_EQ(mpc.report().status, solver::SolverStatus::Solved);
+      EXPECT_EQ(mpc.report().status, solver::SolverStatus::solved);
       EXPECT_LT((a.damping - b.damping).cwiseAbs().maxCoeff(), 1e-3)
           << "steps " << steps << " height " << height;
       // and the whole horizon, not only the first move
@@ -79,7 +79,7 @@ TEST(LpvMpc, CommandAdmissibleForZeroRho) {
   SedanFixture f;
   for (bool accurate : {false, true}) {
     LpvMpcSettings s;
-    s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
+    s.method = accurate ? LpvMpcMethod::accurate : LpvMpcMethod::condensed;
     LpvMpc mpc(f.car, f.discrete, s);
     const model::StateVector x = model::StateVector::Zero();
     const model::CornerVector w = model::CornerVector::Zero();
@@ -97,7 +97,7 @@ TEST(LpvMpc, CommandAdmissibleForHugeRho) {
   SedanFixture f;
   for (bool accurate : {false, true}) {
     LpvMpcSettings s;
-    s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
+    s.method = accurate ? LpvMpcMethod::accurate : LpvMpcMethod::condensed;
     LpvMpc mpc(f.car, f.discrete, s);
     for (double scale : {1e2, 1e4, 1e8}) {
       const model::StateVector x = scale * f.passive_state_after_step(30);
@@ -211,7 +211,7 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
     const DampingCommand c = sw.compute({0.0, nullptr, &x, &w});
     expect_admissible(a, rt.prediction().bounds());
     expect_admissible(c, rt.prediction().bounds());
-    ASSERT_EQ(ex.report().status, solver::SolverStatus::Solved);
+    ASSERT_EQ(ex.report().status, solver::SolverStatus::solved);
     ASSERT_FALSE(ex.condensed());
     // Compare plans by the cost they achieve: where |rho| ~ 0 the damping is nearly free (the force
     // c rho is ~0 whatever c), so the commands themselves may differ without any cost to speak of.
@@ -239,7 +239,7 @@ TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
   // The condensed barrier solver, run to convergence with a small kappa, against FMPC accurate mode.
   SedanFixture f;
   LpvMpcSettings s;
-  s.solver.kappa = 1e-8;
+  s.solver.relative_kappa = 1e-8;
   s.solver.newton_steps = 200;
   LpvMpc condensed(f.car, f.discrete, s);
   LpvMpc fmpc(f.car, f.discrete, exact());
@@ -263,7 +263,7 @@ TEST(LpvMpc, ComputeDoesNotAllocate) {
   for (int mode = 0; mode < 3; ++mode) {
     LpvMpcSettings s;
     s.method = mode == 0   ? LpvMpcMethod::condensed
-               : mode == 1 ? LpvMpcMethod::exact
+               : mode == 1 ? LpvMpcMethod::accurate
                            : LpvMpcMethod::stagewise;
     s.dump.steps = {3};  // capturing a dump must not allocate either
     s.dump.directory = (std::filesystem::temp_directory_path() / "semiactive-lpv-alloc").string();
@@ -318,7 +318,7 @@ TEST(LpvMpc, DumpWritesTheSolvedQpsAsOcpQpFiles) {
   mpc.write_dumps();
   ASSERT_TRUE(std::filesystem::exists(dir / "lpv-mpc-step-000002.json"));
   ASSERT_TRUE(std::filesystem::exists(dir / "lpv-mpc-step-000002.solution.json"));
-  const solver::OcpQp back = solver::read_ocp_qp(dir / "lpv-mpc-step-000005.json");
+  const solver::OcpQp back = ocp_qp_io::read_ocp_qp(dir / "lpv-mpc-step-000005.json");
   EXPECT_TRUE(back.x0.isApprox(at5.x0));
   for (int k = 0; k < at5.dims.N; ++k) {
     EXPECT_TRUE(back.B[k].isApprox(at5.B[k]));
@@ -330,7 +330,7 @@ TEST(LpvMpc, DumpWritesTheSolvedQpsAsOcpQpFiles) {
   solver::FmpcSettings replay = solver::FmpcSettings::accurate();
   replay.check_convexity = false;  // see lpv_mpc.cpp: the solver's PSD check rejects these PSD Hessians
   solver::FmpcSolver s(back.dims, replay);
-  EXPECT_EQ(s.solve(back).status, solver::SolverStatus::Solved);
+  EXPECT_EQ(s.solve(back).status, solver::SolverStatus::solved);
   std::filesystem::remove_all(dir);
 }
 
@@ -378,7 +378,7 @@ TEST(MpcFactory, EachBarrierWeightKeyReachesItsOwnSolver) {
   auto a = make_controller("lpv-mpc", f.context, &condensed.table);
   const auto& ca = dynamic_cast<const LpvMpc&>(*a);
   EXPECT_TRUE(ca.condensed());
-  EXPECT_DOUBLE_EQ(condensed_solver(ca).barrier_solver().settings().kappa, 3e-4);
+  EXPECT_DOUBLE_EQ(condensed_solver(ca).barrier_solver().settings().relative_kappa, 3e-4);
   testing::ParsedSettings stagewise(
       "tuning = \"slides\"\nformulation = \"stagewise\"\nstagewise_kappa = 2e-3\n");
   auto b = make_controller("lpv-mpc", f.context, &stagewise.table);

@@ -1,5 +1,5 @@
 // The LPV MPC's QP solvers behind their one interface: what each formulation and mode reports, and the
-// condensed accurate mode's Solved against an independent active-set solution of the same box QP.
+// condensed accurate mode's solved against an independent active-set solution of the same box QP.
 #include "semiactive/control/mpc_qp_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -51,19 +51,19 @@ TEST(MpcQpSolver, EveryFormulationAndModeReportsThroughOneInterface) {
   MpcSolverSettings settings;
   settings.tolerance = 1e-10;
   double optimum[2] = {0.0, 0.0}, gap[2] = {0.0, 0.0};
-  for (MpcSolveMode mode : {MpcSolveMode::accurate, MpcSolveMode::real_time}) {
+  for (solver::SolveMode mode : {solver::SolveMode::accurate, solver::SolveMode::real_time}) {
     for (MpcFormulation form : {MpcFormulation::condensed, MpcFormulation::stagewise}) {
       const auto qp_solver = make_mpc_qp_solver(prediction, form, mode, settings);
       EXPECT_EQ(qp_solver->formulation(), form);
       EXPECT_EQ(qp_solver->mode(), mode);
       const MpcSolveReport r = qp_solver->solve(x, road, rho.replicate(1, prediction.horizon()), false);
       ASSERT_TRUE(solver::usable_as_command(r.status));
-      EXPECT_EQ(r.status, mode == MpcSolveMode::accurate ? solver::SolverStatus::Solved
-                                                         : solver::SolverStatus::Approximate);
+      EXPECT_EQ(r.status, mode == solver::SolveMode::accurate ? solver::SolverStatus::solved
+                                                              : solver::SolverStatus::approximate);
       EXPECT_GT(r.iterations, 0);
       const double J = condensed_objective(H, g, qp_solver->plan());
       const auto i = static_cast<std::size_t>(form == MpcFormulation::stagewise);
-      if (mode == MpcSolveMode::accurate) {
+      if (mode == solver::SolveMode::accurate) {
         optimum[i] = J;
         gap[i] = r.duality_gap;
       } else {  // a real-time plan is feasible, so it costs no less than the optimum
@@ -76,13 +76,13 @@ TEST(MpcQpSolver, EveryFormulationAndModeReportsThroughOneInterface) {
 }
 
 TEST(MpcQpSolver, CondensedAccurateSolvedIsTheBoxQpsOptimum) {
-  // A long horizon with input blocking: only the condensed form has blocks. Its Solved is
+  // A long horizon with input blocking: only the condensed form has blocks. Its solved is
   // checked against an independent method: the active set read off the barrier solution, the free
   // moves solved exactly from H_ff U_f = -(g_f + H_fa U_a), then the box and the multipliers' signs.
   SedanFixture f;
   const MpcPredictionModel prediction(f.car, f.discrete, blocked_cost());
   ASSERT_TRUE(prediction.blocked());
-  CondensedMpcQpSolver qp_solver(prediction, MpcSolveMode::accurate, MpcSolverSettings{});
+  CondensedMpcQpSolver qp_solver(prediction, solver::SolveMode::accurate, MpcSolverSettings{});
   const Eigen::Index n = prediction.variables();
   Eigen::VectorXd lb(n), ub(n);
   for (int b = 0; b < prediction.blocks(); ++b) {
@@ -99,7 +99,7 @@ TEST(MpcQpSolver, CondensedAccurateSolvedIsTheBoxQpsOptimum) {
     ASSERT_TRUE(prediction.scheduling(x, rho));
     const MpcSolveReport r = qp_solver.solve(x, road, rho.replicate(1, prediction.horizon()), false);
     ASSERT_TRUE(solver::usable_as_command(r.status)) << k;
-    if (r.status != solver::SolverStatus::Solved) continue;
+    if (r.status != solver::SolverStatus::solved) continue;
     ++solved;
     EXPECT_LE(qp_solver.relative_duality_gap(), 1e-8);
     prediction.condense(x, road, rho, H, g);
@@ -146,7 +146,7 @@ TEST(MpcQpSolver, CondensedAccurateSolvedIsTheBoxQpsOptimum) {
     EXPECT_LE(J - J_exact, r.duality_gap + 1e-9 * std::fabs(J_exact)) << k;
     EXPECT_GE(J - J_exact, -1e-9 * std::fabs(J_exact)) << k;
   }
-  // Measured: Solved at all 40 states, the relative certified gap 5e-12 to 1.5e-10 (tolerance 1e-8).
+  // Measured: solved at all 40 states, the relative certified gap 5e-12 to 1.5e-10 (tolerance 1e-8).
   EXPECT_GE(solved, 36);
   EXPECT_GE(with_active_bounds, 3);
   RecordProperty("solved", solved);
@@ -160,7 +160,7 @@ TEST(MpcQpSolver, ANonFiniteProblemIsNeverUsableAsACommand) {
   x(3) = std::numeric_limits<double>::quiet_NaN();
   const RoadSequence road = held(f.step_road(0.03), prediction.horizon());
   const SchedulingSequence rho = SchedulingSequence::Constant(4, prediction.horizon(), 0.2);
-  for (MpcSolveMode mode : {MpcSolveMode::accurate, MpcSolveMode::real_time})
+  for (solver::SolveMode mode : {solver::SolveMode::accurate, solver::SolveMode::real_time})
     for (MpcFormulation form : {MpcFormulation::condensed, MpcFormulation::stagewise}) {
       const auto qp_solver = make_mpc_qp_solver(prediction, form, mode, MpcSolverSettings{});
       EXPECT_FALSE(solver::usable_as_command(qp_solver->solve(x, road, rho, false).status));
@@ -171,7 +171,8 @@ TEST(MpcQpSolver, TheStagewiseFormHasOneMovePerPeriod) {
   SedanFixture f;
   const MpcPredictionModel prediction(f.car, f.discrete, blocked_cost());
   try {
-    make_mpc_qp_solver(prediction, MpcFormulation::stagewise, MpcSolveMode::real_time, MpcSolverSettings{});
+    make_mpc_qp_solver(prediction, MpcFormulation::stagewise, solver::SolveMode::real_time,
+                       MpcSolverSettings{});
     FAIL() << "a blocked prediction in stage-wise form was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("input_blocks"), std::string::npos) << e.what();

@@ -10,7 +10,7 @@ namespace {
 // Built with EIGEN_RUNTIME_NO_MALLOC and assertions on: any Eigen heap allocation inside solve() aborts;
 // the global counter catches operator new.
 TEST(FmpcSolver, SolveDoesNotAllocate) {
-  for (FmpcMode mode : {FmpcMode::RealTime, FmpcMode::Accurate}) {
+  for (SolveMode mode : {SolveMode::real_time, SolveMode::accurate}) {
     for (Eigen::Index nx : {3, 14, 18}) {
       const QpDimensions d{10, nx, 4};
       OcpQp qp = testing::random_ocp_qp(d, 3);
@@ -31,7 +31,7 @@ TEST(FmpcSolver, SolveDoesNotAllocate) {
         EXPECT_TRUE(has_solution(info.status));
       }
       qp.A[1](0, 0) = std::numeric_limits<double>::quiet_NaN();
-      EXPECT_EQ(solver.solve(qp, warm).status, SolverStatus::InvalidData);
+      EXPECT_EQ(solver.solve(qp, warm).status, SolverStatus::invalid_data);
       EXPECT_EQ(counter.allocations(), 0u) << "mode " << to_string(mode) << " nx " << nx;
     }
   }
@@ -40,7 +40,7 @@ TEST(FmpcSolver, SolveDoesNotAllocate) {
 // The same with general rows (a travel of x and a force of [x; u] per stage, a terminal row), whose data the
 // caller rewrites in place and says so.
 TEST(FmpcSolver, SolveWithGeneralRowsDoesNotAllocate) {
-  for (FmpcMode mode : {FmpcMode::RealTime, FmpcMode::Accurate}) {
+  for (SolveMode mode : {SolveMode::real_time, SolveMode::accurate}) {
     for (Eigen::Index nx : {3, 14}) {
       const QpDimensions box{10, nx, 4};
       const OcpQp base = testing::random_ocp_qp(box, 5);

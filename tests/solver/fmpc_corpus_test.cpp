@@ -58,7 +58,7 @@ TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
   for (unsigned index = 0; index < count; ++index) {
     const testing::CorpusProblem c = testing::corpus_problem(index);
     const OcpQp& qp = c.qp;
-    ASSERT_EQ(validate(qp).status, SolverStatus::Solved) << "problem " << index << ": " << c.traits;
+    ASSERT_NO_THROW(validate(qp)) << "problem " << index << ": " << c.traits;
     const auto ref = testing::solve_with_ipopt(qp);
     infeasible_problems += c.infeasible;
     problems[kind_of(c)] += 1;
@@ -73,7 +73,7 @@ TEST(FmpcCorpus, SolvedOnlyWhenIpoptAgreesAndNeverOnInfeasibleProblems) {
       tally.statuses[kind_of(c)][status] += 1;
       ASSERT_TRUE(has_solution(info.status)) << "problem " << index << ": " << c.traits;
       EXPECT_TRUE(std::isfinite(info.objective));
-      if (info.status != SolverStatus::Solved) continue;
+      if (info.status != SolverStatus::solved) continue;
       ++tally.solved;
       const OcpQpSolution& s = solver.solution();
       bool wrong = c.infeasible || ref.infeasible;

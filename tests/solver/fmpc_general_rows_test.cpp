@@ -30,7 +30,7 @@ OcpQp with_general_rows(const QpDimensions& box_dims, unsigned seed) {
   o.state_bounds = false;
   const OcpQp box = testing::random_ocp_qp(box_dims, seed, o);
   FmpcSolver reference(box_dims, FmpcSettings::accurate(1e-10));
-  EXPECT_EQ(reference.solve(box).status, SolverStatus::Solved);
+  EXPECT_EQ(reference.solve(box).status, SolverStatus::solved);
   const OcpQpSolution& opt = reference.solution();
   OcpQp qp = testing::with_rows(box, 2, 1);
   const QpDimensions& d = qp.dims;
@@ -83,7 +83,7 @@ TEST(FmpcGeneralRows, AccurateModeMatchesIpoptAndSatisfiesKktWithRowMultipliers)
     ASSERT_TRUE(ref.success) << "N=" << s.N << " nx=" << s.nx;
     FmpcSolver solver(qp.dims, FmpcSettings::accurate(1e-9));
     const FmpcInfo info = solver.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << s.N << " nx=" << s.nx << " " << info.detail;
+    ASSERT_EQ(info.status, SolverStatus::solved) << "N=" << s.N << " nx=" << s.nx << " " << info.detail;
     EXPECT_LT(relative(info.objective, ref.objective), 1e-7) << info.objective << " vs " << ref.objective;
     const OcpQpSolution& sol = solver.solution();
     EXPECT_LE(max_bound_violation(qp, sol), 1e-8);
@@ -122,8 +122,8 @@ TEST(FmpcGeneralRows, RowOfOneVariableGivesTheAnswerOfTheSameBoxBound) {
     rows.ubu[k][1] = kInfinity;
   }
   FmpcSolver box_solver(d, FmpcSettings::accurate(1e-10)), row_solver(dg, FmpcSettings::accurate(1e-10));
-  ASSERT_EQ(box_solver.solve(box).status, SolverStatus::Solved);
-  ASSERT_EQ(row_solver.solve(rows).status, SolverStatus::Solved);
+  ASSERT_EQ(box_solver.solve(box).status, SolverStatus::solved);
+  ASSERT_EQ(row_solver.solve(rows).status, SolverStatus::solved);
   const OcpQpSolution &a = box_solver.solution(), &b = row_solver.solution();
   EXPECT_LT(relative(objective(rows, b), objective(box, a)), 1e-9);
   for (std::size_t k = 0; k < 8; ++k) {
@@ -137,14 +137,14 @@ TEST(FmpcGeneralRows, RealTimeModeEndsNearTheOptimumInsideTheRows) {
   for (const Size& s : {Size{10, 14, 4}, Size{10, 18, 4}}) {
     const OcpQp qp = with_general_rows(QpDimensions{s.N, s.nx, s.nu}, 7);
     FmpcSolver accurate(qp.dims, FmpcSettings::accurate(1e-10));
-    ASSERT_EQ(accurate.solve(qp).status, SolverStatus::Solved);
+    ASSERT_EQ(accurate.solve(qp).status, SolverStatus::solved);
     const double optimum = objective(qp, accurate.solution());
     // Enough fixed-kappa Newton steps to solve the barrier problem (from a cold start with kappa 1e-4 about
     // 40): the rows' defects vanish, the iterate is inside every row, and the objective is above the optimum
     // by at most the barrier's gap m kappa.
     FmpcSolver rt(qp.dims, FmpcSettings::real_time(1e-4, 200));
     const FmpcInfo info = rt.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Approximate) << info.detail;
+    ASSERT_EQ(info.status, SolverStatus::approximate) << info.detail;
     EXPECT_LT(info.relative_primal_residual, 1e-9);
     EXPECT_LE(max_bound_violation(qp, rt.solution()), 1e-9);
     const double f = objective(qp, rt.solution());
@@ -171,10 +171,10 @@ TEST(FmpcGeneralRows, RowsBeyondReachAreReportedPrimalInfeasible) {
   qp.ug[1][0] = kInfinity;
   EXPECT_TRUE(solve_with_ipopt(qp).infeasible || !solve_with_ipopt(qp).success);
   FmpcSolver accurate(qp.dims, FmpcSettings::accurate());
-  EXPECT_EQ(accurate.solve(qp).status, SolverStatus::PrimalInfeasible);
+  EXPECT_EQ(accurate.solve(qp).status, SolverStatus::primal_infeasible);
   FmpcSolver rt(qp.dims, FmpcSettings::real_time());
   const FmpcInfo info = rt.solve(qp);
-  EXPECT_NE(info.status, SolverStatus::Solved);
+  EXPECT_NE(info.status, SolverStatus::solved);
   EXPECT_TRUE(std::isfinite(info.objective));
 }
 
@@ -182,13 +182,13 @@ TEST(FmpcGeneralRows, WarmStartFromTheSolutionConvergesInFewIterations) {
   const OcpQp qp = with_general_rows(QpDimensions{10, 14, 4}, 21);
   FmpcSolver solver(qp.dims, FmpcSettings::accurate(1e-9));
   const FmpcInfo cold = solver.solve(qp);
-  ASSERT_EQ(cold.status, SolverStatus::Solved);
+  ASSERT_EQ(cold.status, SolverStatus::solved);
   FmpcSettings s = FmpcSettings::accurate(1e-9);
   s.interior_margin = 1e-6;
   solver.set_settings(s);
   const OcpQpSolution warm = solver.solution();
   const FmpcInfo again = solver.solve(qp, warm);
-  ASSERT_EQ(again.status, SolverStatus::Solved);
+  ASSERT_EQ(again.status, SolverStatus::solved);
   EXPECT_LT(again.iterations, cold.iterations);
   EXPECT_LT(relative(again.objective, cold.objective), 1e-8);
 }
@@ -197,23 +197,23 @@ TEST(FmpcGeneralRows, OnlyTheMatricesTheCallerSaysChangedAreTakenAgain) {
   const QpDimensions d{6, 4, 2};
   OcpQp qp = with_general_rows(d, 31);
   FmpcSolver reused(qp.dims, FmpcSettings::accurate(1e-10));
-  ASSERT_EQ(reused.solve(qp).status, SolverStatus::Solved);
+  ASSERT_EQ(reused.solve(qp).status, SolverStatus::solved);
   const double before = reused.solution().u[0][0];
   // B and D rewritten, and said so: the reused solver answers as a fresh one.
   for (auto& b : qp.B) b *= 1.3;
   for (auto& m : qp.D) m *= 0.8;
   MatrixChanges changed = MatrixChanges::none();
   changed.B = changed.D = true;
-  ASSERT_EQ(reused.solve(qp, changed).status, SolverStatus::Solved);
+  ASSERT_EQ(reused.solve(qp, changed).status, SolverStatus::solved);
   FmpcSolver fresh(qp.dims, FmpcSettings::accurate(1e-10));
-  ASSERT_EQ(fresh.solve(qp).status, SolverStatus::Solved);
+  ASSERT_EQ(fresh.solve(qp).status, SolverStatus::solved);
   EXPECT_LT((reused.solution().u[0] - fresh.solution().u[0]).lpNorm<Eigen::Infinity>(), 1e-7);
   EXPECT_GT(std::abs(fresh.solution().u[0][0] - before), 1e-4);  // the change mattered
   // Not said: the solver keeps the matrices it was last given (nothing is compared), and answers the
   // previous problem.
   const OcpQpSolution previous = reused.solution();
   for (auto& b : qp.B) b *= 1.3;
-  ASSERT_EQ(reused.solve(qp, MatrixChanges::none()).status, SolverStatus::Solved);
+  ASSERT_EQ(reused.solve(qp, MatrixChanges::none()).status, SolverStatus::solved);
   EXPECT_LT((reused.solution().u[0] - previous.u[0]).lpNorm<Eigen::Infinity>(), 1e-7);
 }
 

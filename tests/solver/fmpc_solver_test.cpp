@@ -4,6 +4,7 @@
 #include <limits>
 #include <random>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "ipopt_reference.hpp"
@@ -53,7 +54,7 @@ TEST(FmpcSolver, AccurateModeMatchesIpoptOnRandomProblems) {
     ASSERT_TRUE(ref.success) << "IPOPT failed, N=" << c.N << " nx=" << c.nx;
     FmpcSolver solver(d, FmpcSettings::accurate(1e-9));
     const FmpcInfo info = solver.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved) << "N=" << c.N << " nx=" << c.nx << " nu=" << c.nu << " "
+    ASSERT_EQ(info.status, SolverStatus::solved) << "N=" << c.N << " nx=" << c.nx << " nu=" << c.nu << " "
                                                  << to_string(info.status) << " " << info.detail;
     EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
     // Objectives agree to 1e-6; minimisers only to ~1e-4 on these random problems (ill-conditioned reduced
@@ -74,7 +75,7 @@ TEST(FmpcSolver, AccurateModeSatisfiesKktConditions) {
     const OcpQp qp = random_ocp_qp(d, seed++, o);
     FmpcSolver solver(d, FmpcSettings::accurate(1e-9));
     const FmpcInfo info = solver.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved);
+    ASSERT_EQ(info.status, SolverStatus::solved);
     const auto kkt = kkt_residuals(qp, solver.solution());
     EXPECT_LT(kkt.stationarity, 1e-7);
     EXPECT_LT(kkt.primal, 1e-7);
@@ -92,7 +93,7 @@ TEST(FmpcSolver, BadlyScaledProblemMatchesIpopt) {
     ASSERT_TRUE(ref.success);
     FmpcSolver solver(d, FmpcSettings::accurate(1e-12));
     const FmpcInfo info = solver.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Solved);
+    ASSERT_EQ(info.status, SolverStatus::solved);
     EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
     EXPECT_LT(max_relative_difference(solver.solution(), ref.solution), 1e-6);
   }
@@ -112,7 +113,7 @@ TEST(FmpcSolver, RoundingLevelEntriesAndInputUnitsDoNotChangeTheAnswer) {
       ASSERT_TRUE(ref.success);
       FmpcSolver accurate(d, FmpcSettings::accurate());
       const FmpcInfo info = accurate.solve(qp);
-      EXPECT_EQ(info.status, SolverStatus::Solved) << "nx=" << nx << " " << to_string(info.status);
+      EXPECT_EQ(info.status, SolverStatus::solved) << "nx=" << nx << " " << to_string(info.status);
       EXPECT_LT(relative(info.objective, ref.objective), 1e-6) << info.objective << " vs " << ref.objective;
       EXPECT_LT(info.duality_gap, 1e-6 * std::max(1.0, std::abs(ref.objective)));
       // Real time as in closed loop: warm started, five Newton steps.
@@ -120,7 +121,7 @@ TEST(FmpcSolver, RoundingLevelEntriesAndInputUnitsDoNotChangeTheAnswer) {
       rt.solve(qp, accurate.solution());
       const OcpQpSolution warm = rt.solution();
       const FmpcInfo rti = rt.solve(qp, warm);
-      EXPECT_EQ(rti.status, SolverStatus::Approximate);
+      EXPECT_EQ(rti.status, SolverStatus::approximate);
       EXPECT_EQ(rti.max_bound_violation, 0.0);
       EXPECT_LE(rti.objective - ref.objective, 2.0 * rti.duality_gap + 1e-6 * std::abs(ref.objective));
       EXPECT_LT(rti.duality_gap, 0.05 * std::abs(ref.objective)) << "nx=" << nx;
@@ -135,7 +136,7 @@ TEST(FmpcSolver, UnconstrainedProblemTakesOneNewtonStep) {
   const OcpQp qp = random_ocp_qp(d, 5, o);
   FmpcSolver solver(d, FmpcSettings::real_time());
   const FmpcInfo info = solver.solve(qp);
-  EXPECT_EQ(info.status, SolverStatus::Solved);
+  EXPECT_EQ(info.status, SolverStatus::solved);
   EXPECT_LE(info.iterations, 2);
   const auto ref = solve_with_ipopt(qp);
   EXPECT_LT(relative(info.objective, ref.objective), 1e-9);
@@ -151,11 +152,11 @@ TEST(FmpcSolver, RealTimeObjectiveWithinBarrierGap) {
     const QpDimensions d{c.N, c.nx, c.nu};
     const OcpQp qp = random_ocp_qp(d, seed++);
     FmpcSolver accurate(d, FmpcSettings::accurate());
-    ASSERT_EQ(accurate.solve(qp).status, SolverStatus::Solved);
+    ASSERT_EQ(accurate.solve(qp).status, SolverStatus::solved);
     const double fstar = objective(qp, accurate.solution());
     FmpcSolver rt(d, FmpcSettings::real_time(1e-2, 100));
     const FmpcInfo info = rt.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Approximate) << "N=" << c.N << " nx=" << c.nx;
+    ASSERT_EQ(info.status, SolverStatus::approximate) << "N=" << c.N << " nx=" << c.nx;
     EXPECT_EQ(info.max_bound_violation, 0.0);
     EXPECT_LT(info.primal_residual, 1e-7);
     EXPECT_GE(info.objective - fstar, -1e-9 * std::max(1.0, std::abs(fstar)));
@@ -176,7 +177,7 @@ TEST(FmpcSolver, RealTimePredictedResidualsMatchEvaluatedOnes) {
     const OcpQp qp = random_ocp_qp(d, seed++, o);
     FmpcSolver rt(d, FmpcSettings::real_time(1e-2, 100));
     const FmpcInfo info = rt.solve(qp);
-    ASSERT_EQ(info.status, SolverStatus::Approximate) << "N=" << c.N << " nx=" << c.nx;
+    ASSERT_EQ(info.status, SolverStatus::approximate) << "N=" << c.N << " nx=" << c.nx;
     EXPECT_LE(info.iterations, 99);  // stopped on the barrier residual, not the step budget
     EXPECT_LE(info.relative_dual_residual, 1e-8);
     EXPECT_LT(info.primal_residual, 1e-7);
@@ -188,7 +189,7 @@ TEST(FmpcSolver, RealTimeModeWithFiveStepsIsCloseOnBadlyScaledProblem) {
   const QpDimensions d{10, 14, 4};
   const OcpQp qp = testing::suspension_like_qp(d, 3);
   FmpcSolver accurate(d, FmpcSettings::accurate());
-  ASSERT_EQ(accurate.solve(qp).status, SolverStatus::Solved);
+  ASSERT_EQ(accurate.solve(qp).status, SolverStatus::solved);
   const double fstar = objective(qp, accurate.solution());
   FmpcSolver rt(d, FmpcSettings::real_time());
   rt.solve(qp, accurate.solution());  // warm start as in closed loop
@@ -205,19 +206,19 @@ TEST(FmpcSolver, WarmStartFromExactSolutionConvergesInOneOrTwoSteps) {
   const OcpQp qp = random_ocp_qp(d, 42);
   FmpcSettings rts = FmpcSettings::real_time(1e-2, 100);
   FmpcSolver rt(d, rts);
-  ASSERT_EQ(rt.solve(qp).status, SolverStatus::Approximate);
+  ASSERT_EQ(rt.solve(qp).status, SolverStatus::approximate);
   const OcpQpSolution exact_rt = rt.solution();
   const FmpcInfo again = rt.solve(qp, exact_rt);
-  EXPECT_EQ(again.status, SolverStatus::Approximate);
+  EXPECT_EQ(again.status, SolverStatus::approximate);
   EXPECT_LE(again.iterations, 2);
 
   FmpcSettings as = FmpcSettings::accurate();
   as.interior_margin = 1e-9;
   FmpcSolver acc(d, as);
-  ASSERT_EQ(acc.solve(qp).status, SolverStatus::Solved);
+  ASSERT_EQ(acc.solve(qp).status, SolverStatus::solved);
   const OcpQpSolution exact = acc.solution();
   const FmpcInfo warm = acc.solve(qp, exact);
-  EXPECT_EQ(warm.status, SolverStatus::Solved);
+  EXPECT_EQ(warm.status, SolverStatus::solved);
   EXPECT_LE(warm.iterations, 2);
 }
 
@@ -226,12 +227,12 @@ TEST(FmpcSolver, ShiftedWarmStartNeedsFewerIterations) {
   OcpQp qp = testing::suspension_like_qp(d, 11);
   FmpcSolver solver(d, FmpcSettings::accurate());
   const FmpcInfo cold = solver.solve(qp);
-  ASSERT_EQ(cold.status, SolverStatus::Solved);
+  ASSERT_EQ(cold.status, SolverStatus::solved);
   OcpQpSolution warm = solver.solution();
   qp.x0 = warm.x[1];
   warm.shift();
   const FmpcInfo next = solver.solve(qp, warm);
-  EXPECT_EQ(next.status, SolverStatus::Solved);
+  EXPECT_EQ(next.status, SolverStatus::solved);
   EXPECT_LT(next.iterations, cold.iterations);
 }
 
@@ -243,47 +244,47 @@ TEST(FmpcSolver, BadDataIsReportedBeforeAnyWork) {
     OcpQp qp = good;
     qp.A[2](1, 1) = std::numeric_limits<double>::quiet_NaN();
     const FmpcInfo info = solver.solve(qp);
-    EXPECT_EQ(info.status, SolverStatus::InvalidData);
+    EXPECT_EQ(info.status, SolverStatus::invalid_data);
     EXPECT_EQ(info.stage, 2);
     EXPECT_EQ(info.iterations, 0);
   }
   {
     OcpQp qp = good;
     qp.q[4][0] = std::numeric_limits<double>::infinity();
-    EXPECT_EQ(solver.solve(qp).status, SolverStatus::InvalidData);
+    EXPECT_EQ(solver.solve(qp).status, SolverStatus::invalid_data);
   }
   {
     OcpQp qp = good;
     qp.R[1] = -Eigen::MatrixXd::Identity(2, 2);
     const FmpcInfo info = solver.solve(qp);
-    EXPECT_EQ(info.status, SolverStatus::NonConvex);
+    EXPECT_EQ(info.status, SolverStatus::non_convex);
     EXPECT_EQ(info.stage, 1);
   }
   {
     OcpQp qp = good;
     qp.Q[2] = -Eigen::MatrixXd::Identity(3, 3);
-    EXPECT_EQ(solver.solve(qp).status, SolverStatus::NonConvex);
+    EXPECT_EQ(solver.solve(qp).status, SolverStatus::non_convex);
   }
   {
     OcpQp qp = good;
     qp.lbu[3][1] = 1.0;
     qp.ubu[3][1] = 0.5;
     const FmpcInfo info = solver.solve(qp);
-    EXPECT_EQ(info.status, SolverStatus::EmptyBoundInterval);
+    EXPECT_EQ(info.status, SolverStatus::empty_bound_interval);
     EXPECT_EQ(info.stage, 3);
   }
   {
     OcpQp qp = good;
     qp.B[0].resize(3, 3);
-    EXPECT_EQ(solver.solve(qp).status, SolverStatus::InvalidDimensions);
+    EXPECT_EQ(solver.solve(qp).status, SolverStatus::invalid_dimensions);
   }
   {
     OcpQpSolution warm(d);
     warm.u[1][0] = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(solver.solve(good, warm).status, SolverStatus::InvalidData);
+    EXPECT_EQ(solver.solve(good, warm).status, SolverStatus::invalid_data);
   }
-  EXPECT_EQ(validate(good).status, SolverStatus::Solved);
-  EXPECT_EQ(to_string(SolverStatus::NonConvex), "non_convex");
+  EXPECT_NO_THROW(validate(good));
+  EXPECT_EQ(to_string(SolverStatus::non_convex), "non_convex");
 }
 
 TEST(FmpcSolver, RankDeficientPsdStageHessiansAreAcceptedIndefiniteRejected) {
@@ -295,17 +296,24 @@ TEST(FmpcSolver, RankDeficientPsdStageHessiansAreAcceptedIndefiniteRejected) {
     qp.Q[k] = 1e4 * C.transpose() * C;
     if (k < 6) qp.S[k].setZero();
   }
-  EXPECT_EQ(validate(qp).status, SolverStatus::Solved);
+  EXPECT_NO_THROW(validate(qp));
   FmpcSolver solver(d, FmpcSettings::accurate());
-  EXPECT_EQ(solver.solve(qp).status, SolverStatus::Solved);
+  EXPECT_EQ(solver.solve(qp).status, SolverStatus::solved);
   const auto ref = solve_with_ipopt(qp);
   ASSERT_TRUE(ref.success);
   EXPECT_LT(relative(solver.solve(qp).objective, ref.objective), 1e-6);
   // A coupling S that makes [Q S'; S R] indefinite although Q and R are PSD.
   qp.S[3] = 10.0 * testing::random_matrix(g, 2, 6);
-  const FmpcInfo info = validate(qp);
-  EXPECT_EQ(info.status, SolverStatus::NonConvex);
+  const FmpcInfo info = FmpcSolver(d).check(qp);
+  EXPECT_EQ(info.status, SolverStatus::non_convex);
   EXPECT_EQ(info.stage, 3);
+  try {
+    validate(qp);
+    ADD_FAILURE() << "validate accepted an indefinite stage Hessian";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::StartsWith("OcpQp: non_convex: "));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("(stage 3)"));
+  }
 }
 
 TEST(FmpcSolver, ReusedSolverAgreesWithFreshSolverWhenDataChange) {
@@ -314,7 +322,7 @@ TEST(FmpcSolver, ReusedSolverAgreesWithFreshSolverWhenDataChange) {
   const QpDimensions d{8, 7, 3};
   OcpQp qp = random_ocp_qp(d, 51);
   FmpcSolver reused(d, FmpcSettings::accurate());
-  ASSERT_EQ(reused.solve(qp).status, SolverStatus::Solved);
+  ASSERT_EQ(reused.solve(qp).status, SolverStatus::solved);
   for (int change = 0; change < 6; ++change) {
     switch (change) {
       case 0:
@@ -339,8 +347,8 @@ TEST(FmpcSolver, ReusedSolverAgreesWithFreshSolverWhenDataChange) {
     const FmpcInfo a = reused.solve(qp);
     FmpcSolver fresh(d, FmpcSettings::accurate());
     const FmpcInfo b = fresh.solve(qp);
-    ASSERT_EQ(a.status, SolverStatus::Solved);
-    ASSERT_EQ(b.status, SolverStatus::Solved);
+    ASSERT_EQ(a.status, SolverStatus::solved);
+    ASSERT_EQ(b.status, SolverStatus::solved);
     EXPECT_EQ(a.objective, b.objective) << "change " << change;
     EXPECT_EQ(max_relative_difference(reused.solution(), fresh.solution()), 0.0) << "change " << change;
   }
@@ -388,7 +396,7 @@ TEST(FmpcSolver, IterationLimitReturnsBestInteriorIterate) {
   s.max_iterations = 2;
   FmpcSolver solver(d, s);
   const FmpcInfo info = solver.solve(qp);
-  EXPECT_EQ(info.status, SolverStatus::IterationLimit);
+  EXPECT_EQ(info.status, SolverStatus::iteration_limit);
   EXPECT_TRUE(info.best_iterate_returned);
   EXPECT_EQ(info.max_bound_violation, 0.0);
   for (const auto& u : solver.solution().u) EXPECT_TRUE(u.allFinite());

@@ -6,13 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::solver {
 namespace {
 
 using nlohmann::json;
+using ocp_qp_io::ocp_qp_from_json;
 
 /// The double integrator of data/qp (N = 5, x = position and speed, |u| <= 1), with `stage` merged into
 /// every stage and `terminal` into the terminal stage.
@@ -27,10 +28,10 @@ json double_integrator(const json& stage = json::object(), int N = 5) {
   return doc;
 }
 
-FmpcInfo solve(const json& doc, FmpcMode mode) {
+FmpcInfo solve(const json& doc, SolveMode mode) {
   const OcpQp qp = ocp_qp_from_json(doc, "test");
   FmpcSettings settings =
-      mode == FmpcMode::Accurate ? FmpcSettings::accurate(1e-8) : FmpcSettings::real_time(1e-2);
+      mode == SolveMode::accurate ? FmpcSettings::accurate(1e-8) : FmpcSettings::real_time(1e-2);
   FmpcSolver solver(qp.dims, settings);
   return solver.solve(qp, MatrixChanges::all());
 }
@@ -38,14 +39,14 @@ FmpcInfo solve(const json& doc, FmpcMode mode) {
 TEST(FmpcStatus, HugeButFiniteConvexDataIsNotCalledNonConvex) {
   json doc = double_integrator({{"Q", {{1e308, 0}, {0, 1e308}}}});
   doc["terminal"]["Q"] = {{1e308, 0}, {0, 1e308}};
-  for (const FmpcMode mode : {FmpcMode::RealTime, FmpcMode::Accurate}) {
+  for (const SolveMode mode : {SolveMode::real_time, SolveMode::accurate}) {
     const FmpcInfo info = solve(doc, mode);
-    EXPECT_NE(info.status, SolverStatus::NonConvex) << to_string(mode) << ": " << info.detail;
-    EXPECT_NE(info.status, SolverStatus::InvalidData) << to_string(mode) << ": " << info.detail;
+    EXPECT_NE(info.status, SolverStatus::non_convex) << to_string(mode) << ": " << info.detail;
+    EXPECT_NE(info.status, SolverStatus::invalid_data) << to_string(mode) << ": " << info.detail;
   }
   // A truly indefinite Q still is.
   const json indefinite = double_integrator({{"Q", {{1, 0}, {0, -1}}}});
-  EXPECT_EQ(solve(indefinite, FmpcMode::Accurate).status, SolverStatus::NonConvex);
+  EXPECT_EQ(solve(indefinite, SolveMode::accurate).status, SolverStatus::non_convex);
 }
 
 TEST(FmpcStatus, AnOptimumAtZeroIsSolvedAgainstTheProblemsOwnScale) {
@@ -60,7 +61,7 @@ TEST(FmpcStatus, AnOptimumAtZeroIsSolvedAgainstTheProblemsOwnScale) {
     const OcpQp qp = ocp_qp_from_json(doc, "test");
     FmpcSolver solver(qp.dims, FmpcSettings::accurate(1e-8));
     const FmpcInfo info = solver.solve(qp, MatrixChanges::all());
-    EXPECT_EQ(info.status, SolverStatus::Solved) << info.detail;
+    EXPECT_EQ(info.status, SolverStatus::solved) << info.detail;
     EXPECT_LE(std::abs(info.objective), 1e-8);
     EXPECT_LE(info.relative_duality_gap, 1e-8);
   }

@@ -8,8 +8,11 @@
 /// step is one n x n Cholesky factorisation (n = 40 for the default horizon) instead of a Riccati
 /// recursion over 14 states. docs/mpc.md gives the measurement that made lpv-mpc use it.
 ///
-/// Scaling: the variables are mapped to z = (U - lb) / (ub - lb) in (0, 1); the barrier weight is
-/// kappa times the mean diagonal of the scaled Hessian, so kappa is dimensionless (as in FmpcSettings).
+/// Scaling: the variables are mapped to z = (U - lb) / (ub - lb) in (0, 1); the barrier weight k is
+/// relative_kappa times the mean diagonal of the scaled Hessian, so relative_kappa is dimensionless. It is
+/// not FMPC's kappa (FmpcSettings::kappa, the barrier weight itself in FMPC's scaled objective units): the
+/// two solvers scale differently, so the same number gives different barriers (docs/architecture.md,
+/// glossary).
 /// The barrier problem solved is  f(z) = 1/2 z'Hz z + gz'z - k sum(log z + log(1 - z)).
 /// All memory is allocated by the constructor; solve() does not allocate and does not throw.
 #include <Eigen/Dense>
@@ -17,9 +20,9 @@
 namespace semiactive::control {
 
 struct CondensedBarrierSettings {
-  double kappa = 1e-3;       ///< barrier weight, relative to the mean scaled Hessian diagonal; > 0
-  int newton_steps = 5;      ///< at most this many Newton steps per solve; >= 1
-  double tolerance = 1e-10;  ///< stop when the Newton decrement^2 / 2 (scaled objective units) is below
+  double relative_kappa = 1e-3;  ///< barrier weight k / the mean scaled Hessian diagonal [-]; > 0
+  int newton_steps = 5;          ///< at most this many Newton steps per solve; >= 1
+  double tolerance = 1e-10;      ///< stop when the Newton decrement^2 / 2 (scaled objective units) is below
   /// ... or below this fraction of the barrier's duality gap 2 n k: the barrier minimiser is itself up
   /// to 2 n k from the QP optimum, so Newton steps beyond a small fraction of it buy no accuracy.
   /// 0: converge to `tolerance`.
@@ -43,12 +46,12 @@ class CondensedBarrierSolver {
   /// overwrites `u` with the result, strictly inside the box. No allocation.
   CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                              Eigen::VectorXd& u) noexcept {
-    return solve(H, g, u, s_.kappa);
+    return solve(H, g, u, s_.relative_kappa);
   }
-  /// The same with the barrier weight `kappa` (> 0, relative as settings().kappa) instead of the
+  /// The same with `relative_kappa` (> 0, as settings().relative_kappa) instead of the
   /// settings' one: a barrier path follows decreasing weights from the previous solution.
   CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd& u,
-                             double kappa) noexcept;
+                             double relative_kappa) noexcept;
 
   const CondensedBarrierSettings& settings() const noexcept { return s_; }
   Eigen::Index size() const noexcept { return lb_.size(); }

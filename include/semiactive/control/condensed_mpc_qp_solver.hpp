@@ -1,16 +1,16 @@
 #pragma once
 /// The MPC QP in condensed form, J(U) = 1/2 U'HU + g'U over the block moves U (4B) in their box,
 /// solved by CondensedBarrierSolver:
-///   - real time: the barrier weight `kappa`, at most `newton_steps` Newton steps, stopping early at
+///   - real time: `relative_kappa` (key `kappa`), at most `newton_steps` Newton steps, stopping early at
 ///     `gap_fraction` of the barrier's gap; warm started from the last plan, where a one-period block
 ///     takes the next block's move and a longer block, which the next period still mostly covers,
-///     keeps its own. Status Approximate.
-///   - accurate: the barrier path, kappa divided by 10 from 1e-2 down to 1e-10, each barrier problem
-///     solved to convergence from the last one's minimiser. Status Solved when the plan is certified
+///     keeps its own. Status approximate.
+///   - accurate: the barrier path, relative_kappa divided by 10 from 1e-2 down to 1e-10, each barrier problem
+///     solved to convergence from the last one's minimiser. Status solved when the plan is certified
 ///     optimal to `tolerance`: with the multipliers read off the gradient (lam_l = max(grad J, 0),
 ///     lam_u = max(-grad J, 0), stationarity then exact) the gap sum lam x slack, a bound on
-///     J(plan) - J*, relative to max(|J|, |U' grad J|) as FMPC's; else IterationLimit.
-/// A failed factorisation or a non-finite plan is NumericalFailure.
+///     J(plan) - J*, relative to max(|J|, |U' grad J|) as FMPC's; else iteration_limit.
+/// A failed factorisation or a non-finite plan is numerical_failure.
 #include "semiactive/control/condensed_barrier_solver.hpp"
 #include "semiactive/control/mpc_qp_solver.hpp"
 
@@ -18,11 +18,11 @@ namespace semiactive::control {
 
 class CondensedMpcQpSolver final : public MpcQpSolver {
  public:
-  CondensedMpcQpSolver(const MpcPredictionModel& prediction, MpcSolveMode mode,
+  CondensedMpcQpSolver(const MpcPredictionModel& prediction, solver::SolveMode mode,
                        const MpcSolverSettings& settings);
 
   MpcFormulation formulation() const noexcept override { return MpcFormulation::condensed; }
-  MpcSolveMode mode() const noexcept override { return mode_; }
+  solver::SolveMode mode() const noexcept override { return mode_; }
   MpcSolveReport solve(MpcPredictionModel::State x, const RoadSequence& road, const SchedulingSequence& rho,
                        bool warm) noexcept override;
   const Eigen::VectorXd& plan() const noexcept override { return u_; }
@@ -45,7 +45,7 @@ class CondensedMpcQpSolver final : public MpcQpSolver {
   bool kkt_conditions_hold() noexcept;
 
   const MpcPredictionModel& prediction_;
-  MpcSolveMode mode_;
+  solver::SolveMode mode_;
   double tolerance_;
   CondensedBarrierSolver barrier_;
   CondensedBarrierInfo barrier_info_;

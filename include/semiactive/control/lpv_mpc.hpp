@@ -3,7 +3,7 @@
 /// through the one interface of mpc_qp_solver.hpp,
 ///   - `lpv-mpc`:       real time (fixed barrier weight, at most `newton_steps` Newton steps, warm
 ///                      start). `formulation = "condensed"` (default): the condensed QP (40 variables,
-///                      CondensedMpcQpSolver, the faster one, docs/mpc.md), barrier weight `kappa`;
+///                      CondensedMpcQpSolver, the faster one, docs/mpc.md), `relative_kappa` (key `kappa`);
 ///                      `formulation = "stagewise"`: the OcpQp in FMPC real-time mode
 ///                      (StagewiseMpcQpSolver), barrier weight `stagewise_kappa` (MpcSolverSettings);
 ///   - `lpv-mpc-exact`: the same QP solved to `tolerance`: stage-wise by FMPC's accurate mode, or with
@@ -55,12 +55,12 @@ enum class RoadPreviewKind { none, wheelbase, look_ahead };
 enum class LpvMpcMethod {
   condensed,  ///< lpv-mpc, "condensed" (default): the condensed QP in real time
   stagewise,  ///< lpv-mpc, "stagewise": the stage-wise QP in real time (one move per period)
-  exact,      ///< lpv-mpc-exact: the stage-wise QP solved accurately (input blocking: the condensed one)
+  accurate,   ///< lpv-mpc-exact: the stage-wise QP solved accurately (input blocking: the condensed one)
 };
 
 /// The formulation and mode of a method for a prediction with or without input blocking.
 MpcFormulation formulation_of(LpvMpcMethod method, bool blocked) noexcept;
-MpcSolveMode mode_of(LpvMpcMethod method) noexcept;
+solver::SolveMode mode_of(LpvMpcMethod method) noexcept;
 
 /// The settings of lpv-mpc and lpv-mpc-exact.
 struct LpvMpcSettings {
@@ -86,7 +86,7 @@ class LpvMpc final : public Controller {
   LpvMpc& operator=(const LpvMpc&) = delete;
 
   std::string_view name() const override {
-    return settings_.method == LpvMpcMethod::exact ? "lpv-mpc-exact" : "lpv-mpc";
+    return settings_.method == LpvMpcMethod::accurate ? "lpv-mpc-exact" : "lpv-mpc";
   }
   /// Writes pending dumps, forgets the warm start and restarts the step count.
   void reset() override;

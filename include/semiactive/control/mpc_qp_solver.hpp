@@ -8,9 +8,9 @@
 /// accurate (solved to `tolerance`). The settings are MpcSolverSettings, each field with one meaning.
 ///
 /// Every solve ends with a solver::SolverStatus, and solver::usable_as_command(status) alone decides
-/// whether its first move may be applied: Solved only where the KKT conditions were checked to the
-/// tolerance, Approximate for a real-time end, IterationLimit for an accurate solve that did not get
-/// there, NumericalFailure (or a data status) when there is nothing to apply.
+/// whether its first move may be applied: solved only where the KKT conditions were checked to the
+/// tolerance, approximate for a real-time end, iteration_limit for an accurate solve that did not get
+/// there, numerical_failure (or a data status) when there is nothing to apply.
 #include <memory>
 
 #include <Eigen/Dense>
@@ -20,18 +20,17 @@
 #include "semiactive/solver/fmpc_info.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 #include "semiactive/solver/ocp_qp_solution.hpp"
+#include "semiactive/solver/solve_mode.hpp"
 #include "semiactive/solver/solver_status.hpp"
 
 namespace semiactive::control {
 
 /// The form of the QP handed to the solver.
 enum class MpcFormulation { condensed, stagewise };
-/// A fixed barrier weight and a few warm-started Newton steps, or solved to the tolerance.
-enum class MpcSolveMode { real_time, accurate };
 
 /// The outcome of one period's solve, the same for every formulation.
 struct MpcSolveReport {
-  solver::SolverStatus status = solver::SolverStatus::InvalidData;
+  solver::SolverStatus status = solver::SolverStatus::invalid_data;
   /// Newton steps (real time; summed over the barrier path of the condensed accurate mode) or
   /// interior-point iterations (FMPC accurate mode).
   int iterations = 0;
@@ -45,7 +44,7 @@ class MpcQpSolver {
   virtual ~MpcQpSolver() = default;
 
   virtual MpcFormulation formulation() const noexcept = 0;
-  virtual MpcSolveMode mode() const noexcept = 0;
+  virtual solver::SolveMode mode() const noexcept = 0;
 
   /// Solves the QP of the prediction state x (MpcPredictionModel::states()), the road over the horizon
   /// (4 x N) [m] and the schedule rho (4 x N) [m/s] (the dampers' authority phi over the horizon; with
@@ -70,7 +69,7 @@ class MpcQpSolver {
 /// Allocates everything the solves need. Throws std::invalid_argument for the stage-wise formulation of
 /// a blocked prediction (one move per period) or a setting out of range.
 std::unique_ptr<MpcQpSolver> make_mpc_qp_solver(const MpcPredictionModel& prediction,
-                                                MpcFormulation formulation, MpcSolveMode mode,
+                                                MpcFormulation formulation, solver::SolveMode mode,
                                                 const MpcSolverSettings& settings);
 
 }  // namespace semiactive::control

@@ -69,10 +69,11 @@ struct MpcCostSettings {
 /// so each has its own.
 struct MpcSolverSettings {
   /// Barrier weight of the condensed real-time solver (formulation "condensed", the default), relative
-  /// to the mean diagonal of its scaled Hessian [-] (CondensedBarrierSettings::kappa), key `kappa`.
+  /// to the mean diagonal of its scaled Hessian [-] (CondensedBarrierSettings::relative_kappa), key `kappa`
+  /// (the files' name, kept).
   /// 1e-4 with up to 10 Newton steps is 3 % lower W_k than 1e-3 with 5 on the study's ISO C road
   /// (docs/mpc.md, "Real-time accuracy").
-  double kappa = 1e-4;
+  double relative_kappa = 1e-4;
   /// Barrier weight of FMPC's real-time mode (formulation "stagewise"), in FMPC's scaled objective
   /// units (FmpcSettings::kappa), key `stagewise_kappa`.
   double stagewise_kappa = 1e-4;

@@ -15,11 +15,11 @@ namespace semiactive::control {
 class StagewiseMpcQpSolver final : public MpcQpSolver {
  public:
   /// Throws std::invalid_argument for a blocked prediction (input blocking needs the condensed form).
-  StagewiseMpcQpSolver(const MpcPredictionModel& prediction, MpcSolveMode mode,
+  StagewiseMpcQpSolver(const MpcPredictionModel& prediction, solver::SolveMode mode,
                        const MpcSolverSettings& settings);
 
   MpcFormulation formulation() const noexcept override { return MpcFormulation::stagewise; }
-  MpcSolveMode mode() const noexcept override { return mode_; }
+  solver::SolveMode mode() const noexcept override { return mode_; }
   MpcSolveReport solve(MpcPredictionModel::State x, const RoadSequence& road, const SchedulingSequence& rho,
                        bool warm) noexcept override;
   const Eigen::VectorXd& plan() const noexcept override { return u_; }
@@ -34,7 +34,7 @@ class StagewiseMpcQpSolver final : public MpcQpSolver {
 
  private:
   const MpcPredictionModel& prediction_;
-  MpcSolveMode mode_;
+  solver::SolveMode mode_;
   solver::OcpQp qp_;
   solver::FmpcSolver solver_;
   solver::OcpQpSolution warm_;

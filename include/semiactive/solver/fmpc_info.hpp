@@ -9,7 +9,7 @@
 namespace semiactive::solver {
 
 struct FmpcInfo {
-  SolverStatus status = SolverStatus::InvalidData;
+  SolverStatus status = SolverStatus::invalid_data;
   int iterations = 0;            ///< Newton (real time) or interior-point (accurate) iterations
   int factorizations = 0;        ///< Riccati factorisations (one per iteration)
   double objective = 0.0;        ///< objective at the returned iterate, caller's units
@@ -20,7 +20,7 @@ struct FmpcInfo {
   /// sum over finite bounds of multiplier x slack, caller's units of the objective: a bound on f - f* at a
   /// point satisfying the dynamics (m kappa / objective scale in real-time mode)
   double duality_gap = 0.0;
-  /// What Solved is judged on (each <= the tolerance): primal_residual / max(||x||_inf, ||b||_inf, the
+  /// What solved is judged on (each <= the tolerance): primal_residual / max(||x||_inf, ||b||_inf, the
   /// largest state scale), dual_residual / (largest of the terms of the gradient of the Lagrangian: H z, q,
   /// B'pi, A'pi, pi, lam), duality_gap / max(|objective|, |z' objective gradient|, 1 / the cost scale), all
   /// in the caller's units: the scales are the problem's own (docs/qp.md), so an optimum at zero is judged

@@ -2,19 +2,14 @@
 /// Settings of the FMPC solver. All quantities marked "scaled" refer to the internally scaled
 /// problem (Ruiz equilibration: the columns and rows of its KKT matrix have norms of order one), so that
 /// the defaults fit any problem whatever its units.
-#include <string_view>
+#include "semiactive/solver/solve_mode.hpp"
 
 namespace semiactive::solver {
 
-enum class FmpcMode {
-  RealTime,  ///< Wang & Boyd: fixed barrier weight kappa, at most max_newton_steps Newton steps
-  Accurate,  ///< primal-dual (Mehrotra) interior point to tolerance, same Riccati Newton step
-};
-
-std::string_view to_string(FmpcMode mode) noexcept;
-
 struct FmpcSettings {
-  FmpcMode mode = FmpcMode::RealTime;
+  /// real_time: Wang & Boyd, fixed barrier weight kappa, at most max_newton_steps Newton steps; accurate:
+  /// primal-dual (Mehrotra) interior point to tolerance, the same Riccati Newton step.
+  SolveMode mode = SolveMode::real_time;
 
   // Real-time mode (primal barrier, infeasible-start Newton).
   double kappa = 1e-2;               ///< barrier weight (scaled objective units); > 0
@@ -25,9 +20,9 @@ struct FmpcSettings {
   int max_line_search_steps = 30;    ///< backtracking steps per Newton step
 
   // Accurate mode (primal-dual interior point).
-  /// Relative tolerance of the KKT conditions in the caller's units (see SolverStatus::Solved and the
+  /// Relative tolerance of the KKT conditions in the caller's units (see SolverStatus::solved and the
   /// FmpcInfo::relative_* fields); the iterations first stop on the scaled residuals at this tolerance and
-  /// go on, tightening them, until the caller's conditions hold. Both modes report Solved only then.
+  /// go on, tightening them, until the caller's conditions hold. Both modes report solved only then.
   double tolerance = 1e-8;
   int max_iterations = 100;             ///< interior-point iterations; >= 1
   double fraction_to_boundary = 0.995;  ///< step kept at least this fraction inside the bounds; the fraction
@@ -54,14 +49,14 @@ struct FmpcSettings {
   /// Presets (HPIPM style).
   static FmpcSettings real_time(double kappa = 1e-2, int newton_steps = 5) noexcept {
     FmpcSettings s;
-    s.mode = FmpcMode::RealTime;
+    s.mode = SolveMode::real_time;
     s.kappa = kappa;
     s.max_newton_steps = newton_steps;
     return s;
   }
   static FmpcSettings accurate(double tolerance = 1e-8) noexcept {
     FmpcSettings s;
-    s.mode = FmpcMode::Accurate;
+    s.mode = SolveMode::accurate;
     s.tolerance = tolerance;
     // A warm start pushed well inside the bounds is better centred: on the closed-loop benchmark a
     // margin of 0.1 (scaled) takes ~14 instead of ~18 Mehrotra iterations, and with the dual floor and

@@ -28,7 +28,7 @@
 /// Scaling. The data are equilibrated (Ruiz: rows and columns of the KKT matrix brought to norms of order
 /// one, one scale per state, per input and for the objective, recomputed when a matrix changes), so kappa and
 /// the scaled tolerances are in units of order one whatever the caller's units; results are returned
-/// unscaled, and Solved is only reported when the KKT conditions hold in the caller's units.
+/// unscaled, and solved is only reported when the KKT conditions hold in the caller's units.
 ///
 /// Real-time discipline. All memory is allocated by the constructor; solve() does not allocate,
 /// does not throw, and never returns NaN or Inf: bad data are reported by a status before any work
@@ -66,7 +66,7 @@ class FmpcSolver {
   FmpcInfo solve(const OcpQp& problem, const OcpQpSolution& warm_start,
                  const MatrixChanges& changed = MatrixChanges::all()) noexcept;
 
-  /// Only the checks solve() makes before any work (status Solved if the data are fine). No allocation.
+  /// Only the checks solve() makes before any work (status solved if the data are fine). No allocation.
   FmpcInfo check(const OcpQp& problem) noexcept;
 
   /// The last returned iterate (caller's units), with duals; valid when has_solution(status).
@@ -83,8 +83,9 @@ class FmpcSolver {
 };
 
 /// Checks the problem before any work: sizes, finiteness, lb < ub (lg < ug), R_k > 0, and (optionally)
-/// PSD stage Hessians. Returns Solved when the data are fine; fills info.detail / info.stage.
-/// Allocates a solver for the problem's sizes; use FmpcSolver::check in real time.
-FmpcInfo validate(const OcpQp& problem, bool check_convexity = true);
+/// PSD stage Hessians. Throws std::invalid_argument naming the status, the fault and the stage (as
+/// validate() does in model, control and road: a set-up check). Allocates a solver for the problem's
+/// sizes; in real time, FmpcSolver::check returns the same verdict as a status instead.
+void validate(const OcpQp& problem, bool check_convexity = true);
 
 }  // namespace semiactive::solver

@@ -15,7 +15,7 @@
 /// for its QpDimensions. A controller builds one OcpQp at set-up and, each sampling period,
 /// overwrites only what changed (`qp.x0 = x_hat; qp.B[k].col(j) *= s;` or `qp.B[k] = B_lpv;`),
 /// then calls FmpcSolver::solve(qp, warm). Assigning an expression of the same size never
-/// allocates; resizing a member is a caller error reported by the solver as InvalidDimensions.
+/// allocates; resizing a member is a caller error reported by the solver as invalid_dimensions.
 /// The solver never keeps a reference to the problem and never modifies it.
 #include <limits>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "semiactive/solver/ocp_qp_json.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,13 @@
 #include <fstream>
 #include <sstream>
 
-namespace semiactive::solver {
+namespace semiactive::ocp_qp_io {
+
+using solver::FmpcInfo;
+using solver::OcpQp;
+using solver::OcpQpSolution;
+using solver::QpDimensions;
+
 namespace {
 
 using nlohmann::json;
@@ -385,4 +391,4 @@ json solution_to_json(const OcpQp& problem, const OcpQpSolution& s, const FmpcIn
   return j;
 }
 
-}  // namespace semiactive::solver
+}  // namespace semiactive::ocp_qp_io

@@ -1,5 +1,6 @@
 #pragma once
-/// The exchange format "ocp-qp/1" (JSON) of OcpQp, for replay and for cross-checking solvers:
+/// The exchange format "ocp-qp/1" (JSON) of solver::OcpQp, for replay and for cross-checking solvers. A library
+/// of its own above the solver, so that the real-time core has no JSON (nor file I/O) in its headers:
 ///
 ///   { "format": "ocp-qp/1", "N": 10, "nx": 14, "nu": 4, "x0": [nx],
 ///     "stages": [ N objects: "A" (nx x nx, list of rows), "B" (nx x nu), "b" (nx),
@@ -23,7 +24,7 @@
 #include "semiactive/solver/ocp_qp.hpp"
 #include "semiactive/solver/ocp_qp_solution.hpp"
 
-namespace semiactive::solver {
+namespace semiactive::ocp_qp_io {
 
 inline constexpr const char* kOcpQpFormat = "ocp-qp/1";
 /// Sizes a file may give, checked before anything is allocated for them.
@@ -39,17 +40,18 @@ class OcpQpFormatError : public std::runtime_error {
 };
 
 /// Parse a document. `source` prefixes error messages (a file name, say).
-OcpQp ocp_qp_from_json(const nlohmann::json& document, const std::string& source = "ocp-qp");
+solver::OcpQp ocp_qp_from_json(const nlohmann::json& document, const std::string& source = "ocp-qp");
 /// Read a file (throws OcpQpFormatError also for unreadable files and invalid JSON).
-OcpQp read_ocp_qp(const std::filesystem::path& file);
+solver::OcpQp read_ocp_qp(const std::filesystem::path& file);
 
 /// Serialise (infinite bounds as null, omitted when a whole list is infinite).
-nlohmann::json to_json(const OcpQp& problem);
-void write_ocp_qp(const OcpQp& problem, const std::filesystem::path& file);
+nlohmann::json to_json(const solver::OcpQp& problem);
+void write_ocp_qp(const solver::OcpQp& problem, const std::filesystem::path& file);
 
 /// A solve result as JSON: status, detail, iterations, objective, u (N x nu), x ((N+1) x nx),
 /// max_bound_violation, primal_residual, dual_residual, duality_gap and their relative_* forms (null when
 /// the status has no solution).
-nlohmann::json solution_to_json(const OcpQp& problem, const OcpQpSolution& solution, const FmpcInfo& info);
+nlohmann::json solution_to_json(const solver::OcpQp& problem, const solver::OcpQpSolution& solution,
+                                const solver::FmpcInfo& info);
 
-}  // namespace semiactive::solver
+}  // namespace semiactive::ocp_qp_io

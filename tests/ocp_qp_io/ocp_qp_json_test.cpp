@@ -1,4 +1,4 @@
-#include "semiactive/solver/ocp_qp_json.hpp"
+#include "semiactive/ocp_qp_io/ocp_qp_json.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -8,10 +8,12 @@
 
 #include "random_ocp_qp.hpp"
 
-namespace semiactive::solver {
+namespace semiactive::ocp_qp_io {
 namespace {
 
 using nlohmann::json;
+using solver::OcpQp;
+using solver::QpDimensions;
 
 json minimal() {
   return json::parse(R"({"format": "ocp-qp/1", "N": 2, "nx": 2, "nu": 1, "x0": [1, 0],
@@ -45,7 +47,7 @@ TEST(OcpQpJson, ReadsMissingDataAsZeroAndUnbounded) {
 }
 
 TEST(OcpQpJson, RoundTripPreservesProblem) {
-  const OcpQp qp = testing::random_ocp_qp(QpDimensions{4, 3, 2}, 17);
+  const OcpQp qp = solver::testing::random_ocp_qp(QpDimensions{4, 3, 2}, 17);
   const OcpQp back = ocp_qp_from_json(json::parse(to_json(qp).dump()));
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_EQ(back.A[k], qp.A[k]);
@@ -170,4 +172,4 @@ TEST(OcpQpJson, ExampleDataFilesParse) {
 }
 
 }  // namespace
-}  // namespace semiactive::solver
+}  // namespace semiactive::ocp_qp_io
