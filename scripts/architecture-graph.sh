@@ -34,7 +34,7 @@ layer() {  # layer <colour> <component>...
 }
 {
   layer "#c8e6c9" model solver control observer ecu
-  layer "#bbdefb" io realtime_catalogue
+  layer "#bbdefb" ocp_qp_io io realtime_catalogue
   layer "#fff59d" optimal observer_design control_setup catalogue metrics
   layer "#ffe0b2" road damper plant sim
   layer "#e0e0e0" run sweep study hil capi

@@ -9,6 +9,7 @@
 namespace semiactive::ocp_qp_io {
 
 using solver::FmpcInfo;
+using solver::kInfinity;
 using solver::OcpQp;
 using solver::OcpQpSolution;
 using solver::QpDimensions;
@@ -211,9 +212,9 @@ json matrix_json(const Eigen::MatrixXd& m) {
   return j;
 }
 
-}  // namespace
-
-OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
+/// The document's sizes, checked; `rows` gets the number of general rows each stage gives (the problem has
+/// as many per stage as the stage with most, the others padded with unbounded rows).
+QpDimensions read_dimensions(const json& doc, const std::string& source, std::vector<Eigen::Index>& rows) {
   if (!doc.is_object()) fail(source, "expected a JSON object, found " + type_name(doc));
   if (!doc.contains("format")) fail(source, "missing field \"format\" (expected \"ocp-qp/1\")");
   if (!doc.at("format").is_string() || doc.at("format").get<std::string>() != kOcpQpFormat)
@@ -221,8 +222,6 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
   check_keys(doc, {"format", "N", "nx", "nu", "x0", "stages", "terminal", "comment", "name"}, source);
   QpDimensions dims{dimension(doc, "N", source), dimension(doc, "nx", source), dimension(doc, "nu", source)};
   if (!doc.contains("stages")) fail(source, "missing field \"stages\"");
-  // General rows: as many per stage as the stage with most (the others padded with unbounded rows).
-  std::vector<Eigen::Index> rows;
   if (doc.at("stages").is_array())
     for (std::size_t k = 0; k < doc.at("stages").size(); ++k) {
       const json& st = doc.at("stages")[k];
@@ -233,6 +232,70 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
   if (doc.contains("terminal") && doc.at("terminal").is_object())
     dims.ng_terminal = general_rows(doc.at("terminal"), false, source + ": terminal");
   check_size(dims, source);
+  return dims;
+}
+
+/// Stage k (k < N) of the problem from its object st, with `rows` general rows.
+void read_stage(const json& st, std::size_t k, Eigen::Index rows, OcpQp& qp, const std::string& where) {
+  const QpDimensions& dims = qp.dims;
+  const double nan = std::nan("");
+  if (!st.is_object()) fail(where, "expected an object, found " + type_name(st));
+  check_keys(st, {"A", "B", "b", "Q", "S", "R", "q", "r", "lbu", "ubu", "lbx", "ubx", "C", "D", "lg", "ug"},
+             where);
+  read_matrix(st, "A", dims.nx, dims.nx, "nx", "nx", qp.A[k], where);
+  read_matrix(st, "B", dims.nx, dims.nu, "nx", "nu", qp.B[k], where);
+  read_vector(st, "b", dims.nx, "nx", qp.b[k], where, nan);
+  read_matrix(st, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[k], where);
+  read_matrix(st, "S", dims.nu, dims.nx, "nu", "nx", qp.S[k], where);
+  read_matrix(st, "R", dims.nu, dims.nu, "nu", "nu", qp.R[k], where);
+  read_vector(st, "q", dims.nx, "nx", qp.q[k], where, nan);
+  read_vector(st, "r", dims.nu, "nu", qp.r[k], where, nan);
+  read_vector(st, "lbu", dims.nu, "nu", qp.lbu[k], where, -kInfinity);
+  read_vector(st, "ubu", dims.nu, "nu", qp.ubu[k], where, kInfinity);
+  read_general_rows(st, rows, dims.nx, dims.nu, qp.C[k], &qp.D[k], qp.lg[k], qp.ug[k], where);
+  if (k > 0) {  // bounds on x_0 are ignored (but still checked for shape)
+    read_vector(st, "lbx", dims.nx, "nx", qp.lbx[k], where, -kInfinity);
+    read_vector(st, "ubx", dims.nx, "nx", qp.ubx[k], where, kInfinity);
+  } else {
+    Eigen::VectorXd ignored = Eigen::VectorXd::Zero(dims.nx);
+    read_vector(st, "lbx", dims.nx, "nx", ignored, where, -kInfinity);
+    read_vector(st, "ubx", dims.nx, "nx", ignored, where, kInfinity);
+  }
+  for (Eigen::Index i = 0; i < dims.nu; ++i)
+    if (!(qp.lbu[k][i] < qp.ubu[k][i]))
+      fail(where + ".lbu/ubu[" + std::to_string(i) + "]",
+           "empty or degenerate interval: lbu = " + std::to_string(qp.lbu[k][i]) +
+               " >= ubu = " + std::to_string(qp.ubu[k][i]));
+  if (k > 0)
+    for (Eigen::Index i = 0; i < dims.nx; ++i)
+      if (!(qp.lbx[k][i] < qp.ubx[k][i]))
+        fail(where + ".lbx/ubx[" + std::to_string(i) + "]",
+             "empty or degenerate interval: lbx = " + std::to_string(qp.lbx[k][i]) +
+                 " >= ubx = " + std::to_string(qp.ubx[k][i]));
+}
+
+/// The terminal stage of the problem from its object t.
+void read_terminal(const json& t, OcpQp& qp, const std::string& where) {
+  const QpDimensions& dims = qp.dims;
+  const double nan = std::nan("");
+  if (!t.is_object()) fail(where, "expected an object, found " + type_name(t));
+  check_keys(t, {"Q", "q", "lbx", "ubx", "C", "lg", "ug"}, where);
+  const auto N = static_cast<std::size_t>(dims.N);
+  read_matrix(t, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[N], where);
+  read_vector(t, "q", dims.nx, "nx", qp.q[N], where, nan);
+  read_vector(t, "lbx", dims.nx, "nx", qp.lbx[N], where, -kInfinity);
+  read_vector(t, "ubx", dims.nx, "nx", qp.ubx[N], where, kInfinity);
+  read_general_rows(t, dims.ng_terminal, dims.nx, dims.nu, qp.C[N], nullptr, qp.lg[N], qp.ug[N], where);
+  for (Eigen::Index i = 0; i < dims.nx; ++i)
+    if (!(qp.lbx[N][i] < qp.ubx[N][i]))
+      fail(where + ".lbx/ubx[" + std::to_string(i) + "]", "empty or degenerate interval");
+}
+
+}  // namespace
+
+OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
+  std::vector<Eigen::Index> rows;
+  const QpDimensions dims = read_dimensions(doc, source, rows);
   OcpQp qp(dims);
   if (!doc.contains("x0")) fail(source, "missing field \"x0\"");
   read_vector(doc, "x0", dims.nx, "nx", qp.x0, source, std::nan(""));
@@ -242,59 +305,9 @@ OcpQp ocp_qp_from_json(const json& doc, const std::string& source) {
   if (static_cast<Eigen::Index>(stages.size()) != dims.N)
     fail(source + ": stages",
          "has " + std::to_string(stages.size()) + " entries, expected N = " + std::to_string(dims.N));
-  const double nan = std::nan("");
-  for (std::size_t k = 0; k < stages.size(); ++k) {
-    const std::string where = source + ": stages[" + std::to_string(k) + "]";
-    const json& st = stages[k];
-    if (!st.is_object()) fail(where, "expected an object, found " + type_name(st));
-    check_keys(st, {"A", "B", "b", "Q", "S", "R", "q", "r", "lbu", "ubu", "lbx", "ubx", "C", "D", "lg", "ug"},
-               where);
-    read_matrix(st, "A", dims.nx, dims.nx, "nx", "nx", qp.A[k], where);
-    read_matrix(st, "B", dims.nx, dims.nu, "nx", "nu", qp.B[k], where);
-    read_vector(st, "b", dims.nx, "nx", qp.b[k], where, nan);
-    read_matrix(st, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[k], where);
-    read_matrix(st, "S", dims.nu, dims.nx, "nu", "nx", qp.S[k], where);
-    read_matrix(st, "R", dims.nu, dims.nu, "nu", "nu", qp.R[k], where);
-    read_vector(st, "q", dims.nx, "nx", qp.q[k], where, nan);
-    read_vector(st, "r", dims.nu, "nu", qp.r[k], where, nan);
-    read_vector(st, "lbu", dims.nu, "nu", qp.lbu[k], where, -kInfinity);
-    read_vector(st, "ubu", dims.nu, "nu", qp.ubu[k], where, kInfinity);
-    read_general_rows(st, rows[k], dims.nx, dims.nu, qp.C[k], &qp.D[k], qp.lg[k], qp.ug[k], where);
-    if (k > 0) {  // bounds on x_0 are ignored (but still checked for shape)
-      read_vector(st, "lbx", dims.nx, "nx", qp.lbx[k], where, -kInfinity);
-      read_vector(st, "ubx", dims.nx, "nx", qp.ubx[k], where, kInfinity);
-    } else {
-      Eigen::VectorXd ignored = Eigen::VectorXd::Zero(dims.nx);
-      read_vector(st, "lbx", dims.nx, "nx", ignored, where, -kInfinity);
-      read_vector(st, "ubx", dims.nx, "nx", ignored, where, kInfinity);
-    }
-    for (Eigen::Index i = 0; i < dims.nu; ++i)
-      if (!(qp.lbu[k][i] < qp.ubu[k][i]))
-        fail(where + ".lbu/ubu[" + std::to_string(i) + "]",
-             "empty or degenerate interval: lbu = " + std::to_string(qp.lbu[k][i]) +
-                 " >= ubu = " + std::to_string(qp.ubu[k][i]));
-    if (k > 0)
-      for (Eigen::Index i = 0; i < dims.nx; ++i)
-        if (!(qp.lbx[k][i] < qp.ubx[k][i]))
-          fail(where + ".lbx/ubx[" + std::to_string(i) + "]",
-               "empty or degenerate interval: lbx = " + std::to_string(qp.lbx[k][i]) +
-                   " >= ubx = " + std::to_string(qp.ubx[k][i]));
-  }
-  if (doc.contains("terminal")) {
-    const std::string where = source + ": terminal";
-    const json& t = doc.at("terminal");
-    if (!t.is_object()) fail(where, "expected an object, found " + type_name(t));
-    check_keys(t, {"Q", "q", "lbx", "ubx", "C", "lg", "ug"}, where);
-    const auto N = static_cast<std::size_t>(dims.N);
-    read_matrix(t, "Q", dims.nx, dims.nx, "nx", "nx", qp.Q[N], where);
-    read_vector(t, "q", dims.nx, "nx", qp.q[N], where, nan);
-    read_vector(t, "lbx", dims.nx, "nx", qp.lbx[N], where, -kInfinity);
-    read_vector(t, "ubx", dims.nx, "nx", qp.ubx[N], where, kInfinity);
-    read_general_rows(t, dims.ng_terminal, dims.nx, dims.nu, qp.C[N], nullptr, qp.lg[N], qp.ug[N], where);
-    for (Eigen::Index i = 0; i < dims.nx; ++i)
-      if (!(qp.lbx[N][i] < qp.ubx[N][i]))
-        fail(where + ".lbx/ubx[" + std::to_string(i) + "]", "empty or degenerate interval");
-  }
+  for (std::size_t k = 0; k < stages.size(); ++k)
+    read_stage(stages[k], k, rows[k], qp, source + ": stages[" + std::to_string(k) + "]");
+  if (doc.contains("terminal")) read_terminal(doc.at("terminal"), qp, source + ": terminal");
   return qp;
 }
 

@@ -12,6 +12,7 @@ namespace semiactive::ocp_qp_io {
 namespace {
 
 using nlohmann::json;
+using solver::kInfinity;
 using solver::OcpQp;
 using solver::QpDimensions;
 
