@@ -316,6 +316,21 @@ TEST(FmpcSolver, RankDeficientPsdStageHessiansAreAcceptedIndefiniteRejected) {
   }
 }
 
+TEST(FmpcSolver, ValidateThrowsNamingTheStatusAndTheFault) {
+  // validate() is the set-up check (it throws, as validate() does in model, control and road);
+  // FmpcSolver::check gives the same verdict as a status in real time.
+  OcpQp bad_sizes(QpDimensions{2, 2, 1});
+  bad_sizes.dims.nx = 0;
+  EXPECT_THAT([&] { validate(bad_sizes); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                ::testing::StartsWith("OcpQp: invalid_dimensions: ")));
+  OcpQp empty_box = random_ocp_qp(QpDimensions{3, 2, 1}, 7);
+  empty_box.lbu[1][0] = empty_box.ubu[1][0] = 0.5;
+  EXPECT_EQ(FmpcSolver(empty_box.dims).check(empty_box).status, SolverStatus::empty_bound_interval);
+  EXPECT_THAT([&] { validate(empty_box); }, ::testing::ThrowsMessage<std::invalid_argument>(::testing::AllOf(
+                                                ::testing::StartsWith("OcpQp: empty_bound_interval: "),
+                                                ::testing::HasSubstr("(stage 1)"))));
+}
+
 TEST(FmpcSolver, ReusedSolverAgreesWithFreshSolverWhenDataChange) {
   // The scaled blocks are cached between solves and recomputed only when their source or the scaling
   // changes: every kind of change must give what a fresh solver gives.
