@@ -10,7 +10,7 @@ build="${1:-$root/build}"
 out="$root/out/bench"
 mkdir -p "$out"
 echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load average: $(cut -d' ' -f1-3 /proc/loadavg)"
-for name in fmpc_solver_bench lpv_mpc_step_bench observer_update_bench simulator_bench capi_step_bench; do
+for name in fmpc_solver_bench lpv_mpc_step_bench observer_update_bench simulator_bench capi_step_bench limit_bench; do
   program="$build/bench/$name"
   if [[ ! -x "$program" ]]; then
     echo "run-benchmarks: $program is missing (build the target $name)" >&2

@@ -26,6 +26,7 @@ struct LimitOptions {
   std::string starts;  ///< comma-separated law names; empty: every real-time law
   int refined_starts = 1;
   int max_iterations = limit::LimitSettings{}.max_iterations;
+  std::string comfort_weighting = "wk";
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -53,6 +54,7 @@ void run_limit(const LimitOptions& o) {
   settings.refined_starts = o.refined_starts;
   settings.scp.max_iterations = o.max_iterations;
   settings.scp.tyre_load_weight = o.tyre_load_weight;
+  settings.scp.comfort_weighting = limit::comfort_weighting_from(o.comfort_weighting, "--comfort-weighting");
   limit::check(settings.scp);
   const sim::Scenario scenario = sim::load_scenario(o.scenario, overrides);
   // The folder --out names is made (its parent must exist), as every command's output folder.
@@ -76,10 +78,11 @@ void run_limit(const LimitOptions& o) {
   const nlohmann::json j = limit::limit_to_json(problem, chosen);
   run::require_finite_results(j["metrics"], scenario.name + " / limit");
   const metrics::ClosedLoopMetrics& passive = problem.law_metrics().front();
-  std::cout << "limit (tyre-load weight " << chosen.tyre_load_weight << "): RMS heave acceleration "
-            << chosen.metrics.heave_acceleration_rms << " m/s^2 (passive " << passive.heave_acceleration_rms
-            << "), tyre load ratio " << chosen.metrics.tyre_load_rms_ratio << " (passive "
-            << passive.tyre_load_rms_ratio << ")\n";
+  const limit::ComfortWeighting w = settings.scp.comfort_weighting;
+  std::cout << "limit (tyre-load weight " << chosen.tyre_load_weight << "): " << limit::comfort_metric(w)
+            << ' ' << limit::comfort_of(chosen.metrics, w) << " m/s^2 (passive "
+            << limit::comfort_of(passive, w) << "), tyre load ratio " << chosen.metrics.tyre_load_rms_ratio
+            << " (passive " << passive.tyre_load_rms_ratio << ")\n";
   if (!front.empty()) {
     const nlohmann::json f = limit::front_to_json(problem, front);
     std::cout << "at passive's road holding: " << f["at_passive_road_holding"].dump() << '\n';
@@ -113,6 +116,9 @@ void register_limit_command(CLI::App& app) {
                   "Besides passive, how many of the best starts SCP refines")
       ->capture_default_str();
   cmd->add_option("--max-iterations", o->max_iterations, "SCP iterations per start")->capture_default_str();
+  cmd->add_option("--comfort-weighting", o->comfort_weighting,
+                  "The comfort term: wk (W_k RMS heave acceleration) or flat (RMS)")
+      ->capture_default_str();
   cmd->callback([o] { run_limit(*o); });
 }
 

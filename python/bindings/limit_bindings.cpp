@@ -15,8 +15,11 @@ void register_limit(py::module_& m) {
   m.def(
       "_limit",
       [](const sim::Scenario& scenario, double tyre_load_weight, int front, bool match_passive,
-         const std::vector<std::string>& starts, int refined_starts, int max_iterations) {
+         const std::vector<std::string>& starts, int refined_starts, int max_iterations,
+         const std::string& comfort_weighting) {
         limit::ScenarioLimitSettings settings;
+        settings.scp.comfort_weighting =
+            limit::comfort_weighting_from(comfort_weighting, "comfort_weighting");
         settings.start_laws = starts;
         settings.refined_starts = refined_starts;
         settings.scp.max_iterations = max_iterations;
@@ -33,11 +36,7 @@ void register_limit(py::module_& m) {
             chosen = problem.at_road_holding(problem.law_metrics().front().tyre_load_rms_ratio, points);
           } else if (front > 0) {
             points = limit::limit_front(problem, limit::front_weights(front));
-            chosen = points.front();
-            for (const limit::ScenarioLimit& p : points)
-              if (p.metrics.tyre_load_rms_ratio <= problem.law_metrics().front().tyre_load_rms_ratio &&
-                  p.metrics.heave_acceleration_rms < chosen.metrics.heave_acceleration_rms)
-                chosen = p;
+            chosen = limit::best_comfort_at_passive_road_holding(problem, points);
           } else {
             chosen = problem.solve(tyre_load_weight);
           }
@@ -56,7 +55,7 @@ void register_limit(py::module_& m) {
         return out;
       },
       py::arg("scenario"), py::arg("tyre_load_weight"), py::arg("front"), py::arg("match_passive"),
-      py::arg("starts"), py::arg("refined_starts"), py::arg("max_iterations"));
+      py::arg("starts"), py::arg("refined_starts"), py::arg("max_iterations"), py::arg("comfort_weighting"));
 }
 
 }  // namespace semiactive::python

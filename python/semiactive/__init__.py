@@ -115,16 +115,17 @@ def simulate(scenario, controller, settings=None):
 
 
 def limit(scenario, tyre_load_weight=0.0, front=0, match_passive=False, starts=None, refined_starts=1,
-          max_iterations=40):
+          max_iterations=40, comfort_weighting="wk"):
     """The clairvoyant limit of a run (docs/limit.md), as ``semiactive limit`` computes it: ``scenario`` a
     Scenario or a scenario file; ``tyre_load_weight`` lambda, or ``front`` N points of lambda (0, then 0.1 ..
     1000), or ``match_passive`` (the lambda whose limit holds the road as passive does); ``starts`` the laws
-    whose sequences are starts (default: every real-time law). Returns {"commands": N x 4 array [N s/m],
+    whose sequences are starts (default: every real-time law); ``comfort_weighting`` "wk" (the W_k RMS heave
+    acceleration, the default) or "flat" (the RMS). Returns {"commands": N x 4 array [N s/m],
     "limit": the dict of limit.json, "front": the dict of front.json or None}. The GIL is released."""
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(_os.fspath(scenario))
     raw = _core._limit(scenario, float(tyre_load_weight), int(front), bool(match_passive), list(starts or []),
-                       int(refined_starts), int(max_iterations))
+                       int(refined_starts), int(max_iterations), str(comfort_weighting))
     return {
         "commands": raw["commands"],
         "limit": _json.loads(raw["limit"]),

@@ -69,10 +69,11 @@ nlohmann::json limit_to_json(const ScenarioLimitProblem& problem, const Scenario
           {"damper", s.damper == sim::DamperKind::ideal ? "ideal" : "er"},
           {"time_constant", s.vehicle.damper.time_constant},
           {"objective",
-           {{"weighting", "flat"},
+           {{"comfort_weighting", to_string(problem.comfort_weighting())},
+            {"comfort_metric", comfort_metric(problem.comfort_weighting())},
             {"tyre_load_weight", limit.tyre_load_weight},
             {"cost", limit.cost},
-            {"heave_mean_square", limit.heave_mean_square},
+            {"comfort_mean_square", limit.comfort_mean_square},
             {"tyre_mean_square", limit.tyre_mean_square}}},
           {"metrics", limit.metrics.to_json()},
           {"passive", passive.to_json()},
@@ -103,14 +104,17 @@ nlohmann::json front_to_json(const ScenarioLimitProblem& problem, const std::vec
   for (std::size_t i = 0; i < problem.law_names().size(); ++i)
     laws.push_back(point_json(problem.law_names()[i], problem.law_metrics()[i]));
   const metrics::ClosedLoopMetrics& passive = problem.law_metrics().front();
-  const double at_passive = heave_rms_at_road_holding(front, passive.tyre_load_rms_ratio);
+  const ComfortWeighting w = problem.comfort_weighting();
+  const double at_passive = comfort_at_road_holding(front, w, passive.tyre_load_rms_ratio);
+  const std::string metric(comfort_metric(w));
   return {{"scenario", problem.scenario().name},
           {"points", points},
           {"laws", laws},
           {"at_passive_road_holding",
            {{"tyre_load_rms_ratio", passive.tyre_load_rms_ratio},
-            {"heave_acceleration_rms", number_or_null(at_passive)},
-            {"change_percent", number_or_null(percent_change(at_passive, passive.heave_acceleration_rms))}}},
+            {"comfort_metric", metric},
+            {metric, number_or_null(at_passive)},
+            {"change_percent", number_or_null(percent_change(at_passive, comfort_of(passive, w)))}}},
           {"seconds", seconds}};
 }
 

@@ -176,6 +176,10 @@ void LimitPlant::period(double& t, const PeriodState& X, const model::CornerVect
     JacobianS* fs = derive ? &Fs : nullptr;
     const model::StateVector k1 = rate(w0, x, s, fx, fs);
     if (derive) K1 = Fx * G + Fs * S;
+    constexpr int a = model::state::velocity + model::state::heave;
+    const Eigen::Index row = static_cast<Eigen::Index>(kSampleValues) * j;
+    samples(j, 0) = k1(a);
+    if (derive) jacobian->samples.row(row) = K1.row(a);
     const model::StateVector k2 = rate(w_half, x + h / 2 * k1, s, fx, fs);
     if (derive) K2 = Fx * (G + h / 2 * K1) + Fs * S;
     const model::StateVector k3 = rate(w_half, x + h / 2 * k2, s, fx, fs);
@@ -187,31 +191,30 @@ void LimitPlant::period(double& t, const PeriodState& X, const model::CornerVect
     }
     x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     t += h;
-    if (lag) {
-      s += blend_ * (sigma - s);
-      if (derive) S += blend_ * (T - S);
-    }
-    // The samples at the end of the step, with the damper state after it (as the plant's log rows).
+    // The samples at the end of the step, with the damper state that acted over it (the valve moves on
+    // after the step, as in the plant's log rows).
     const model::CornerVector w = road(t);
     const model::StateVector d = rate(w, x, s, fx, fs);
-    samples(j, 0) = d(model::state::velocity + model::state::heave);
+    samples(j, 1) = d(a);
     for (int c = 0; c < model::kCorners; ++c)
-      samples(j, 1 + c) = tyres_[static_cast<std::size_t>(c)].force(w(c) - x(model::state::wheel_fl + c));
+      samples(j, 2 + c) = tyres_[static_cast<std::size_t>(c)].force(w(c) - x(model::state::wheel_fl + c));
     if (derive) {
-      const Eigen::Index row = static_cast<Eigen::Index>(kSampleValues) * j;
-      const int a = model::state::velocity + model::state::heave;
       // Coefficient-wise products: GCC 12 warns falsely in Eigen's AVX-512 row-major GEMV kernel.
-      jacobian->samples.row(row) = Fx.row(a).lazyProduct(G) + Fs.row(a).lazyProduct(S);
+      jacobian->samples.row(row + 1) = Fx.row(a).lazyProduct(G) + Fs.row(a).lazyProduct(S);
       for (int c = 0; c < model::kCorners; ++c) {
         const plant::TyreContact& tyre = tyres_[static_cast<std::size_t>(c)];
         const bool on_ground =
             !tyre.enabled || tyre.stiffness * (w(c) - x(model::state::wheel_fl + c)) >= -tyre.static_load;
         if (on_ground) {
-          jacobian->samples.row(row + 1 + c) = -tyre.stiffness * G.row(model::state::wheel_fl + c);
+          jacobian->samples.row(row + 2 + c) = -tyre.stiffness * G.row(model::state::wheel_fl + c);
         } else {
-          jacobian->samples.row(row + 1 + c).setZero();
+          jacobian->samples.row(row + 2 + c).setZero();
         }
       }
+    }
+    if (lag) {
+      s += blend_ * (sigma - s);
+      if (derive) S += blend_ * (T - S);
     }
   }
   next.head<model::kStates>() = x;

@@ -109,6 +109,7 @@ ScenarioLimit ScenarioLimitProblem::solve(double lambda, const std::vector<model
   LimitSettings scp = settings_.scp;
   scp.tyre_load_weight = lambda;
   check(scp);
+  const LimitObjective objective(plant_, scenario_.steps(), scp.comfort_weighting, lambda);
   std::vector<const std::vector<model::CornerVector>*> sequences;
   ScenarioLimit out;
   out.tyre_load_weight = lambda;
@@ -116,14 +117,14 @@ ScenarioLimit ScenarioLimitProblem::solve(double lambda, const std::vector<model
     sequences.push_back(&sequences_[i]);
     LimitStart start;
     start.name = names_[i];
-    start.cost = simulate(plant_, sequences_[i], lambda).cost;
+    start.cost = simulate(plant_, objective, sequences_[i]).cost;
     out.starts.push_back(start);
   }
   if (previous != nullptr) {
     sequences.push_back(previous);
     LimitStart start;
     start.name = "previous point";
-    start.cost = simulate(plant_, *previous, lambda).cost;
+    start.cost = simulate(plant_, objective, *previous).cost;
     out.starts.push_back(start);
   }
   // Passive (index 0) and the best `refined_starts` others.
@@ -163,19 +164,19 @@ ScenarioLimit ScenarioLimitProblem::solve(double lambda, const std::vector<model
       best_commands = std::move(r.commands);
     }
   }
-  const Trajectory t = simulate(plant_, best_commands, lambda);
+  const Trajectory t = simulate(plant_, objective, best_commands);
   out.commands = std::move(best_commands);
   out.cost = t.cost;
-  out.heave_mean_square = t.heave_mean_square;
+  out.comfort_mean_square = t.comfort_mean_square;
   out.tyre_mean_square = t.tyre_mean_square;
   out.best_start = out.starts[best].name;
   out.metrics = replay(out.commands);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (progress_)
-    progress_("lambda " + fixed(lambda) + ": J = " + fixed(out.cost, 8) + " (from " + out.best_start +
-              "), RMS heave acceleration " + fixed(out.metrics.heave_acceleration_rms) +
-              " m/s^2, tyre load " + fixed(out.metrics.tyre_load_rms_ratio) + ", " + fixed(out.seconds, 3) +
-              " s");
+    progress_("lambda " + fixed(lambda) + ": J = " + fixed(out.cost, 8) + " (from " + out.best_start + "), " +
+              std::string(comfort_metric(scp.comfort_weighting)) + " " +
+              fixed(comfort_of(out.metrics, scp.comfort_weighting)) + " m/s^2, tyre load " +
+              fixed(out.metrics.tyre_load_rms_ratio) + ", " + fixed(out.seconds, 3) + " s");
   return out;
 }
 
@@ -225,10 +226,11 @@ ScenarioLimit ScenarioLimitProblem::at_road_holding(double target, std::vector<S
 const ScenarioLimit& best_comfort_at_passive_road_holding(const ScenarioLimitProblem& problem,
                                                           const std::vector<ScenarioLimit>& front) {
   const double passive = problem.law_metrics().front().tyre_load_rms_ratio;
+  const ComfortWeighting w = problem.comfort_weighting();
   const ScenarioLimit* best = nullptr;
   for (const ScenarioLimit& p : front)
     if (p.metrics.tyre_load_rms_ratio <= passive &&
-        (best == nullptr || p.metrics.heave_acceleration_rms < best->metrics.heave_acceleration_rms))
+        (best == nullptr || comfort_of(p.metrics, w) < comfort_of(best->metrics, w)))
       best = &p;
   return best != nullptr ? *best : front.back();
 }
@@ -236,8 +238,12 @@ const ScenarioLimit& best_comfort_at_passive_road_holding(const ScenarioLimitPro
 std::vector<ScenarioLimit> limit_front(const ScenarioLimitProblem& problem,
                                        const std::vector<double>& lambdas) {
   std::vector<ScenarioLimit> front;
+  // The first point refines passive and the best laws; each later one only its best start (every start's
+  // cost is still evaluated): the previous point, of a lambda close to its own, is almost always that start
+  // and is near its optimum already.
   for (double lambda : lambdas)
-    front.push_back(problem.solve(lambda, front.empty() ? nullptr : &front.back().commands));
+    front.push_back(front.empty() ? problem.solve(lambda)
+                                  : problem.solve(lambda, &front.back().commands, false));
   return front;
 }
 
@@ -249,10 +255,15 @@ std::vector<double> front_weights(int points) {
   return w;
 }
 
-double heave_rms_at_road_holding(const std::vector<ScenarioLimit>& front, double ratio) {
+double comfort_of(const metrics::ClosedLoopMetrics& m, ComfortWeighting weighting) {
+  return weighting == ComfortWeighting::flat ? m.heave_acceleration_rms : m.heave_acceleration_wk_rms;
+}
+
+double comfort_at_road_holding(const std::vector<ScenarioLimit>& front, ComfortWeighting weighting,
+                               double ratio) {
   std::vector<std::pair<double, double>> p;
   for (const ScenarioLimit& l : front)
-    p.emplace_back(l.metrics.tyre_load_rms_ratio, l.metrics.heave_acceleration_rms);
+    p.emplace_back(l.metrics.tyre_load_rms_ratio, comfort_of(l.metrics, weighting));
   std::sort(p.begin(), p.end());
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     if (p[i].first <= ratio && ratio <= p[i + 1].first) {

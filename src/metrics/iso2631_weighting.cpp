@@ -95,6 +95,21 @@ std::vector<double> WkFilter::apply(std::span<const double> x) const {
   return y;
 }
 
+WkFilterStateSpace WkFilter::state_space() const {
+  // Each quantity as a row of coefficients over [section states; x], the sections applied in turn.
+  const Eigen::Index n = 2 * section_count_;
+  Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + 1);
+  Eigen::RowVectorXd u = Eigen::RowVectorXd::Unit(n + 1, n);
+  for (int i = 0; i < section_count_; ++i) {
+    const Biquad& q = sections_[static_cast<std::size_t>(i)];
+    const Eigen::RowVectorXd y = q.b0 * u + Eigen::RowVectorXd::Unit(n + 1, 2 * i);
+    next.row(2 * i) = q.b1 * u - q.a1 * y + Eigen::RowVectorXd::Unit(n + 1, 2 * i + 1);
+    next.row(2 * i + 1) = q.b2 * u - q.a2 * y;
+    u = y;
+  }
+  return {next.leftCols(n), next.col(n), u.head(n), u(n)};
+}
+
 double WkFilter::magnitude(double f_hz) const {
   const std::complex<double> z_inv = std::polar(1.0, -kTwoPi * f_hz / fs_hz_);
   std::complex<double> h(1.0, 0.0);

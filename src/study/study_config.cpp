@@ -56,6 +56,9 @@ StudyConfig load_study_config(const std::filesystem::path& file) {
     l.max_iterations = integer("max_iterations", l.max_iterations, 1, 1000);
     l.starts = t->strings_or("starts", {});
     l.refined_starts = integer("refined_starts", l.refined_starts, 0, 100);
+    l.comfort_weighting = t->string_or("comfort_weighting", l.comfort_weighting);
+    if (l.comfort_weighting != "wk" && l.comfort_weighting != "flat")
+      t->fail("comfort_weighting", "must be \"wk\" or \"flat\", got \"" + l.comfort_weighting + "\"");
     t->finish();
     c.limit = l;
   }

@@ -98,6 +98,8 @@ limit::ScenarioLimitSettings limit_settings(const StudyLimit& l) {
   settings.scp.max_iterations = l.max_iterations;
   settings.start_laws = l.starts;
   settings.refined_starts = l.refined_starts;
+  settings.scp.comfort_weighting =
+      limit::comfort_weighting_from(l.comfort_weighting, "limit.comfort_weighting");
   return settings;
 }
 
@@ -155,6 +157,7 @@ nlohmann::json run_limits(const StudyConfig& config, const std::vector<sim::Scen
                     {"max_iterations", l.max_iterations},
                     {"starts", problem.law_names()},
                     {"refined_starts", l.refined_starts},
+                    {"comfort_weighting", l.comfort_weighting},
                     {"wall_time_s", wall}});
   }
   return list;

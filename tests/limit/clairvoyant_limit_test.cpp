@@ -39,13 +39,14 @@ TEST(ClairvoyantLimit, LowersTheObjectiveFromPassiveAndFromAnyStartInsideTheBoun
     for (const std::vector<model::CornerVector>& start :
          {passive(f.plant, s.steps()), random_commands(s.steps(), f.plant.bounds(), 5, 4)}) {
       const LimitResult r = improve(f.plant, start, settings);
-      EXPECT_EQ(r.info.initial_cost, simulate(f.plant, start, 10.0).cost);
+      const LimitObjective objective(f.plant, s.steps(), settings.comfort_weighting, 10.0);
+      EXPECT_EQ(r.info.initial_cost, simulate(f.plant, objective, start).cost);
       EXPECT_LT(r.info.cost, 0.9 * r.info.initial_cost) << r.info.stop;  // far better than its start
       EXPECT_GE(r.info.accepted, 1);
       EXPECT_EQ(r.commands.size(), start.size());
       expect_in_bounds(r.commands, f.plant.bounds());
       // The reported cost is that of the returned sequence on the plant.
-      EXPECT_DOUBLE_EQ(simulate(f.plant, r.commands, 10.0).cost, r.info.cost);
+      EXPECT_DOUBLE_EQ(simulate(f.plant, objective, r.commands).cost, r.info.cost);
     }
   }
 }
@@ -62,6 +63,10 @@ TEST(ClairvoyantLimit, ResultSatisfiesTheFirstOrderConditionsOfTheBoundedProblem
   settings.tolerance = 1e-10;
   settings.min_radius = 1e-3;
   const LimitResult r = improve(f.plant, passive(f.plant, s.steps()), settings);
+  const LimitObjective objective(f.plant, s.steps(), settings.comfort_weighting, 10.0);
+  const auto cost = [&](const std::vector<model::CornerVector>& u) {
+    return simulate(f.plant, objective, u).cost;
+  };
   const model::DampingBounds& b = f.plant.bounds();
   // The gradient's scale: the derivative of J in a command of passive's run.
   const std::vector<model::CornerVector> p = passive(f.plant, s.steps());
@@ -69,7 +74,7 @@ TEST(ClairvoyantLimit, ResultSatisfiesTheFirstOrderConditionsOfTheBoundedProblem
   for (std::size_t k = 0; k < p.size(); k += 10) {
     std::vector<model::CornerVector> q = p;
     q[k](0) += 1.0;
-    scale = std::max(scale, std::fabs(simulate(f.plant, q, 10.0).cost - simulate(f.plant, p, 10.0).cost));
+    scale = std::max(scale, std::fabs(cost(q) - cost(p)));
   }
   ASSERT_GT(scale, 0.0);
   int interior = 0, at_bound = 0;
@@ -80,17 +85,16 @@ TEST(ClairvoyantLimit, ResultSatisfiesTheFirstOrderConditionsOfTheBoundedProblem
       std::vector<model::CornerVector> up = r.commands, down = r.commands;
       if (v - b.c_min < 2 * h) {  // at c_min: raising it must not lower J
         up[k](c) = v + h;
-        EXPECT_GT(simulate(f.plant, up, 10.0).cost - J, -0.02 * scale * h) << "k " << k << " corner " << c;
+        EXPECT_GT(cost(up) - J, -0.02 * scale * h) << "k " << k << " corner " << c;
         ++at_bound;
       } else if (b.c_max - v < 2 * h) {
         down[k](c) = v - h;
-        EXPECT_GT(simulate(f.plant, down, 10.0).cost - J, -0.02 * scale * h) << "k " << k << " corner " << c;
+        EXPECT_GT(cost(down) - J, -0.02 * scale * h) << "k " << k << " corner " << c;
         ++at_bound;
       } else {
         up[k](c) = v + h;
         down[k](c) = v - h;
-        const double slope =
-            (simulate(f.plant, up, 10.0).cost - simulate(f.plant, down, 10.0).cost) / (2 * h);
+        const double slope = (cost(up) - cost(down)) / (2 * h);
         EXPECT_LT(std::fabs(slope), 0.02 * scale) << "k " << k << " corner " << c << " u " << v;
         ++interior;
       }
@@ -115,6 +119,14 @@ TEST(ClairvoyantLimit, RejectsBadSettingsNamingThem) {
   s = {};
   s.min_radius = 0.0;
   EXPECT_THROW(check(s), std::invalid_argument);
+  try {
+    comfort_weighting_from("iso", "study.toml: limit.comfort_weighting");
+    FAIL() << "took \"iso\"";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "study.toml: limit.comfort_weighting: must be \"flat\" or \"wk\", got \"iso\"");
+  }
+  EXPECT_EQ(comfort_weighting_from("flat", "x"), ComfortWeighting::flat);
+  EXPECT_EQ(comfort_weighting_from("wk", "x"), ComfortWeighting::wk);
 }
 
 }  // namespace

@@ -12,15 +12,15 @@ using Ipopt::Number;
 
 class LimitNlp : public Ipopt::TNLP {
  public:
-  LimitNlp(const LimitPlant& plant, const std::vector<model::CornerVector>& start, double lambda,
-           IpoptLimit& out)
+  LimitNlp(const LimitPlant& plant, const LimitObjective& objective,
+           const std::vector<model::CornerVector>& start, IpoptLimit& out)
       : plant_(plant),
         start_(start),
-        lambda_(lambda),
+        objective_(objective),
         out_(out),
         u_(start.size()),
         range_(plant.bounds().c_max - plant.bounds().c_min),
-        scale_(1.0 / simulate(plant, start, lambda).cost) {}
+        scale_(1.0 / simulate(plant, objective, start).cost) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = static_cast<Index>(kCommands * start_.size());
@@ -43,11 +43,11 @@ class LimitNlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index, const Number* z, bool, Number& f) override {
-    f = scale_ * simulate(plant_, commands(z), lambda_).cost;
+    f = scale_ * simulate(plant_, objective_, commands(z)).cost;
     return true;
   }
   bool eval_grad_f(Index n, const Number* z, bool, Number* g) override {
-    const std::vector<model::CornerVector> grad = objective_gradient(plant_, commands(z), lambda_);
+    const std::vector<model::CornerVector> grad = objective_gradient(plant_, objective_, commands(z));
     for (Index i = 0; i < n; ++i)
       g[i] = scale_ * range_ * grad[static_cast<std::size_t>(i / kCommands)](i % kCommands);
     return true;
@@ -72,7 +72,7 @@ class LimitNlp : public Ipopt::TNLP {
   }
   const LimitPlant& plant_;
   const std::vector<model::CornerVector>& start_;
-  double lambda_;
+  const LimitObjective& objective_;
   IpoptLimit& out_;
   std::vector<model::CornerVector> u_;
   double range_, scale_;
@@ -80,10 +80,10 @@ class LimitNlp : public Ipopt::TNLP {
 
 }  // namespace
 
-IpoptLimit solve_limit_with_ipopt(const LimitPlant& plant, const std::vector<model::CornerVector>& start,
-                                  double lambda) {
+IpoptLimit solve_limit_with_ipopt(const LimitPlant& plant, const LimitObjective& objective,
+                                  const std::vector<model::CornerVector>& start) {
   IpoptLimit out;
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new LimitNlp(plant, start, lambda, out);
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new LimitNlp(plant, objective, start, out);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", 1e-10);
   app->Options()->SetNumericValue("bound_relax_factor", 0.0);

@@ -14,7 +14,7 @@ struct IpoptLimit {
   int status = -1;      ///< Ipopt::SolverReturn
 };
 
-IpoptLimit solve_limit_with_ipopt(const LimitPlant& plant, const std::vector<model::CornerVector>& start,
-                                  double lambda);
+IpoptLimit solve_limit_with_ipopt(const LimitPlant& plant, const LimitObjective& objective,
+                                  const std::vector<model::CornerVector>& start);
 
 }  // namespace semiactive::limit::testing

@@ -27,10 +27,12 @@ void expect_same_as_simulator(const sim::Scenario& s, const std::vector<model::C
   double t = 0.0, largest = 0.0;
   PeriodSamples samples;
   for (std::size_t k = 0; k < u.size(); ++k) {
-    std::vector<std::array<double, 5>> rows;
+    // The values the closed loop logs for each plant step (sim/closed_loop.cpp).
+    std::vector<std::array<double, kSampleValues>> rows;
     simulator.advance(s.ts, u[k], [&](const plant::FullCarPlant& p) {
       const model::CornerVector tyre = p.tyre_force();
-      rows.push_back({p.derivative()(model::state::velocity), tyre(0) - load[0], tyre(1) - load[1],
+      rows.push_back({p.step_start_derivative()(model::state::velocity),
+                      p.step_end_derivative()(model::state::velocity), tyre(0) - load[0], tyre(1) - load[1],
                       tyre(2) - load[2], tyre(3) - load[3]});
     });
     f.plant.period(t, X, u[k], next, samples);
@@ -41,8 +43,9 @@ void expect_same_as_simulator(const sim::Scenario& s, const std::vector<model::C
           << "period " << k << " state " << i;
     for (int j = 0; j < samples.rows(); ++j) {
       ASSERT_NEAR(samples(j, 0), rows[static_cast<std::size_t>(j)][0], 1e-9) << "period " << k;
+      ASSERT_NEAR(samples(j, 1), rows[static_cast<std::size_t>(j)][1], 1e-9) << "period " << k;
       for (int c = 0; c < 4; ++c)
-        ASSERT_NEAR(samples(j, 1 + c), rows[static_cast<std::size_t>(j)][1 + c], 1e-7) << "period " << k;
+        ASSERT_NEAR(samples(j, 2 + c), rows[static_cast<std::size_t>(j)][2 + c], 1e-7) << "period " << k;
     }
     largest = std::max(largest, std::fabs(samples(0, 0)));
   }
@@ -66,7 +69,7 @@ void expect_derivative_matches_differences(const sim::Scenario& s) {
   const PlantOf f(s);
   const model::DampingBounds b = model::DampingBounds::of(s.vehicle);
   const std::vector<model::CornerVector> u = random_commands(60, b, 11);
-  const Trajectory run = simulate(f.plant, u, 1.0);
+  const Trajectory run = simulate(f.plant, LimitObjective(f.plant, 60, ComfortWeighting::flat, 1.0), u);
   const std::size_t k = 57;
   const PeriodState X = run.states[k];
   const model::CornerVector uk = u[k];
@@ -101,7 +104,7 @@ void expect_derivative_matches_differences(const sim::Scenario& s) {
       for (int q = 0; q < kSampleValues; ++q) {
         const double fd = (plus(j, q) - minus(j, q)) / (2 * h);
         const double an = jac.samples(kSampleValues * j + q, v);
-        const double scale = q == 0 ? 1.0 : 1e4;  // tyre loads are in N
+        const double scale = q < 2 ? 1.0 : 1e4;  // tyre loads are in N
         EXPECT_NEAR(an, fd, 1e-5 * (scale + std::fabs(fd)))
             << "sample " << j << " value " << q << " var " << v;
       }
@@ -132,7 +135,7 @@ TEST(LimitPlant, DerivativeInACommandOnABoundIsTheInwardOne) {
     const PlantOf f(s);
     const model::DampingBounds b = model::DampingBounds::of(s.vehicle);
     const std::vector<model::CornerVector> u = random_commands(60, b, 13);
-    const Trajectory run = simulate(f.plant, u, 1.0);
+    const Trajectory run = simulate(f.plant, LimitObjective(f.plant, 60, ComfortWeighting::flat, 1.0), u);
     const std::size_t k = 50;
     const model::CornerVector on_bounds(b.c_min, b.c_max, b.c_min, b.c_max);
     PeriodJacobian jac;

@@ -63,13 +63,16 @@ TEST(ScenarioLimit, IsNeverWorseThanPassiveOrAnyLawItStartedFrom) {
 
 TEST(ScenarioLimit, ALawsSequencePlayedOpenLoopCostsWhatItsClosedLoopRunMeasured) {
   const ScenarioLimitProblem problem(short_class_c(1.0), few_starts());
-  for (std::size_t i = 0; i < problem.law_names().size(); ++i) {
-    const Trajectory t = simulate(problem.plant(), problem.law_sequences()[i], 0.0);
-    // The objective samples each plant step at its end; the metrics integrate both one-sided values of
-    // every step (their mean square): the two agree to the jumps at the steps' starts, within 2 %.
-    EXPECT_NEAR(std::sqrt(t.heave_mean_square), problem.law_metrics()[i].heave_acceleration_rms,
-                2e-2 * problem.law_metrics()[i].heave_acceleration_rms)
-        << problem.law_names()[i];
+  for (const ComfortWeighting w : {ComfortWeighting::flat, ComfortWeighting::wk}) {
+    const LimitObjective objective(problem.plant(), problem.scenario().steps(), w, 0.0);
+    for (std::size_t i = 0; i < problem.law_names().size(); ++i) {
+      const Trajectory t = simulate(problem.plant(), objective, problem.law_sequences()[i]);
+      // The objective's comfort term is the square of the metric, from the same samples: equal to rounding
+      // (the plant's and the limit's RK4 steps, the filter as biquads or as one state-space system).
+      const double metric = comfort_of(problem.law_metrics()[i], w);
+      EXPECT_NEAR(std::sqrt(t.comfort_mean_square), metric, 1e-12 * metric)
+          << problem.law_names()[i] << " " << to_string(w);
+    }
   }
 }
 
@@ -80,9 +83,9 @@ TEST(ScenarioLimit, ReplayingItsCommandFileInTheClosedLoopGivesItsMetrics) {
   const std::vector<ScenarioLimit> front = {l};
   const LimitFiles files = save_limit(folder, problem, l, front);
   ASSERT_TRUE(std::filesystem::exists(files.front_json));
-  // The objective's heave term is the end-of-step sample of the metrics' integrated mean square (within 2 %).
-  EXPECT_NEAR(std::sqrt(l.heave_mean_square), l.metrics.heave_acceleration_rms,
-              2e-2 * l.metrics.heave_acceleration_rms);
+  // The objective's comfort term is the square of the metric the replay reports (W_k, the default).
+  EXPECT_NEAR(std::sqrt(l.comfort_mean_square), l.metrics.heave_acceleration_wk_rms,
+              1e-12 * l.metrics.heave_acceleration_wk_rms);
   const sim::Scenario replayed = short_class_c(
       1.0,
       {sim::ScenarioOverride("controllers.replay.file", toml::value<std::string>(files.commands.string()))});

@@ -93,6 +93,27 @@ TEST(Iso2631Weighting, StreamingEqualsBatchAndResetRestarts) {
   EXPECT_DOUBLE_EQ(filter.step(x[1]), batch[1]);
 }
 
+TEST(Iso2631Weighting, StateSpaceFormFiltersAsTheCascade) {
+  for (double fs : {1000.0, 200.0}) {
+    const WkFilter filter(fs);
+    const WkFilterStateSpace ss = filter.state_space();
+    ASSERT_EQ(ss.A.rows(), fs == 1000.0 ? 8 : 6);  // at 200 Hz the band-limiting low-pass is left out
+    std::vector<double> x(2000);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] = std::sin(0.013 * static_cast<double>(i * i)) + (i == 7 ? 5.0 : 0.0);
+    const std::vector<double> y = filter.apply(x);
+    Eigen::VectorXd state = Eigen::VectorXd::Zero(ss.A.rows());
+    double largest = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double out = ss.c.dot(state) + ss.d * x[i];
+      state = ss.A * state + ss.b * x[i];
+      EXPECT_NEAR(out, y[i], 1e-12 * (1.0 + std::fabs(y[i]))) << "sample " << i;
+      largest = std::max(largest, std::fabs(y[i]));
+    }
+    EXPECT_GT(largest, 0.1);
+  }
+}
+
 TEST(Iso2631Weighting, RejectsBadArguments) {
   EXPECT_THROW(WkFilter(40.0), std::invalid_argument);
   EXPECT_THROW(WkFilter(NAN), std::invalid_argument);

@@ -57,16 +57,21 @@ TEST(StudyConfig, ReadsTheLimitTableAndHasNoLimitWithoutIt) {
   const auto dir = testing::fresh_folder("study_config_limit");
   EXPECT_FALSE(load_study_config(testing::write_study(dir, head)).limit.has_value());
   const StudyConfig c = load_study_config(testing::write_study(
-      dir, head + "[limit]\npoints = 4\nmax_iterations = 7\nstarts = [\"skyhook\"]\nrefined_starts = 0\n"));
+      dir, head + "[limit]\npoints = 4\nmax_iterations = 7\nstarts = [\"skyhook\"]\nrefined_starts = 0\n"
+                  "comfort_weighting = \"flat\"\n"));
   ASSERT_TRUE(c.limit.has_value());
   EXPECT_EQ(c.limit->points, 4);
   EXPECT_EQ(c.limit->max_iterations, 7);
   EXPECT_EQ(c.limit->starts, std::vector<std::string>{"skyhook"});
   EXPECT_EQ(c.limit->refined_starts, 0);
+  EXPECT_EQ(c.limit->comfort_weighting, "flat");
   const StudyConfig d = load_study_config(testing::write_study(dir, head + "[limit]\n"));
   ASSERT_TRUE(d.limit.has_value());
   EXPECT_EQ(d.limit->points, 3);  // the defaults
   EXPECT_TRUE(d.limit->starts.empty());
+  EXPECT_EQ(d.limit->comfort_weighting, "wk");  // the report's headline metric
+  EXPECT_THAT(error_of(head + "[limit]\ncomfort_weighting = \"iso\"\n"),
+              HasSubstr("study.toml: limit.comfort_weighting: must be \"wk\" or \"flat\", got \"iso\""));
   EXPECT_THAT(error_of(head + "[limit]\npoints = 1\n"),
               HasSubstr("study.toml: limit.points: must be an integer in [2, 50]"));
   EXPECT_THAT(error_of(head + "[limit]\nmax_iterations = 0.5\n"),

@@ -9,11 +9,13 @@
 /// Each of the period's n = Ts / h RK4 steps holds s (the plant's damper advances after the step):
 /// s <- s + b (sigma(u) - s), b = 1 - exp(-h / tau), sigma the command's target (the damping itself, or the
 /// ER damper's duty cycle for it); tau = 0: s = sigma(u) from the start of the period. The samples the
-/// metrics read are taken at the end of every RK4 step: the heave acceleration (x_dot with the damper force
-/// then) and the four dynamic tyre loads. The derivative is the RK4 step's own (the stage points included),
-/// by the chain rule through its four stages, so it is exact for the discrete plant; where the plant is not
-/// smooth (a tyre leaving the road, a bump stop's edge, the ER damper's projection onto the dissipative set)
-/// it is the derivative of the branch the trajectory is on.
+/// metrics read are taken for every RK4 step as the simulator's log has them: the heave acceleration's two
+/// one-sided values, at the step's start and at its end, both with the damper state that acted over the step
+/// (the command's jump and the valve's move fall between steps), and the four dynamic tyre loads at its end.
+/// The derivative is the RK4 step's own (the stage points included), by the chain rule through its four
+/// stages, so it is exact for the discrete plant; where the plant is not smooth (a tyre leaving the road, a
+/// bump stop's edge, the ER damper's projection onto the dissipative set) it is the derivative of the branch
+/// the trajectory is on.
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,16 +32,18 @@ namespace semiactive::limit {
 
 inline constexpr int kPeriodStates = model::kStates + model::kCorners;  ///< 18: x and the damper state s
 inline constexpr int kCommands = model::kCorners;                       ///< 4
-inline constexpr int kSampleValues = 1 + model::kCorners;  ///< heave acceleration, 4 dynamic tyre loads
+/// Heave acceleration at the step's start and end, 4 dynamic tyre loads at its end.
+inline constexpr int kSampleValues = 2 + model::kCorners;
 inline constexpr int kPeriodVariables = kPeriodStates + kCommands;  ///< 22: [X; u]
 
 using PeriodState = Eigen::Matrix<double, kPeriodStates, 1>;
 using PeriodStateMatrix = Eigen::Matrix<double, kPeriodStates, kPeriodStates>;  ///< 18 x 18
 using PeriodInputMatrix = Eigen::Matrix<double, kPeriodStates, kCommands>;      ///< 18 x 4
-/// One row per RK4 step of the period: [heave acceleration (m/s^2), dynamic tyre load fl..rr (N)].
-using PeriodSamples = Eigen::Matrix<double, Eigen::Dynamic, kSampleValues, Eigen::RowMajor>;  ///< n x 5
-/// d(samples)/d[X; u]: row 5 j + i is value i of step j.
-using SampleJacobian = Eigen::Matrix<double, Eigen::Dynamic, kPeriodVariables, Eigen::RowMajor>;  ///< 5n x 22
+/// One row per RK4 step of the period: [heave acceleration at its start, at its end (m/s^2), dynamic tyre
+/// load fl..rr (N)]. Row-major: the period's samples are one vector, value i of step j at 6 j + i.
+using PeriodSamples = Eigen::Matrix<double, Eigen::Dynamic, kSampleValues, Eigen::RowMajor>;  ///< n x 6
+/// d(samples)/d[X; u]: row 6 j + i is value i of step j.
+using SampleJacobian = Eigen::Matrix<double, Eigen::Dynamic, kPeriodVariables, Eigen::RowMajor>;  ///< 6n x 22
 
 enum class LimitDamper { ideal, er };
 
@@ -75,7 +79,7 @@ class LimitPlant {
   /// (as plant::FullCarPlant::reset(0)).
   PeriodState initial_state() const;
   /// One period from X at time `t` [s] with the command u held: writes X_{k+1} and the samples of its steps
-  /// (resized to n x 5), and the derivatives when `jacobian` is not null. `t` is advanced by n steps of h (as
+  /// (resized to n x 6), and the derivatives when `jacobian` is not null. `t` is advanced by n steps of h (as
   /// the plant's clock is, so that the road is read at the same times).
   void period(double& t, const PeriodState& X, const model::CornerVector& u, PeriodState& next,
               PeriodSamples& samples, PeriodJacobian* jacobian = nullptr) const;

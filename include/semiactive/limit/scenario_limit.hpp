@@ -47,7 +47,7 @@ struct ScenarioLimit {
   double tyre_load_weight = 0.0;              ///< lambda
   std::vector<model::CornerVector> commands;  ///< N, the limit's sequence [N s/m]
   double cost = 0.0;                          ///< J
-  double heave_mean_square = 0.0;             ///< [(m/s^2)^2]
+  double comfort_mean_square = 0.0;           ///< the objective's comfort term [(m/s^2)^2]
   double tyre_mean_square = 0.0;              ///< [-]
   std::string best_start;                     ///< the start it came from
   std::vector<LimitStart> starts;
@@ -78,6 +78,7 @@ class ScenarioLimitProblem {
   metrics::ClosedLoopMetrics replay(const std::vector<model::CornerVector>& commands) const;
 
   const LimitPlant& plant() const { return plant_; }
+  ComfortWeighting comfort_weighting() const { return settings_.scp.comfort_weighting; }
   const sim::Scenario& scenario() const { return scenario_; }
   /// Passive first, then the start laws: their names, sequences and closed-loop metrics.
   const std::vector<std::string>& law_names() const { return names_; }
@@ -96,22 +97,26 @@ class ScenarioLimitProblem {
   std::vector<metrics::ClosedLoopMetrics> metrics_;
 };
 
-/// The limit front: the limit for each lambda (in the given order, each point also started from the one
-/// before).
+/// The limit front: the limit for each lambda (in the given order): the first from every start (solve), each
+/// later one also started from the one before, SCP refining only the best start.
 std::vector<ScenarioLimit> limit_front(const ScenarioLimitProblem& problem,
                                        const std::vector<double>& lambdas);
 
 /// `points` lambdas log-spaced over [0.1, 1000] after lambda = 0 (points >= 2).
 std::vector<double> front_weights(int points);
 
-/// The point of a front that stands for the limit beside it: the best comfort (RMS heave acceleration) at a
-/// road holding no worse than passive's (the problem's first law), else the front's last point. `front` must
-/// not be empty.
+/// The comfort metric the objective weights (heave_acceleration_rms or heave_acceleration_wk_rms) [m/s^2].
+double comfort_of(const metrics::ClosedLoopMetrics& metrics, ComfortWeighting weighting);
+
+/// The point of a front that stands for the limit beside it: the best comfort (comfort_of, the problem's
+/// weighting) at a road holding no worse than passive's (the problem's first law), else the front's last
+/// point. `front` must not be empty.
 const ScenarioLimit& best_comfort_at_passive_road_holding(const ScenarioLimitProblem& problem,
                                                           const std::vector<ScenarioLimit>& front);
 
-/// The RMS heave acceleration of the front at a road holding (tyre_load_rms_ratio), interpolated linearly
+/// The comfort (comfort_of) of the front at a road holding (tyre_load_rms_ratio), interpolated linearly
 /// between the two points that bracket it; NaN when the front does not reach it.
-double heave_rms_at_road_holding(const std::vector<ScenarioLimit>& front, double tyre_load_rms_ratio);
+double comfort_at_road_holding(const std::vector<ScenarioLimit>& front, ComfortWeighting weighting,
+                               double tyre_load_rms_ratio);
 
 }  // namespace semiactive::limit

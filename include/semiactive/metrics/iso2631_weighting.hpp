@@ -23,6 +23,15 @@ std::complex<double> wk_response(double f_hz, const WkParameters& p = {});
 /// |W_k(2 pi i f)| [-] (ISO 2631-1 Table 3 lists it x1000 at the one-third-octave frequencies).
 double wk_magnitude(double f_hz, const WkParameters& p = {});
 
+/// The digital W_k filter as one linear system over the states of its sections (s1, s2 of each biquad, in
+/// cascade order): xf <- A xf + b x, y = c xf + d x, the same numbers WkFilter::step computes.
+struct WkFilterStateSpace {
+  Eigen::MatrixXd A;     ///< 2 sections x 2 sections
+  Eigen::VectorXd b;     ///< 2 sections
+  Eigen::RowVectorXd c;  ///< 2 sections
+  double d = 0.0;
+};
+
 /// Digital W_k filter: the four analog sections, each discretised by the bilinear transform with
 /// every corner frequency pre-warped (w -> 2 fs tan(w / (2 fs))), as a cascade of 4 biquads in
 /// transposed direct form II. If f2 >= 0.45 fs the low-pass band-limiting section is left out (the
@@ -45,6 +54,8 @@ class WkFilter {
   double magnitude(double f_hz) const;
 
   double sampling_frequency() const { return fs_hz_; }
+  /// The cascade as one state-space system (for an optimisation that weights what the metrics weight).
+  WkFilterStateSpace state_space() const;
 
  private:
   struct Biquad {

@@ -51,6 +51,7 @@ struct StudyLimit {
   int max_iterations = 40;
   std::vector<std::string> starts;  ///< empty: every real-time law
   int refined_starts = 1;
+  std::string comfort_weighting = "wk";  ///< "wk" or "flat" (limit::ComfortWeighting)
 };
 
 struct StudyConfig {
