@@ -22,7 +22,7 @@ import sys
 from html.parser import HTMLParser
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from report_study import COLUMNS, limit_at_passive  # noqa: E402  (label, key and scale of each column)
+from report_study import COLUMNS, comfort_key, limit_at_passive  # noqa: E402  (label, key and scale of each column)
 
 FIGURES = ["road_estimate", "chassis", "damper_forces", "force_vs_rate_rr", "timing", "psd_heave",
            "comfort_handling"]
@@ -135,8 +135,9 @@ def check_limit(c, out, manifest, runs, md, tables):
                 c.check(abs(float(study_passive[key]) - float(passive[key])) <= 1e-12 * abs(float(passive[key])),
                         "%s: the limit's passive %s equals the study's passive run" % (name, key))
         at = limit_at_passive(lim, front)
+        key = comfort_key(lim)
         if at is not None:
-            c.check(at <= float(passive["heave_acceleration_rms"]) * (1.0 + 1e-9),
+            c.check(at <= float(passive[key]) * (1.0 + 1e-9),
                     "%s: the limit at passive's road holding is no worse than passive" % name)
         tag = "limit gap scenario=" + name
         c.check(tag in tables, "report.md has the limit gap table of " + name)
@@ -150,13 +151,13 @@ def check_limit(c, out, manifest, runs, md, tables):
             if m is None:
                 continue
             where = "%s / %s" % (name, row[0])
-            c.check(close(float(row[1]), float(m["heave_acceleration_rms"])), "gap table heave equals JSON: " + where)
+            c.check(close(float(row[1]), float(m[key])), "gap table comfort equals JSON: " + where)
             c.check(close(float(row[2]), float(m["tyre_load_rms_ratio"])), "gap table tyre load equals JSON: " + where)
-            gap = float(passive["heave_acceleration_rms"]) - at if at is not None else 0.0
+            gap = float(passive[key]) - at if at is not None else 0.0
             if gap <= 0.0:
                 c.check(row[3] == "n/a", "share n/a without a limit below passive: " + where)
                 continue
-            share = 100.0 * (float(passive["heave_acceleration_rms"]) - float(m["heave_acceleration_rms"])) / gap
+            share = 100.0 * (float(passive[key]) - float(m[key])) / gap
             mm = re.match(r"^([-+0-9.]+) %$", row[3])
             c.check(mm is not None and abs(float(mm.group(1)) - share) <= 0.05 + 1e-9,
                     "share of the gap equals the JSON's (%.3f %%): %s = '%s'" % (share, where, row[3]))

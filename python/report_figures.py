@@ -12,7 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from report_study import CORNERS, CORNER_NAMES, HANDLING_LABEL, limit_at_passive  # noqa: E402
+from report_study import CORNERS, CORNER_NAMES, HANDLING_LABEL, comfort_key, limit_at_passive  # noqa: E402
 
 # The laws of each family of the fronts figure (a sweep varies the parameter of its continuous member).
 LAW_FAMILIES = [
@@ -277,14 +277,14 @@ class Figures:
                   "attitude and road-holding weights.")
 
     def limit_fronts(self):
-        """Per scenario with a limit: the limit front (RMS heave acceleration, the limit's objective, and
-        W_k RMS against the RMS tyre load ratio, the road holding the limit reports) beside every law's
-        point of the study's runs."""
+        """Per scenario with a limit: the limit front (W_k and flat RMS heave acceleration, one of them the
+        limit's objective, against the RMS tyre load ratio, the road holding the limit reports) beside every
+        law's point of the study's runs."""
         names = [sc["name"] for sc in self.s.scenarios if sc["name"] in self.s.limits]
         if not names:
             return
-        keys = [("heave_acceleration_rms", "RMS heave acceleration [m/s^2]"),
-                ("heave_acceleration_wk_rms", "W_k RMS heave acceleration [m/s^2]")]
+        keys = [("heave_acceleration_wk_rms", "W_k RMS heave acceleration [m/s^2]"),
+                ("heave_acceleration_rms", "RMS heave acceleration [m/s^2]")]
         fig, axes = plt.subplots(2, len(names), figsize=(4.4 * len(names), 7.6), squeeze=False)
         for col, name in enumerate(names):
             lim = self.s.limits[name]
@@ -295,10 +295,9 @@ class Figures:
                 ax.plot([p["tyre_load_rms_ratio"] for p in pts], [p[key] for p in pts], "-s", ms=4, lw=1.5,
                         color="black", alpha=0.6, label="limit front (%d points)" % len(pts))
                 bound = limit_at_passive(lim["limit"], lim["front"])
-                if key == "heave_acceleration_rms" and bound is not None:
+                if key == comfort_key(lim["limit"]) and bound is not None:
                     ax.plot([at["tyre_load_rms_ratio"]], [bound], "*", ms=12, color="gold", markeredgecolor="black",
-                            label="limit at passive's road holding" +
-                            ("" if at["heave_acceleration_rms"] is not None else " (bound)"))
+                            label="limit at passive's road holding" + ("" if at[key] is not None else " (bound)"))
                 for ctrl in self.s.ran(name):
                     x = self.s.value(name, ctrl, "tyre_load_rms_ratio")
                     y = self.s.value(name, ctrl, key)
@@ -310,7 +309,7 @@ class Figures:
         axes[0, -1].legend(loc="best", fontsize=6, framealpha=0.6)
         fig.suptitle("The clairvoyant limit's front beside every law (lower-left is better)")
         self.save(fig, "limit_fronts", "The clairvoyant limit (docs/limit.md: the whole road known, the true "
-                  "state, the flat RMS heave acceleration minimised with a road-holding weight swept) against the "
+                  "state, its comfort metric (W_k RMS unless the study's [limit] says comfort_weighting = \"flat\") minimised with a road-holding weight swept) against the "
                   "largest corner's RMS dynamic tyre load ratio, and every law's run of the study. The limit is "
                   "computed on the study's duration of each scenario; on the bump scenario too the road holding "
                   "is the tyre load ratio (what the limit reports), not the roll of the scenario's chart.")

@@ -41,16 +41,26 @@ HANDLING_LABEL = {
 }
 
 
+def comfort_key(limit):
+    """The metric the limit minimised (limit.json's objective): heave_acceleration_wk_rms (W_k, the
+    default) or heave_acceleration_rms (flat)."""
+    return limit["objective"].get("comfort_metric", "heave_acceleration_rms")
+
+
+COMFORT_LABEL = {"heave_acceleration_rms": "RMS heave acc.", "heave_acceleration_wk_rms": "W_k RMS heave acc."}
+
+
 def limit_at_passive(limit, front):
-    """The limit's RMS heave acceleration at passive's road holding: interpolated on the front (front.json);
-    when the whole front holds the road better than passive (it does not reach passive's tyre load ratio
-    from below), its point of best comfort at a road holding no worse than passive's (limit.json's), an
-    upper bound of the limit there. None when neither exists."""
-    at = front["at_passive_road_holding"]["heave_acceleration_rms"]
+    """The limit's comfort (its objective's metric, comfort_key) at passive's road holding: interpolated on
+    the front (front.json); when the whole front holds the road better than passive (it does not reach
+    passive's tyre load ratio from below), its point of best comfort at a road holding no worse than
+    passive's (limit.json's), an upper bound of the limit there. None when neither exists."""
+    key = comfort_key(limit)
+    at = front["at_passive_road_holding"][key]
     if at is not None:
         return float(at)
     if all(p["tyre_load_rms_ratio"] <= limit["passive"]["tyre_load_rms_ratio"] for p in front["points"]):
-        return float(limit["metrics"]["heave_acceleration_rms"])
+        return float(limit["metrics"][key])
     return None
 
 
@@ -94,19 +104,19 @@ class Study:
 
     def limit_gap(self, scenario):
         """The limit at passive's road holding on `scenario` and, per law run on it, the share of the gap
-        from passive to that limit it closes on the RMS heave acceleration (the limit's objective):
-        (passive - law) / (passive - limit). Returns (passive metrics, limit RMS heave or None when the front
+        from passive to that limit it closes on the limit's objective metric (comfort_key):
+        (passive - law) / (passive - limit). Returns (passive metrics, limit comfort or None when the front
         does not reach passive's road holding, [(law, its metrics, share or None)]); see limit_at_passive."""
         lim = self.limits[scenario]
         passive = lim["limit"]["passive"]
+        key = comfort_key(lim["limit"])
         at = limit_at_passive(lim["limit"], lim["front"])
         rows = []
         for ctrl in self.ran(scenario):
             m = self.metrics(scenario, ctrl)
             share = None
-            if at is not None and passive["heave_acceleration_rms"] - at > 0.0:
-                share = (passive["heave_acceleration_rms"] - m["heave_acceleration_rms"]) / (
-                    passive["heave_acceleration_rms"] - at)
+            if at is not None and passive[key] - at > 0.0:
+                share = (passive[key] - m[key]) / (passive[key] - at)
             rows.append((ctrl, m, share))
         return passive, at, rows
 

@@ -190,8 +190,9 @@ def limit_section(study, doc):
         doc.p(NO_LIMIT)
         return
     doc.p("The best any semi-active damping sequence could do on each scenario's run (docs/limit.md): the road "
-          "known in advance, the true state, the scenario's car and damper (its lag included), the flat RMS heave "
-          "acceleration minimised with a weight on the mean squared tyre load ratio, swept over the front's "
+          "known in advance, the true state, the scenario's car and damper (its lag included), the comfort metric "
+          "of each table (the W_k RMS heave acceleration by default, the flat RMS with comfort_weighting = "
+          "\"flat\") minimised with a weight on the mean squared tyre load ratio, swept over the front's "
           "points. The limit at passive's road holding is interpolated on the front at passive's RMS tyre load "
           "ratio; \"(bound)\": the whole front holds the road better than passive, and its point of best comfort "
           "stands for the limit there (the limit at passive's road holding is at most that). Run times are "
@@ -203,19 +204,20 @@ def limit_section(study, doc):
             continue
         lim = study.limits[name]
         e = lim["entry"]
+        key = comfort_key(lim["limit"])
         passive, at, _ = study.limit_gap(name)
-        interpolated = lim["front"]["at_passive_road_holding"]["heave_acceleration_rms"] is not None
+        interpolated = lim["front"]["at_passive_road_holding"][key] is not None
         rows.append([name, fmt_value(e["duration_s"]), lim["limit"]["damper"], fmt_value(lim["limit"]["time_constant"]),
-                     str(len(lim["front"]["points"])), fmt_value(passive["heave_acceleration_rms"]),
+                     str(len(lim["front"]["points"])), COMFORT_LABEL[key], fmt_value(passive[key]),
                      fmt_value(passive["tyre_load_rms_ratio"]),
                      "not reached" if at is None else
-                     cell(at, passive["heave_acceleration_rms"]) + ("" if interpolated else " (bound)"),
+                     cell(at, passive[key]) + ("" if interpolated else " (bound)"),
                      fmt_value(e["wall_time_s"])])
     doc.table("limit runs", ["scenario", "duration [s]", "damper", "valve time constant [s]", "front points",
-                             "passive RMS heave acc. [m/s^2]", "passive RMS tyre load / static [-]",
-                             "limit RMS heave acc. at passive's road holding [m/s^2]", "run time [s]"], rows)
+                             "comfort metric", "passive comfort [m/s^2]", "passive RMS tyre load / static [-]",
+                             "limit comfort at passive's road holding [m/s^2]", "run time [s]"], rows)
     doc.p("Per law: the share of the gap from passive to the limit (at passive's road holding) it closes, "
-          "(passive - law) / (passive - limit) on the RMS heave acceleration; 100 % would be the limit, a "
+          "(passive - law) / (passive - limit) on the limit's comfort metric; 100 % would be the limit, a "
           "negative share is worse comfort than passive. The law's road holding is given beside: a law whose "
           "tyre load ratio is above passive's buys part of its share with road holding.")
     for sc in study.scenarios:
@@ -223,13 +225,14 @@ def limit_section(study, doc):
         if name not in study.limits:
             continue
         passive, at, gap = study.limit_gap(name)
-        rows = [[ctrl, fmt_value(m["heave_acceleration_rms"]), fmt_value(m["tyre_load_rms_ratio"]),
+        key = comfort_key(study.limits[name]["limit"])
+        rows = [[ctrl, fmt_value(m[key]), fmt_value(m["tyre_load_rms_ratio"]),
                  "n/a" if share is None else "%.1f %%" % (100.0 * share)] for ctrl, m, share in gap]
         doc.h(3, "%s: the share of the gap to the limit" % name)
         if at is None:
             doc.p("The limit front of %s does not reach passive's road holding (%s): no share is given." % (
                 name, fmt_value(passive["tyre_load_rms_ratio"])))
-        doc.table("limit gap scenario=%s" % name, ["controller", "RMS heave acc. [m/s^2]",
+        doc.table("limit gap scenario=%s" % name, ["controller", COMFORT_LABEL[key] + " [m/s^2]",
                                                     "RMS tyre load / static [-]", "share of the gap closed"], rows)
 
 

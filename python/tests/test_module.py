@@ -220,7 +220,11 @@ def test_limit_returns_the_sequence_its_metrics_and_is_no_worse_than_its_starts(
     limit = result["limit"]
     assert [s["name"] for s in limit["starts"]] == ["passive", "skyhook"]
     assert all(limit["objective"]["cost"] <= s["cost"] for s in limit["starts"])
-    assert limit["metrics"]["heave_acceleration_rms"] < limit["passive"]["heave_acceleration_rms"]
+    assert limit["objective"]["comfort_metric"] == "heave_acceleration_wk_rms"  # the default
+    assert limit["metrics"]["heave_acceleration_wk_rms"] < limit["passive"]["heave_acceleration_wk_rms"]
+    # The objective's comfort term is the square of the metric the replay reports.
+    assert limit["objective"]["comfort_mean_square"] == pytest.approx(
+        limit["metrics"]["heave_acceleration_wk_rms"] ** 2, rel=1e-10)
     assert result["front"] is None
     lines = ["step,command_fl,command_fr,command_rl,command_rr"]
     lines += [f"{k}," + ",".join(repr(float(v)) for v in row) for k, row in enumerate(commands)]

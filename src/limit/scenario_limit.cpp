@@ -26,14 +26,14 @@ LimitDamperSettings damper_of(const sim::Scenario& s) {
 }
 
 /// The scenario as the limit takes it, checked before anything is built.
-const sim::Scenario& checked(const sim::Scenario& s) {
+const sim::Scenario& checked(const sim::Scenario& s, ComfortWeighting weighting) {
   const std::string file = s.file.empty() ? std::string("scenario") : s.file.string();
   if (s.steps() > kMaxLimitPeriods) {
     std::ostringstream m;
     m << file << ": scenario.duration: " << s.duration_s << " s gives " << s.steps()
       << " control periods; the limit takes at most " << kMaxLimitPeriods << " (its LQ problem holds about "
-      << kBytesPerPeriod / 1000 << " kB a period: " << s.steps() * kBytesPerPeriod / 1'000'000
-      << " MB); shorten the run (--duration)";
+      << bytes_per_period(weighting) / 1000 << " kB a period with comfort_weighting " << to_string(weighting)
+      << ": " << s.steps() * bytes_per_period(weighting) / 1'000'000 << " MB); shorten the run (--duration)";
     throw std::invalid_argument(m.str());
   }
   if (!s.faults.empty())
@@ -63,7 +63,7 @@ std::string fixed(double v, int digits = 4) {
 
 ScenarioLimitProblem::ScenarioLimitProblem(const sim::Scenario& scenario, ScenarioLimitSettings settings,
                                            std::function<void(const std::string&)> progress)
-    : scenario_(checked(scenario)),
+    : scenario_(checked(scenario, settings.scp.comfort_weighting)),
       settings_(std::move(settings)),
       progress_(std::move(progress)),
       car_(scenario.vehicle),

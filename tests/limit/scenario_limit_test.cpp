@@ -104,6 +104,7 @@ TEST(ScenarioLimit, ARunTooLongForItIsAnErrorNamingFileAndKey) {
               std::string::npos)
         << m;
     EXPECT_NE(m.find("at most 24000"), std::string::npos) << m;
+    EXPECT_NE(m.find("90 kB a period with comfort_weighting wk: 2700 MB"), std::string::npos) << m;
   }
 }
 

@@ -29,8 +29,8 @@ struct LimitSettings {
   double initial_radius = 0.0;    ///< trust region on each command step [N s/m]; 0: (c_max - c_min) / 4
   double min_radius = 1.0;        ///< stop when the region is smaller [N s/m]
   /// Stop when an accepted step lowers J by less than this fraction of J, or predicts less.
-  double tolerance = 1e-6;
-  double qp_tolerance = 1e-6;  ///< of FMPC's accurate mode, at the start
+  double tolerance = 1e-5;
+  double qp_tolerance = 1e-4;  ///< of FMPC's accurate mode, at the start
   /// The tightest it is taken to when an LQ problem predicts no decrease (its accuracy, not the optimum, may
   /// be the cause), before the sequence is called converged.
   double min_qp_tolerance = 1e-10;

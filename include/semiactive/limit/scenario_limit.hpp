@@ -23,9 +23,12 @@
 namespace semiactive::limit {
 
 /// The longest run the limit takes (2 min at Ts = 5 ms): the LQ problem, the solver and the runs hold about
-/// kBytesPerPeriod per control period (measured: 220 MB peak for 4000 periods).
+/// bytes_per_period per control period (docs/limit.md: measured peaks), linear in the run's length.
 inline constexpr long kMaxLimitPeriods = 24'000;
-inline constexpr long kBytesPerPeriod = 55'000;
+/// 18 OCP states a stage (flat), 27 (W_k: the filter's states).
+inline constexpr long bytes_per_period(ComfortWeighting weighting) {
+  return weighting == ComfortWeighting::flat ? 55'000 : 90'000;
+}
 
 struct ScenarioLimitSettings {
   LimitSettings scp;
