@@ -23,7 +23,8 @@ import numpy as np
 
 from report_document import Doc, cell, fmt_change, fmt_value, md_table, num, write_whole
 from report_figures import Figures
-from report_study import COLUMN_BY_KEY, COLUMNS, HANDLING_LABEL, READING_INDICES, TIMING, Study
+from report_study import (COLUMN_BY_KEY, COLUMNS, COMFORT_LABEL, HANDLING_LABEL, READING_INDICES, TIMING, Study,
+                          comfort_key)
 
 
 def metrics_table(study, scenario):

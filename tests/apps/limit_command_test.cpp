@@ -34,6 +34,8 @@ TEST(LimitCommand, WritesItsFilesAndSimulateReplaysItsSequenceToTheSameMetrics) 
   EXPECT_EQ(front["points"].size(), 2u);
   EXPECT_EQ(front["laws"][0]["name"], "passive");
   const nlohmann::json l = read_json(out / "limit" / "limit.json");
+  EXPECT_EQ(l["objective"]["comfort_weighting"], "wk");  // the default: the report's headline metric
+  EXPECT_EQ(front["at_passive_road_holding"]["comfort_metric"], "heave_acceleration_wk_rms");
   // The sequence is 0.5 s long: the replay runs a copy of the scenario shortened the same way.
   std::ifstream in(scenario);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -62,6 +64,9 @@ TEST(LimitCommand, RefusesAWeightAndAFrontTogetherAndABadDuration) {
   const auto law = run_cli("limit --scenario " + scenario + " --starts nosuchlaw --duration 0.1");
   EXPECT_NE(law.exit_code, 0);
   EXPECT_THAT(law.output, HasSubstr("--starts: no controller named 'nosuchlaw'"));
+  const auto weighting = run_cli("limit --scenario " + scenario + " --comfort-weighting iso --duration 0.1");
+  EXPECT_NE(weighting.exit_code, 0);
+  EXPECT_THAT(weighting.output, HasSubstr("--comfort-weighting: must be \"flat\" or \"wk\", got \"iso\""));
 }
 
 }  // namespace

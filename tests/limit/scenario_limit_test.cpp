@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../support/fresh_folder.hpp"
@@ -92,6 +93,21 @@ TEST(ScenarioLimit, ReplayingItsCommandFileInTheClosedLoopGivesItsMetrics) {
   const run::RunRecord record = run::run_scenario(replayed, "replay");
   EXPECT_EQ(without_timing(record.metrics.to_json()), without_timing(l.metrics.to_json()));
   EXPECT_EQ(record.metrics.fallback_steps, 0);
+}
+
+TEST(ScenarioLimit, FrontRefinesEveryStartFirstThenOnlyTheBestAndStaysNoWorseThanAnyStart) {
+  const ScenarioLimitProblem problem(short_class_c(0.5), few_starts());
+  const std::vector<ScenarioLimit> front = limit_front(problem, {0.0, 10.0});
+  ASSERT_EQ(front.size(), 2u);
+  const auto refined = [](const ScenarioLimit& l) {
+    return std::count_if(l.starts.begin(), l.starts.end(), [](const LimitStart& s) { return s.refined; });
+  };
+  EXPECT_EQ(refined(front[0]), 2);  // passive and the best law
+  EXPECT_EQ(refined(front[1]), 1);
+  EXPECT_EQ(front[1].starts.back().name, "previous point");
+  for (const ScenarioLimit& l : front)
+    for (const LimitStart& s : l.starts)
+      EXPECT_LE(l.cost, s.cost) << s.name << " lambda " << l.tyre_load_weight;
 }
 
 TEST(ScenarioLimit, ARunTooLongForItIsAnErrorNamingFileAndKey) {
