@@ -22,6 +22,7 @@ if [[ ! -x "$cli" && "${RESULTS_SKIP_RUN:-0}" != 1 ]]; then
 fi
 laws="passive,soft,hard,skyhook,add,sh-add,clipped-mpc,lpv-mpc,lpv-mpc-exact,optimal-mpc"
 out="$root/out/results"
+mkdir -p "$out"  # compare makes its --out folder, not its parents
 scenarios=(slides-bumps iso-c-50kmh)
 for s in "${scenarios[@]}"; do
   [[ "${RESULTS_SKIP_RUN:-0}" == 1 ]] && continue

@@ -126,6 +126,7 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
   fmpc_settings.check_convexity = false;
   solver::FmpcSolver fmpc(dims, fmpc_settings);
   double lq_tolerance = settings.qp_tolerance;
+  bool same_lq_problem = false;  // solve the last LQ problem again (more tightly) without linearising
   std::vector<model::CornerVector> candidate(out.commands.size());
   info.stop = "iterations";
   while (info.iterations < settings.max_iterations) {
@@ -136,12 +137,15 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
       tic = now;
       return s;
     };
-    const bool finite = linearise(plant, objective, out.commands, out.trajectory, radius, qp);
-    info.seconds_linearise += lap();
-    if (!finite) {
-      info.stop = "lq problem: a derivative is not finite";
-      break;
+    if (!same_lq_problem) {
+      const bool finite = linearise(plant, objective, out.commands, out.trajectory, radius, qp);
+      info.seconds_linearise += lap();
+      if (!finite) {
+        info.stop = "lq problem: a derivative is not finite";
+        break;
+      }
     }
+    same_lq_problem = false;
     const solver::FmpcInfo qp_info = fmpc.solve(qp);
     info.seconds_lq += lap();
     ++info.iterations;
@@ -166,6 +170,7 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
         lq_tolerance = std::max(settings.min_qp_tolerance, 1e-2 * lq_tolerance);
         fmpc_settings.tolerance = lq_tolerance;
         fmpc.set_settings(fmpc_settings);
+        same_lq_problem = true;
         continue;
       }
       if (solved) {
