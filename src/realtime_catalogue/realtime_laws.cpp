@@ -7,6 +7,7 @@
 #include "semiactive/control/classic_laws.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/control/nonlinear_mpc.hpp"
 #include "semiactive/io/mpc_settings_file.hpp"
 
 namespace semiactive::catalogue {
@@ -39,7 +40,7 @@ constexpr std::string_view kDefaultTuning = "balanced";
 using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
 
 /// Key `preview` of an lpv-mpc table; a look-ahead preview must reach over the horizon at the run's speed.
-RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, const MpcCostSettings& cost) {
+RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, int horizon) {
   const std::string kind = t != nullptr ? t->string_or("preview", "none") : "none";
   if (kind == "none") return RoadPreviewKind::none;
   if (kind == "wheelbase") return RoadPreviewKind::wheelbase;
@@ -49,14 +50,14 @@ RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, 
     t->fail("preview",
             "\"look-ahead\" needs a road sensor: a [preview] table with a distance in the scenario");
   // The front wheels reach the last period's road (N - 1) Ts from now; the sensor saw it delay earlier.
-  const double needed = c.speed_mps * ((cost.horizon - 1) * c.discrete->ts + c.preview_delay_s);
+  const double needed = c.speed_mps * ((horizon - 1) * c.discrete->ts + c.preview_delay_s);
   if (c.preview_distance_m < needed - 1e-9) {
     char text[256];
     std::snprintf(
         text, sizeof text,
         "\"look-ahead\" with horizon %d at %.3g m/s needs the sensor to see %.3g m ahead of the front "
         "axle (v ((N - 1) Ts + delay)); [preview] distance is %.3g m",
-        cost.horizon, c.speed_mps, needed, c.preview_distance_m);
+        horizon, c.speed_mps, needed, c.preview_distance_m);
     t->fail("preview", text);
   }
   return RoadPreviewKind::look_ahead;
@@ -191,7 +192,7 @@ const std::vector<Entry>& registry() {
                : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
                                                      : io::BarrierWeightKeys::both);
         s.dump = io::read_mpc_dump_settings(t);
-        s.preview = read_road_preview(t, c, s.cost);
+        s.preview = read_road_preview(t, c, s.cost.horizon);
         s.damper = read_damper_model(t, c);
         check_comfort_weighting(t, c, s.cost);
         try {
@@ -210,6 +211,36 @@ const std::vector<Entry>& registry() {
          lpv_mpc(false)});
     e.push_back(
         {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"}, lpv_mpc(true)});
+    e.push_back({{"nmpc",
+                  "nonlinear MPC: one Gauss-Newton step a period (real-time iteration) on the car with its "
+                  "damper's lag and force law, FMPC on the stage-wise LQ problem"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   control::NonlinearMpcSettings s;
+                   if (t != nullptr) {
+                     s.horizon = static_cast<int>(t->integer_or("horizon", s.horizon));
+                     s.substeps = static_cast<int>(t->integer_or("substeps", s.substeps));
+                     s.tyre_load_weight = t->number_or("tyre_load_weight", s.tyre_load_weight);
+                     s.step_limit = t->number_or("step_limit", s.step_limit);
+                     s.newton_steps = static_cast<int>(t->integer_or("newton_steps", s.newton_steps));
+                     s.kappa = t->number_or("kappa", s.kappa);
+                   }
+                   // The road of the period after the last one is read: N + 1 columns of the sensor.
+                   const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
+                   if (preview == RoadPreviewKind::wheelbase)
+                     t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
+                   s.preview = preview;
+                   s.damper = read_damper_model(t, c);
+                   try {
+                     control::check(s);
+                   } catch (const std::invalid_argument& error) {
+                     const std::string what = error.what();
+                     const auto colon = what.find(':');
+                     if (t != nullptr && colon != std::string::npos)
+                       t->fail(what.substr(0, colon), what.substr(colon + 2));
+                     throw;
+                   }
+                   return control::make_nonlinear_mpc(*c.car, c.discrete->ts, s);
+                 }});
     e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
                  [](const ControllerContext& c, io::TomlTable* t) {
                    return make_clipped_mpc(

@@ -1,0 +1,82 @@
+#pragma once
+/// Nonlinear MPC by real-time iteration (`nmpc`): the damping commands of the next N periods that minimise
+///
+///   J = 1/N sum_{k=1..N} [ a_k^2 + lambda / 4 sum_c (F_dyn,c,k / F_static,c)^2 ]
+///
+/// (a: heave acceleration [m/s^2] at the end of period k, F_dyn: dynamic tyre load), predicted by the car
+/// with the damper it has (control/nonlinear_prediction.hpp: the valve's lag and the damper's force law, not
+/// frozen: the force follows the predicted deflection and rate). Each period is one Gauss-Newton step
+/// (Diehl's real-time iteration): the last plan shifted by one period is simulated from the current estimate,
+/// linearised along its trajectory, and the LQ problem over its N stages (18 states, 4 inputs) solved by
+/// FMPC's real-time mode with the command bounds and a box on the step; the step is kept when the simulated
+/// cost falls, else the shifted plan is. Each period the plan improves by one such step, so the iterations
+/// are spread over time while the problem moves slowly.
+///
+/// Real time: all memory is sized by the constructor; compute() simulates the horizon twice (with and
+/// without derivatives), runs one LQ solve of at most `newton_steps` Newton steps and never allocates. It
+/// falls back to the shifted plan's first command (the nominal damping before a plan exists) when a number
+/// is not finite or FMPC fails, and says so.
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "semiactive/control/controller.hpp"
+#include "semiactive/control/damper_prediction.hpp"
+#include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/control/nonlinear_prediction.hpp"
+#include "semiactive/model/damping_bounds.hpp"
+#include "semiactive/solver/fmpc_solver.hpp"
+
+namespace semiactive::control {
+
+struct NonlinearMpcSettings {
+  int horizon = 40;               ///< N [periods], in [2, kMaxHorizon]
+  int substeps = 1;               ///< RK4 steps per period of the prediction, in [1, 20]
+  double tyre_load_weight = 1.0;  ///< lambda [(m/s^2)^2], >= 0
+  /// The largest change of a command of the plan per iteration, as a fraction of c_max - c_min, in (0, 1].
+  double step_limit = 0.25;
+  int newton_steps = 5;  ///< FMPC real-time Newton steps per period, in [1, 50]
+  double kappa = 1e-2;   ///< FMPC's barrier weight (its scaled objective units), > 0
+  RoadPreviewKind preview = RoadPreviewKind::none;  ///< "none": the road held; "look-ahead": the sensor's
+  DamperPrediction damper;                          ///< the damper the law predicts
+};
+
+/// Throws std::invalid_argument naming the setting ("horizon: must ...").
+void check(const NonlinearMpcSettings& settings);
+
+class NonlinearMpc final : public Controller {
+ public:
+  NonlinearMpc(const model::FullCarModel& car, double ts, const NonlinearMpcSettings& settings);
+  std::string_view name() const override { return "nmpc"; }
+  void reset() override;
+  DampingCommand compute(const ControllerInput& input) noexcept override;
+
+  const NonlinearMpcSettings& settings() const noexcept { return settings_; }
+  /// The plan of the last period: N commands [N s/m].
+  const std::vector<model::CornerVector>& plan() const noexcept { return plan_; }
+
+ private:
+  /// Simulates the plan `u` from X_0 over the road; writes the trajectory and returns J; the derivatives
+  /// into the LQ problem when `linearise`.
+  double simulate(const std::vector<model::CornerVector>& u, bool linearise) noexcept;
+  void predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept;
+
+  NonlinearMpcSettings settings_;
+  NonlinearPrediction prediction_;
+  model::DampingBounds bounds_;
+  int n_;
+  Eigen::Matrix<double, 1, kPeriodResiduals> weight_;  ///< residual weights
+  std::vector<model::CornerVector> plan_, candidate_;
+  std::vector<PredictionState> states_;
+  Eigen::Matrix<double, model::kCorners, Eigen::Dynamic> road_;  ///< 4 x (N + 1)
+  solver::OcpQp qp_;
+  solver::FmpcSolver fmpc_;
+  PeriodDerivatives derivatives_;
+  model::CornerVector valve_;  ///< the law's model of its valve state
+  bool has_plan_ = false;
+};
+
+std::unique_ptr<Controller> make_nonlinear_mpc(const model::FullCarModel& car, double ts,
+                                               const NonlinearMpcSettings& settings);
+
+}  // namespace semiactive::control
