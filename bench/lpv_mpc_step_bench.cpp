@@ -153,15 +153,16 @@ BENCHMARK_CAPTURE(step_bench, lpv_mpc_er_predicted, "lpv-mpc", "scheduling = \"p
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_er_wk, "lpv-mpc", "comfort_weighting = \"wk\"\n", true)
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-// The nonlinear MPC on the ER damper: one real-time iteration over N stages of 18 states (docs/mpc.md).
+// The nonlinear MPC on the ER damper: one real-time iteration over N stages of 18 states (docs/mpc.md), at
+// its default horizon (60) and others.
 BENCHMARK_CAPTURE(step_bench, nmpc_er_N20, "nmpc", "horizon = 20\n", true)
     ->Iterations(2000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, nmpc_er_N40, "nmpc", "", true)->Iterations(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(step_bench, nmpc_er, "nmpc", "", true)->Iterations(2000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, nmpc_er_N80, "nmpc", "horizon = 80\n", true)
     ->Iterations(1000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, nmpc_er_N40_3steps, "nmpc", "newton_steps = 3\n", true)
+BENCHMARK_CAPTURE(step_bench, nmpc_er_N40, "nmpc", "horizon = 40\n", true)
     ->Iterations(2000)
     ->Unit(benchmark::kMicrosecond);
 // The horizon against the step time (docs/mpc.md, "Horizon"): condensed, 10 blocks unless N is smaller.

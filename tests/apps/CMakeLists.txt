@@ -24,7 +24,7 @@ if(soak_python3)
            COMMAND ${soak_python3} ${PROJECT_SOURCE_DIR}/scripts/soak.py $<TARGET_FILE:semiactive_cli>
                    ${CMAKE_CURRENT_BINARY_DIR}/soak-short --seconds 0.5 --skip optimal-mpc,replay
                    --capi-replay $<TARGET_FILE:semiactive_capi_replay>)
-  set_tests_properties(Soak.ShortAllControllersAllFaults PROPERTIES TIMEOUT 120
+  set_tests_properties(Soak.ShortAllControllersAllFaults PROPERTIES TIMEOUT 300
                        ENVIRONMENT "SEMIACTIVE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()
 semiactive_add_test(hil_command_test SOURCES hil_command_test.cpp

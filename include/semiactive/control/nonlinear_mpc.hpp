@@ -30,7 +30,7 @@
 namespace semiactive::control {
 
 struct NonlinearMpcSettings {
-  int horizon = 40;               ///< N [periods], in [2, kMaxHorizon]
+  int horizon = 60;               ///< N [periods], in [2, kMaxHorizon]
   int substeps = 1;               ///< RK4 steps per period of the prediction, in [1, 20]
   double tyre_load_weight = 1.0;  ///< lambda [(m/s^2)^2], >= 0
   /// The largest change of a command of the plan per iteration, as a fraction of c_max - c_min, in (0, 1].
