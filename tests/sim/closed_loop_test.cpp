@@ -13,6 +13,7 @@
 #include "semiactive/observer_design/gain_file.hpp"
 #include "semiactive/observer_design/observer_design.hpp"
 #include "semiactive/sim/observer_estimator.hpp"
+#include "semiactive/sim/scenario_override.hpp"
 
 namespace semiactive::sim {
 namespace {
@@ -38,7 +39,8 @@ TEST(ClosedLoop, LogHoldsOneRowPerStepAndTheRoadReachesTheRearAfterTheWheelbase)
 }
 
 TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
-  for (const char* controller : {"skyhook", "groundhook", "add", "sh-add", "hybrid", "skyhook-continuous"}) {
+  for (const char* controller :
+       {"skyhook", "groundhook", "add", "sh-add", "hybrid", "skyhook-continuous", "nmpc"}) {
     const metrics::ClosedLoopLog run = run_closed_loop(slides(), controller);
     const model::VehicleParameters& p = slides().vehicle;
     // Between control instants too: the plant-rate log sees every integration step.
@@ -58,6 +60,25 @@ TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
     EXPECT_EQ(m.commands_outside_bounds, 0) << controller;
     EXPECT_EQ(m.fallback_steps, 0) << controller;
   }
+}
+
+TEST(ClosedLoop, TheNonlinearMpcWithTheRoadSensorBeatsShAddOnTheBumpsAtNoWorseRoll) {
+  // The field's expectation of a preview MPC that predicts its damper (docs/mpc.md): on the slides' bumps,
+  // with a look-ahead sensor over its horizon, nmpc's W_k comfort is clearly better than SH-ADD's (the best
+  // classic law there) at a roll no worse, and far better than passive's.
+  const Scenario s =
+      load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml",
+                    {ScenarioOverride("preview.distance", toml::value<double>(12.0)),
+                     ScenarioOverride("controllers.nmpc.preview", toml::value<std::string>("look-ahead"))});
+  const auto metrics = [&](const char* controller) {
+    return metrics::closed_loop_metrics(run_closed_loop(s, controller), s.vehicle);
+  };
+  const metrics::ClosedLoopMetrics passive = metrics("passive"), sh_add = metrics("sh-add"),
+                                   nmpc = metrics("nmpc");
+  EXPECT_EQ(nmpc.fallback_steps, 0);
+  EXPECT_LT(nmpc.heave_acceleration_wk_rms, 0.9 * sh_add.heave_acceleration_wk_rms);
+  EXPECT_LT(nmpc.heave_acceleration_wk_rms, 0.75 * passive.heave_acceleration_wk_rms);
+  EXPECT_LE(nmpc.roll_rms, sh_add.roll_rms);
 }
 
 TEST(ClosedLoop, EnergyBalanceHoldsOverTheRun) {
