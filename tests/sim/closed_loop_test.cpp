@@ -63,12 +63,15 @@ TEST(ClosedLoop, CommandsStayAdmissibleAndForcesDissipative) {
 }
 
 TEST(ClosedLoop, TheNonlinearMpcWithTheRoadSensorBeatsShAddOnTheBumpsAtNoWorseRoll) {
-  // The field's expectation of a preview MPC that predicts its damper (docs/mpc.md): on the slides' bumps,
-  // with a look-ahead sensor over its horizon, nmpc's W_k comfort is clearly better than SH-ADD's (the best
-  // classic law there) at a roll no worse, and far better than passive's.
+  // The field's expectation of a preview MPC that predicts its damper (docs/mpc.md): on the study's bumps
+  // (ER damper, Kalman filter, noisy sensors), with a look-ahead sensor over its horizon, nmpc's W_k comfort
+  // is clearly better than SH-ADD's (the best classic law there) at a roll no worse, and far better than
+  // passive's.
   const Scenario s =
-      load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml",
-                    {ScenarioOverride("preview.distance", toml::value<double>(12.0)),
+      load_scenario(io::data_directory() / "study" / "slides-bumps.toml",
+                    {ScenarioOverride("scenario.duration", toml::value<double>(5.5)),
+                     ScenarioOverride("preview.distance", toml::value<double>(12.0)),
+                     ScenarioOverride("preview.noise", toml::value<double>(0.002)),
                      ScenarioOverride("controllers.nmpc.preview", toml::value<std::string>("look-ahead"))});
   const auto metrics = [&](const char* controller) {
     return metrics::closed_loop_metrics(run_closed_loop(s, controller), s.vehicle);
