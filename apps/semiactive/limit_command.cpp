@@ -7,9 +7,9 @@
 #include "argument_checks.hpp"
 #include "commands.hpp"
 #include "run_support.hpp"
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/limit/limit_files.hpp"
 #include "semiactive/limit/scenario_limit.hpp"
-#include "semiactive/metrics/output_file.hpp"
 #include "semiactive/run/run_files.hpp"
 
 namespace semiactive::apps {
@@ -57,7 +57,7 @@ void run_limit(const LimitOptions& o) {
   const sim::Scenario scenario = sim::load_scenario(o.scenario, overrides);
   // The folder --out names is made (its parent must exist), as every command's output folder.
   const std::filesystem::path out = output_folder(o.out, scenario.name + "-limit");
-  metrics::make_output_folder(out, "--out");
+  files::make_output_folder(out, "--out");
   const limit::ScenarioLimitProblem problem(scenario, settings,
                                             [](const std::string& line) { std::cerr << line << '\n'; });
   std::vector<limit::ScenarioLimit> front;

@@ -6,8 +6,8 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/io/vehicle_file.hpp"
-#include "semiactive/metrics/output_file.hpp"
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer_design/gain_file.hpp"
@@ -64,7 +64,7 @@ void run_design(const ObserverDesignOptions& options) {
   std::cout << "Observer design for '" << parameters.name << "', " << report.message << '\n';
   const observer::ObserverGain gain = observer::design_observer(car, discrete, settings);
   // The program's one writer: a device, FIFO or folder is not replaced, a missing folder is not made.
-  metrics::write_file_atomically(options.out, observer::gain_to_json(gain).dump(2) + "\n");
+  files::write_file_atomically(options.out, observer::gain_to_json(gain).dump(2) + "\n");
 
   double slowest = 0.0;
   for (const auto& z : gain.poles) slowest = std::max(slowest, std::abs(z));

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,6 +14,7 @@
 #include "child_process.hpp"
 #include "commands.hpp"
 #include "python_support.hpp"
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/road/crg_reader.hpp"
 #include "semiactive/road/crg_road.hpp"
@@ -115,7 +115,7 @@ void describe_crg(const RoadCommandOptions& o) {
   if (!std::filesystem::exists(script))
     throw std::runtime_error("road: script not found: " + script.string());
   const std::filesystem::path data = std::filesystem::path(o.plot).replace_extension(".json");
-  std::ofstream(data) << plot_data(road, car, o.crg).dump();
+  files::write_file_atomically(data, plot_data(road, car, o.crg).dump());
   const ChildResult run = run_child({*python, script.string(), data.string(), o.plot});
   std::filesystem::remove(data);
   if (!run.succeeded())

@@ -3,14 +3,14 @@
 #include <iostream>
 
 #include "argument_checks.hpp"
-#include "semiactive/metrics/output_file.hpp"
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/run/shared_estimator_factory.hpp"
 
 namespace semiactive::apps {
 
 std::filesystem::path output_folder(const std::string& given, const std::string& scenario_name) {
   if (given.empty()) {
-    metrics::make_output_folder("out", "--out (default out/<scenario name>)");
+    files::make_output_folder("out", "--out (default out/<scenario name>)");
     return std::filesystem::path("out") / scenario_name;
   }
   check_output_folder(given, "--out");

@@ -75,9 +75,9 @@ void run_compare(const CompareOptions& o) {
   const std::string table = metrics::markdown_table(runs);
   std::ostringstream md;
   md << "# " << scenario.name << "\n\n" << scenario.description << "\n\n" << table;
-  metrics::write_file_atomically(out / "comparison.md", md.str());
-  metrics::write_file_atomically(out / "comparison.json",
-                                 nlohmann::json{{"scenario", scenario.name}, {"metrics", all}}.dump(2));
+  files::write_file_atomically(out / "comparison.md", md.str());
+  files::write_file_atomically(out / "comparison.json",
+                               nlohmann::json{{"scenario", scenario.name}, {"metrics", all}}.dump(2));
   std::cout << "\n"
             << table << "\nwrote " << (out / "comparison.md").string() << ", "
             << (out / "comparison.json").string() << " and the CSV/JSON of each run in " << out.string()

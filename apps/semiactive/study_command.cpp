@@ -40,7 +40,7 @@ void run_study_command(const StudyOptions& o) {
       o.config.empty() ? io::data_directory() / "study" / "study.toml" : fs::path(o.config);
   const study::StudyConfig config = study::load_study_config(config_file);
   const fs::path out = o.out;
-  if (out == fs::path("out/study")) metrics::make_output_folder("out", "--out (default out/study)");
+  if (out == fs::path("out/study")) files::make_output_folder("out", "--out (default out/study)");
   check_output_folder(out, "--out");
 
   // Fail before two minutes of simulation, not after.
@@ -84,7 +84,7 @@ void run_study_command(const StudyOptions& o) {
       outcome.manifest["interrupted"] =
           "stopped by the user (Ctrl-C) during the report: the runs are complete, "
           "the figures and report.html are not";
-      metrics::write_file_atomically(manifest_file, outcome.manifest.dump(2));
+      files::write_file_atomically(manifest_file, outcome.manifest.dump(2));
       throw CommandInterrupted("study: stopped by the user (Ctrl-C) during the report; the runs and " +
                                manifest_file.string() + " are written, the report is not");
     }

@@ -63,7 +63,7 @@ void DaskExecutor::execute(const std::vector<sweep::SweepRun>& runs,
                           {"indices", nlohmann::json::array()}};
   for (const sweep::SweepRun& r : runs) tasks["indices"].push_back(r.index);
   const std::filesystem::path list = settings_.out / "dask-tasks.json";
-  metrics::write_file_atomically(list, tasks.dump());
+  files::write_file_atomically(list, tasks.dump());
 
   std::vector<std::string> argv = {python_, "-m", "semiactive.dask_driver", list.string()};
   if (!settings_.scheduler.empty()) argv.insert(argv.end(), {"--scheduler", settings_.scheduler});

@@ -38,7 +38,7 @@ void write_command_file(const std::filesystem::path& file, const std::vector<mod
     for (int c = 0; c < model::kCorners; ++c) out << ',' << commands[k](c);
     out << '\n';
   }
-  metrics::write_file_atomically(file, out.str());
+  files::write_file_atomically(file, out.str());
 }
 
 nlohmann::json limit_to_json(const ScenarioLimitProblem& problem, const ScenarioLimit& limit) {
@@ -122,7 +122,7 @@ LimitFiles save_limit(const std::filesystem::path& folder, const ScenarioLimitPr
   write_command_file(files.commands, limit.commands, problem.scenario().ts);
   nlohmann::json j = limit_to_json(problem, limit);
   j["commands_file"] = files.commands.filename().string();
-  metrics::write_file_atomically(files.json, j.dump(2));
+  files::write_file_atomically(files.json, j.dump(2));
   if (!front.empty()) {
     files.front_csv = folder / "front.csv";
     files.front_json = folder / "front.json";
@@ -134,8 +134,8 @@ LimitFiles save_limit(const std::filesystem::path& folder, const ScenarioLimitPr
       csv << l.tyre_load_weight << ',' << l.metrics.heave_acceleration_rms << ','
           << l.metrics.heave_acceleration_wk_rms << ',' << l.metrics.tyre_load_rms_ratio << ',' << l.cost
           << ',' << l.seconds << '\n';
-    metrics::write_file_atomically(files.front_csv, csv.str());
-    metrics::write_file_atomically(files.front_json, front_to_json(problem, front).dump(2));
+    files::write_file_atomically(files.front_csv, csv.str());
+    files::write_file_atomically(files.front_json, front_to_json(problem, front).dump(2));
   }
   return files;
 }

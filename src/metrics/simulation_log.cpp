@@ -52,7 +52,7 @@ void SimulationLog::write_csv(const std::filesystem::path& file) const {
     }
     text += '\n';
   }
-  write_file_atomically(file, text);
+  files::write_file_atomically(file, text);
 }
 
 }  // namespace semiactive::metrics

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <stdexcept>
 #include <string>
 
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/io/json_matrix.hpp"
 
 namespace semiactive::observer {
@@ -239,20 +239,7 @@ ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) 
 }
 
 void save_gain(const ObserverGain& gain, const std::filesystem::path& file) {
-  // As the program's writer (metrics/output_file.hpp): no folder made, nothing but a regular file replaced.
-  if (file.has_parent_path() && !std::filesystem::is_directory(file.parent_path()))
-    throw std::runtime_error(file.string() + ": the folder " + file.parent_path().string() +
-                             " does not exist (create it first: mkdir -p " + file.parent_path().string() +
-                             ")");
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::symlink_status(file, ec);
-  if (std::filesystem::exists(status) && status.type() != std::filesystem::file_type::regular)
-    throw std::runtime_error(file.string() +
-                             ": exists and is not a regular file: only a regular file is replaced");
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
-  out << std::setprecision(17) << gain_to_json(gain).dump(2) << '\n';
-  if (!out) throw std::runtime_error(file.string() + ": write failed");
+  files::write_file_atomically(file, gain_to_json(gain).dump(2) + '\n');
 }
 
 ObserverGain load_gain(const std::filesystem::path& file) {

@@ -1,1 +1,1 @@
-semiactive_add_component(road)
+semiactive_add_component(road PRIVATE_DEPENDS semiactive_files)

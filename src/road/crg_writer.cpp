@@ -4,12 +4,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/road/crg_reader.hpp"
 
 namespace semiactive::road {
@@ -136,11 +136,9 @@ void write_crg(const CrgData& d, CrgFormat format, std::ostream& out) {
 }
 
 void write_crg_file(const CrgData& data, CrgFormat format, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open the file for writing");
+  std::ostringstream out(std::ios::binary);
   write_crg(data, format, out);
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": writing failed");
+  files::write_file_atomically(path, out.str());
 }
 
 CrgData crg_from_profile(const RoadProfile& profile, const CrgSampling& s) {

@@ -45,10 +45,10 @@ nlohmann::json run_summary_json(const sim::Scenario& scenario, const std::string
 
 RunFiles save_run(const sim::Scenario& scenario, const std::string& controller, const RunRecord& record,
                   const std::filesystem::path& dir) {
-  metrics::make_output_folder(dir, "output folder");
+  files::make_output_folder(dir, "output folder");
   const RunFiles files{dir / (controller + ".csv"), dir / (controller + ".json")};
   (scenario.log_rate == sim::LogRate::plant ? record.log.plant : record.log.control).write_csv(files.csv);
-  metrics::write_file_atomically(files.json, run_summary_json(scenario, controller, record).dump(2));
+  files::write_file_atomically(files.json, run_summary_json(scenario, controller, record).dump(2));
   return files;
 }
 

@@ -1,5 +1,7 @@
 #include "semiactive/solver/ocp_qp_json.hpp"
 
+#include "semiactive/files/output_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -355,10 +357,7 @@ json to_json(const OcpQp& p) {
 }
 
 void write_ocp_qp(const OcpQp& problem, const std::filesystem::path& file) {
-  std::ofstream out(file);
-  if (!out) throw OcpQpFormatError(file.string() + ": cannot write file");
-  out << to_json(problem).dump(1) << '\n';
-  if (!out) throw OcpQpFormatError(file.string() + ": write failed");
+  files::write_file_atomically(file, to_json(problem).dump(1) + '\n');
 }
 
 json solution_to_json(const OcpQp& problem, const OcpQpSolution& s, const FmpcInfo& info) {

@@ -68,7 +68,7 @@ std::string observer_unavailable_reason(const sim::Scenario& scenario, const sim
 nlohmann::json run_fronts(const StudyConfig& config, const std::vector<sweep::SweepSpec>& fronts,
                           const fs::path& out, const StudyHooks& hooks) {
   nlohmann::json list = nlohmann::json::array();
-  if (!fronts.empty()) metrics::make_output_folder(out / "fronts", "study");
+  if (!fronts.empty()) files::make_output_folder(out / "fronts", "study");
   for (std::size_t i = 0; i < fronts.size(); ++i) {
     const sweep::SweepSpec& spec = fronts[i];
     const fs::path dir = out / "fronts" / spec.name;
@@ -129,8 +129,8 @@ nlohmann::json run_limits(const StudyConfig& config, const std::vector<sim::Scen
     const auto start = std::chrono::steady_clock::now();
     const fs::path rel = fs::path("limit") / scenario.name;
     fs::remove_all(out / rel);
-    metrics::make_output_folder(out / "limit", "study");
-    metrics::make_output_folder(out / rel, "study");
+    files::make_output_folder(out / "limit", "study");
+    files::make_output_folder(out / rel, "study");
     const limit::ScenarioLimitProblem problem(scenario, limit_settings(l), [&](const std::string& line) {
       if (hooks.progress) hooks.progress("study: limit " + scenario.name + ": " + line);
     });
@@ -183,7 +183,7 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
   std::vector<sweep::SweepSpec> fronts;
   for (const fs::path& f : config.fronts) fronts.push_back(sweep::load_sweep_spec(f));
   check_limit(config);
-  metrics::make_output_folder(out, "study");
+  files::make_output_folder(out, "study");
 
   std::vector<sim::Scenario> scenarios;
   std::vector<double> file_durations;  // [s], the manifest's: before the study's own duration
@@ -363,7 +363,7 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
     if (outcome.interrupted)
       manifest["interrupted"] = "stopped by the user (Ctrl-C) during the limits: there is no report";
   }
-  metrics::write_file_atomically(out / "study.json", manifest.dump(2));
+  files::write_file_atomically(out / "study.json", manifest.dump(2));
   return outcome;
 }
 

@@ -116,7 +116,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const std::filesystem::path& out, 
   if (options.validated) options.validated(runs.size(), summary.skipped);
 
   if (!lock) {
-    metrics::make_output_folder(out, "--out");
+    files::make_output_folder(out, "--out");
     lock.emplace(out);
     if (has_results())  // another sweep made the folder and wrote into it meanwhile, and has ended
       throw std::invalid_argument(summary.results.string() +
@@ -124,8 +124,8 @@ SweepSummary run_sweep(const SweepSpec& spec, const std::filesystem::path& out, 
                                   "another --out");
   }
   // Only the rows kept stay: cut, damaged, foreign and duplicated rows go before the new ones come.
-  if (!resumed.dropped.empty()) metrics::write_file_atomically(summary.results, resumed.text);
-  metrics::write_file_atomically(out / "sweep.json", manifest(spec, runs.size()).dump(2));
+  if (!resumed.dropped.empty()) files::write_file_atomically(summary.results, resumed.text);
+  files::write_file_atomically(out / "sweep.json", manifest(spec, runs.size()).dump(2));
   SweepResultsWriter writer(summary.results, columns);
   SweepProgress progress;
   progress.total = todo.size();

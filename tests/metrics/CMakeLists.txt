@@ -3,4 +3,3 @@ semiactive_add_test(iso2631_weighting_test SOURCES iso2631_weighting_test.cpp LI
 semiactive_add_test(welch_psd_test SOURCES welch_psd_test.cpp LIBS semiactive_metrics)
 semiactive_add_test(simulation_log_test SOURCES simulation_log_test.cpp LIBS semiactive_metrics)
 semiactive_add_test(stepwise_signal_test SOURCES stepwise_signal_test.cpp LIBS semiactive_metrics)
-semiactive_add_test(output_file_test SOURCES output_file_test.cpp LIBS semiactive_metrics semiactive_test_support)

@@ -5,8 +5,12 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <limits>
 
+#include "../support/fresh_folder.hpp"
+#include "../support/write_failure.hpp"
 #include "observer_fixtures.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 #include "semiactive/observer/extended_observer.hpp"
@@ -42,6 +46,22 @@ TEST(GainFile, RoundTripKeepsTheGainAndItsFigures) {
   EXPECT_EQ(back.poles.size(), 18u);
   EXPECT_EQ(back.vehicle, "sedan");
   std::filesystem::remove(file);
+}
+
+TEST(GainFile, AFailedSaveLeavesTheOldFileWhole) {
+  const std::filesystem::path file = testing::fresh_folder("gain_file") / "gain.json";
+  observer::save_gain(gain(), file);
+  std::ifstream before(file);
+  const std::string old((std::istreambuf_iterator<char>(before)), std::istreambuf_iterator<char>());
+  observer::ObserverGain other = gain();
+  other.L *= 2.0;
+  {
+    const testing::FileSizeLimit limit(256);  // the file is several kB: the save fails part way
+    EXPECT_THROW(observer::save_gain(other, file), std::runtime_error);
+  }
+  EXPECT_EQ((observer::load_gain(file).L - gain().L).cwiseAbs().maxCoeff(), 0.0);
+  std::ifstream after(file);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after)), std::istreambuf_iterator<char>()), old);
 }
 
 TEST(GainFile, EachKindOfBadFileIsRejectedNamingTheField) {

@@ -17,7 +17,7 @@ semiactive_add_test(ocp_qp_json_test SOURCES ocp_qp_json_test.cpp LIBS semiactiv
 # in addition to counting global operator new calls.
 file(GLOB solver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/solver/*.cpp)
 semiactive_add_test(fmpc_allocation_test SOURCES fmpc_allocation_test.cpp ${solver_sources}
-                    LIBS nlohmann_json::nlohmann_json Eigen3::Eigen semiactive_test_support)
+                    LIBS nlohmann_json::nlohmann_json Eigen3::Eigen semiactive_files semiactive_test_support)
 target_compile_definitions(fmpc_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(fmpc_allocation_test PRIVATE -UNDEBUG)
 target_include_directories(fmpc_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/src/solver)

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "semiactive/metrics/output_file.hpp"
+#include "semiactive/files/output_file.hpp"
 #include "semiactive/model/corner.hpp"
 
 namespace semiactive::metrics {

@@ -1,10 +1,7 @@
-#include "semiactive/metrics/output_file.hpp"
+#include "semiactive/files/output_file.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-
-#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -13,8 +10,9 @@
 #include <string>
 
 #include "../support/fresh_folder.hpp"
+#include "../support/write_failure.hpp"
 
-namespace semiactive::metrics {
+namespace semiactive::files {
 namespace {
 
 namespace fs = std::filesystem;
@@ -98,16 +96,11 @@ TEST(OutputFile, MakesTheNamedFolderOnlyWhenItsParentExists) {
 TEST(OutputFile, AFailedWriteLeavesTheOldFileAndNoTemporary) {
   const fs::path dir = testing::fresh_folder("output_file");
   write_file_atomically(dir / "a.json", "old");
-  // A file size limit makes the write fail (EFBIG) as a full disk would, for any user, root included.
-  rlimit saved{};
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
-  const auto previous = std::signal(SIGXFSZ, SIG_IGN);
-  rlimit small = saved;
-  small.rlim_cur = 8;
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
-  const std::string e = error_of(dir / "a.json", "new text longer than eight bytes");
-  ::setrlimit(RLIMIT_FSIZE, &saved);
-  std::signal(SIGXFSZ, previous);
+  // A file size limit makes the write fail (EFBIG) as a full disk would.
+  const std::string e = [&] {
+    const testing::FileSizeLimit limit(8);
+    return error_of(dir / "a.json", "new text longer than eight bytes");
+  }();
   EXPECT_NE(e.find("write failed"), std::string::npos) << e;
   EXPECT_NE(e.find("nothing replaced"), std::string::npos) << e;
   EXPECT_EQ(read(dir / "a.json"), "old");
@@ -115,4 +108,4 @@ TEST(OutputFile, AFailedWriteLeavesTheOldFileAndNoTemporary) {
 }
 
 }  // namespace
-}  // namespace semiactive::metrics
+}  // namespace semiactive::files

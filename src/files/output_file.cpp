@@ -1,4 +1,4 @@
-#include "semiactive/metrics/output_file.hpp"
+#include "semiactive/files/output_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace semiactive::metrics {
+namespace semiactive::files {
 
 namespace fs = std::filesystem;
 
@@ -104,4 +104,4 @@ void make_output_folder(const fs::path& folder, const std::string& what) {
     throw std::runtime_error(what + ": " + folder.string() + ": cannot create the folder: " + ec.message());
 }
 
-}  // namespace semiactive::metrics
+}  // namespace semiactive::files

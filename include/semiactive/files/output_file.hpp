@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace semiactive::metrics {
+namespace semiactive::files {
 
 /// Writes `text` to `file` atomically: into a new temporary file beside it (created exclusively), flushed
 /// to the disk, then renamed over `file`; on any failure the temporary is removed and `file` is as it was.
@@ -20,4 +20,4 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view t
 /// says to create it first with mkdir -p).
 void make_output_folder(const std::filesystem::path& folder, const std::string& what);
 
-}  // namespace semiactive::metrics
+}  // namespace semiactive::files

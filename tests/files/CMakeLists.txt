@@ -1,0 +1,1 @@
+semiactive_add_test(output_file_test SOURCES output_file_test.cpp LIBS semiactive_files semiactive_test_support)
