@@ -64,12 +64,12 @@ file(RELATIVE_PATH SEMIACTIVE_PYTHON_FROM_PROGRAM ${CMAKE_INSTALL_FULL_BINDIR}
 include(cmake/semiactive_helpers.cmake)
 
 # The real-time kernels (Riccati factorisations, Cholesky of the condensed Hessian) are small dense
-# linear algebra: wide SIMD and FMA roughly halve their time. Every translation unit must get the same
-# flag (Eigen's fixed-size types change alignment with the vector width), hence a directory-wide option.
+# linear algebra, whose time wide SIMD and FMA shorten. Every translation unit must get the same flag
+# (Eigen's fixed-size types change alignment with the vector width), hence a directory-wide option.
 # An ECU build sets its own target (-mcpu=...) with SEMIACTIVE_NATIVE=OFF. AVX-512 is used where the
-# machine has it: measured on the 2-core Zen 5 VM (BENCHMARKS.md), it takes 13 % off an FMPC solve and
-# 30 % off the simulator against AVX2. GCC 12's AVX-512 headers then give false warnings inside Eigen,
-# silenced at their source by a force-included header (cmake/gcc12_avx512_warnings.hpp).
+# machine has it, as it shortens an FMPC solve and the simulator against AVX2 (BENCHMARKS.md, the two
+# sections named "AVX-512"). GCC 12's AVX-512 headers then give false warnings inside Eigen, silenced at
+# their source by a force-included header (cmake/gcc12_avx512_warnings.hpp).
 if(SEMIACTIVE_NATIVE)
   add_compile_options(-march=native)
   include(CheckCXXSourceCompiles)
@@ -104,16 +104,18 @@ target_compile_definitions(semiactive_options INTERFACE
 # One library per component (src/<component>/CMakeLists.txt), in layers, each using only those before it
 # (docs/architecture.md):
 #   real-time core (Eigen): model, solver, control (the real-time laws), observer (the online estimators),
-#   ecu (the control unit, its packets and UDP link);
-#   configuration: io (TOML and JSON readers that build the core's settings), realtime_catalogue (the
-#   real-time laws by name);
+#   ecu (the control unit and its packets);
+#   files: the one atomic writer (the lowest layer that writes files; the standard library only);
+#   ecu_link: the ECU's UDP socket and server loop, above the control unit;
+#   configuration: io (TOML and JSON readers that build the core's settings, and the writers of what the
+#   core records: QP dumps, the link's counters), realtime_catalogue (the real-time laws by name);
 #   offline tools: optimal (optimal-mpc, IPOPT), observer_design (LMI and Riccati design, gain files,
 #   CSDP), control_setup (the controller side of a file, the estimator and the ECU's unit built from it),
 #   catalogue (every law by name), metrics (the indices of a run's logs);
 #   simulator: road, damper, plant, sim (scenario and closed loop);
 #   applications: run (one closed-loop run and its files), limit (the clairvoyant optimum), sweep, study,
 #   hil (the bench and the unit of a scenario), capi (the C interface).
-set(SEMIACTIVE_COMPONENTS model solver control observer ecu io realtime_catalogue optimal observer_design
+set(SEMIACTIVE_COMPONENTS files model solver control observer ecu ecu_link io realtime_catalogue optimal observer_design
                           control_setup catalogue metrics road damper plant sim run limit sweep study hil capi)
 add_library(semiactive INTERFACE)
 set_target_properties(semiactive PROPERTIES EXPORT_NAME semiactive)

@@ -10,10 +10,11 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "semiactive/ecu/ecu_server.hpp"
 #include "semiactive/ecu/realtime.hpp"
+#include "semiactive/ecu_link/ecu_server.hpp"
 #include "semiactive/hil/scenario_control_unit.hpp"
 #include "semiactive/hil/scenario_fingerprint.hpp"
+#include "semiactive/io/ecu_counters_json.hpp"
 #include "semiactive/metrics/simulation_log.hpp"
 
 namespace semiactive::apps {
@@ -38,20 +39,21 @@ void run_ecu(const EcuOptions& o) {
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
   const std::unique_ptr<ecu::ControlUnit> owner = ecu::make_scenario_control_unit(scenario, o.controller);
   ecu::ControlUnit& unit = *owner;
-  ecu::EcuServerSettings settings;
+  ecu_link::EcuServerSettings settings;
   settings.watchdog_periods = o.watchdog_periods;
   settings.idle_exit_s = o.idle_exit_s;
   settings.fingerprint = ecu::scenario_link_fingerprint(scenario, o.controller);
   if (!o.peer.empty())
-    settings.peer = ecu::SocketAddress::parse(o.peer.find(':') == std::string::npos ? o.peer + ":0" : o.peer);
-  ecu::UdpSocket socket(ecu::SocketAddress::parse(o.listen));
+    settings.peer =
+        ecu_link::SocketAddress::parse(o.peer.find(':') == std::string::npos ? o.peer + ":0" : o.peer);
+  ecu_link::UdpSocket socket(ecu_link::SocketAddress::parse(o.listen));
   if (!o.no_realtime) {
     for (const std::string& w : ecu::enter_realtime(o.priority).warnings)
       std::cerr << "ecu: warning: " << w << '\n';
   }
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  ecu::EcuServer server(unit, socket, settings);
+  ecu_link::EcuServer server(unit, socket, settings);
   std::cerr << "ecu: " << unit.controller_name() << " on " << scenario.name << ", Ts " << unit.ts() * 1e3
             << " ms, watchdog after " << o.watchdog_periods << " periods; listening on "
             << socket.local_address().to_string() << std::endl;
@@ -59,9 +61,9 @@ void run_ecu(const EcuOptions& o) {
   const nlohmann::json report = {{"controller", std::string(unit.controller_name())},
                                  {"scenario", scenario.name},
                                  {"listen", socket.local_address().to_string()},
-                                 {"counters", server.counters().to_json()}};
+                                 {"counters", io::to_json(server.counters())}};
   std::cout << report.dump() << std::endl;  // first: a --stats that cannot be written loses nothing
-  if (!o.stats.empty()) metrics::write_file_atomically(o.stats, report.dump(2));
+  if (!o.stats.empty()) files::write_file_atomically(o.stats, report.dump(2));
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ void run_hil(const HilOptions& o) {
   check_output_folder(o.out, "--out");
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
   ecu::HilSettings settings;
-  settings.ecu = ecu::SocketAddress::parse(o.ecu);
+  settings.ecu = ecu_link::SocketAddress::parse(o.ecu);
   settings.lock_step = o.lock_step;
   settings.ts = scenario.ts;
   settings.periods = scenario.steps();
@@ -80,7 +80,7 @@ void run_hil(const HilOptions& o) {
   hil["max_lost"] = o.max_lost;
   hil["sched_fifo"] = realtime.fifo;
   hil["mlockall"] = realtime.locked;
-  metrics::write_file_atomically(out / "hil.json", hil.dump(2));
+  files::write_file_atomically(out / "hil.json", hil.dump(2));
   std::cout << "wrote " << run.csv.string() << ", " << run.json.string() << " and "
             << (out / "hil.json").string() << "\nperiods " << figures.periods << ", missed deadlines "
             << figures.missed_deadlines << ", lost " << figures.lost_packets << ", late "

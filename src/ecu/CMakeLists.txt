@@ -1,4 +1,3 @@
-# The real-time control unit (estimator, then law), its packets, its UDP link and the ECU's server loop:
-# the real-time core's types only.
-semiactive_add_component(ecu DEPENDS semiactive_model semiactive_observer semiactive_control
-                         nlohmann_json::nlohmann_json)
+# The real-time control unit (estimator, then law), the measurements' check and the link's packets and
+# fingerprint (bytes only: the socket and the server loop are ecu_link's): the real-time core's types only.
+semiactive_add_component(ecu DEPENDS semiactive_model semiactive_observer semiactive_control)

@@ -68,7 +68,7 @@ class HilBench::Estimate final : public observer::StateEstimator {
 
 HilBench::HilBench(const HilSettings& settings, const model::DampingBounds& bounds)
     : settings_(settings), bounds_(bounds), socket_([&] {
-        SocketAddress any = settings.ecu;
+        ecu_link::SocketAddress any = settings.ecu;
         any.raw.sin_addr.s_addr = htonl(INADDR_ANY);
         any.raw.sin_port = 0;
         return any;
@@ -96,12 +96,12 @@ SessionOpening HilBench::open_session(double timeout_s) {
   hello.fingerprint = settings_.fingerprint;
   const std::size_t n = encode(hello, PacketKind::hello, buffer_);
   std::array<std::byte, kMaxPacketSize> in{};
-  const std::int64_t until = monotonic_ns() + std::llround(timeout_s * 1e9);
-  for (std::int64_t now = monotonic_ns(); now < until; now = monotonic_ns()) {
+  const std::int64_t until = ecu_link::monotonic_ns() + std::llround(timeout_s * 1e9);
+  for (std::int64_t now = ecu_link::monotonic_ns(); now < until; now = ecu_link::monotonic_ns()) {
     socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
     const std::int64_t resend = std::min(until, now + 100'000'000);
-    SocketAddress from;
-    for (long got; (got = socket_.receive(in, resend, from)) != UdpSocket::kTimedOut;) {
+    ecu_link::SocketAddress from;
+    for (long got; (got = socket_.receive(in, resend, from)) != ecu_link::UdpSocket::kTimedOut;) {
       if (got < 0) continue;
       decode(std::span<const std::byte>(in.data(), static_cast<std::size_t>(got)), decoded_);
       if (decoded_.error != DecodeError::none || decoded_.kind != PacketKind::hello_answer ||
@@ -122,11 +122,11 @@ SessionOpening HilBench::open_session(double timeout_s) {
 
 HilBench::Received HilBench::receive_answer(std::uint32_t sequence, std::int64_t deadline_ns) noexcept {
   for (;;) {
-    SocketAddress from;
+    ecu_link::SocketAddress from;
     const long n = socket_.receive(buffer_, deadline_ns, from);
-    if (n == UdpSocket::kTimedOut) return Received::timed_out;
-    const std::int64_t now = monotonic_ns();
-    if (n == UdpSocket::kFailed) {
+    if (n == ecu_link::UdpSocket::kTimedOut) return Received::timed_out;
+    const std::int64_t now = ecu_link::monotonic_ns();
+    if (n == ecu_link::UdpSocket::kFailed) {
       if (now >= deadline_ns) return Received::timed_out;
       continue;  // a signal: wait on
     }
@@ -176,12 +176,12 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   const std::uint32_t k = period_++;
   ++figures_.periods;
   const std::int64_t period_ns = std::llround(settings_.ts * 1e9);
-  std::int64_t start = monotonic_ns();
+  std::int64_t start = ecu_link::monotonic_ns();
   if (!settings_.lock_step) {
     if (k == 0) t0_ns_ = start;
     const std::int64_t due = t0_ns_ + static_cast<std::int64_t>(k) * period_ns;
     if (start < due) {
-      sleep_until(due);
+      ecu_link::sleep_until(due);
     } else if (start - due > period_ns) {
       ++figures_.bench_overruns;
     }
@@ -190,9 +190,9 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   if (settings_.cut_link_at_s >= 0.0 && input.time >= settings_.cut_link_at_s) cut_ = true;
   if (cut_) {
     // Nothing is sent any more: what can still come is the watchdog's nominal command.
-    const std::int64_t deadline = settings_.lock_step
-                                      ? monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
-                                      : start + period_ns;
+    const std::int64_t deadline =
+        settings_.lock_step ? ecu_link::monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
+                            : start + period_ns;
     if (!settings_.lock_step) {
       while (receive_answer(kNoSequence, deadline) != Received::timed_out) {
       }
@@ -210,7 +210,7 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   m.y = *input.measurement;
   m.damping_in_force = damping_in_force_;
   m.speed_mps = input.speed_mps;
-  last_send_ns_ = monotonic_ns();
+  last_send_ns_ = ecu_link::monotonic_ns();
   m.send_clock_ns = static_cast<std::uint64_t>(last_send_ns_);
   sent_ = k + 1;
   socket_.send_to(std::span<const std::byte>(buffer_.data(), encode(m, buffer_)), settings_.ecu);
@@ -237,7 +237,7 @@ void HilBench::send_stop() noexcept {
 
 const LinkFigures& HilBench::finish(double linger_s) {
   // The answers the ECU sent before it read the stop are still queued on the socket.
-  const std::int64_t until = monotonic_ns() + std::llround(linger_s * 1e9);
+  const std::int64_t until = ecu_link::monotonic_ns() + std::llround(linger_s * 1e9);
   while (receive_answer(kNoSequence, until) != Received::timed_out) {
   }
   // Periods after a cut were never sent, so they cannot be lost.

@@ -18,7 +18,7 @@
 
 #include "cli_runner.hpp"
 #include "semiactive/ecu/packet.hpp"
-#include "semiactive/ecu/udp_socket.hpp"
+#include "semiactive/ecu_link/udp_socket.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
 extern char** environ;
@@ -88,7 +88,7 @@ class Background {
 
 /// A free UDP port of 127.0.0.1 (asked of the system, then released).
 std::string free_address() {
-  ecu::UdpSocket probe(ecu::SocketAddress::parse("127.0.0.1:0"));
+  ecu_link::UdpSocket probe(ecu_link::SocketAddress::parse("127.0.0.1:0"));
   return probe.local_address().to_string();
 }
 
@@ -258,8 +258,8 @@ class HalfDeafEcu {
     std::array<std::byte, ecu::kMaxPacketSize> in{}, out{};
     ecu::DecodedPacket d;
     while (!stop_) {
-      ecu::SocketAddress from;
-      const long n = socket_.receive(in, ecu::monotonic_ns() + 50'000'000, from);
+      ecu_link::SocketAddress from;
+      const long n = socket_.receive(in, ecu_link::monotonic_ns() + 50'000'000, from);
       if (n < 0) continue;
       ecu::decode(std::span<const std::byte>(in.data(), static_cast<std::size_t>(n)), d);
       if (d.error != ecu::DecodeError::none) continue;
@@ -278,7 +278,7 @@ class HalfDeafEcu {
       }
     }
   }
-  ecu::UdpSocket socket_{ecu::SocketAddress::parse("127.0.0.1:0")};
+  ecu_link::UdpSocket socket_{ecu_link::SocketAddress::parse("127.0.0.1:0")};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

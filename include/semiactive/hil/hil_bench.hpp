@@ -20,14 +20,14 @@
 #include "semiactive/control/controller.hpp"
 #include "semiactive/ecu/link_fingerprint.hpp"
 #include "semiactive/ecu/packet.hpp"
-#include "semiactive/ecu/udp_socket.hpp"
+#include "semiactive/ecu_link/udp_socket.hpp"
 #include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/observer/state_estimator.hpp"
 
 namespace semiactive::ecu {
 
 struct HilSettings {
-  SocketAddress ecu;
+  ecu_link::SocketAddress ecu;
   bool lock_step = false;
   double ts = 0.005;  ///< control period [s]
   long periods = 0;   ///< of the run (storage is sized for it)
@@ -103,7 +103,7 @@ class HilBench {
 
   HilSettings settings_;
   model::DampingBounds bounds_;
-  UdpSocket socket_;
+  ecu_link::UdpSocket socket_;
   LinkFigures figures_;
   std::vector<std::uint8_t> answered_;  ///< per period
   control::DampingCommand held_;        ///< the command in force

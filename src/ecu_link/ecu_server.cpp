@@ -1,4 +1,4 @@
-#include "semiactive/ecu/ecu_server.hpp"
+#include "semiactive/ecu_link/ecu_server.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,30 +6,23 @@
 #include <exception>
 #include <string>
 
-namespace semiactive::ecu {
+namespace semiactive::ecu_link {
 
-nlohmann::json EcuCounters::to_json() const {
-  return {{"received", received},
-          {"answered", answered},
-          {"malformed", malformed},
-          {"bad_version", bad_version},
-          {"bad_checksum", bad_checksum},
-          {"foreign_sender", foreign_sender},
-          {"no_session", no_session},
-          {"config_mismatch", config_mismatch},
-          {"stale", stale},
-          {"out_of_window", out_of_window},
-          {"sequence_gaps", sequence_gaps},
-          {"watchdog_trips", watchdog_trips},
-          {"last_watchdog_reaction_ms", last_watchdog_reaction_ms},
-          {"compute_us_max", compute_us_max}};
-}
+using ecu::CommandPacket;
+using ecu::ControlUnit;
+using ecu::DecodeError;
+using ecu::HelloPacket;
+using ecu::kMaxPacketSize;
+using ecu::MeasurementPacket;
+using ecu::PacketKind;
+namespace command_flag = ecu::command_flag;
+namespace hello_flag = ecu::hello_flag;
 
 EcuServer::EcuServer(ControlUnit& unit, UdpSocket& socket, const EcuServerSettings& settings)
     : unit_(unit), socket_(socket), settings_(settings) {
   if (settings_.fingerprint.ts == 0.0)
-    settings_.fingerprint = make_link_fingerprint(unit.ts(), unit.measurements(), unit.car().parameters(),
-                                                  unit.controller_name());
+    settings_.fingerprint = ecu::make_link_fingerprint(unit.ts(), unit.measurements(),
+                                                       unit.car().parameters(), unit.controller_name());
   settings_.sequence_window = std::max<std::uint32_t>(1, settings_.sequence_window);
 }
 
@@ -80,7 +73,8 @@ void EcuServer::trip_watchdog(std::int64_t now_ns) noexcept {
   answer_.damping = unit_.bounds().nominal;
   answer_.state = unit_.state();
   answer_.road = unit_.road();
-  if (session_) socket_.send_to(std::span<const std::byte>(out_.data(), encode(answer_, out_)), *session_);
+  if (session_)
+    socket_.send_to(std::span<const std::byte>(out_.data(), ecu::encode(answer_, out_)), *session_);
   std::fprintf(stderr,
                "ecu: watchdog: no valid measurement for %.2f ms (%d periods): nominal damping commanded\n",
                counters_.last_watchdog_reaction_ms, settings_.watchdog_periods);
@@ -112,7 +106,7 @@ void EcuServer::handle_hello(const HelloPacket& hello, const SocketAddress& from
   // The message allocates (once a session, not per period); without memory the hello is refused.
   bool agree = false;
   try {
-    const std::string mismatch = describe_mismatch(settings_.fingerprint, hello.fingerprint);
+    const std::string mismatch = ecu::describe_mismatch(settings_.fingerprint, hello.fingerprint);
     agree = mismatch.empty();
     if (agree) {
       std::fprintf(stderr, "ecu: session with %s opened\n", from.to_string().c_str());
@@ -135,12 +129,13 @@ void EcuServer::handle_hello(const HelloPacket& hello, const SocketAddress& from
     ++counters_.config_mismatch;
   }
   socket_.send_to(
-      std::span<const std::byte>(out_.data(), encode(hello_answer_, PacketKind::hello_answer, out_)), from);
+      std::span<const std::byte>(out_.data(), ecu::encode(hello_answer_, PacketKind::hello_answer, out_)),
+      from);
 }
 
 bool EcuServer::handle(std::span<const std::byte> datagram, const SocketAddress& from,
                        std::int64_t now_ns) noexcept {
-  decode(datagram, decoded_);
+  ecu::decode(datagram, decoded_);
   switch (decoded_.error) {
     case DecodeError::none:
       break;
@@ -205,10 +200,10 @@ bool EcuServer::handle(std::span<const std::byte> datagram, const SocketAddress&
   answer_.road = unit_.road();
   answer_.solver_iterations = command.solver_iterations;
   answer_.compute_ns = static_cast<std::uint32_t>(std::min<std::int64_t>(compute_ns, 0xFFFFFFFF));
-  socket_.send_to(std::span<const std::byte>(out_.data(), encode(answer_, out_)), from);
+  socket_.send_to(std::span<const std::byte>(out_.data(), ecu::encode(answer_, out_)), from);
   ++counters_.answered;
   counters_.compute_us_max = std::max(counters_.compute_us_max, static_cast<double>(compute_ns) * 1e-3);
   return true;
 }
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::ecu_link

@@ -1,4 +1,4 @@
-#include "semiactive/ecu/ecu_server.hpp"
+#include "semiactive/ecu_link/ecu_server.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,26 @@
 #include "semiactive/hil/scenario_control_unit.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::ecu_link {
 namespace {
+
+using ecu::CommandPacket;
+using ecu::ControlUnit;
+using ecu::crc32;
+using ecu::decode;
+using ecu::DecodedPacket;
+using ecu::DecodeError;
+using ecu::encode;
+using ecu::encode_stop;
+using ecu::HelloPacket;
+using ecu::kMaxPacketSize;
+using ecu::LinkFingerprint;
+using ecu::make_link_fingerprint;
+using ecu::make_scenario_control_unit;
+using ecu::MeasurementPacket;
+using ecu::PacketKind;
+namespace command_flag = ecu::command_flag;
+namespace hello_flag = ecu::hello_flag;
 
 /// An ECU (skyhook on the slides' car, Kalman filter) served on 127.0.0.1 in a thread, and a car's socket.
 struct Link {
@@ -244,4 +262,4 @@ TEST(EcuServer, AStopPacketFromTheCarEndsTheService) {
 }
 
 }  // namespace
-}  // namespace semiactive::ecu
+}  // namespace semiactive::ecu_link

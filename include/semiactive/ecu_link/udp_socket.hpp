@@ -9,7 +9,7 @@
 
 #include <netinet/in.h>
 
-namespace semiactive::ecu {
+namespace semiactive::ecu_link {
 
 /// CLOCK_MONOTONIC [ns].
 std::int64_t monotonic_ns() noexcept;
@@ -54,4 +54,4 @@ class UdpSocket {
   int fd_ = -1;
 };
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::ecu_link

@@ -13,14 +13,12 @@
 #include <cstdint>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
 #include "semiactive/ecu/control_unit.hpp"
 #include "semiactive/ecu/link_fingerprint.hpp"
 #include "semiactive/ecu/packet.hpp"
-#include "semiactive/ecu/udp_socket.hpp"
+#include "semiactive/ecu_link/udp_socket.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::ecu_link {
 
 struct EcuServerSettings {
   /// Periods (of the unit's Ts) without a valid measurement before the watchdog commands nominal damping.
@@ -35,10 +33,10 @@ struct EcuServerSettings {
   std::uint32_t sequence_window = 1000;
   /// What this ECU runs (compared with the bench's hello). Ts 0: the unit's Ts, measurement set, vehicle
   /// and law name, with no settings fingerprint.
-  LinkFingerprint fingerprint;
+  ecu::LinkFingerprint fingerprint;
 };
 
-/// What the server saw, for its report.
+/// What the server saw, for its report (as JSON: io::to_json, io/ecu_counters_json.hpp).
 struct EcuCounters {
   long received = 0;     ///< datagrams
   long answered = 0;     ///< measurements acted on
@@ -54,13 +52,12 @@ struct EcuCounters {
   long watchdog_trips = 0;
   double last_watchdog_reaction_ms = 0.0;  ///< from the last valid packet to the nominal command [ms]
   double compute_us_max = 0.0;             ///< longest control step [us]
-  nlohmann::json to_json() const;
 };
 
 class EcuServer {
  public:
   /// The unit and the socket must outlive the server.
-  EcuServer(ControlUnit& unit, UdpSocket& socket, const EcuServerSettings& settings);
+  EcuServer(ecu::ControlUnit& unit, UdpSocket& socket, const EcuServerSettings& settings);
 
   /// Serves until a stop packet from the session's bench, `stop` becoming true (checked at least every 100
   /// ms) or the idle time. Allocates nothing in its loop but for a hello (its answer and the message that
@@ -71,13 +68,13 @@ class EcuServer {
  private:
   /// Handles one datagram; false when it was a stop packet from the session's bench.
   bool handle(std::span<const std::byte> datagram, const SocketAddress& from, std::int64_t now_ns) noexcept;
-  void handle_hello(const HelloPacket& hello, const SocketAddress& from) noexcept;
+  void handle_hello(const ecu::HelloPacket& hello, const SocketAddress& from) noexcept;
   /// Whether the measurement is in the window; counts it when not.
-  bool in_window(const MeasurementPacket& m) noexcept;
+  bool in_window(const ecu::MeasurementPacket& m) noexcept;
   void trip_watchdog(std::int64_t now_ns) noexcept;
   bool accepted_sender(const SocketAddress& from) const noexcept;
 
-  ControlUnit& unit_;
+  ecu::ControlUnit& unit_;
   UdpSocket& socket_;
   EcuServerSettings settings_;
   EcuCounters counters_;
@@ -86,10 +83,10 @@ class EcuServer {
   std::uint32_t last_sequence_ = 0;
   double last_time_ = 0.0;
   std::int64_t last_valid_ns_ = 0;
-  DecodedPacket decoded_;
-  CommandPacket answer_;
-  HelloPacket hello_answer_;
-  std::array<std::byte, kMaxPacketSize> out_{};
+  ecu::DecodedPacket decoded_;
+  ecu::CommandPacket answer_;
+  ecu::HelloPacket hello_answer_;
+  std::array<std::byte, ecu::kMaxPacketSize> out_{};
 };
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::ecu_link

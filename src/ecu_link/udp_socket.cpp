@@ -1,4 +1,4 @@
-#include "semiactive/ecu/udp_socket.hpp"
+#include "semiactive/ecu_link/udp_socket.hpp"
 
 #include <arpa/inet.h>
 
@@ -12,7 +12,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace semiactive::ecu {
+namespace semiactive::ecu_link {
 
 std::int64_t monotonic_ns() noexcept {
   timespec t{};
@@ -129,4 +129,4 @@ long UdpSocket::receive(std::span<std::byte> buffer, std::int64_t deadline_ns, S
   return static_cast<long>(std::min<std::size_t>(static_cast<std::size_t>(n), buffer.size()));
 }
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::ecu_link
