@@ -22,10 +22,9 @@ ControllerInfo optimal_mpc_info() {
                 "without IPOPT"};
 }
 
-/// optimal-mpc keeps the slides' horizon (IPOPT is far slower per variable than the real-time solvers).
 std::unique_ptr<control::Controller> make_optimal(const ControllerContext& c, io::TomlTable* t) {
-  optimal::OptimalMpcSettings s;
-  s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), "slides");
+  optimal::OptimalMpcSettings s{
+      .cost = io::read_mpc_cost_settings(t, c.car->parameters(), optimal::kOptimalMpcTuning)};
   if (s.cost.input_blocks != 0 && s.cost.input_blocks < s.cost.horizon) {
     const char* reason = "optimal-mpc has one move per period: input_blocks must be 0";
     if (t != nullptr) t->fail("input_blocks", reason);

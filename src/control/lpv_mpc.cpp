@@ -2,13 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <exception>
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
-
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::control {
 
@@ -28,6 +22,11 @@ Eigen::Vector2d ring_at(const Ring& ring, std::int64_t count, double back) noexc
 }
 
 }  // namespace
+
+LpvMpcSettings lpv_mpc_settings(const model::VehicleParameters& vehicle, std::string_view tuning) {
+  return {.cost = tuning_preset(tuning, vehicle),
+          .damper = damper_prediction("lagged", vehicle, model::ErDamperLaw{})};
+}
 
 MpcFormulation formulation_of(LpvMpcMethod method, bool blocked) noexcept {
   const bool stagewise = method == LpvMpcMethod::stagewise || (method == LpvMpcMethod::exact && !blocked);
@@ -49,49 +48,25 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       schedule_(SchedulingSequence::Zero(4, prediction_.horizon())),
       scratch_(Eigen::VectorXd::Zero(prediction_.states())),
       scratch_next_(Eigen::VectorXd::Zero(prediction_.states())),
-      front_history_(Eigen::Matrix<double, 2, kWheelbaseHistory>::Zero()) {
-  std::vector<std::int64_t> steps = settings_.dump.steps;
+      front_history_(Eigen::Matrix<double, 2, kWheelbaseHistory>::Zero()) {}
+
+std::vector<QpCapture> LpvMpc::make_qp_captures(std::vector<std::int64_t> steps) const {
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  if (steps.empty()) return;
+  std::vector<QpCapture> captures;
+  if (steps.empty()) return captures;
   const solver::OcpQp qp = prediction_.make_qp();
-  for (std::int64_t k : steps) dumps_.push_back({k, qp, solver::OcpQpSolution(qp.dims), {}, false, false});
-}
-
-LpvMpc::~LpvMpc() {
-  try {
-    write_dumps();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: QP dump failed: %s\n", std::string(name()).c_str(), e.what());
-  }
+  for (std::int64_t k : steps) captures.push_back({k, qp, solver::OcpQpSolution(qp.dims), {}, false});
+  return captures;
 }
 
 void LpvMpc::reset() {
-  write_dumps();
-  for (Dump& d : dumps_) d.captured = d.written = false;
   has_warm_ = false;
   qp_solver_->reset();
   step_ = 0;
   history_count_ = 0;
   valve_ = prediction_.bounds().nominal;
   comfort_filter_.setZero();
-}
-
-void LpvMpc::write_dumps() {
-  for (Dump& d : dumps_) {
-    if (!d.captured || d.written) continue;
-    const std::filesystem::path dir(settings_.dump.directory);
-    std::filesystem::create_directories(dir);
-    char stem[64];
-    std::snprintf(stem, sizeof stem, "%s-step-%06lld", std::string(name()).c_str(),
-                  static_cast<long long>(d.step));
-    solver::write_ocp_qp(d.qp, dir / (std::string(stem) + ".json"));
-    std::ofstream out(dir / (std::string(stem) + ".solution.json"));
-    out << solver::solution_to_json(d.qp, d.solution, d.info).dump(2) << '\n';
-    if (!out)
-      throw std::runtime_error("cannot write " + (dir / (std::string(stem) + ".solution.json")).string());
-    d.written = true;
-  }
 }
 
 DampingCommand LpvMpc::fail(DampingCommand command) noexcept {
@@ -172,10 +147,10 @@ void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVecto
 }
 
 void LpvMpc::capture(std::int64_t step) noexcept {
-  for (Dump& d : dumps_) {
-    if (d.step != step || d.captured) continue;
-    qp_solver_->stagewise_form(state_, road_, schedule_, d.qp, d.solution, d.info);
-    d.captured = true;
+  for (QpCapture& c : captures_) {
+    if (c.step != step || c.captured) continue;
+    qp_solver_->stagewise_form(state_, road_, schedule_, c.qp, c.solution, c.info);
+    c.captured = true;
   }
 }
 

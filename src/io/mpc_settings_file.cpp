@@ -43,12 +43,13 @@ control::MpcCostSettings read_mpc_cost_settings(TomlTable* t, const model::Vehic
                                                 std::string_view default_preset) {
   const std::string preset =
       t != nullptr ? t->string_or("tuning", std::string(default_preset)) : std::string(default_preset);
-  control::MpcCostSettings s;
-  try {
-    s = control::tuning_preset(preset, vehicle);
-  } catch (const std::invalid_argument& e) {
-    reject(t, "tuning", e.what());
-  }
+  control::MpcCostSettings s = [&] {
+    try {
+      return control::tuning_preset(preset, vehicle);
+    } catch (const std::invalid_argument& e) {
+      reject(t, "tuning", e.what());
+    }
+  }();
   s.horizon = integer_in(t, "horizon", s.horizon, 1, control::kMaxHorizon);
   s.input_blocks = integer_in(t, "input_blocks", std::min(s.input_blocks, s.horizon), 0, s.horizon);
   if (t != nullptr && t->has("acceleration_cost")) {
@@ -116,8 +117,8 @@ control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t, BarrierWeightK
   return s;
 }
 
-control::MpcDumpSettings read_mpc_dump_settings(TomlTable* t) {
-  control::MpcDumpSettings s;
+QpDumpSettings read_qp_dump_settings(TomlTable* t) {
+  QpDumpSettings s;
   if (t == nullptr) return s;
   if (t->has("dump_steps")) {
     for (double v : t->numbers("dump_steps")) {

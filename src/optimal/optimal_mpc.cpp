@@ -157,6 +157,7 @@ class DissipativeNlp final : public Ipopt::TNLP {
 }  // namespace
 
 struct OptimalMpc::Impl {
+  explicit Impl(OptimalMpcSettings s) : settings(std::move(s)) {}
   OptimalMpcSettings settings;
   const model::FullCarModel* car = nullptr;
   DampingBounds bounds;
@@ -174,10 +175,9 @@ struct OptimalMpc::Impl {
 
 OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                        OptimalMpcSettings settings)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>(settings)) {
   Impl& m = *impl_;
   validate(settings.cost);
-  m.settings = settings;
   m.car = &car;
   m.bounds = DampingBounds::of(car.parameters());
   const MpcCostSettings& s = settings.cost;

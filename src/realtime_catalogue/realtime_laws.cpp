@@ -8,6 +8,7 @@
 #include "semiactive/control/clipped_mpc.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
 #include "semiactive/io/mpc_settings_file.hpp"
+#include "semiactive/io/qp_dump_recorder.hpp"
 
 namespace semiactive::catalogue {
 
@@ -20,7 +21,6 @@ using control::make_add;
 using control::make_clipped_mpc;
 using control::make_groundhook;
 using control::make_hybrid;
-using control::make_lpv_mpc;
 using control::make_passive;
 using control::make_sh_add;
 using control::make_skyhook;
@@ -31,10 +31,6 @@ using control::ShAddSettings;
 using control::SkyhookSettings;
 
 namespace {
-
-// lpv-mpc, lpv-mpc-exact and clipped-mpc solve the same QP by default (the offline optimal-mpc keeps the
-// slides' horizon).
-constexpr std::string_view kDefaultTuning = "balanced";
 
 using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
 
@@ -167,9 +163,10 @@ const std::vector<Entry>& registry() {
     // The MPC laws; keys and defaults in mpc_settings.hpp and lpv_mpc.hpp.
     auto lpv_mpc = [](bool accurate) {
       return [accurate](const ControllerContext& c, io::TomlTable* t) {
-        LpvMpcSettings s;
+        // The law's settings by name, then the table's keys over them.
+        LpvMpcSettings s = control::lpv_mpc_settings(c.car->parameters());
+        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), control::kRealtimeMpcTuning);
         s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
-        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
         if (t != nullptr && !accurate) {
           const std::string f = t->string_or("formulation", "condensed");
           if (f != "condensed" && f != "stagewise")
@@ -190,12 +187,15 @@ const std::vector<Entry>& registry() {
             t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
                : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
                                                      : io::BarrierWeightKeys::both);
-        s.dump = io::read_mpc_dump_settings(t);
+        io::QpDumpSettings dump = io::read_qp_dump_settings(t);
         s.preview = read_road_preview(t, c, s.cost);
         s.damper = read_damper_model(t, c);
         check_comfort_weighting(t, c, s.cost);
         try {
-          return make_lpv_mpc(*c.car, *c.discrete, s);
+          auto law = std::make_unique<control::LpvMpc>(*c.car, *c.discrete, s);
+          if (dump.steps.empty()) return std::unique_ptr<Controller>(std::move(law));
+          return std::unique_ptr<Controller>(
+              std::make_unique<io::QpDumpRecorder>(std::move(law), std::move(dump)));
         } catch (const std::invalid_argument& error) {
           if (t != nullptr && std::string_view(error.what()).starts_with("formulation"))
             t->fail("formulation", error.what());
@@ -214,7 +214,7 @@ const std::vector<Entry>& registry() {
                  [](const ControllerContext& c, io::TomlTable* t) {
                    return make_clipped_mpc(
                        *c.car, *c.discrete,
-                       io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
+                       io::read_mpc_cost_settings(t, c.car->parameters(), control::kRealtimeMpcTuning));
                  }});
     return e;
   }();

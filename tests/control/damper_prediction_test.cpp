@@ -131,7 +131,7 @@ double qp_objective(const solver::OcpQp& qp, const VectorXd& U) {
 }
 
 MpcCostSettings every_term() {
-  MpcCostSettings s;
+  MpcCostSettings s = testing::slides_cost();
   s.horizon = 3;
   s.pitch_weight = 0.3;
   s.travel_weight = 0.2;
@@ -227,7 +227,7 @@ TEST(DamperPrediction, ErAuthorityGivesThePlantsForceLaw) {
 
 TEST(DamperPrediction, ValveModelIsTheFirstOrderLagOverAPeriod) {
   SedanFixture f;
-  const MpcPredictionModel m(f.car, f.discrete, MpcCostSettings{}, lagged(0.01));
+  const MpcPredictionModel m(f.car, f.discrete, testing::slides_cost(), lagged(0.01));
   model::CornerVector valve(300.0, 1000.0, 2000.0, 4000.0);
   const model::CornerVector command(4000.0, 300.0, 2000.0, 1000.0);
   const model::CornerVector start = valve;
@@ -235,7 +235,7 @@ TEST(DamperPrediction, ValveModelIsTheFirstOrderLagOverAPeriod) {
   // c(Ts) = u + (c(0) - u) exp(-Ts / tau), Ts / tau = 0.5.
   for (int c = 0; c < 4; ++c)
     EXPECT_NEAR(valve(c), command(c) + (start(c) - command(c)) * std::exp(-0.5), 1e-9);
-  const MpcPredictionModel ideal(f.car, f.discrete, MpcCostSettings{}, DamperPrediction{});
+  const MpcPredictionModel ideal(f.car, f.discrete, testing::slides_cost(), DamperPrediction{});
   ideal.advance_valve(valve, command);
   EXPECT_EQ(valve, command);
   EXPECT_EQ(ideal.states(), model::kStates);
@@ -243,7 +243,7 @@ TEST(DamperPrediction, ValveModelIsTheFirstOrderLagOverAPeriod) {
 
 TEST(DamperPrediction, LpvMpcKnowsTheDampingItsValveGives) {
   SedanFixture f;
-  LpvMpcSettings s;
+  LpvMpcSettings s = testing::slides_lpv_mpc();
   s.cost = tuning_preset("balanced", f.car.parameters());
   s.damper = lagged(0.01);
   LpvMpc mpc(f.car, f.discrete, s);
@@ -268,7 +268,7 @@ TEST(DamperPrediction, ComputeDoesNotAllocateWithTheValveAndTheErLaw) {
   SedanFixture f;
   for (const DamperPrediction& d : {lagged(0.01), er_damper(0.01)}) {
     for (LpvMpcMethod method : {LpvMpcMethod::condensed, LpvMpcMethod::stagewise, LpvMpcMethod::exact}) {
-      LpvMpcSettings s;
+      LpvMpcSettings s = testing::slides_lpv_mpc();
       s.damper = d;
       s.method = method;
       s.cost.scheduling = d.law == DamperForceLaw::er ? MpcScheduling::predicted : MpcScheduling::frozen;
@@ -444,7 +444,7 @@ TEST(TuningPreset, AttitudesAreScaledByTheTravelTheyTakeOnEachCar) {
     EXPECT_EQ(a.tyre_load_weight, b.tyre_load_weight);
   }
   // The slides' preset keeps the source study's maxima.
-  EXPECT_DOUBLE_EQ(tuning_preset("slides", big).roll_max, MpcCostSettings{}.roll_max);
+  EXPECT_DOUBLE_EQ(tuning_preset("slides", big).roll_max, testing::slides_cost().roll_max);
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ model::CornerVector front_road(int k) {
 
 TEST(LpvMpcPreview, WheelbasePreviewGivesTheRearWheelsTheFrontsHistory) {
   SedanFixture f;
-  LpvMpcSettings s;
+  LpvMpcSettings s = testing::slides_lpv_mpc();
   s.cost.horizon = 40;
   s.cost.input_blocks = 8;
   s.preview = RoadPreviewKind::wheelbase;
@@ -58,7 +58,7 @@ TEST(LpvMpcPreview, WheelbasePreviewGivesTheRearWheelsTheFrontsHistory) {
 
 TEST(LpvMpcPreview, LookAheadPreviewAddsTheSensorsChangesToTheEstimate) {
   SedanFixture f;
-  LpvMpcSettings s;
+  LpvMpcSettings s = testing::slides_lpv_mpc();
   s.cost.horizon = 20;
   s.preview = RoadPreviewKind::look_ahead;
   LpvMpc mpc(f.car, f.discrete, s);
@@ -81,7 +81,7 @@ TEST(LpvMpcPreview, LookAheadPreviewAddsTheSensorsChangesToTheEstimate) {
 TEST(LpvMpcPreview, ComputeDoesNotAllocateWithPreview) {
   SedanFixture f;
   for (RoadPreviewKind kind : {RoadPreviewKind::wheelbase, RoadPreviewKind::look_ahead}) {
-    LpvMpcSettings s;
+    LpvMpcSettings s = testing::slides_lpv_mpc();
     s.cost.horizon = 100;
     s.cost.input_blocks = 10;
     s.preview = kind;

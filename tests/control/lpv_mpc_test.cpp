@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -14,7 +13,6 @@
 #include "semiactive/control/condensed_mpc_qp_solver.hpp"
 #include "semiactive/control/stagewise_mpc_qp_solver.hpp"
 #include "semiactive/optimal/optimal_mpc.hpp"
-#include "semiactive/solver/ocp_qp_json.hpp"
 
 namespace semiactive::control {
 namespace {
@@ -35,7 +33,7 @@ void expect_admissible(const DampingCommand& c, const model::DampingBounds& b) {
 /// lpv-mpc-exact solved to 1e-10: where rho ~ 0 the cost is so flat in the damping that 1e-8 (the
 /// default) leaves the minimiser 3e-3 N s/m from the closed form.
 LpvMpcSettings exact() {
-  LpvMpcSettings s;
+  LpvMpcSettings s = testing::slides_lpv_mpc();
   s.method = LpvMpcMethod::exact;
   s.solver.tolerance = 1e-10;
   return s;
@@ -44,7 +42,7 @@ LpvMpcSettings exact() {
 TEST(LpvMpc, ExactEqualsClippedWhenBoundsAreInactive) {
   SedanFixture f;
   LpvMpc mpc(f.car, f.discrete, exact());
-  ClippedMpc clipped(f.car, f.discrete, MpcCostSettings{});
+  ClippedMpc clipped(f.car, f.discrete, testing::slides_cost());
   const MpcPredictionModel& m = clipped.prediction();
   int checked = 0;
   for (int steps : {5, 20, 60, 120}) {
@@ -78,7 +76,7 @@ TEST(LpvMpc, ExactEqualsClippedWhenBoundsAreInactive) {
 TEST(LpvMpc, CommandAdmissibleForZeroRho) {
   SedanFixture f;
   for (bool accurate : {false, true}) {
-    LpvMpcSettings s;
+    LpvMpcSettings s = testing::slides_lpv_mpc();
     s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
     LpvMpc mpc(f.car, f.discrete, s);
     const model::StateVector x = model::StateVector::Zero();
@@ -96,7 +94,7 @@ TEST(LpvMpc, CommandAdmissibleForZeroRho) {
 TEST(LpvMpc, CommandAdmissibleForHugeRho) {
   SedanFixture f;
   for (bool accurate : {false, true}) {
-    LpvMpcSettings s;
+    LpvMpcSettings s = testing::slides_lpv_mpc();
     s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
     LpvMpc mpc(f.car, f.discrete, s);
     for (double scale : {1e2, 1e4, 1e8}) {
@@ -111,7 +109,7 @@ TEST(LpvMpc, CommandAdmissibleForHugeRho) {
 
 TEST(LpvMpc, NonFiniteEstimateFallsBackToNominal) {
   SedanFixture f;
-  LpvMpc mpc(f.car, f.discrete, LpvMpcSettings{});
+  LpvMpc mpc(f.car, f.discrete, testing::slides_lpv_mpc());
   const model::CornerVector w = f.step_road();
   model::StateVector x = f.passive_state_after_step(30);
   ASSERT_FALSE(mpc.compute({0.0, nullptr, &x, &w}).fallback);
@@ -164,7 +162,7 @@ double plan_objective(const solver::OcpQp& qp, const Eigen::VectorXd& U) {
 
 TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
   SedanFixture f;
-  LpvMpcSettings s;
+  LpvMpcSettings s = testing::slides_lpv_mpc();
   s.solver.newton_steps = 60;  // run the barrier problem to convergence: its minimiser is unique
   s.solver.gap_fraction = 0.0;
   LpvMpc warm(f.car, f.discrete, s);
@@ -197,9 +195,9 @@ TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
 
 TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
   SedanFixture f;
-  LpvMpc rt(f.car, f.discrete, LpvMpcSettings{});
+  LpvMpc rt(f.car, f.discrete, testing::slides_lpv_mpc());
   LpvMpc ex(f.car, f.discrete, exact());
-  LpvMpcSettings stagewise;
+  LpvMpcSettings stagewise = testing::slides_lpv_mpc();
   stagewise.method = LpvMpcMethod::stagewise;
   LpvMpc sw(f.car, f.discrete, stagewise);
   const model::CornerVector w = f.step_road(0.03);
@@ -238,7 +236,7 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
 TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
   // The condensed barrier solver, run to convergence with a small kappa, against FMPC accurate mode.
   SedanFixture f;
-  LpvMpcSettings s;
+  LpvMpcSettings s = testing::slides_lpv_mpc();
   s.solver.kappa = 1e-8;
   s.solver.newton_steps = 200;
   LpvMpc condensed(f.car, f.discrete, s);
@@ -261,12 +259,10 @@ TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
 TEST(LpvMpc, ComputeDoesNotAllocate) {
   SedanFixture f;
   for (int mode = 0; mode < 3; ++mode) {
-    LpvMpcSettings s;
+    LpvMpcSettings s = testing::slides_lpv_mpc();
     s.method = mode == 0   ? LpvMpcMethod::condensed
                : mode == 1 ? LpvMpcMethod::exact
                            : LpvMpcMethod::stagewise;
-    s.dump.steps = {3};  // capturing a dump must not allocate either
-    s.dump.directory = (std::filesystem::temp_directory_path() / "semiactive-lpv-alloc").string();
     LpvMpc mpc(f.car, f.discrete, s);
     const model::CornerVector w = f.step_road(0.03);
     std::vector<model::StateVector> xs;
@@ -282,7 +278,7 @@ TEST(LpvMpc, ComputeDoesNotAllocate) {
 
 TEST(ClippedMpc, ComputeDoesNotAllocateAndClips) {
   SedanFixture f;
-  ClippedMpc mpc(f.car, f.discrete, MpcCostSettings{});
+  ClippedMpc mpc(f.car, f.discrete, testing::slides_cost());
   const model::CornerVector w = f.step_road(0.05);
   std::vector<model::StateVector> xs;
   for (int k = 1; k < 30; ++k) xs.push_back(f.passive_state_after_step(k, 0.05));
@@ -298,40 +294,6 @@ TEST(ClippedMpc, ComputeDoesNotAllocateAndClips) {
                   c.damping(i) == mpc.prediction().bounds().c_max;
   }
   EXPECT_TRUE(saturated) << "a 5 cm step should drive the unconstrained optimum out of the box";
-}
-
-TEST(LpvMpc, DumpWritesTheSolvedQpsAsOcpQpFiles) {
-  SedanFixture f;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "semiactive-lpv-dump-test";
-  std::filesystem::remove_all(dir);
-  testing::ParsedSettings t("dump_steps = [2, 5]\ndump_dir = \"" + dir.string() + "\"\n");
-  auto law = make_controller("lpv-mpc", f.context, &t.table);
-  auto& mpc = dynamic_cast<LpvMpc&>(*law);
-  const model::CornerVector w = f.step_road(0.03);
-  solver::OcpQp at5 = mpc.prediction().make_qp();
-  for (int k = 0; k < 8; ++k) {
-    const model::StateVector x = f.passive_state_after_step(10 + k, 0.03);
-    mpc.compute({0.0, nullptr, &x, &w});
-    if (k == 5) at5 = last_qp(mpc, x);
-  }
-  EXPECT_FALSE(std::filesystem::exists(dir / "lpv-mpc-step-000005.json"));  // nothing written in compute()
-  mpc.write_dumps();
-  ASSERT_TRUE(std::filesystem::exists(dir / "lpv-mpc-step-000002.json"));
-  ASSERT_TRUE(std::filesystem::exists(dir / "lpv-mpc-step-000002.solution.json"));
-  const solver::OcpQp back = solver::read_ocp_qp(dir / "lpv-mpc-step-000005.json");
-  EXPECT_TRUE(back.x0.isApprox(at5.x0));
-  for (int k = 0; k < at5.dims.N; ++k) {
-    EXPECT_TRUE(back.B[k].isApprox(at5.B[k]));
-    EXPECT_TRUE(back.S[k].isApprox(at5.S[k]));
-    EXPECT_TRUE(back.R[k].isApprox(at5.R[k]));
-    EXPECT_TRUE(back.ubu[k].isApprox(at5.ubu[k]));
-  }
-  // the replayed QP gives the same first move
-  solver::FmpcSettings replay = solver::FmpcSettings::accurate();
-  replay.check_convexity = false;  // see lpv_mpc.cpp: the solver's PSD check rejects these PSD Hessians
-  solver::FmpcSolver s(back.dims, replay);
-  EXPECT_EQ(s.solve(back).status, solver::SolverStatus::Solved);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(MpcFactory, BuildsEveryMpcLawByName) {

@@ -16,7 +16,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 MpcCostSettings small_case() {
-  MpcCostSettings s;
+  MpcCostSettings s = testing::slides_cost();
   s.acceleration_cost = AccelerationCost::sampled;  // the definition below samples the acceleration
   s.horizon = 3;
   s.pitch_weight = 0.3;  // every optional term on, so each is checked
@@ -132,7 +132,7 @@ TEST(MpcPredictionModel, QpEqualsHandCondensedCostOnASmallCase) {
 
 TEST(MpcPredictionModel, CurrentInputAccelerationGivesCrossTermAndInputHessian) {
   Case c;
-  const MpcPredictionModel m(c.f.car, c.f.discrete, MpcCostSettings{});
+  const MpcPredictionModel m(c.f.car, c.f.discrete, testing::slides_cost());
   solver::OcpQp qp = m.make_qp();
   m.update(qp, c.x, c.w, c.rho);
   const MatrixXd& M = m.acceleration_weight();  // on [x; v; w]
@@ -295,7 +295,7 @@ TEST(InputBlockLengths, CoverTheHorizonWithAOnePeriodFirstBlockAndGrowingOnes) {
 
 TEST(MpcPredictionModel, BoundsAreTheDampingRangeAroundNominal) {
   Case c;
-  const MpcPredictionModel m(c.f.car, c.f.discrete, MpcCostSettings{});
+  const MpcPredictionModel m(c.f.car, c.f.discrete, testing::slides_cost());
   const auto& p = c.f.car.parameters();
   EXPECT_DOUBLE_EQ(m.lower()(0), p.damper.c_min - p.front.nominal_damping);
   EXPECT_DOUBLE_EQ(m.upper()(3), p.damper.c_max - p.rear.nominal_damping);
@@ -305,7 +305,7 @@ TEST(MpcPredictionModel, BoundsAreTheDampingRangeAroundNominal) {
 
 TEST(MpcPredictionModel, SchedulingIsTheSaturatedDeflectionRate) {
   Case c;
-  MpcCostSettings s;
+  MpcCostSettings s = testing::slides_cost();
   s.max_deflection_rate = 0.5;
   const MpcPredictionModel m(c.f.car, c.f.discrete, s);
   model::CornerVector rho;
@@ -323,13 +323,13 @@ TEST(MpcPredictionModel, SchedulingIsTheSaturatedDeflectionRate) {
 
 TEST(MpcPredictionModel, RejectsBadSettings) {
   Case c;
-  MpcCostSettings s;
+  MpcCostSettings s = testing::slides_cost();
   s.input_weight = 0.0;
   EXPECT_THROW(MpcPredictionModel(c.f.car, c.f.discrete, s), std::invalid_argument);
-  s = {};
+  s = testing::slides_cost();
   s.roll_max = -1.0;
   EXPECT_THROW(MpcPredictionModel(c.f.car, c.f.discrete, s), std::invalid_argument);
-  s = {};
+  s = testing::slides_cost();
   s.horizon = 0;
   EXPECT_THROW(MpcPredictionModel(c.f.car, c.f.discrete, s), std::invalid_argument);
 }

@@ -26,7 +26,7 @@ RoadSequence held(const model::CornerVector& w, int horizon) {
 /// A horizon of 40 periods (0.2 s) in 8 blocks: a blocked prediction, which only the condensed
 /// form can hold.
 MpcCostSettings blocked_cost() {
-  MpcCostSettings cost;
+  MpcCostSettings cost = testing::slides_cost();
   cost.horizon = 40;
   cost.input_blocks = 8;
   return cost;
@@ -39,7 +39,7 @@ double condensed_objective(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, c
 
 TEST(MpcQpSolver, EveryFormulationAndModeReportsThroughOneInterface) {
   SedanFixture f;
-  const MpcPredictionModel prediction(f.car, f.discrete, MpcCostSettings{});
+  const MpcPredictionModel prediction(f.car, f.discrete, testing::slides_cost());
   const model::StateVector x = f.passive_state_after_step(20, 0.03);
   const RoadSequence road = held(f.step_road(0.03), prediction.horizon());
   model::CornerVector rho;
@@ -155,7 +155,7 @@ TEST(MpcQpSolver, CondensedAccurateSolvedIsTheBoxQpsOptimum) {
 
 TEST(MpcQpSolver, ANonFiniteProblemIsNeverUsableAsACommand) {
   SedanFixture f;
-  const MpcPredictionModel prediction(f.car, f.discrete, MpcCostSettings{});
+  const MpcPredictionModel prediction(f.car, f.discrete, testing::slides_cost());
   model::StateVector x = f.passive_state_after_step(20, 0.03);
   x(3) = std::numeric_limits<double>::quiet_NaN();
   const RoadSequence road = held(f.step_road(0.03), prediction.horizon());

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "semiactive/catalogue/controller_factory.hpp"
+#include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/control/mpc_settings.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
@@ -29,6 +31,23 @@ struct SedanFixture {
     return model::CornerVector(height, 0.3 * height, height, 0.3 * height);
   }
 };
+
+/// The sedan's parameters, read once.
+inline const model::VehicleParameters& sedan_parameters() {
+  static const model::VehicleParameters p =
+      io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml");
+  return p;
+}
+/// The slides' cost on the sedan (horizon 10, one move per period), asked for by name.
+inline control::MpcCostSettings slides_cost() {
+  return control::tuning_preset("slides", sedan_parameters());
+}
+/// lpv-mpc on the slides' cost with the slides' damper (no valve lag): the law of the source study.
+inline control::LpvMpcSettings slides_lpv_mpc() {
+  control::LpvMpcSettings s = control::lpv_mpc_settings(sedan_parameters(), "slides");
+  s.damper = control::DamperPrediction{};
+  return s;
+}
 
 /// A TOML table parsed from text, kept alive with its view.
 struct ParsedSettings {

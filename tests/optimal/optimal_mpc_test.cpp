@@ -16,7 +16,7 @@ using testing::SedanFixture;
 
 TEST(OptimalMpc, CommandIsDissipativeAndSolutionSatisfiesTheBilinearConstraints) {
   SedanFixture f;
-  OptimalMpc mpc(f.car, f.discrete, OptimalMpcSettings{});
+  OptimalMpc mpc(f.car, f.discrete, OptimalMpcSettings{.cost = testing::slides_cost()});
   const DampingBounds b = DampingBounds::of(f.car.parameters());
   const model::CornerVector w = f.step_road(0.03);
   int solved = 0;
@@ -51,7 +51,7 @@ TEST(OptimalMpc, CommandIsDissipativeAndSolutionSatisfiesTheBilinearConstraints)
 
 TEST(OptimalMpc, NonFiniteEstimateFallsBackToNominal) {
   SedanFixture f;
-  OptimalMpc mpc(f.car, f.discrete, OptimalMpcSettings{});
+  OptimalMpc mpc(f.car, f.discrete, OptimalMpcSettings{.cost = testing::slides_cost()});
   model::StateVector x = f.passive_state_after_step(20);
   x(10) = std::nan("");
   const model::CornerVector w = f.step_road();
@@ -62,7 +62,7 @@ TEST(OptimalMpc, NonFiniteEstimateFallsBackToNominal) {
 
 TEST(OptimalMpc, ZeroDeflectionRateGivesNominal) {
   SedanFixture f;
-  OptimalMpc mpc(f.car, f.discrete, OptimalMpcSettings{});
+  OptimalMpc mpc(f.car, f.discrete, OptimalMpcSettings{.cost = testing::slides_cost()});
   const model::StateVector x = model::StateVector::Zero();
   const model::CornerVector w = model::CornerVector::Zero();
   const DampingCommand c = mpc.compute({0.0, nullptr, &x, &w});

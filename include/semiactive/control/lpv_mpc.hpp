@@ -30,20 +30,20 @@
 /// Fallback (nominal damping, fallback = true, next solve cold): no state, NaN/Inf in the state or road
 /// estimate, a status not usable as a command (bad data, numerical failure), or a non-finite first move.
 ///
-/// QP dump: with `dump_steps = [10, 200]` and `dump_dir = "out"` in the settings, the QP
-/// solved at those control steps (0 = first compute() after construction or reset()) is copied, in
-/// stage-wise form, into buffers preallocated at set-up (no allocation in compute()) and written as
-/// ocp-qp/1 files `<dir>/<name>-step-<k>.json`, with the solver's result in
-/// `<dir>/<name>-step-<k>.solution.json`, by write_dumps(), which reset() and the destructor call.
-/// Writing allocates and does file I/O: it never happens inside compute().
+/// Recording: the law copies the QP of chosen control steps into buffers its recorder made at set-up
+/// (record_into, control/qp_capture.hpp): no allocation and no I/O in compute(). Writing them as files is
+/// the recorder's, a layer up (io/qp_dump_recorder.hpp: keys `dump_steps`, `dump_dir`).
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "semiactive/control/controller.hpp"
 #include "semiactive/control/mpc_prediction_model.hpp"
 #include "semiactive/control/mpc_qp_solver.hpp"
+#include "semiactive/control/qp_capture.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 
 namespace semiactive::control {
@@ -62,39 +62,49 @@ enum class LpvMpcMethod {
 MpcFormulation formulation_of(LpvMpcMethod method, bool blocked) noexcept;
 MpcSolveMode mode_of(LpvMpcMethod method) noexcept;
 
-/// The settings of lpv-mpc and lpv-mpc-exact.
+/// The settings of lpv-mpc and lpv-mpc-exact. No default: the cost is a named preset (tuning_preset);
+/// lpv_mpc_settings() gives what the law has by name.
 struct LpvMpcSettings {
   MpcCostSettings cost;
-  MpcSolverSettings solver;
-  MpcDumpSettings dump;
+  MpcSolverSettings solver = {};
   LpvMpcMethod method = LpvMpcMethod::condensed;
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< key `preview`
-  DamperPrediction damper;                          ///< key `damper_model`
+  DamperPrediction damper = {};                     ///< key `damper_model`
 };
 
 /// The periods of front-road history kept for the wheelbase preview: L / v up to this many periods
 /// (5.12 s at Ts = 5 ms: down to about 0.5 m/s for a 2.7 m wheelbase).
 inline constexpr int kWheelbaseHistory = 1024;
 
+/// The settings lpv-mpc has by name (`semiactive simulate --controller lpv-mpc`, the C interface and Python
+/// without a table): the cost of the preset `tuning` (kRealtimeMpcTuning unless named), the solver's
+/// defaults, the condensed formulation, no preview, and the car's own valve lag as the damper prediction
+/// (damper_model "lagged"; a scenario's law predicts its plant's damper instead).
+LpvMpcSettings lpv_mpc_settings(const model::VehicleParameters& vehicle,
+                                std::string_view tuning = kRealtimeMpcTuning);
+
 class LpvMpc final : public Controller {
  public:
-  /// Allocates everything (QP, solver, warm start, dump buffers). Throws std::invalid_argument on bad
-  /// settings.
+  /// Allocates everything (QP, solver, warm start). Throws std::invalid_argument on bad settings.
   LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete, LpvMpcSettings settings);
-  ~LpvMpc() override;
   LpvMpc(const LpvMpc&) = delete;
   LpvMpc& operator=(const LpvMpc&) = delete;
 
   std::string_view name() const override {
     return settings_.method == LpvMpcMethod::exact ? "lpv-mpc-exact" : "lpv-mpc";
   }
-  /// Writes pending dumps, forgets the warm start and restarts the step count.
+  /// Forgets the warm start and restarts the step count (the captures are left to their recorder).
   void reset() override;
   /// Real-time path: no allocation, no exception.
   DampingCommand compute(const ControllerInput& input) noexcept override;
 
-  /// Writes the QPs captured so far and not yet written (allocates; throws std::runtime_error on I/O errors).
-  void write_dumps();
+  /// Buffers for the QPs of control steps `steps` (duplicates dropped), sized for this law's QP (allocates:
+  /// set-up only).
+  std::vector<QpCapture> make_qp_captures(std::vector<std::int64_t> steps) const;
+  /// From now on, the QP of each capture's step is copied into it when that step is solved (and the
+  /// capture is not holding an earlier copy). The buffers are the caller's: they must outlive the law's
+  /// use of them (an empty span detaches them).
+  void record_into(std::span<QpCapture> captures) noexcept { captures_ = captures; }
 
   const LpvMpcSettings& settings() const noexcept { return settings_; }
   const MpcPredictionModel& prediction() const noexcept { return prediction_; }
@@ -136,15 +146,7 @@ class LpvMpc final : public Controller {
   std::int64_t history_count_ = 0;                             // estimates pushed since reset()
   bool has_warm_ = false;
   std::int64_t step_ = 0;
-  struct Dump {
-    std::int64_t step;
-    solver::OcpQp qp;
-    solver::OcpQpSolution solution;
-    solver::FmpcInfo info;
-    bool captured = false;
-    bool written = false;
-  };
-  std::vector<Dump> dumps_;
+  std::span<QpCapture> captures_;  // the recorder's buffers (record_into)
 };
 
 std::unique_ptr<Controller> make_lpv_mpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,

@@ -38,6 +38,8 @@ inline constexpr double kMaxWkPeriod = 0.01;
 /// The longest horizon a controller table may ask for [periods].
 inline constexpr int kMaxHorizon = 200;
 
+/// The cost of an MPC law. Made only by a named preset (tuning_preset), so that no law runs a tuning
+/// nobody named: the initialisers below are the slides' tuning, the base every preset starts from.
 struct MpcCostSettings {
   int horizon = 10;  ///< Np [periods], key `horizon`, 1..kMaxHorizon
   /// Distinct moves over the horizon (input blocking, mpc_prediction_model.hpp), key `input_blocks`;
@@ -62,7 +64,14 @@ struct MpcCostSettings {
   double travel_max = 0.08;             ///< z_def_max [m], key `travel_max` (default: damper.travel_limit)
   double input_weight = 1e-3;           ///< qu [-], key `input_weight`; > 0 (keeps R > 0 at rho = 0)
   double max_deflection_rate = 3.0;     ///< |rho| is saturated here [m/s], key `max_deflection_rate`
+
+ private:
+  MpcCostSettings() = default;
+  friend MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParameters& vehicle);
 };
+
+/// The tuning lpv-mpc, lpv-mpc-exact and clipped-mpc have by name: they solve the same QP.
+inline constexpr std::string_view kRealtimeMpcTuning = "balanced";
 
 /// Real-time and accurate solver settings of lpv-mpc / lpv-mpc-exact. Each field means one thing
 /// whatever the formulation: the condensed solver and FMPC scale their barrier weights differently,
@@ -70,8 +79,8 @@ struct MpcCostSettings {
 struct MpcSolverSettings {
   /// Barrier weight of the condensed real-time solver (formulation "condensed", the default), relative
   /// to the mean diagonal of its scaled Hessian [-] (CondensedBarrierSettings::kappa), key `kappa`.
-  /// 1e-4 with up to 10 Newton steps is 3 % lower W_k than 1e-3 with 5 on the study's ISO C road
-  /// (docs/mpc.md, "Real-time accuracy").
+  /// With up to 10 Newton steps it comes closer to the exact optimum than a larger weight with fewer
+  /// steps (docs/mpc.md, "Real-time accuracy").
   double kappa = 1e-4;
   /// Barrier weight of FMPC's real-time mode (formulation "stagewise"), in FMPC's scaled objective
   /// units (FmpcSettings::kappa), key `stagewise_kappa`.
@@ -83,12 +92,6 @@ struct MpcSolverSettings {
   /// `newton_steps` unless converged to rounding level.
   double gap_fraction = 1e-2;
   double tolerance = 1e-8;  ///< lpv-mpc-exact: FMPC accurate mode's tolerance (scaled), key `tolerance`
-};
-
-/// QPs to write as ocp-qp/1 files (see lpv_mpc.hpp).
-struct MpcDumpSettings {
-  std::vector<std::int64_t> steps;  ///< control steps (0 = first compute() after reset), key `dump_steps`
-  std::string directory = ".";      ///< key `dump_dir`
 };
 
 /// The cost of a tuning preset: "slides" (the source study: horizon 10, no blocking, the weights above),

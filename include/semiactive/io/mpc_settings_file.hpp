@@ -4,15 +4,17 @@
 #include <string_view>
 
 #include "semiactive/control/mpc_settings.hpp"
+#include "semiactive/io/qp_dump_settings.hpp"
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
 
 namespace semiactive::io {
 
-/// Reads the cost keys from `table` (null: defaults), validating each (file + key in the message): the
-/// preset of key `tuning` (default `default_preset`), then every explicit key over it.
+/// Reads the cost keys from `table` (null: the preset's values), validating each (file + key in the
+/// message): the preset of key `tuning` (default `default_preset`, the law's own), then every explicit key
+/// over it.
 control::MpcCostSettings read_mpc_cost_settings(TomlTable* table, const model::VehicleParameters& vehicle,
-                                                std::string_view default_preset = "slides");
+                                                std::string_view default_preset);
 /// Which barrier weight a law's solver takes: the condensed solver's `kappa`, FMPC's `stagewise_kappa`, or
 /// both (a law that runs neither barrier method in real time, or both).
 enum class BarrierWeightKeys { condensed, stagewise, both };
@@ -22,6 +24,6 @@ enum class BarrierWeightKeys { condensed, stagewise, both };
 control::MpcSolverSettings read_mpc_solver_settings(TomlTable* table,
                                                     BarrierWeightKeys barrier = BarrierWeightKeys::both);
 /// Keys `dump_steps`, `dump_dir` (null table: no dump).
-control::MpcDumpSettings read_mpc_dump_settings(TomlTable* table);
+QpDumpSettings read_qp_dump_settings(TomlTable* table);
 
 }  // namespace semiactive::io

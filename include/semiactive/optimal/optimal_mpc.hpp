@@ -32,7 +32,11 @@
 
 namespace semiactive::optimal {
 
-/// The optimal-mpc settings: the cost of the other MPC laws and IPOPT's.
+/// The tuning optimal-mpc has by name: the slides' horizon (IPOPT is far slower per variable than the
+/// real-time solvers).
+inline constexpr std::string_view kOptimalMpcTuning = "slides";
+
+/// The optimal-mpc settings: the cost of the other MPC laws (a named preset: no default) and IPOPT's.
 struct OptimalMpcSettings {
   control::MpcCostSettings cost;
   int max_iterations = 200;                ///< IPOPT max_iter, key `max_iterations`

@@ -1,5 +1,6 @@
 // One period of the LPV MPC on an ECU-like program: the car's parameters in code (no file reader), the
-// discrete model, the law with its default settings, one command for a car whose left wheels just rose.
+// discrete model, lpv-mpc at the settings it has by name (control::lpv_mpc_settings: the "balanced" tuning,
+// as the program, the C interface and Python run it), one command for a car whose left wheels just rose.
 // Exit status 0 when the command is finite, inside [c_min, c_max], not a fallback, and differs from the
 // passive damping (the law reacted to the state).
 #include <cmath>
@@ -28,7 +29,8 @@ int main() {
 
   const model::FullCarModel car(p);
   const model::DiscreteModel discrete = model::discretise(car);
-  control::LpvMpc law(car, discrete, control::LpvMpcSettings{});
+  const control::LpvMpcSettings settings = control::lpv_mpc_settings(p);
+  control::LpvMpc law(car, discrete, settings);
 
   // The passive car 20 periods after its left wheels met a 2 cm step.
   const model::CornerVector road(0.02, 0.006, 0.02, 0.006);
@@ -48,8 +50,12 @@ int main() {
     admissible = admissible && std::isfinite(d) && d >= bounds.c_min && d <= bounds.c_max;
     change = std::fmax(change, std::fabs(d - bounds.nominal(c)));
   }
-  std::printf("%s: damping %.1f %.1f %.1f %.1f N s/m, %d iterations, fallback %d\n",
-              std::string(law.name()).c_str(), command.damping(0), command.damping(1), command.damping(2),
-              command.damping(3), command.solver_iterations, command.fallback ? 1 : 0);
+  std::printf(
+      "%s (tuning %.*s, horizon %d, %d blocks): damping %.1f %.1f %.1f %.1f N s/m, %d iterations, fallback "
+      "%d\n",
+      std::string(law.name()).c_str(), static_cast<int>(control::kRealtimeMpcTuning.size()),
+      control::kRealtimeMpcTuning.data(), settings.cost.horizon, settings.cost.input_blocks,
+      command.damping(0), command.damping(1), command.damping(2), command.damping(3),
+      command.solver_iterations, command.fallback ? 1 : 0);
   return admissible && change > 1.0 ? 0 : 1;
 }
