@@ -5,7 +5,7 @@ target_link_libraries(semiactive_test_support PUBLIC semiactive_options)
 add_executable(semiactive_cpu_load support/cpu_load.cpp)
 target_link_libraries(semiactive_cpu_load PRIVATE semiactive_options)
 
-foreach(component IN LISTS SEMIACTIVE_COMPONENTS ITEMS apps install build_options)
+foreach(component IN LISTS SEMIACTIVE_COMPONENTS ITEMS apps install build_options core_headers)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -25,7 +25,9 @@ TEST(WithoutBackends, OptimalMpcSaysItNeedsIpopt) {
   const Sedan s;
   EXPECT_FALSE(optimal::optimal_mpc_available());
   try {
-    (void)optimal::make_optimal_mpc(s.car, s.discrete, optimal::OptimalMpcSettings{.cost = control::tuning_preset("slides", s.car.parameters())});
+    (void)optimal::make_optimal_mpc(
+        s.car, s.discrete,
+        optimal::OptimalMpcSettings{.cost = control::tuning_preset("slides", s.car.parameters())});
     ADD_FAILURE() << "optimal-mpc was made without IPOPT";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("optimal-mpc needs IPOPT: semiactive was configured without it"));

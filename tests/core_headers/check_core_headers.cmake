@@ -1,0 +1,52 @@
+# The real-time core's public headers name no I/O: no header under include/semiactive/<folder> for the
+# folders of the core includes a JSON or TOML library, <fstream> or a socket header, nor a header of a
+# library above the core (which would bring those in). Run with
+#   cmake -DINCLUDE_DIR=<include> "-DFOLDERS=model;solver;..." "-DCORE=model;solver;..." [-DEXCEPTIONS=a;b] -P this
+# FOLDERS are checked, CORE are the folders a core header may include from, EXCEPTIONS are headers (paths
+# relative to INCLUDE_DIR) not checked. Fails, listing every offending line, when one is found.
+cmake_minimum_required(VERSION 3.25)
+foreach(var INCLUDE_DIR FOLDERS CORE)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "check_core_headers: ${var} is not set")
+  endif()
+endforeach()
+get_filename_component(INCLUDE_DIR ${INCLUDE_DIR} ABSOLUTE)
+
+set(forbidden_system
+    "nlohmann/" "toml\\+\\+/" "toml\\.hpp" "fstream" "sys/socket\\.h" "netinet/" "arpa/inet\\.h" "netdb\\.h"
+    "sys/un\\.h" "poll\\.h")
+set(offences "")
+set(checked 0)
+foreach(folder IN LISTS FOLDERS)
+  if(NOT IS_DIRECTORY ${INCLUDE_DIR}/semiactive/${folder})
+    message(FATAL_ERROR "check_core_headers: ${INCLUDE_DIR}/semiactive/${folder} is not a folder")
+  endif()
+  file(GLOB_RECURSE headers RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/semiactive/${folder}/*)
+  foreach(header IN LISTS headers)
+    if(header IN_LIST EXCEPTIONS)
+      continue()
+    endif()
+    math(EXPR checked "${checked} + 1")
+    file(STRINGS ${INCLUDE_DIR}/${header} includes REGEX "^[ \t]*#[ \t]*include")
+    foreach(line IN LISTS includes)
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]*)[>\"].*$" "\\1" target "${line}")
+      foreach(pattern IN LISTS forbidden_system)
+        if(target MATCHES "^${pattern}")
+          string(APPEND offences "\n  ${header}: #include ${target} (I/O or a file format in the real-time core)")
+        endif()
+      endforeach()
+      if(target MATCHES "^semiactive/([^/]+)/")
+        if(NOT CMAKE_MATCH_1 IN_LIST CORE)
+          string(APPEND offences "\n  ${header}: #include ${target} (a library above the real-time core)")
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(checked EQUAL 0)
+  message(FATAL_ERROR "check_core_headers: no header found under ${INCLUDE_DIR}/semiactive/{${FOLDERS}}")
+endif()
+if(offences)
+  message(FATAL_ERROR "The real-time core's headers must not include I/O or file-format headers:${offences}")
+endif()
+message(STATUS "check_core_headers: ${checked} headers of ${FOLDERS}: no I/O, JSON, TOML or socket header")
