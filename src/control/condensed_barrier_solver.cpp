@@ -46,9 +46,9 @@ double CondensedBarrierSolver::barrier_objective(const Eigen::VectorXd& z, doubl
 }
 
 bool CondensedBarrierSolver::factorise_and_solve() noexcept {
-  // Eigen's unblocked (left-looking, matrix-vector) Cholesky: at n = 40 it is ~30 % faster than
-  // Eigen::LLT, whose blocked algorithm packs panels for its matrix-matrix kernel (measured in
-  // docs/mpc.md). Only the lower triangle of kkt_ is read and overwritten by L.
+  // Eigen's unblocked (left-looking, matrix-vector) Cholesky: at the condensed QP's size it is faster
+  // than Eigen::LLT, whose blocked algorithm packs panels for its matrix-matrix kernel (docs/mpc.md,
+  // "Eigen's unblocked Cholesky"). Only the lower triangle of kkt_ is read and overwritten by L.
   if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(kkt_) != -1) return false;
   dz_ = -grad_;
   kkt_.triangularView<Eigen::Lower>().solveInPlace(dz_);

@@ -23,7 +23,7 @@
 namespace semiactive::limit {
 
 /// The longest run the limit takes (2 min at Ts = 5 ms): the LQ problem, the solver and the runs hold about
-/// kBytesPerPeriod per control period (measured: 220 MB peak for 4000 periods).
+/// kBytesPerPeriod per control period (the measured peak: docs/limit.md).
 inline constexpr long kMaxLimitPeriods = 24'000;
 inline constexpr long kBytesPerPeriod = 55'000;
 

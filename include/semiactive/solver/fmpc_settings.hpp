@@ -63,10 +63,9 @@ struct FmpcSettings {
     FmpcSettings s;
     s.mode = FmpcMode::Accurate;
     s.tolerance = tolerance;
-    // A warm start pushed well inside the bounds is better centred: on the closed-loop benchmark a
-    // margin of 0.1 (scaled) takes ~14 instead of ~18 Mehrotra iterations, and with the dual floor and
-    // the adaptive fraction to the boundary a margin of 0.25 takes ~9.7 (0.1: ~10.3). Set interior_margin
-    // small again to restart from an exact solution (then 1-2 iterations).
+    // A warm start pushed well inside the bounds is better centred and needs fewer Mehrotra iterations
+    // (the margins compared: BENCHMARKS.md, "Accurate mode, fewer iterations"). Set interior_margin small
+    // again to restart from an exact solution, which is already centred.
     s.interior_margin = 0.25;
     return s;
   }
