@@ -33,8 +33,8 @@ layer() {  # layer <colour> <component>...
   done
 }
 {
-  layer "#c8e6c9" model solver control observer ecu
-  layer "#bbdefb" io realtime_catalogue
+  layer "#c8e6c9" model solver control observer ecu ecu_link
+  layer "#bbdefb" files io realtime_catalogue
   layer "#fff59d" optimal observer_design control_setup catalogue metrics
   layer "#ffe0b2" road damper plant sim
   layer "#e0e0e0" run sweep study hil capi
