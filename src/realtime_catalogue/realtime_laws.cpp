@@ -7,7 +7,9 @@
 #include "semiactive/control/classic_laws.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/control/nonlinear_mpc.hpp"
 #include "semiactive/io/mpc_settings_file.hpp"
+#include "semiactive/io/qp_dump_recorder.hpp"
 
 namespace semiactive::catalogue {
 
@@ -20,7 +22,6 @@ using control::make_add;
 using control::make_clipped_mpc;
 using control::make_groundhook;
 using control::make_hybrid;
-using control::make_lpv_mpc;
 using control::make_passive;
 using control::make_sh_add;
 using control::make_skyhook;
@@ -32,14 +33,10 @@ using control::SkyhookSettings;
 
 namespace {
 
-// lpv-mpc, lpv-mpc-exact and clipped-mpc solve the same QP by default (the offline optimal-mpc keeps the
-// slides' horizon).
-constexpr std::string_view kDefaultTuning = "balanced";
-
 using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
 
 /// Key `preview` of an lpv-mpc table; a look-ahead preview must reach over the horizon at the run's speed.
-RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, const MpcCostSettings& cost) {
+RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, int horizon) {
   const std::string kind = t != nullptr ? t->string_or("preview", "none") : "none";
   if (kind == "none") return RoadPreviewKind::none;
   if (kind == "wheelbase") return RoadPreviewKind::wheelbase;
@@ -49,14 +46,14 @@ RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, 
     t->fail("preview",
             "\"look-ahead\" needs a road sensor: a [preview] table with a distance in the scenario");
   // The front wheels reach the last period's road (N - 1) Ts from now; the sensor saw it delay earlier.
-  const double needed = c.speed_mps * ((cost.horizon - 1) * c.discrete->ts + c.preview_delay_s);
+  const double needed = c.speed_mps * ((horizon - 1) * c.discrete->ts + c.preview_delay_s);
   if (c.preview_distance_m < needed - 1e-9) {
     char text[256];
     std::snprintf(
         text, sizeof text,
         "\"look-ahead\" with horizon %d at %.3g m/s needs the sensor to see %.3g m ahead of the front "
         "axle (v ((N - 1) Ts + delay)); [preview] distance is %.3g m",
-        cost.horizon, c.speed_mps, needed, c.preview_distance_m);
+        horizon, c.speed_mps, needed, c.preview_distance_m);
     t->fail("preview", text);
   }
   return RoadPreviewKind::look_ahead;
@@ -167,9 +164,10 @@ const std::vector<Entry>& registry() {
     // The MPC laws; keys and defaults in mpc_settings.hpp and lpv_mpc.hpp.
     auto lpv_mpc = [](bool accurate) {
       return [accurate](const ControllerContext& c, io::TomlTable* t) {
-        LpvMpcSettings s;
+        // The law's settings by name, then the table's keys over them.
+        LpvMpcSettings s = control::lpv_mpc_settings(c.car->parameters());
+        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), control::kRealtimeMpcTuning);
         s.method = accurate ? LpvMpcMethod::accurate : LpvMpcMethod::condensed;
-        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
         if (t != nullptr && !accurate) {
           const std::string f = t->string_or("formulation", "condensed");
           if (f != "condensed" && f != "stagewise")
@@ -190,12 +188,15 @@ const std::vector<Entry>& registry() {
             t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
                : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
                                                      : io::BarrierWeightKeys::both);
-        s.dump = io::read_mpc_dump_settings(t);
-        s.preview = read_road_preview(t, c, s.cost);
+        io::QpDumpSettings dump = io::read_qp_dump_settings(t);
+        s.preview = read_road_preview(t, c, s.cost.horizon);
         s.damper = read_damper_model(t, c);
         check_comfort_weighting(t, c, s.cost);
         try {
-          return make_lpv_mpc(*c.car, *c.discrete, s);
+          auto law = std::make_unique<control::LpvMpc>(*c.car, *c.discrete, s);
+          if (dump.steps.empty()) return std::unique_ptr<Controller>(std::move(law));
+          return std::unique_ptr<Controller>(
+              std::make_unique<io::QpDumpRecorder>(std::move(law), std::move(dump)));
         } catch (const std::invalid_argument& error) {
           if (t != nullptr && std::string_view(error.what()).starts_with("formulation"))
             t->fail("formulation", error.what());
@@ -210,11 +211,41 @@ const std::vector<Entry>& registry() {
          lpv_mpc(false)});
     e.push_back(
         {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"}, lpv_mpc(true)});
+    e.push_back({{"nmpc",
+                  "nonlinear MPC: one Gauss-Newton step a period (real-time iteration) on the car with its "
+                  "damper's lag and force law, FMPC on the stage-wise LQ problem"},
+                 [](const ControllerContext& c, io::TomlTable* t) {
+                   control::NonlinearMpcSettings s;
+                   if (t != nullptr) {
+                     s.horizon = static_cast<int>(t->integer_or("horizon", s.horizon));
+                     s.substeps = static_cast<int>(t->integer_or("substeps", s.substeps));
+                     s.tyre_load_weight = t->number_or("tyre_load_weight", s.tyre_load_weight);
+                     s.step_limit = t->number_or("step_limit", s.step_limit);
+                     s.newton_steps = static_cast<int>(t->integer_or("newton_steps", s.newton_steps));
+                     s.kappa = t->number_or("kappa", s.kappa);
+                   }
+                   // The road of the period after the last one is read: N + 1 columns of the sensor.
+                   const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
+                   if (preview == RoadPreviewKind::wheelbase)
+                     t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
+                   s.preview = preview;
+                   s.damper = read_damper_model(t, c);
+                   try {
+                     control::check(s);
+                   } catch (const std::invalid_argument& error) {
+                     const std::string what = error.what();
+                     const auto colon = what.find(':');
+                     if (t != nullptr && colon != std::string::npos)
+                       t->fail(what.substr(0, colon), what.substr(colon + 2));
+                     throw;
+                   }
+                   return control::make_nonlinear_mpc(*c.car, c.discrete->ts, s);
+                 }});
     e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
                  [](const ControllerContext& c, io::TomlTable* t) {
                    return make_clipped_mpc(
                        *c.car, *c.discrete,
-                       io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
+                       io::read_mpc_cost_settings(t, c.car->parameters(), control::kRealtimeMpcTuning));
                  }});
     return e;
   }();

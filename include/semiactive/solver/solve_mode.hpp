@@ -9,7 +9,7 @@ enum class SolveMode {
   /// A fixed barrier weight and a few warm-started Newton steps: bounded, known work per period (Wang &
   /// Boyd); the result is an interior point near the optimum (status approximate).
   real_time,
-  /// Solved to the tolerance (FMPC: Mehrotra predictor-corrector; condensed: a barrier path), the KKT
+  /// solved to the tolerance (FMPC: Mehrotra predictor-corrector; condensed: a barrier path), the KKT
   /// conditions checked in the caller's units (status solved).
   accurate,
 };
