@@ -22,6 +22,10 @@ solver::FmpcSettings fmpc_settings(const NonlinearMpcSettings& s) {
 
 }  // namespace
 
+NonlinearMpcSettings nmpc_settings(const model::VehicleParameters& vehicle) {
+  return NonlinearMpcSettings(damper_prediction("lagged", vehicle, model::ErDamperLaw{}));
+}
+
 void check(const NonlinearMpcSettings& s) {
   require(s.horizon >= 2 && s.horizon <= kMaxHorizon, "horizon",
           "must lie in [2, " + std::to_string(kMaxHorizon) + "] periods");

@@ -215,7 +215,7 @@ const std::vector<Entry>& registry() {
                   "nonlinear MPC: one Gauss-Newton step a period (real-time iteration) on the car with its "
                   "damper's lag and force law, FMPC on the stage-wise LQ problem"},
                  [](const ControllerContext& c, io::TomlTable* t) {
-                   control::NonlinearMpcSettings s;
+                   control::NonlinearMpcSettings s = control::nmpc_settings(c.car->parameters());
                    if (t != nullptr) {
                      s.horizon = static_cast<int>(t->integer_or("horizon", s.horizon));
                      s.substeps = static_cast<int>(t->integer_or("substeps", s.substeps));

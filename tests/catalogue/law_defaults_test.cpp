@@ -11,6 +11,7 @@
 #include "semiactive/control/classic_laws.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
+#include "semiactive/control/nonlinear_mpc.hpp"
 #include "semiactive/optimal/optimal_mpc.hpp"
 
 namespace semiactive::catalogue {
@@ -50,6 +51,15 @@ TEST(LawDefaults, LpvMpcByNameIsLpvMpcSettings) {
   EXPECT_EQ(law.settings().cost.tyre_load_weight, defaults.cost.tyre_load_weight);
   EXPECT_EQ(law.settings().damper.time_constant, defaults.damper.time_constant);
   control::LpvMpc by_default(f.car, f.discrete, defaults);
+  expect_same_law(*by_name, by_default, f);
+}
+
+TEST(LawDefaults, NmpcByNameIsNmpcSettings) {
+  SedanFixture f;
+  auto by_name = make_controller("nmpc", f.context);
+  const control::NonlinearMpcSettings defaults = control::nmpc_settings(f.car.parameters());
+  EXPECT_GT(defaults.damper.time_constant, 0.0);  // the vehicle's valve
+  control::NonlinearMpc by_default(f.car, f.discrete.ts, defaults);
   expect_same_law(*by_name, by_default, f);
 }
 

@@ -171,8 +171,7 @@ TEST(NonlinearMpc, CommandsAreAdmissibleFiniteAndAllocationFree) {
   SedanFixture f;
   const model::DampingBounds bounds = model::DampingBounds::of(f.car.parameters());
   for (const DamperPrediction& d : {linear_valve(0.01), er_valve(0.01)}) {
-    NonlinearMpcSettings s;
-    s.damper = d;
+    NonlinearMpcSettings s(d);
     s.horizon = 20;
     NonlinearMpc mpc(f.car, f.discrete.ts, s);
     const model::CornerVector w = f.step_road(0.03);
@@ -195,7 +194,7 @@ TEST(NonlinearMpc, CommandsAreAdmissibleFiniteAndAllocationFree) {
 TEST(NonlinearMpc, FallsBackToAnAdmissibleCommandOnANonFiniteState) {
   SedanFixture f;
   const model::DampingBounds bounds = model::DampingBounds::of(f.car.parameters());
-  NonlinearMpcSettings s;
+  NonlinearMpcSettings s(linear_valve(0.01));
   s.horizon = 10;
   NonlinearMpc mpc(f.car, f.discrete.ts, s);
   const model::CornerVector w = f.step_road(0.03);

@@ -29,7 +29,10 @@
 
 namespace semiactive::control {
 
+/// The settings of nmpc. No default: the damper it predicts comes from the car (nmpc_settings() gives what
+/// the law has by name).
 struct NonlinearMpcSettings {
+  explicit NonlinearMpcSettings(const DamperPrediction& predicted) : damper(predicted) {}
   int horizon = 60;               ///< N [periods], in [2, kMaxHorizon]
   int substeps = 1;               ///< RK4 steps per period of the prediction, in [1, 20]
   double tyre_load_weight = 1.0;  ///< lambda [(m/s^2)^2], >= 0
@@ -40,6 +43,11 @@ struct NonlinearMpcSettings {
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< "none": the road held; "look-ahead": the sensor's
   DamperPrediction damper;                          ///< the damper the law predicts
 };
+
+/// The settings nmpc has by name (`semiactive simulate --controller nmpc`, the C interface and Python without
+/// a table): the defaults above and the car's own valve lag on the linear force law (damper_model "lagged"; a
+/// scenario's law predicts its plant's damper instead).
+NonlinearMpcSettings nmpc_settings(const model::VehicleParameters& vehicle);
 
 /// Throws std::invalid_argument naming the setting ("horizon: must ...").
 void check(const NonlinearMpcSettings& settings);
