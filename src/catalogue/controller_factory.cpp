@@ -1,5 +1,6 @@
 #include "semiactive/catalogue/controller_factory.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -14,12 +15,14 @@ namespace {
 constexpr std::string_view kOptimalMpc = "optimal-mpc";
 constexpr std::string_view kReplay = "replay";
 
+/// IPOPT is far slower per period than the real-time solvers, and with MUMPS it need not be re-entrant.
 ControllerInfo optimal_mpc_info() {
   return {std::string(kOptimalMpc),
           optimal::optimal_mpc_available()
               ? "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"
               : "forces as variables, bilinear dissipativity constraints: unavailable, semiactive was built "
-                "without IPOPT"};
+                "without IPOPT",
+          1000.0, true};
 }
 
 /// optimal-mpc keeps the slides' horizon (IPOPT is far slower per variable than the real-time solvers).
@@ -59,6 +62,12 @@ std::vector<ControllerInfo> controller_catalogue() {
   list.push_back(
       {std::string(kReplay), "plays the damping commands of a CSV file ([controllers.replay] file)"});
   return list;
+}
+
+std::optional<ControllerInfo> find_controller(std::string_view name) {
+  for (ControllerInfo& law : controller_catalogue())
+    if (law.name == name) return std::move(law);
+  return std::nullopt;
 }
 
 }  // namespace semiactive::catalogue

@@ -35,6 +35,8 @@ namespace {
 // lpv-mpc, lpv-mpc-exact and clipped-mpc solve the same QP by default (the offline optimal-mpc keeps the
 // slides' horizon).
 constexpr std::string_view kDefaultTuning = "balanced";
+// An MPC period solves a QP over the horizon: far costlier than a classic law's.
+constexpr double kMpcRelativeCost = 20.0;
 
 using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
 
@@ -113,109 +115,121 @@ void require_range(io::TomlTable* t, std::string_view key, double value, double 
   }
 }
 
+/// Skyhook and Groundhook: two-state or continuous, with their damping coefficient (key `key`) and epsilon.
+template <class Settings>
+Factory hook_law(bool continuous, const char* key, double Settings::*damping,
+                 std::unique_ptr<Controller> (*make)(const model::FullCarModel&, Settings)) {
+  return [=](const ControllerContext& c, io::TomlTable* t) {
+    Settings s;
+    s.continuous = continuous;
+    s.*damping = setting(t, key, s.*damping);
+    s.epsilon = setting(t, "epsilon", s.epsilon);
+    require_range(t, key, s.*damping, 0.0, 1e6);
+    return make(*c.car, s);
+  };
+}
+
+/// Hybrid and SH-ADD: one setting, alpha, in [0, max_alpha].
+template <class Settings>
+Factory alpha_law(double max_alpha,
+                  std::unique_ptr<Controller> (*make)(const model::FullCarModel&, Settings)) {
+  return [=](const ControllerContext& c, io::TomlTable* t) {
+    Settings s;
+    s.alpha = setting(t, "alpha", s.alpha);
+    require_range(t, "alpha", s.alpha, 0.0, max_alpha);
+    return make(*c.car, s);
+  };
+}
+
+/// The classic laws: the passive levels, Skyhook, Groundhook, their hybrid, ADD and SH-ADD.
+void add_classic_laws(std::vector<Entry>& e) {
+  auto passive = [](PassiveSettings::Level level) {
+    return [level](const ControllerContext& c, io::TomlTable*) { return make_passive(*c.car, {level}); };
+  };
+  e.push_back(
+      {{"passive", "constant nominal damping (the passive car)"}, passive(PassiveSettings::Level::nominal)});
+  e.push_back({{"soft", "constant c_min"}, passive(PassiveSettings::Level::soft)});
+  e.push_back({{"hard", "constant c_max"}, passive(PassiveSettings::Level::hard)});
+  const auto skyhook = [](bool continuous) {
+    return hook_law(continuous, "sky_damping", &SkyhookSettings::sky_damping, make_skyhook);
+  };
+  e.push_back({{"skyhook", "two-state Skyhook (Karnopp 1974)"}, skyhook(false)});
+  e.push_back(
+      {{"skyhook-continuous", "continuous Skyhook, c = c_sky z_s_dot / z_def_dot clamped"}, skyhook(true)});
+  const auto groundhook = [](bool continuous) {
+    return hook_law(continuous, "ground_damping", &GroundhookSettings::ground_damping, make_groundhook);
+  };
+  e.push_back({{"groundhook", "two-state Groundhook"}, groundhook(false)});
+  e.push_back({{"groundhook-continuous", "continuous Groundhook"}, groundhook(true)});
+  e.push_back(
+      {{"hybrid", "hybrid Skyhook-Groundhook, weight alpha on Skyhook"}, alpha_law(1.0, make_hybrid)});
+  e.push_back({{"add", "acceleration-driven damper (Savaresi 2005)"},
+               [](const ControllerContext& c, io::TomlTable*) { return make_add(*c.car); }});
+  e.push_back({{"sh-add", "mixed Skyhook-ADD (Savaresi 2007), crossover alpha [rad/s]"},
+               alpha_law(1e4, make_sh_add)});
+}
+
+/// The MPC laws; keys and defaults in mpc_settings.hpp and lpv_mpc.hpp.
+void add_mpc_laws(std::vector<Entry>& e) {
+  auto lpv_mpc = [](bool accurate) {
+    return [accurate](const ControllerContext& c, io::TomlTable* t) {
+      LpvMpcSettings s;
+      s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
+      s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
+      if (t != nullptr && !accurate) {
+        const std::string f = t->string_or("formulation", "condensed");
+        if (f != "condensed" && f != "stagewise")
+          t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
+        if (f == "stagewise") s.method = LpvMpcMethod::stagewise;
+        // The two solvers scale their barrier weights differently: each key is one solver's.
+        if (s.method == LpvMpcMethod::stagewise && t->has("kappa"))
+          t->fail("kappa",
+                  "is the condensed solver's barrier weight (relative to the mean diagonal of its scaled "
+                  "Hessian); formulation = \"stagewise\" takes stagewise_kappa, FMPC's barrier weight in "
+                  "its scaled objective units");
+        if (s.method == LpvMpcMethod::condensed && t->has("stagewise_kappa"))
+          t->fail("stagewise_kappa",
+                  "is FMPC's barrier weight of formulation = \"stagewise\"; the condensed formulation "
+                  "takes kappa");
+      }
+      s.solver = io::read_mpc_solver_settings(
+          t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
+             : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
+                                                   : io::BarrierWeightKeys::both);
+      s.dump = io::read_mpc_dump_settings(t);
+      s.preview = read_road_preview(t, c, s.cost);
+      s.damper = read_damper_model(t, c);
+      check_comfort_weighting(t, c, s.cost);
+      try {
+        return make_lpv_mpc(*c.car, *c.discrete, s);
+      } catch (const std::invalid_argument& error) {
+        if (t != nullptr && std::string_view(error.what()).starts_with("formulation"))
+          t->fail("formulation", error.what());
+        throw;
+      }
+    };
+  };
+  e.push_back(
+      {{"lpv-mpc",
+        "LPV MPC, real-time barrier Newton steps on the condensed QP (formulation \"stagewise\": FMPC "
+        "real-time mode); the product's controller",
+        kMpcRelativeCost},
+       lpv_mpc(false)});
+  e.push_back(
+      {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)", kMpcRelativeCost},
+       lpv_mpc(true)});
+  e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost", kMpcRelativeCost},
+               [](const ControllerContext& c, io::TomlTable* t) {
+                 return make_clipped_mpc(*c.car, *c.discrete,
+                                         io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
+               }});
+}
+
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> e;
-    auto passive = [](PassiveSettings::Level level) {
-      return [level](const ControllerContext& c, io::TomlTable*) { return make_passive(*c.car, {level}); };
-    };
-    e.push_back({{"passive", "constant nominal damping (the passive car)"},
-                 passive(PassiveSettings::Level::nominal)});
-    e.push_back({{"soft", "constant c_min"}, passive(PassiveSettings::Level::soft)});
-    e.push_back({{"hard", "constant c_max"}, passive(PassiveSettings::Level::hard)});
-    auto skyhook = [](bool continuous) {
-      return [continuous](const ControllerContext& c, io::TomlTable* t) {
-        SkyhookSettings s;
-        s.continuous = continuous;
-        s.sky_damping = setting(t, "sky_damping", s.sky_damping);
-        s.epsilon = setting(t, "epsilon", s.epsilon);
-        require_range(t, "sky_damping", s.sky_damping, 0.0, 1e6);
-        return make_skyhook(*c.car, s);
-      };
-    };
-    e.push_back({{"skyhook", "two-state Skyhook (Karnopp 1974)"}, skyhook(false)});
-    e.push_back(
-        {{"skyhook-continuous", "continuous Skyhook, c = c_sky z_s_dot / z_def_dot clamped"}, skyhook(true)});
-    auto groundhook = [](bool continuous) {
-      return [continuous](const ControllerContext& c, io::TomlTable* t) {
-        GroundhookSettings s;
-        s.continuous = continuous;
-        s.ground_damping = setting(t, "ground_damping", s.ground_damping);
-        s.epsilon = setting(t, "epsilon", s.epsilon);
-        require_range(t, "ground_damping", s.ground_damping, 0.0, 1e6);
-        return make_groundhook(*c.car, s);
-      };
-    };
-    e.push_back({{"groundhook", "two-state Groundhook"}, groundhook(false)});
-    e.push_back({{"groundhook-continuous", "continuous Groundhook"}, groundhook(true)});
-    e.push_back({{"hybrid", "hybrid Skyhook-Groundhook, weight alpha on Skyhook"},
-                 [](const ControllerContext& c, io::TomlTable* t) {
-                   HybridSettings s;
-                   s.alpha = setting(t, "alpha", s.alpha);
-                   require_range(t, "alpha", s.alpha, 0.0, 1.0);
-                   return make_hybrid(*c.car, s);
-                 }});
-    e.push_back({{"add", "acceleration-driven damper (Savaresi 2005)"},
-                 [](const ControllerContext& c, io::TomlTable*) { return make_add(*c.car); }});
-    e.push_back({{"sh-add", "mixed Skyhook-ADD (Savaresi 2007), crossover alpha [rad/s]"},
-                 [](const ControllerContext& c, io::TomlTable* t) {
-                   ShAddSettings s;
-                   s.alpha = setting(t, "alpha", s.alpha);
-                   require_range(t, "alpha", s.alpha, 0.0, 1e4);
-                   return make_sh_add(*c.car, s);
-                 }});
-    // The MPC laws; keys and defaults in mpc_settings.hpp and lpv_mpc.hpp.
-    auto lpv_mpc = [](bool accurate) {
-      return [accurate](const ControllerContext& c, io::TomlTable* t) {
-        LpvMpcSettings s;
-        s.method = accurate ? LpvMpcMethod::exact : LpvMpcMethod::condensed;
-        s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning);
-        if (t != nullptr && !accurate) {
-          const std::string f = t->string_or("formulation", "condensed");
-          if (f != "condensed" && f != "stagewise")
-            t->fail("formulation", "must be \"condensed\" or \"stagewise\"");
-          if (f == "stagewise") s.method = LpvMpcMethod::stagewise;
-          // The two solvers scale their barrier weights differently: each key is one solver's.
-          if (s.method == LpvMpcMethod::stagewise && t->has("kappa"))
-            t->fail("kappa",
-                    "is the condensed solver's barrier weight (relative to the mean diagonal of its scaled "
-                    "Hessian); formulation = \"stagewise\" takes stagewise_kappa, FMPC's barrier weight in "
-                    "its scaled objective units");
-          if (s.method == LpvMpcMethod::condensed && t->has("stagewise_kappa"))
-            t->fail("stagewise_kappa",
-                    "is FMPC's barrier weight of formulation = \"stagewise\"; the condensed formulation "
-                    "takes kappa");
-        }
-        s.solver = io::read_mpc_solver_settings(
-            t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
-               : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
-                                                     : io::BarrierWeightKeys::both);
-        s.dump = io::read_mpc_dump_settings(t);
-        s.preview = read_road_preview(t, c, s.cost);
-        s.damper = read_damper_model(t, c);
-        check_comfort_weighting(t, c, s.cost);
-        try {
-          return make_lpv_mpc(*c.car, *c.discrete, s);
-        } catch (const std::invalid_argument& error) {
-          if (t != nullptr && std::string_view(error.what()).starts_with("formulation"))
-            t->fail("formulation", error.what());
-          throw;
-        }
-      };
-    };
-    e.push_back(
-        {{"lpv-mpc",
-          "LPV MPC, real-time barrier Newton steps on the condensed QP (formulation \"stagewise\": FMPC "
-          "real-time mode); the product's controller"},
-         lpv_mpc(false)});
-    e.push_back(
-        {{"lpv-mpc-exact", "LPV MPC, the same QP solved to tolerance (FMPC accurate mode)"}, lpv_mpc(true)});
-    e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost"},
-                 [](const ControllerContext& c, io::TomlTable* t) {
-                   return make_clipped_mpc(
-                       *c.car, *c.discrete,
-                       io::read_mpc_cost_settings(t, c.car->parameters(), kDefaultTuning));
-                 }});
+    add_classic_laws(e);
+    add_mpc_laws(e);
     return e;
   }();
   return entries;

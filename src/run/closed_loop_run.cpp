@@ -1,12 +1,16 @@
 #include "semiactive/run/closed_loop_run.hpp"
 
 #include <chrono>
+#include <optional>
+
+#include "semiactive/catalogue/controller_factory.hpp"
 
 namespace semiactive::run {
 
 std::unique_lock<std::mutex> lock_if_not_reentrant(const std::string& controller) {
-  static std::mutex ipopt;
-  if (controller == "optimal-mpc") return std::unique_lock<std::mutex>(ipopt);
+  static std::mutex serial;
+  const std::optional<catalogue::ControllerInfo> law = catalogue::find_controller(controller);
+  if (law && law->serialised) return std::unique_lock<std::mutex>(serial);
   return {};
 }
 

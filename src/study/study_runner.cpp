@@ -1,7 +1,6 @@
 #include "semiactive/study/study_runner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -18,7 +17,7 @@
 #include "semiactive/metrics/simulation_log.hpp"
 #include "semiactive/realtime_catalogue/realtime_laws.hpp"
 #include "semiactive/run/run_files.hpp"
-#include "semiactive/run/shared_estimator_factory.hpp"
+#include "semiactive/sim/observer_estimator.hpp"
 #include "semiactive/study/study_manifest.hpp"
 #include "semiactive/sweep/sweep.hpp"
 #include "semiactive/sweep/sweep_executor.hpp"
@@ -50,14 +49,14 @@ std::string format(const char* pattern, auto... values) {
   return line;
 }
 
-/// The observer when the program has it: asks the study's estimator factory for one (the factory keeps
-/// the gain it designs, so the runs on that scenario reuse it). Empty when available, else why not.
-std::string observer_unavailable_reason(const sim::Scenario& scenario, const sim::EstimatorFactory& factory) {
+/// The observer when the program has it: builds one (its gain is designed once per process, so the runs
+/// on that scenario reuse it). Empty when available, else why not.
+std::string observer_unavailable_reason(const sim::Scenario& scenario) {
   sim::Scenario probe = scenario;
   probe.estimation = sim::Estimation::observer;
   try {
     const model::FullCarModel car(probe.vehicle);
-    return factory(probe, car) ? "" : "the estimator factory returned no observer";
+    return sim::make_state_estimator(probe, car) ? "" : "no observer was built";
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -160,40 +159,43 @@ nlohmann::json run_limits(const StudyConfig& config, const std::vector<sim::Scen
   return list;
 }
 
-}  // namespace
+/// The requested controllers this program has, in the study's order, and those it has not.
+struct ControllerChoice {
+  std::vector<std::string> run, skipped;
+};
 
-StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const StudyHooks& hooks) {
-  const auto say = [&](const std::string& line) {
-    if (hooks.progress) hooks.progress(line);
-  };
-  const auto stop_requested = [&] { return hooks.stop_requested && hooks.stop_requested(); };
-  const auto start = std::chrono::steady_clock::now();
-  const double load_start = load_average();
-
+ControllerChoice choose_controllers(const StudyConfig& config,
+                                    const std::function<void(const std::string&)>& say) {
   std::set<std::string> known;
   for (const auto& c : catalogue::controller_catalogue()) known.insert(c.name);
-  std::vector<std::string> controllers, skipped;
-  for (const std::string& c : config.controllers) (known.contains(c) ? controllers : skipped).push_back(c);
-  for (const std::string& c : skipped)
+  ControllerChoice choice;
+  for (const std::string& c : config.controllers)
+    (known.contains(c) ? choice.run : choice.skipped).push_back(c);
+  for (const std::string& c : choice.skipped)
     say("study: controller '" + c + "' is not in this program (see `semiactive list`): skipped");
-  if (controllers.empty()) throw std::runtime_error("study: none of the requested controllers is available");
+  if (choice.run.empty()) throw std::runtime_error("study: none of the requested controllers is available");
+  return choice;
+}
 
-  // The front sweeps' files are read now: a bad key fails the study before it runs (their runs are set up,
-  // and checked, by run_sweep before any of them runs).
-  std::vector<sweep::SweepSpec> fronts;
-  for (const fs::path& f : config.fronts) fronts.push_back(sweep::load_sweep_spec(f));
-  check_limit(config);
-  metrics::make_output_folder(out, "study");
-
+/// The scenarios as the study runs them (with its duration), and the durations their files give.
+struct StudyScenarios {
   std::vector<sim::Scenario> scenarios;
   std::vector<double> file_durations;  // [s], the manifest's: before the study's own duration
+};
+
+StudyScenarios load_scenarios(const StudyConfig& config) {
+  StudyScenarios loaded;
   for (const StudyScenario& s : config.scenarios) {
     sim::Scenario sc = sim::load_scenario(s.file);
-    file_durations.push_back(sc.duration_s);
+    loaded.file_durations.push_back(sc.duration_s);
     if (s.duration_s) sc.duration_s = *s.duration_s;
-    scenarios.push_back(std::move(sc));
+    loaded.scenarios.push_back(std::move(sc));
   }
-  // What the limit refuses (a run too long for it, faults) fails the study before any run.
+  return loaded;
+}
+
+/// What the limit refuses (a run too long for it, faults) fails the study before any run.
+void check_limit_scenarios(const StudyConfig& config, const std::vector<sim::Scenario>& scenarios) {
   for (std::size_t i = 0; config.limit && i < scenarios.size(); ++i) {
     const sim::Scenario& sc = scenarios[i];
     if (sc.steps() > limit::kMaxLimitPeriods || !sc.faults.empty())
@@ -205,35 +207,34 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
                      std::to_string(limit::kMaxLimitPeriods) + " (shorten its duration)"
                : std::string("has [[fault]] tables; the limit is that of the nominal car")));
   }
+}
 
-  // Estimation: the study's choice overrides each scenario's.
-  const sim::EstimatorFactory factory = run::shared_estimator_factory();
-  bool use_observer = false;
-  std::string estimation_note;
-  if (config.estimation == EstimationChoice::true_state) {
-    estimation_note = "true state (estimation = \"true-state\" in the study file)";
-  } else {
-    const std::string why = observer_unavailable_reason(scenarios.front(), factory);
-    if (why.empty()) {
-      use_observer = true;
-      estimation_note =
-          scenarios.front().observer == sim::ObserverKind::kalman
-              ? "time-varying Kalman filter of state and road (model at the damping applied "
-                "each period), from the noisy measurements"
-              : "extended H2 observer of state and road (LMI gain), from the noisy measurements";
-    } else if (config.estimation == EstimationChoice::observer) {
-      throw std::runtime_error("study: estimation = \"observer\" but the observer is not available: " + why);
-    } else {
-      estimation_note = "true state: the observer is not available in this program (" + why + ")";
-    }
-  }
-  for (sim::Scenario& sc : scenarios)
-    sc.estimation = use_observer ? sim::Estimation::observer : sim::Estimation::true_state;
-  say("study: " + config.name + ", " + std::to_string(scenarios.size()) + " scenarios, " +
-      std::to_string(controllers.size()) + " controllers, estimation: " + estimation_note);
+/// The estimation of every run: the study's choice overrides each scenario's.
+struct EstimationOutcome {
+  bool observer = false;
+  std::string note;  ///< for the progress line and the manifest
+};
 
-  // Chains: all runs of one controller in order (IPOPT/MUMPS and the like need not be re-entrant),
-  // the costliest chains first so that the workers finish together.
+EstimationOutcome choose_estimation(const StudyConfig& config, const sim::Scenario& first) {
+  if (config.estimation == EstimationChoice::true_state)
+    return {false, "true state (estimation = \"true-state\" in the study file)"};
+  const std::string why = observer_unavailable_reason(first);
+  if (why.empty())
+    return {true, first.observer == sim::ObserverKind::kalman
+                      ? "time-varying Kalman filter of state and road (model at the damping applied "
+                        "each period), from the noisy measurements"
+                      : "extended H2 observer of state and road (LMI gain), from the noisy measurements"};
+  if (config.estimation == EstimationChoice::observer)
+    throw std::runtime_error("study: estimation = \"observer\" but the observer is not available: " + why);
+  return {false, "true state: the observer is not available in this program (" + why + ")"};
+}
+
+/// Chains: all runs of one controller in order (a law whose solver need not be re-entrant holds a lock
+/// anyway, and its chain then never waits on itself), the costliest chains first (periods times the law's
+/// relative cost, from the catalogue) so that the workers finish together.
+std::vector<std::vector<Task>> plan_chains(const StudyConfig& config,
+                                           const std::vector<std::string>& controllers,
+                                           const std::vector<sim::Scenario>& scenarios) {
   std::vector<std::vector<Task>> chains;
   std::map<std::string, double> cost;
   for (const std::string& c : controllers) {
@@ -245,107 +246,159 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
       chain.push_back({i, c});
       steps += static_cast<double>(scenarios[i].steps());
     }
-    const double weight = c.find("mpc") != std::string::npos ? (c == "optimal-mpc" ? 1000.0 : 20.0) : 1.0;
-    cost[c] = steps * weight;
+    cost[c] = steps * catalogue::find_controller(c)->relative_cost;
     if (!chain.empty()) chains.push_back(std::move(chain));
   }
   std::stable_sort(chains.begin(), chains.end(), [&](const auto& a, const auto& b) {
     return cost[a.front().controller] > cost[b.front().controller];
   });
-  StudyOutcome outcome;
-  for (const auto& ch : chains) outcome.runs_total += ch.size();
+  return chains;
+}
 
-  std::mutex mutex;  // the progress lines and the results
-  std::atomic<std::size_t> next_chain{0};
-  std::vector<std::string> errors;
+/// What the runs leave for the manifest: one entry a run that succeeded (sorted by scenario and
+/// controller), and the failures.
+struct RunsOutcome {
   nlohmann::json runs = nlohmann::json::array();
-  auto worker = [&] {
-    for (std::size_t ci = next_chain++; ci < chains.size(); ci = next_chain++) {
-      for (const Task& task : chains[ci]) {
-        if (stop_requested()) return;  // the runs under way finish, no new one starts
-        const sim::Scenario& scenario = scenarios[task.scenario];
-        const fs::path dir = out / scenario.name;
-        try {
-          sim::RunOptions options;
-          options.estimator = factory;
-          const run::RunRecord record = run::run_scenario(scenario, task.controller, options);
-          const run::RunFiles files = run::save_run(scenario, task.controller, record, dir);
-          run::require_finite_results(record.metrics.to_json(), scenario.name + " / " + task.controller);
-          std::lock_guard lock(mutex);
-          ++outcome.runs_done;
-          say(format("study: [%2zu/%zu] %-14s %-14s %6.2f s  (step time mean %.1f us, max %.0f us)",
-                     outcome.runs_done, outcome.runs_total, scenario.name.c_str(), task.controller.c_str(),
-                     record.wall_time_s, record.metrics.controller_time_mean_us,
-                     record.metrics.controller_time_max_us));
-          runs.push_back({{"scenario", scenario.name},
-                          {"controller", task.controller},
-                          {"csv", (fs::path(scenario.name) / files.csv.filename()).string()},
-                          {"json", (fs::path(scenario.name) / files.json.filename()).string()},
-                          {"wall_time_s", record.wall_time_s}});
-        } catch (const std::exception& e) {
-          std::lock_guard lock(mutex);
-          ++outcome.runs_done;
-          errors.push_back(scenario.name + " / " + task.controller + ": " + e.what());
-          say("study: [" + std::to_string(outcome.runs_done) + "/" + std::to_string(outcome.runs_total) +
-              "] " + scenario.name + " / " + task.controller + " FAILED: " + e.what());
-        }
+  std::vector<std::string> errors;
+};
+
+/// Runs the chains, `config.jobs` at a time, each run's files under <out>/<scenario>/; counts the runs
+/// done in `outcome`. A failed run is recorded and the others go on; stop_requested ends the chains
+/// between runs.
+RunsOutcome run_chains(const StudyConfig& config, const std::vector<std::vector<Task>>& chains,
+                       const std::vector<sim::Scenario>& scenarios, const fs::path& out,
+                       const std::function<void(const std::string&)>& say,
+                       const std::function<bool()>& stop_requested, StudyOutcome& outcome) {
+  std::mutex mutex;  // the progress lines and the results
+  RunsOutcome result;
+  sweep::parallel_for(static_cast<unsigned>(config.jobs), chains.size(), [&](std::size_t ci) {
+    for (const Task& task : chains[ci]) {
+      if (stop_requested()) return;  // the runs under way finish, no new one starts
+      const sim::Scenario& scenario = scenarios[task.scenario];
+      try {
+        const run::RunRecord record = run::run_scenario(scenario, task.controller);
+        const run::RunFiles files = run::save_run(scenario, task.controller, record, out / scenario.name);
+        run::require_finite_results(record.metrics.to_json(), scenario.name + " / " + task.controller);
+        std::lock_guard lock(mutex);
+        ++outcome.runs_done;
+        say(format("study: [%2zu/%zu] %-14s %-14s %6.2f s  (step time mean %.1f us, max %.0f us)",
+                   outcome.runs_done, outcome.runs_total, scenario.name.c_str(), task.controller.c_str(),
+                   record.wall_time_s, record.metrics.controller_time_mean_us,
+                   record.metrics.controller_time_max_us));
+        result.runs.push_back({{"scenario", scenario.name},
+                               {"controller", task.controller},
+                               {"csv", (fs::path(scenario.name) / files.csv.filename()).string()},
+                               {"json", (fs::path(scenario.name) / files.json.filename()).string()},
+                               {"wall_time_s", record.wall_time_s}});
+      } catch (const std::exception& e) {
+        std::lock_guard lock(mutex);
+        ++outcome.runs_done;
+        result.errors.push_back(scenario.name + " / " + task.controller + ": " + e.what());
+        say("study: [" + std::to_string(outcome.runs_done) + "/" + std::to_string(outcome.runs_total) + "] " +
+            scenario.name + " / " + task.controller + " FAILED: " + e.what());
       }
     }
-  };
-  {
-    std::vector<std::jthread> workers;
-    const int jobs = std::min<int>(config.jobs, static_cast<int>(chains.size()));
-    for (int j = 0; j < jobs; ++j) workers.emplace_back(worker);
-  }
-  outcome.simulation_wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += "\n  " + e;
-    throw std::runtime_error("study: " + std::to_string(errors.size()) + " run(s) failed:" + all);
-  }
-
-  // The manifest: what the report needs beyond each run's JSON.
-  nlohmann::json& manifest = outcome.manifest;
-  manifest["study"] = {{"name", config.name},
-                       {"description", config.description},
-                       {"config_file", config.file.string()},
-                       {"reference", config.reference},
-                       {"time_series", config.time_series},
-                       {"road_estimate_controller", config.road_estimate_controller},
-                       {"time_series_scenario", config.time_series_scenario},
-                       {"psd_scenario", config.psd_scenario},
-                       {"jobs", config.jobs},
-                       {"requested_controllers", config.controllers},
-                       {"controllers", controllers},
-                       {"skipped_controllers", skipped},
-                       {"estimation", use_observer ? "observer" : "true-state"},
-                       {"estimation_note", estimation_note},
-                       {"simulation_wall_time_s", outcome.simulation_wall_time_s},
-                       {"load_average_start", load_start},
-                       {"load_average_end", load_average()},
-                       {"cores", std::thread::hardware_concurrency()}};
-  manifest["vehicle"] = io::vehicle_to_json(scenarios.front().vehicle);
-  nlohmann::json scenario_list = nlohmann::json::array();
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    std::vector<std::string> excluded;
-    for (const std::string& c : config.scenarios[i].exclude) {
-      if (std::find(controllers.begin(), controllers.end(), c) != controllers.end()) excluded.push_back(c);
-    }
-    scenario_list.push_back(
-        scenario_manifest_json(scenarios[i], config.scenarios[i], file_durations[i], excluded));
-  }
-  manifest["scenarios"] = scenario_list;
-  std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
+  });
+  std::sort(result.runs.begin(), result.runs.end(), [](const auto& a, const auto& b) {
     return std::tie(a["scenario"].template get_ref<const std::string&>(),
                     a["controller"].template get_ref<const std::string&>()) <
            std::tie(b["scenario"].template get_ref<const std::string&>(),
                     b["controller"].template get_ref<const std::string&>());
   });
-  manifest["runs"] = runs;
+  return result;
+}
+
+/// The manifest's `study` table: the study file's choices and how the runs went.
+nlohmann::json study_table(const StudyConfig& config, const ControllerChoice& controllers,
+                           const EstimationOutcome& estimation, const StudyOutcome& outcome,
+                           double load_start) {
+  return {{"name", config.name},
+          {"description", config.description},
+          {"config_file", config.file.string()},
+          {"reference", config.reference},
+          {"time_series", config.time_series},
+          {"road_estimate_controller", config.road_estimate_controller},
+          {"time_series_scenario", config.time_series_scenario},
+          {"psd_scenario", config.psd_scenario},
+          {"jobs", config.jobs},
+          {"requested_controllers", config.controllers},
+          {"controllers", controllers.run},
+          {"skipped_controllers", controllers.skipped},
+          {"estimation", estimation.observer ? "observer" : "true-state"},
+          {"estimation_note", estimation.note},
+          {"simulation_wall_time_s", outcome.simulation_wall_time_s},
+          {"load_average_start", load_start},
+          {"load_average_end", load_average()},
+          {"cores", std::thread::hardware_concurrency()}};
+}
+
+/// The manifest's `scenarios` list: each as the study ran it, with the study's controllers it excludes.
+nlohmann::json scenario_list(const StudyConfig& config, const StudyScenarios& loaded,
+                             const std::vector<std::string>& controllers) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < loaded.scenarios.size(); ++i) {
+    std::vector<std::string> excluded;
+    for (const std::string& c : config.scenarios[i].exclude) {
+      if (std::find(controllers.begin(), controllers.end(), c) != controllers.end()) excluded.push_back(c);
+    }
+    list.push_back(
+        scenario_manifest_json(loaded.scenarios[i], config.scenarios[i], loaded.file_durations[i], excluded));
+  }
+  return list;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const StudyHooks& hooks) {
+  const auto say = [&](const std::string& line) {
+    if (hooks.progress) hooks.progress(line);
+  };
+  const auto stop_requested = [&] { return hooks.stop_requested && hooks.stop_requested(); };
+  const auto start = std::chrono::steady_clock::now();
+  const double load_start = load_average();
+
+  // Everything a bad file or key can fail is read and checked before any run: the controllers, the front
+  // sweeps (their runs are set up, and checked, by run_sweep before any of them runs), the limit's table
+  // and scenarios.
+  const ControllerChoice controllers = choose_controllers(config, say);
+  std::vector<sweep::SweepSpec> fronts;
+  for (const fs::path& f : config.fronts) fronts.push_back(sweep::load_sweep_spec(f));
+  check_limit(config);
+  metrics::make_output_folder(out, "study");
+  StudyScenarios loaded = load_scenarios(config);
+  check_limit_scenarios(config, loaded.scenarios);
+
+  const EstimationOutcome estimation = choose_estimation(config, loaded.scenarios.front());
+  for (sim::Scenario& sc : loaded.scenarios)
+    sc.estimation = estimation.observer ? sim::Estimation::observer : sim::Estimation::true_state;
+  say("study: " + config.name + ", " + std::to_string(loaded.scenarios.size()) + " scenarios, " +
+      std::to_string(controllers.run.size()) + " controllers, estimation: " + estimation.note);
+
+  const std::vector<std::vector<Task>> chains = plan_chains(config, controllers.run, loaded.scenarios);
+  StudyOutcome outcome;
+  for (const auto& ch : chains) outcome.runs_total += ch.size();
+  RunsOutcome runs = run_chains(config, chains, loaded.scenarios, out, say, stop_requested, outcome);
+  outcome.simulation_wall_time_s = seconds_since(start);
+  if (!runs.errors.empty()) {
+    std::string all;
+    for (const auto& e : runs.errors) all += "\n  " + e;
+    throw std::runtime_error("study: " + std::to_string(runs.errors.size()) + " run(s) failed:" + all);
+  }
+
+  // The manifest: what the report needs beyond each run's JSON.
+  nlohmann::json& manifest = outcome.manifest;
+  manifest["study"] = study_table(config, controllers, estimation, outcome, load_start);
+  manifest["vehicle"] = io::vehicle_to_json(loaded.scenarios.front().vehicle);
+  manifest["scenarios"] = scenario_list(config, loaded, controllers.run);
+  const std::size_t runs_done = runs.runs.size();
+  manifest["runs"] = std::move(runs.runs);
   outcome.interrupted = stop_requested();
   if (outcome.interrupted) {
-    manifest["interrupted"] = "stopped by the user (Ctrl-C) after " + std::to_string(runs.size()) + " of " +
+    manifest["interrupted"] = "stopped by the user (Ctrl-C) after " + std::to_string(runs_done) + " of " +
                               std::to_string(outcome.runs_total) +
                               " runs: the results are incomplete and there is no report";
   } else {
@@ -356,9 +409,8 @@ StudyOutcome run_study(const StudyConfig& config, const fs::path& out, const Stu
   }
   if (!outcome.interrupted && config.limit) {
     const auto limit_start = std::chrono::steady_clock::now();
-    manifest["limit"] = {{"scenarios", run_limits(config, scenarios, out, hooks, stop_requested)}};
-    manifest["limit"]["wall_time_s"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - limit_start).count();
+    manifest["limit"] = {{"scenarios", run_limits(config, loaded.scenarios, out, hooks, stop_requested)}};
+    manifest["limit"]["wall_time_s"] = seconds_since(limit_start);
     outcome.interrupted = stop_requested();
     if (outcome.interrupted)
       manifest["interrupted"] = "stopped by the user (Ctrl-C) during the limits: there is no report";

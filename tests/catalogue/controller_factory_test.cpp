@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,20 @@ TEST(Catalogue, EveryLawIsTheRealTimeLawsThenOptimalMpcAndReplay) {
   expected.push_back("optimal-mpc");
   expected.push_back("replay");
   EXPECT_EQ(names(controller_catalogue()), expected);
+}
+
+TEST(Catalogue, EachEntrySaysItsRelativeCostAndWhetherItsRunsMayOverlap) {
+  const std::optional<ControllerInfo> optimal = find_controller("optimal-mpc");
+  const std::optional<ControllerInfo> lpv = find_controller("lpv-mpc");
+  const std::optional<ControllerInfo> skyhook = find_controller("skyhook");
+  ASSERT_TRUE(optimal && lpv && skyhook);
+  EXPECT_TRUE(optimal->serialised);  // IPOPT with MUMPS need not be re-entrant
+  EXPECT_FALSE(lpv->serialised);
+  EXPECT_FALSE(skyhook->serialised);
+  EXPECT_GT(optimal->relative_cost, lpv->relative_cost);
+  EXPECT_GT(lpv->relative_cost, skyhook->relative_cost);
+  EXPECT_EQ(skyhook->relative_cost, 1.0);
+  EXPECT_FALSE(find_controller("no-such-law"));
 }
 
 TEST(Catalogue, TheRealTimeCatalogueRefusesTheOfflineLaw) {

@@ -6,7 +6,6 @@
 
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/run/run_files.hpp"
-#include "semiactive/run/shared_estimator_factory.hpp"
 
 namespace semiactive::run {
 namespace {
@@ -50,6 +49,13 @@ TEST(ClosedLoopRun, SavedFilesHoldWhatTheRunComputed) {
   EXPECT_EQ(lines_of(files.csv), logged.rows() + 1);  // a header and one line per row
 }
 
+TEST(ClosedLoopRun, OnlyALawTheCatalogueSerialisesHoldsTheProcessLock) {
+  EXPECT_TRUE(lock_if_not_reentrant("optimal-mpc").owns_lock());
+  EXPECT_FALSE(lock_if_not_reentrant("lpv-mpc").owns_lock());
+  EXPECT_FALSE(lock_if_not_reentrant("skyhook").owns_lock());
+  EXPECT_FALSE(lock_if_not_reentrant("no-such-law").owns_lock());
+}
+
 TEST(ClosedLoopRun, SameScenarioSameNumbers) {
   const sim::Scenario scenario = short_bumps(sim::Estimation::true_state);
   const RunRecord a = run_scenario(scenario, "lpv-mpc");
@@ -58,16 +64,12 @@ TEST(ClosedLoopRun, SameScenarioSameNumbers) {
   EXPECT_EQ(without_timing(a.metrics.to_json()), without_timing(b.metrics.to_json()));
 }
 
-TEST(ClosedLoopRun, SharedObserverDesignGivesTheRunsOfAFreshDesign) {
+TEST(ClosedLoopRun, RepeatedObserverRunsGiveTheSameNumbers) {
   sim::Scenario scenario = short_bumps(sim::Estimation::observer);
-  scenario.observer = sim::ObserverKind::gain;  // the LMI design the factory shares
-  sim::RunOptions shared;
-  shared.estimator = shared_estimator_factory();
-  const RunRecord first = run_scenario(scenario, "skyhook", shared);
-  const RunRecord second = run_scenario(scenario, "skyhook", shared);  // the cached gain
-  const RunRecord fresh = run_scenario(scenario, "skyhook");           // designed for this run alone
-  EXPECT_EQ(without_timing(first.metrics.to_json()), without_timing(fresh.metrics.to_json()));
-  EXPECT_EQ(without_timing(second.metrics.to_json()), without_timing(fresh.metrics.to_json()));
+  scenario.observer = sim::ObserverKind::gain;  // the LMI design, made once per process
+  const RunRecord first = run_scenario(scenario, "skyhook");
+  const RunRecord second = run_scenario(scenario, "skyhook");  // the gain designed for the first
+  EXPECT_EQ(without_timing(first.metrics.to_json()), without_timing(second.metrics.to_json()));
   EXPECT_GT(first.metrics.heave_acceleration_rms, 0.1);
 }
 

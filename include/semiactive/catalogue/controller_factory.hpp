@@ -3,6 +3,7 @@
 /// real-time laws of realtime_catalogue/, the offline optimal-mpc of optimal/ (IPOPT) and `replay`
 /// (replay_law.hpp).
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -20,5 +21,8 @@ std::unique_ptr<control::Controller> make_controller(std::string_view name, cons
 /// The names make_controller accepts, with a one-line description each: the real-time laws, then the
 /// offline ones.
 std::vector<ControllerInfo> controller_catalogue();
+
+/// The catalogue's entry of the named law; empty for a name it does not have.
+std::optional<ControllerInfo> find_controller(std::string_view name);
 
 }  // namespace semiactive::catalogue

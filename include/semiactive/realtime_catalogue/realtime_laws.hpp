@@ -31,10 +31,15 @@ struct ControllerContext {
   std::optional<control::DamperPrediction> damper = std::nullopt;
 };
 
-/// A law's name with a one-line description.
+/// A law's name with a one-line description, and what a caller running many laws must know of it.
 struct ControllerInfo {
   std::string name;
   std::string description;
+  /// The cost of one control period relative to a classic law's (a guide to scheduling many runs:
+  /// the costliest start first).
+  double relative_cost = 1.0;
+  /// The law's solver need not be re-entrant (IPOPT with MUMPS): its runs, in any thread, never overlap.
+  bool serialised = false;
 };
 
 /// Throws std::invalid_argument for a name that is no real-time law (listing them) or a bad setting

@@ -17,8 +17,9 @@ struct RunRecord {
   double wall_time_s = 0.0;  ///< of the closed loop and the metrics
 };
 
-/// IPOPT (with MUMPS) need not be re-entrant: runs of the law that uses it ("optimal-mpc") hold this
-/// process-wide lock, whatever the number of threads; for every other law the lock is empty.
+/// A law whose solver need not be re-entrant (the catalogue's ControllerInfo::serialised: IPOPT with MUMPS)
+/// holds this process-wide lock over its run, whatever the number of threads; for every other law the lock
+/// is empty.
 std::unique_lock<std::mutex> lock_if_not_reentrant(const std::string& controller);
 
 /// Runs `controller` on the scenario (under lock_if_not_reentrant) and computes its metrics with the
