@@ -4,7 +4,6 @@
 
 #include "argument_checks.hpp"
 #include "semiactive/metrics/output_file.hpp"
-#include "semiactive/run/shared_estimator_factory.hpp"
 
 namespace semiactive::apps {
 
@@ -19,8 +18,6 @@ std::filesystem::path output_folder(const std::string& given, const std::string&
 
 RunOutput run_and_save(const sim::Scenario& scenario, const std::string& controller,
                        const std::filesystem::path& out, sim::RunOptions options) {
-  static const sim::EstimatorFactory shared = run::shared_estimator_factory();
-  if (!options.estimator) options.estimator = shared;
   options.progress = [&](double fraction) {
     std::cerr << "\r  " << scenario.name << " / " << controller << ": " << static_cast<int>(fraction * 100.0)
               << " %" << std::flush;

@@ -18,8 +18,8 @@ struct RunOutput {
 std::filesystem::path output_folder(const std::string& given, const std::string& scenario_name);
 
 /// Runs `controller` on the scenario, writes <out>/<controller>.csv and .json; progress on stderr.
-/// `options` may bring its own estimator and controller factories (empty estimator: the shared one of
-/// this process, run::shared_estimator_factory; empty controller: the named law).
+/// `options` may bring its own estimator and controller factories (empty: the scenario's estimator, whose
+/// observer gain is designed once per process, and the named law).
 RunOutput run_and_save(const sim::Scenario& scenario, const std::string& controller,
                        const std::filesystem::path& out, sim::RunOptions options = {});
 

@@ -20,3 +20,4 @@ semiactive_add_test(gain_schedule_test SOURCES gain_schedule_test.cpp
                     LIBS semiactive_observer_design semiactive_model semiactive_io)
 semiactive_add_test(kalman_observer_test SOURCES kalman_observer_test.cpp
                     LIBS semiactive_observer_design semiactive_model semiactive_io semiactive_test_support)
+semiactive_add_test(gain_source_test SOURCES gain_source_test.cpp LIBS semiactive_observer_design semiactive_model semiactive_io)

@@ -16,8 +16,8 @@ observer::KalmanSettings kalman_settings(const ControlSetup& setup);
 
 /// The observer gain a setup asks for: its gain file when given (checked against the car, the measurement
 /// set and Ts); else a gain shipped in data/observers/ made with exactly the setup's [observer] settings and
-/// sensor noise for this car; else designed now (once per process and settings: about a second for the
-/// default nominal design, minutes of CSDP for the scheduled option). Throws std::invalid_argument for a
+/// sensor noise for this car; else designed now, once per process and settings
+/// (observer_design/gain_source.hpp). Throws std::invalid_argument for a
 /// setup with observer = "kalman" (it has no gain: a caller that builds the gain observer for it would
 /// silently run the wrong estimator).
 observer::ObserverGain observer_gain(const ControlSetup& setup, const model::FullCarModel& car);
