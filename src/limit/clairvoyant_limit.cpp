@@ -64,6 +64,40 @@ bool linearise(const LimitPlant& plant, const std::vector<model::CornerVector>& 
   return true;
 }
 
+/// The seconds since the last call (or since it was made).
+class Lap {
+ public:
+  double operator()() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - tic_).count();
+    tic_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point tic_ = std::chrono::steady_clock::now();
+};
+
+/// The commands after the step, clipped to the bounds, into `candidate`; returns the step's largest move.
+double clipped_step(const std::vector<model::CornerVector>& commands, const std::vector<Eigen::VectorXd>& u,
+                    const model::DampingBounds& b, std::vector<model::CornerVector>& candidate) {
+  double largest = 0.0;
+  for (std::size_t k = 0; k < candidate.size(); ++k) {
+    candidate[k] = (commands[k] + u[k]).cwiseMax(b.c_min).cwiseMin(b.c_max);
+    largest = std::max(largest, u[k].cwiseAbs().maxCoeff());
+  }
+  return largest;
+}
+
+/// The trust region after a trial: grown when the model predicted well and the step reached the border,
+/// shrunk when it predicted badly, cut below the step when the cost rose.
+double next_radius(double radius, bool accepted, double ratio, double largest, double range) {
+  if (!accepted) return std::min(0.25 * radius, 0.5 * largest);
+  if (ratio > 0.75 && largest > 0.8 * radius) radius = std::min(2.0 * radius, range);
+  if (ratio < 0.25) radius *= 0.5;
+  return radius;
+}
+
 }  // namespace
 
 void check(const LimitSettings& s) {
@@ -102,13 +136,7 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
   std::vector<model::CornerVector> candidate(out.commands.size());
   info.stop = "iterations";
   while (info.iterations < settings.max_iterations) {
-    auto tic = std::chrono::steady_clock::now();
-    const auto lap = [&tic] {
-      const auto now = std::chrono::steady_clock::now();
-      const double s = std::chrono::duration<double>(now - tic).count();
-      tic = now;
-      return s;
-    };
+    Lap lap;
     const bool finite = linearise(plant, out.commands, out.trajectory, lambda, radius, qp);
     info.seconds_linearise += lap();
     if (!finite) {
@@ -125,11 +153,7 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
     }
     const solver::OcpQpSolution& step = fmpc.solution();
     const double predicted = -qp_info.objective;
-    double largest = 0.0;
-    for (std::size_t k = 0; k < candidate.size(); ++k) {
-      candidate[k] = (out.commands[k] + step.u[k]).cwiseMax(b.c_min).cwiseMin(b.c_max);
-      largest = std::max(largest, step.u[k].cwiseAbs().maxCoeff());
-    }
+    const double largest = clipped_step(out.commands, step.u, b, candidate);
     const bool solved = qp_info.status == solver::SolverStatus::Solved;
     if (!solved) ++info.qp_failures;
     if (!(predicted > settings.tolerance * 1e-2 * info.cost)) {
@@ -155,11 +179,8 @@ LimitResult improve(const LimitPlant& plant, std::vector<model::CornerVector> st
       out.trajectory = std::move(trial);
       info.cost = out.trajectory.cost;
       ++info.accepted;
-      if (ratio > 0.75 && largest > 0.8 * radius) radius = std::min(2.0 * radius, range);
-      if (ratio < 0.25) radius *= 0.5;
-    } else {
-      radius = std::min(0.25 * radius, 0.5 * largest);
     }
+    radius = next_radius(radius, decrease > 0.0, ratio, largest, range);
     info.radius = radius;
     if (progress) progress(info);
     if (decrease > 0.0 && decrease < settings.tolerance * info.cost) {

@@ -74,6 +74,81 @@ Eigen::MatrixXd matrix(const nlohmann::json& j, const std::string& origin, const
   return m;
 }
 
+/// A name read by `parse` (which throws std::invalid_argument for one it does not know); `allowed` says
+/// which names are.
+template <class Value>
+Value choice(const nlohmann::json& j, const std::string& origin, const std::string& key,
+             Value (*parse)(std::string_view), const char* allowed) {
+  const std::string name = text(j, origin, key);
+  try {
+    return parse(name);
+  } catch (const std::invalid_argument&) {
+    fail(origin, key, allowed);
+  }
+}
+
+/// `noise`: the measurement noise levels the gain was designed for.
+void read_noise(const nlohmann::json& j, const std::string& origin, ObserverGain& g) {
+  const nlohmann::json& noise = field(j, origin, "noise");
+  if (!noise.is_object()) fail(origin, "noise", "must be a table {accel, position}");
+  for (const char* key : {"accel", "position"}) {
+    if (!noise.contains(key)) fail(origin, std::string("noise.") + key, "missing");
+    const nlohmann::json& v = noise.at(key);
+    const double x = number_value(v, origin, std::string("noise.") + key);
+    if (x <= 0.0) fail(origin, std::string("noise.") + key, "must be > 0");
+    (std::string(key) == "accel" ? g.noise_accel : g.noise_position) = x;
+  }
+}
+
+/// The optional figures of the checks at the damping vertices and at interior samples.
+void read_vertex_figures(const nlohmann::json& j, const std::string& origin, ObserverGain& g) {
+  if (j.contains("vertex_radius")) g.vertex_radius = number(j, origin, "vertex_radius");
+  if (j.contains("vertex_disk_distance")) g.vertex_disk_distance = number(j, origin, "vertex_disk_distance");
+  if (j.contains("vertex_radii")) {
+    const Eigen::MatrixXd r = matrix(j, origin, "vertex_radii", 1 << model::kCorners, 1);
+    g.vertex_radii.assign(r.data(), r.data() + r.size());
+  }
+  if (j.contains("sampled_radius")) {
+    g.sampled_radius = number(j, origin, "sampled_radius");
+    g.sampled_disk_distance = number(j, origin, "sampled_disk_distance");
+    const double samples = number(j, origin, "interior_samples");
+    if (samples < 0 || samples != std::floor(samples))
+      fail(origin, "interior_samples", "must be a count >= 0");
+    g.interior_samples = static_cast<int>(samples);
+  }
+}
+
+/// A robust or scheduled design's filter gains (one, or one per schedule weight), its schedule and the
+/// damping box they were designed over.
+void read_filter_gains(const nlohmann::json& j, const std::string& origin, ObserverGain& g) {
+  if (g.damping == DampingDesign::scheduled)
+    g.schedule = choice(j, origin, "schedule", parse_schedule_kind, "must be 'affine' or 'multilinear'");
+  const int expected = g.damping == DampingDesign::scheduled ? schedule_size(g.schedule) : 1;
+  const nlohmann::json& gains = field(j, origin, "filter_gains");
+  if (!gains.is_array() || static_cast<int>(gains.size()) != expected) {
+    fail(origin, "filter_gains",
+         "must be a list of " + std::to_string(expected) + " gain matrices for damping_design '" +
+             std::string(to_string(g.damping)) + "'" +
+             (g.damping == DampingDesign::scheduled
+                  ? " with schedule '" + std::string(to_string(g.schedule)) + "'"
+                  : std::string()) +
+             (gains.is_array() ? ", got " + std::to_string(gains.size()) : std::string()));
+  }
+  for (int k = 0; k < expected; ++k) {
+    nlohmann::json wrapper;
+    const std::string key = "filter_gains[" + std::to_string(k) + "]";
+    wrapper[key] = gains[static_cast<std::size_t>(k)];
+    g.filter_gains.push_back(matrix(wrapper, origin, key, kAugmentedStates, kOutputs));
+  }
+  const nlohmann::json& box = field(j, origin, "damping_box");
+  if (!box.is_object()) fail(origin, "damping_box", "must be a table {c_min, c_max, c_nom}");
+  g.box.c_min = number(box, origin + ": damping_box", "c_min");
+  g.box.c_max = number(box, origin + ": damping_box", "c_max");
+  if (!(g.box.c_min > 0.0 && g.box.c_max > g.box.c_min))
+    fail(origin, "damping_box", "needs 0 < c_min < c_max");
+  g.box.c_nom = matrix(box, origin + ": damping_box", "c_nom", model::kCorners, 1);
+}
+
 }  // namespace
 
 nlohmann::json gain_to_json(const ObserverGain& g) {
@@ -138,30 +213,14 @@ ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) 
   g.vehicle = text(j, origin, "vehicle");
   g.ts = number(j, origin, "ts");
   if (g.ts <= 0.0) fail(origin, "ts", "must be > 0 [s]");
-  try {
-    g.set = model::parse_measurement_set(text(j, origin, "measurements"));
-  } catch (const std::invalid_argument&) {
-    fail(origin, "measurements", "must be 'slides' or 'production'");
-  }
+  g.set = choice(j, origin, "measurements", model::parse_measurement_set, "must be 'slides' or 'production'");
   g.lambda = number(j, origin, "lambda");
   if (g.lambda <= 0.0 || g.lambda > 1.0) fail(origin, "lambda", "must be in (0, 1]");
   g.mu = number(j, origin, "mu");
   g.radius = number(j, origin, "radius");
   if (g.radius <= 0.0) fail(origin, "radius", "must be > 0");
-  const nlohmann::json& noise = field(j, origin, "noise");
-  if (!noise.is_object()) fail(origin, "noise", "must be a table {accel, position}");
-  for (const char* key : {"accel", "position"}) {
-    if (!noise.contains(key)) fail(origin, std::string("noise.") + key, "missing");
-    const nlohmann::json& v = noise.at(key);
-    const double x = number_value(v, origin, std::string("noise.") + key);
-    if (x <= 0.0) fail(origin, std::string("noise.") + key, "must be > 0");
-    (std::string(key) == "accel" ? g.noise_accel : g.noise_position) = x;
-  }
-  try {
-    g.method = parse_design_method(text(j, origin, "method"));
-  } catch (const std::invalid_argument&) {
-    fail(origin, "method", "must be 'lmi' or 'riccati'");
-  }
+  read_noise(j, origin, g);
+  g.method = choice(j, origin, "method", parse_design_method, "must be 'lmi' or 'riccati'");
   g.solver_status = text(j, origin, "solver_status");
   g.gamma = number(j, origin, "gamma");
   g.h2_norm = number(j, origin, "h2_norm");
@@ -172,64 +231,15 @@ ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin) 
     if (!j.at("robust_damping").is_boolean()) fail(origin, "robust_damping", "must be true or false");
     if (j.at("robust_damping").get<bool>()) g.damping = DampingDesign::robust;
   }
-  if (j.contains("damping_design")) {
-    try {
-      g.damping = parse_damping_design(text(j, origin, "damping_design"));
-    } catch (const std::invalid_argument&) {
-      fail(origin, "damping_design", "must be 'nominal', 'robust' or 'scheduled'");
-    }
-  }
-  if (j.contains("vertex_radius")) g.vertex_radius = number(j, origin, "vertex_radius");
-  if (j.contains("vertex_disk_distance")) g.vertex_disk_distance = number(j, origin, "vertex_disk_distance");
-  if (j.contains("vertex_radii")) {
-    const Eigen::MatrixXd r = matrix(j, origin, "vertex_radii", 1 << model::kCorners, 1);
-    g.vertex_radii.assign(r.data(), r.data() + r.size());
-  }
-  if (j.contains("sampled_radius")) {
-    g.sampled_radius = number(j, origin, "sampled_radius");
-    g.sampled_disk_distance = number(j, origin, "sampled_disk_distance");
-    const double samples = number(j, origin, "interior_samples");
-    if (samples < 0 || samples != std::floor(samples))
-      fail(origin, "interior_samples", "must be a count >= 0");
-    g.interior_samples = static_cast<int>(samples);
-  }
+  if (j.contains("damping_design"))
+    g.damping = choice(j, origin, "damping_design", parse_damping_design,
+                       "must be 'nominal', 'robust' or 'scheduled'");
+  read_vertex_figures(j, origin, g);
   if (j.contains("design_seconds")) g.design_seconds = number(j, origin, "design_seconds");
   // Filter gains: required by a robust or scheduled design of format /2 (a /1 robust file has none and
   // runs with A_obs^-1 L like a nominal gain).
-  const bool needs_gains = format == kFormat && g.damping != DampingDesign::nominal;
-  if (needs_gains || j.contains("filter_gains")) {
-    if (g.damping == DampingDesign::scheduled) {
-      try {
-        g.schedule = parse_schedule_kind(text(j, origin, "schedule"));
-      } catch (const std::invalid_argument&) {
-        fail(origin, "schedule", "must be 'affine' or 'multilinear'");
-      }
-    }
-    const int expected = g.damping == DampingDesign::scheduled ? schedule_size(g.schedule) : 1;
-    const nlohmann::json& gains = field(j, origin, "filter_gains");
-    if (!gains.is_array() || static_cast<int>(gains.size()) != expected) {
-      fail(origin, "filter_gains",
-           "must be a list of " + std::to_string(expected) + " gain matrices for damping_design '" +
-               std::string(to_string(g.damping)) + "'" +
-               (g.damping == DampingDesign::scheduled
-                    ? " with schedule '" + std::string(to_string(g.schedule)) + "'"
-                    : std::string()) +
-               (gains.is_array() ? ", got " + std::to_string(gains.size()) : std::string()));
-    }
-    for (int k = 0; k < expected; ++k) {
-      nlohmann::json wrapper;
-      const std::string key = "filter_gains[" + std::to_string(k) + "]";
-      wrapper[key] = gains[static_cast<std::size_t>(k)];
-      g.filter_gains.push_back(matrix(wrapper, origin, key, kAugmentedStates, kOutputs));
-    }
-    const nlohmann::json& box = field(j, origin, "damping_box");
-    if (!box.is_object()) fail(origin, "damping_box", "must be a table {c_min, c_max, c_nom}");
-    g.box.c_min = number(box, origin + ": damping_box", "c_min");
-    g.box.c_max = number(box, origin + ": damping_box", "c_max");
-    if (!(g.box.c_min > 0.0 && g.box.c_max > g.box.c_min))
-      fail(origin, "damping_box", "needs 0 < c_min < c_max");
-    g.box.c_nom = matrix(box, origin + ": damping_box", "c_nom", model::kCorners, 1);
-  }
+  if ((format == kFormat && g.damping != DampingDesign::nominal) || j.contains("filter_gains"))
+    read_filter_gains(j, origin, g);
   const Eigen::MatrixXd poles = matrix(j, origin, "poles", kAugmentedStates, 2);
   for (int i = 0; i < kAugmentedStates; ++i) g.poles.emplace_back(poles(i, 0), poles(i, 1));
   g.state_scale = matrix(j, origin, "state_scale", kAugmentedStates, 1);

@@ -242,15 +242,11 @@ bool lmi_design_available() noexcept {
 }
 
 #if SEMIACTIVE_WITH_CSDP
-LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings) {
-  const double mu = settings.mu, radius = settings.radius, margin = settings.lmi_margin;
-  // F_0 (the constant part) and F_i = F(e_i) - F_0 for each variable.
-  const int kVars = variable_count(gain_count(scaled));
-  const std::vector<Block> F0 = blocks(scaled, mu, radius, zero_variables(scaled), true);
-  const int nblocks = static_cast<int>(F0.size());
-  int total = 0;
-  for (const Block& b : F0) total += static_cast<int>(b.matrix.rows());
+namespace {
 
+/// CSDP's C = margin I - F_0, block by block (1-based, each dense in Fortran order).
+blockmatrix csdp_constant(const std::vector<Block>& F0, double margin) {
+  const int nblocks = static_cast<int>(F0.size());
   blockmatrix C{};
   C.nblocks = nblocks;
   C.blocks = c_alloc<blockrec>(static_cast<std::size_t>(nblocks) + 1);
@@ -264,6 +260,73 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
       for (int i = 0; i < size; ++i)
         C.blocks[b].data.mat[j * size + i] = (i == j ? margin : 0.0) - f0(i, j);  // Fortran order
   }
+  return C;
+}
+
+/// The upper triangle's nonzeros of block `b` of constraint `k` as CSDP's sparse block (1-based);
+/// null when the block has none.
+sparseblock* csdp_sparse_block(const Eigen::MatrixXd& f, int b, int k) {
+  const int size = static_cast<int>(f.rows());
+  int count = 0;
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i <= j; ++i)
+      if (f(i, j) != 0.0) ++count;
+  if (count == 0) return nullptr;
+  sparseblock* block = c_alloc<sparseblock>(1);
+  block->blocknum = b;
+  block->blocksize = size;
+  block->constraintnum = k;
+  block->numentries = count;
+  block->issparse = 1;
+  block->entries = c_alloc<double>(static_cast<std::size_t>(count) + 1);
+  block->iindices = c_alloc<int>(static_cast<std::size_t>(count) + 1);
+  block->jindices = c_alloc<int>(static_cast<std::size_t>(count) + 1);
+  int e_index = 1;
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i <= j; ++i)
+      if (f(i, j) != 0.0) {
+        block->iindices[e_index] = i + 1;
+        block->jindices[e_index] = j + 1;
+        block->entries[e_index] = f(i, j);
+        ++e_index;
+      }
+  block->nextbyblock = nullptr;
+  return block;
+}
+
+/// The solution's matrices from the SDP's variables v: P, the gain variables, R, gamma, the gains
+/// L_s = P^-1 Y (NaN when P or Y is not finite) and the LMIs' smallest eigenvalues there.
+void unpack_solution(const ScaledModel& scaled, const Eigen::VectorXd& v, double mu, double radius,
+                     LmiSolution& solution) {
+  const Variables x = unpack(scaled, v);
+  solution.P = x.P;
+  solution.Y = gain_at(scaled, x, -1);
+  solution.Y_gains = x.Y;
+  solution.R = x.R;
+  solution.gamma = std::sqrt(std::max(0.0, x.R.trace()));
+  const bool finite = x.P.allFinite() &&
+                      std::all_of(x.Y.begin(), x.Y.end(), [](const GainMatrix& Y) { return Y.allFinite(); });
+  const Eigen::LDLT<AugmentedMatrix> P_factor(x.P);
+  for (const GainMatrix& Y : x.Y) {
+    GainMatrix L = GainMatrix::Constant(std::nan(""));
+    if (finite) L = P_factor.solve(Y);
+    solution.L_gains_scaled.push_back(L);
+  }
+  solution.L_scaled = finite ? P_factor.solve(solution.Y).eval() : GainMatrix::Constant(std::nan(""));
+  solution.min_eigenvalues = lmi_min_eigenvalues(scaled, mu, radius, x.P, x.Y, x.R);
+}
+
+}  // namespace
+
+LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings) {
+  const double mu = settings.mu, radius = settings.radius;
+  // F_0 (the constant part) and F_i = F(e_i) - F_0 for each variable.
+  const int kVars = variable_count(gain_count(scaled));
+  const std::vector<Block> F0 = blocks(scaled, mu, radius, zero_variables(scaled), true);
+  const int nblocks = static_cast<int>(F0.size());
+  int total = 0;
+  for (const Block& b : F0) total += static_cast<int>(b.matrix.rows());
+  blockmatrix C = csdp_constant(F0, settings.lmi_margin);
 
   double* a = c_alloc<double>(kVars + 1);
   constraintmatrix* constraints = c_alloc<constraintmatrix>(kVars + 1);
@@ -275,33 +338,9 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
     set_variable(unit, k - 1, 0.0);
     constraints[k].blocks = nullptr;
     for (int b = nblocks; b >= 1; --b) {  // prepend: the list ends in increasing block order
-      const Eigen::MatrixXd& f = Fk[static_cast<std::size_t>(b - 1)].matrix;
-      const int size = static_cast<int>(f.rows());
-      int count = 0;
-      for (int j = 0; j < size; ++j)
-        for (int i = 0; i <= j; ++i)
-          if (f(i, j) != 0.0) ++count;
-      if (count == 0) continue;
-      sparseblock* block = c_alloc<sparseblock>(1);
-      block->blocknum = b;
-      block->blocksize = size;
-      block->constraintnum = k;
-      block->numentries = count;
-      block->issparse = 1;
-      block->entries = c_alloc<double>(static_cast<std::size_t>(count) + 1);
-      block->iindices = c_alloc<int>(static_cast<std::size_t>(count) + 1);
-      block->jindices = c_alloc<int>(static_cast<std::size_t>(count) + 1);
-      int e_index = 1;
-      for (int j = 0; j < size; ++j)
-        for (int i = 0; i <= j; ++i)
-          if (f(i, j) != 0.0) {
-            block->iindices[e_index] = i + 1;
-            block->jindices[e_index] = j + 1;
-            block->entries[e_index] = f(i, j);
-            ++e_index;
-          }
+      sparseblock* block = csdp_sparse_block(Fk[static_cast<std::size_t>(b - 1)].matrix, b, k);
+      if (block == nullptr) continue;
       block->next = constraints[k].blocks;
-      block->nextbyblock = nullptr;
       constraints[k].blocks = block;
     }
   }
@@ -327,23 +366,7 @@ LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settin
   Eigen::VectorXd v(kVars);
   for (int k = 0; k < kVars; ++k) v(k) = y[k + 1];
   free_prob(total, kVars, C, a, constraints, X, y, Z);
-
-  const Variables x = unpack(scaled, v);
-  solution.P = x.P;
-  solution.Y = gain_at(scaled, x, -1);
-  solution.Y_gains = x.Y;
-  solution.R = x.R;
-  solution.gamma = std::sqrt(std::max(0.0, x.R.trace()));
-  const bool finite = x.P.allFinite() &&
-                      std::all_of(x.Y.begin(), x.Y.end(), [](const GainMatrix& Y) { return Y.allFinite(); });
-  const Eigen::LDLT<AugmentedMatrix> P_factor(x.P);
-  for (const GainMatrix& Y : x.Y) {
-    GainMatrix L = GainMatrix::Constant(std::nan(""));
-    if (finite) L = P_factor.solve(Y);
-    solution.L_gains_scaled.push_back(L);
-  }
-  solution.L_scaled = finite ? P_factor.solve(solution.Y).eval() : GainMatrix::Constant(std::nan(""));
-  solution.min_eigenvalues = lmi_min_eigenvalues(scaled, mu, radius, x.P, x.Y, x.R);
+  unpack_solution(scaled, v, mu, radius, solution);
   solution.variables = kVars;
   solution.blocks = nblocks;
   return solution;

@@ -172,6 +172,53 @@ struct OptimalMpc::Impl {
   int last_status = -1000, last_iterations = 0;
 };
 
+namespace {
+
+/// The comfort term of a period on z = [x; F; w] (total damper forces F): rows G with G'G = the weighted
+/// mean square of the heave acceleration over the period (integrated) or at its start (sampled).
+Eigen::MatrixXd comfort_rows(const model::FullCarModel& car, double ts, const MpcCostSettings& s) {
+  const int hv = model::state::velocity + model::state::heave;
+  Eigen::RowVectorXd h(model::kStates + 8);
+  h << car.undamped_A().row(hv), car.B2().row(hv), car.B1().row(hv);
+  Eigen::MatrixXd comfort;
+  if (s.acceleration_cost == AccelerationCost::integrated) {
+    Eigen::MatrixXd held(model::kStates, 8);
+    held << car.B2(), car.B1();
+    comfort = model::period_mean_square(car.undamped_A(), held, h, ts);
+  } else {
+    comfort = h.transpose() * h;
+  }
+  return std::sqrt(s.heave_acceleration_weight) / s.heave_acceleration_max * model::psd_factor(comfort);
+}
+
+/// The weighted roll, heave, pitch and the four suspension travels of a state: the position terms of the
+/// cost.
+using PositionRows = Eigen::Matrix<double, 7, model::kStates>;
+PositionRows position_rows(const model::FullCarModel& car, const MpcCostSettings& s) {
+  PositionRows p = PositionRows::Zero();
+  p(0, model::state::roll) = std::sqrt(s.roll_weight) / s.roll_max;
+  p(1, model::state::heave) = std::sqrt(s.heave_weight) / s.heave_max;
+  p(2, model::state::pitch) = std::sqrt(s.pitch_weight) / s.pitch_max;
+  p.bottomLeftCorner<4, model::kPositions>() =
+      std::sqrt(s.travel_weight) / s.travel_max * car.deflection_map();
+  return p;
+}
+
+/// IPOPT, silent, with the settings' tolerance and iteration limit.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> start_ipopt(const OptimalMpcSettings& settings) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (app->Initialize() != Ipopt::Solve_Succeeded)
+    throw std::runtime_error("optimal-mpc: IPOPT did not start");
+  return app;
+}
+
+}  // namespace
+
 OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                        OptimalMpcSettings settings)
     : impl_(std::make_unique<Impl>()) {
@@ -192,29 +239,10 @@ OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteMode
   m.b1d0 = bd.leftCols(4);
   m.b2d0 = bd.rightCols(4);
 
-  // Comfort term of a period on z = [x; F; w] (total damper forces F): rows G with G'G = the weighted
-  // mean square of the heave acceleration over the period (integrated) or at its start (sampled).
-  const int hv = model::state::velocity + model::state::heave;
-  Eigen::RowVectorXd h(model::kStates + 8);
-  h << car.undamped_A().row(hv), car.B2().row(hv), car.B1().row(hv);
-  Eigen::MatrixXd comfort;
-  if (s.acceleration_cost == AccelerationCost::integrated) {
-    Eigen::MatrixXd held(model::kStates, 8);
-    held << car.B2(), car.B1();
-    comfort = model::period_mean_square(car.undamped_A(), held, h, discrete.ts);
-  } else {
-    comfort = h.transpose() * h;
-  }
-  const Eigen::MatrixXd g =
-      std::sqrt(s.heave_acceleration_weight) / s.heave_acceleration_max * model::psd_factor(comfort);
+  const Eigen::MatrixXd g = comfort_rows(car, discrete.ts, s);
   const int nc = static_cast<int>(g.rows());
   const auto ca = g.leftCols(model::kStates), da = g.middleCols(model::kStates, 4), dw = g.rightCols(4);
-  Eigen::Matrix<double, 7, model::kStates> p = Eigen::Matrix<double, 7, model::kStates>::Zero();
-  p(0, model::state::roll) = std::sqrt(s.roll_weight) / s.roll_max;
-  p(1, model::state::heave) = std::sqrt(s.heave_weight) / s.heave_max;
-  p(2, model::state::pitch) = std::sqrt(s.pitch_weight) / s.pitch_max;
-  p.bottomLeftCorner<4, model::kPositions>() =
-      std::sqrt(s.travel_weight) / s.travel_max * car.deflection_map();
+  const PositionRows p = position_rows(car, s);
   Eigen::Matrix<double, 4, model::kStates> ev = Eigen::Matrix<double, 4, model::kStates>::Zero();
   ev.rightCols<model::kPositions>() = car.deflection_map();
   const double range = m.bounds.c_max - m.bounds.c_min;
@@ -269,14 +297,7 @@ OptimalMpc::OptimalMpc(const model::FullCarModel& car, const model::DiscreteMode
   m.nlp->result.setZero(n);
   m.forces.setZero(n);
 
-  m.app = IpoptApplicationFactory();
-  m.app->Options()->SetIntegerValue("print_level", 0);
-  m.app->Options()->SetStringValue("sb", "yes");
-  m.app->Options()->SetNumericValue("tol", settings.tolerance);
-  m.app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
-  m.app->Options()->SetStringValue("mu_strategy", "adaptive");
-  if (m.app->Initialize() != Ipopt::Solve_Succeeded)
-    throw std::runtime_error("optimal-mpc: IPOPT did not start");
+  m.app = start_ipopt(settings);
 }
 
 OptimalMpc::~OptimalMpc() = default;

@@ -116,6 +116,25 @@ void fill_row(std::vector<double>& row, const model::FullCarModel& car, const pl
   for (int i = 0; i < model::kMeasurements; ++i) row[j++] = (*period.measurement)(i);
 }
 
+/// The scenario's dampers: ideal (the force law of the model) or ER (its own force law), both with the
+/// vehicle's valve lag.
+std::unique_ptr<damper::DamperModel> make_damper(const Scenario& scenario,
+                                                 const model::DampingBounds& bounds) {
+  const double lag = scenario.vehicle.damper.time_constant;
+  if (scenario.damper == DamperKind::ideal) return std::make_unique<damper::IdealDamper>(bounds, lag);
+  return std::make_unique<damper::ErDamper>(bounds, lag, scenario.er_damper);
+}
+
+/// The two logs of a run, their rows reserved: one a control period, one a plant step.
+metrics::ClosedLoopLog empty_logs(const Scenario& scenario, const model::FullCarModel& plant_car) {
+  const long steps = scenario.steps();
+  const long substeps = std::lround(scenario.ts / scenario.plant.step);
+  const std::vector<std::string> columns = log_columns();
+  return {metrics::SimulationLog(columns, static_cast<std::size_t>(steps)),
+          metrics::SimulationLog(columns, static_cast<std::size_t>(steps * substeps)), scenario.ts,
+          scenario.plant.step, plant_car.parameters().static_tyre_load()};
+}
+
 }  // namespace
 
 std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& scenario, std::string_view name,
@@ -129,38 +148,14 @@ std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& sc
   return catalogue::make_controller(name, context, settings ? &*settings : nullptr);
 }
 
-metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
-                                       const RunOptions& options) {
-  const model::DampingBounds bounds = model::DampingBounds::of(scenario.vehicle);
-  const road::WheelRoad road(road::make_road_profile(scenario.road), scenario.speed_mps,
-                             scenario.vehicle.wheelbase(), scenario.start_distance_m,
-                             road::HalfTracks{scenario.vehicle.tf, scenario.vehicle.tr});
-  std::unique_ptr<damper::DamperModel> damper_model;
-  if (scenario.damper == DamperKind::ideal) {
-    damper_model = std::make_unique<damper::IdealDamper>(bounds, scenario.vehicle.damper.time_constant);
-  } else {
-    damper_model =
-        std::make_unique<damper::ErDamper>(bounds, scenario.vehicle.damper.time_constant, scenario.er_damper);
-  }
-  // The plant's car may carry a payload the controller's model does not know of.
-  const model::FullCarModel plant_car(faulty_vehicle(scenario.vehicle, scenario.faults));
-  plant::FullCarPlant plant(plant_car, std::move(damper_model), road, scenario.plant);
-  FaultInjector faults(scenario.faults, scenario.ts, bounds.c_min, bounds.c_max,
-                       scenario.vehicle.damper.time_constant);
-  plant::Sensors sensors(scenario.sensors);
-  std::optional<RoadPreviewSensor> preview_sensor;
-  control::RoadPreview preview;
-  if (scenario.preview.distance_m > 0.0) {
-    preview_sensor.emplace(road, scenario.preview, scenario.ts, control::kMaxHorizon);
-    preview_sensor->measure(0.0, preview);  // sizes the buffer before the loop
-  }
+namespace {
 
-  // The period an ECU runs (ecu::ControlUnit: the checks, the estimator behind the divergence test, the
-  // law, the fallback, the clamp, the counters), built as the C interface builds it; the loop adds the plant
-  // and the log.
-  const control_setup::ControlSetup setup = scenario.control_setup();
-  const ecu::PeriodChecks checks = options.checks ? *options.checks : control_setup::period_checks(setup);
-  ecu::ControlUnit unit(
+/// The period an ECU runs (ecu::ControlUnit: the checks, the estimator behind the divergence test, the
+/// law, the fallback, the clamp, the counters), built as the C interface builds it, with the scenario's
+/// estimator and the named law unless the options bring their own; the loop adds the plant and the log.
+std::unique_ptr<ecu::ControlUnit> make_unit(const Scenario& scenario, std::string_view controller_name,
+                                            const RunOptions& options) {
+  return std::make_unique<ecu::ControlUnit>(
       scenario.vehicle, scenario.ts, scenario.sensors.set,
       [&](const model::FullCarModel& car, const model::DiscreteModel&) {
         return options.estimator ? options.estimator(scenario, car) : make_state_estimator(scenario, car);
@@ -169,18 +164,54 @@ metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_vie
         return options.controller ? options.controller(scenario, car, discrete)
                                   : make_scenario_controller(scenario, controller_name, car, discrete);
       },
-      scenario.speed_mps, checks);
+      scenario.speed_mps,
+      options.checks ? *options.checks : control_setup::period_checks(scenario.control_setup()));
+}
+
+/// The columns known only once the damper has taken the period's command, set on the period's control
+/// row and its first plant row.
+struct LateColumns {
+  std::size_t outside;  ///< commands_outside
+  std::size_t start;    ///< heave_acceleration_start
+
+  void set(metrics::ClosedLoopLog& log, std::size_t first_plant_row, int commands_outside) const {
+    const std::size_t control_row = log.control.rows() - 1;
+    log.control.set(control_row, outside, commands_outside);
+    log.plant.set(first_plant_row, outside, commands_outside);
+    log.control.set(control_row, start, log.plant.at(first_plant_row, start));
+  }
+};
+
+}  // namespace
+
+metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_view controller_name,
+                                       const RunOptions& options) {
+  const model::DampingBounds bounds = model::DampingBounds::of(scenario.vehicle);
+  // The plant's car may carry a payload the controller's model does not know of.
+  const model::FullCarModel plant_car(faulty_vehicle(scenario.vehicle, scenario.faults));
+  FaultInjector faults(scenario.faults, scenario.ts, bounds.c_min, bounds.c_max,
+                       scenario.vehicle.damper.time_constant);
+  const road::WheelRoad road(road::make_road_profile(scenario.road), scenario.speed_mps,
+                             scenario.vehicle.wheelbase(), scenario.start_distance_m,
+                             road::HalfTracks{scenario.vehicle.tf, scenario.vehicle.tr});
+  plant::FullCarPlant plant(plant_car, make_damper(scenario, bounds), road, scenario.plant);
+  plant::Sensors sensors(scenario.sensors);
+  std::optional<RoadPreviewSensor> preview_sensor;
+  control::RoadPreview preview;
+  if (scenario.preview.distance_m > 0.0) {
+    preview_sensor.emplace(road, scenario.preview, scenario.ts, control::kMaxHorizon);
+    preview_sensor->measure(0.0, preview);  // sizes the buffer before the loop
+  }
+
+  const std::unique_ptr<ecu::ControlUnit> control_unit = make_unit(scenario, controller_name, options);
+  ecu::ControlUnit& unit = *control_unit;
   const model::FullCarModel& car = unit.car();
 
   plant.reset(0.0);
 
   const long steps = scenario.steps();
-  const long substeps = std::lround(scenario.ts / scenario.plant.step);
-  const std::vector<std::string> columns = log_columns();
-  metrics::ClosedLoopLog out{metrics::SimulationLog(columns, static_cast<std::size_t>(steps)),
-                             metrics::SimulationLog(columns, static_cast<std::size_t>(steps * substeps)),
-                             scenario.ts, scenario.plant.step, plant_car.parameters().static_tyre_load()};
-  std::vector<double> row(columns.size());
+  metrics::ClosedLoopLog out = empty_logs(scenario, plant_car);
+  std::vector<double> row(out.control.columns().size());
   model::CornerVector applied = plant.damping();
   long next_report = steps / 10;
   model::MeasurementVector y = model::MeasurementVector::Zero();
@@ -191,8 +222,8 @@ metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_vie
     fill_row(row, car, p, period, Row::plant_step);
     out.plant.append(row);
   };
-  const std::size_t outside_column = out.control.index("commands_outside");
-  const std::size_t start_column = out.control.index("heave_acceleration_start");
+  const LateColumns late{out.control.index("commands_outside"),
+                         out.control.index("heave_acceleration_start")};
 
   for (long k = 0; k < steps; ++k) {
     y = sensors.measure(plant);
@@ -215,10 +246,7 @@ metrics::ClosedLoopLog run_closed_loop(const Scenario& scenario, std::string_vie
     model::CornerVector actuated = period.command.damping;
     faults.actuate(plant.time(), actuated);
     plant.advance(scenario.ts, actuated, record_plant_step);
-    // Known once the damper has taken the command: on the period's control row and first plant row.
-    out.control.set(out.control.rows() - 1, outside_column, outside);
-    out.plant.set(first_plant_row, outside_column, outside);
-    out.control.set(out.control.rows() - 1, start_column, out.plant.at(first_plant_row, start_column));
+    late.set(out, first_plant_row, outside);
     applied = plant.damping();
     if (options.progress && k + 1 >= next_report) {
       options.progress(static_cast<double>(k + 1) / static_cast<double>(steps));

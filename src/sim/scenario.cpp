@@ -199,6 +199,136 @@ void check_name(io::TomlTable& t, const std::string& name) {
                name + "\"");
 }
 
+/// [scenario]: the name, the vehicle (its file read now), the speed, the duration and the start.
+void read_head(io::TomlTable& root, const std::filesystem::path& base, Scenario& s) {
+  io::TomlTable head = root.table("scenario");
+  s.name = head.string("name");
+  check_name(head, s.name);
+  s.description = head.string_or("description", "");
+  const std::filesystem::path vehicle = head.string("vehicle");
+  s.vehicle_file = vehicle.is_relative() ? base / vehicle : vehicle;
+  s.speed_mps = positive(head, "speed_kmh", head.number("speed_kmh")) / 3.6;
+  if (!(s.speed_mps <= control_setup::kMaxSpeedMps))
+    head.fail("speed_kmh",
+              "must be at most 400 km/h (a road vehicle), got " + number_text(s.speed_mps * 3.6));
+  s.duration_s = positive(head, "duration", head.number("duration"));
+  if (s.duration_s > kMaxDurationS)
+    head.fail("duration", "must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s, got " +
+                              std::to_string(s.duration_s));
+  s.start_distance_m = head.number_or("start_distance", 0.0);
+  head.finish();
+  try {
+    s.vehicle = io::load_vehicle(s.vehicle_file);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(s.file.string() + ": scenario.vehicle: " + e.what());
+  }
+}
+
+/// The controller side ([control], [sensors], [observer], [controllers.*]: what an ECU is configured
+/// with), with the simulator's own keys of [sensors] (bias and seed).
+void read_controller_side(io::TomlTable& root, Scenario& s) {
+  control_setup::ControlSetupReading reading;
+  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) reading.laws.push_back(c.name);
+  reading.other_sensor_keys = [&s](io::TomlTable& sensors) {
+    plant::SensorSettings& n = s.sensors;
+    n.acceleration_bias = sensors.number_or("acceleration_bias", n.acceleration_bias);
+    n.position_bias = sensors.number_or("position_bias", n.position_bias);
+    const std::int64_t seed = sensors.integer_or("seed", 1);
+    if (seed < 0) sensors.fail("seed", "must be >= 0");
+    n.seed = static_cast<std::uint64_t>(seed);
+  };
+  const control_setup::ControlSetup control = control_setup::read_control_setup(root, s.document, reading);
+  s.ts = control.ts;
+  s.sensors.set = control.measurements;
+  s.sensors.acceleration_noise = control.acceleration_noise;
+  s.sensors.position_noise = control.position_noise;
+  s.estimation = control.estimation;
+  s.observer = control.observer;
+  s.observer_gain = control.observer_gain;
+  s.observer_design = control.observer_design;
+  s.kalman = control.kalman;
+  control_setup::check_valve_against_period(s.control_setup(), s.vehicle);
+}
+
+/// [plant]: the integration step, the contact and stops, the damper and its ER coefficients, the log rate.
+void read_plant(io::TomlTable& plant, Scenario& s) {
+  s.plant.step = positive(plant, "step", plant.number_or("step", s.plant.step));
+  s.plant.tyre_contact = plant.boolean_or("tyre_contact", s.plant.tyre_contact);
+  s.plant.bump_stops = plant.boolean_or("bump_stops", s.plant.bump_stops);
+  const std::string damper = plant.string_or("damper", "ideal");
+  if (damper == "ideal") {
+    s.damper = DamperKind::ideal;
+  } else if (damper == "er") {
+    s.damper = DamperKind::er;
+  } else {
+    plant.fail("damper", "must be \"ideal\" or \"er\", got \"" + damper + "\"");
+  }
+  const std::string log_rate = plant.string_or("log", "control");
+  if (log_rate == "control") {
+    s.log_rate = LogRate::control;
+  } else if (log_rate == "plant") {
+    s.log_rate = LogRate::plant;
+  } else {
+    plant.fail("log",
+               "must be \"control\" (a row per control period) or \"plant\" (a row per plant step), got \"" +
+                   log_rate + "\"");
+  }
+  if (auto er = plant.optional_table("er_damper")) {
+    damper::ErDamperSettings& e = s.er_damper;
+    e.c0 = er->number_or("c0", e.c0);
+    e.k0 = er->number_or("k0", e.k0);
+    e.fc = er->number_or("fc", e.fc);
+    e.c1 = er->number_or("c1", e.c1);
+    e.k1 = er->number_or("k1", e.k1);
+    e.reference_rate = er->number_or("reference_rate", e.reference_rate);
+    er->finish();
+  }
+  plant.finish();
+}
+
+/// The period must be a whole number of plant steps, and the run a bounded number of both.
+void check_steps(const Scenario& s) {
+  const std::string file = s.file.string();
+  const double ratio = s.ts / s.plant.step;
+  if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1.0) {
+    throw std::invalid_argument(file + ": control.ts: must be a whole multiple of plant.step");
+  }
+  if (s.steps() < 1 || s.steps() > kMaxControlSteps) {
+    throw std::invalid_argument(file + ": scenario.duration: gives " + std::to_string(s.steps()) +
+                                " control steps of control.ts = " + std::to_string(s.ts) +
+                                " s, must give 1 to " + std::to_string(kMaxControlSteps));
+  }
+  const double plant_steps = static_cast<double>(s.steps()) * std::round(ratio);
+  if (plant_steps > static_cast<double>(kMaxPlantSteps)) {
+    throw std::invalid_argument(
+        file + ": plant.step: " + number_text(s.plant.step) + " s gives " + number_text(plant_steps) +
+        " plant steps over scenario.duration = " + number_text(s.duration_s) + " s, at most " +
+        std::to_string(kMaxPlantSteps) + " (a longer step, or a shorter run)");
+  }
+}
+
+/// [preview]: the look-ahead road sensor (its seed defaults to the sensors').
+void read_preview(io::TomlTable& preview, Scenario& s) {
+  RoadPreviewSettings& p = s.preview;
+  p.distance_m = preview.number_or("distance", 0.0);
+  p.noise_m = preview.number_or("noise", p.noise_m);
+  p.delay_s = preview.number_or("delay", p.delay_s);
+  p.spacing_m = preview.number_or("spacing", p.spacing_m);
+  const std::int64_t seed = preview.integer_or("seed", static_cast<std::int64_t>(s.sensors.seed));
+  if (seed < 0) preview.fail("seed", "must be >= 0");
+  p.seed = static_cast<std::uint64_t>(seed);
+  if (!(std::isfinite(p.distance_m) && p.distance_m > 0.0))
+    preview.fail("distance",
+                 "must be a finite number > 0 m (how far ahead of the front axle the sensor sees)");
+  if (!(std::isfinite(p.noise_m) && p.noise_m >= 0.0))
+    preview.fail("noise", "must be a finite number >= 0 m");
+  if (!(std::isfinite(p.delay_s) && p.delay_s >= 0.0))
+    preview.fail("delay", "must be a finite number >= 0 s");
+  if (!(std::isfinite(p.spacing_m) && p.spacing_m > 0.0 && p.spacing_m <= 1.0))
+    preview.fail("spacing", "must lie in (0, 1] m");
+  preview.finish();
+}
+
 }  // namespace
 
 long Scenario::steps() const {
@@ -238,125 +368,11 @@ Scenario parse_scenario(std::shared_ptr<const toml::table> document, const std::
   s.document = std::move(document);
   io::TomlTable root(*s.document, file.string(), "");
   const std::filesystem::path base = file.parent_path();
-
-  io::TomlTable head = root.table("scenario");
-  s.name = head.string("name");
-  check_name(head, s.name);
-  s.description = head.string_or("description", "");
-  const std::filesystem::path vehicle = head.string("vehicle");
-  s.vehicle_file = vehicle.is_relative() ? base / vehicle : vehicle;
-  s.speed_mps = positive(head, "speed_kmh", head.number("speed_kmh")) / 3.6;
-  if (!(s.speed_mps <= control_setup::kMaxSpeedMps))
-    head.fail("speed_kmh",
-              "must be at most 400 km/h (a road vehicle), got " + number_text(s.speed_mps * 3.6));
-  s.duration_s = positive(head, "duration", head.number("duration"));
-  if (s.duration_s > kMaxDurationS)
-    head.fail("duration", "must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s, got " +
-                              std::to_string(s.duration_s));
-  s.start_distance_m = head.number_or("start_distance", 0.0);
-  head.finish();
-  try {
-    s.vehicle = io::load_vehicle(s.vehicle_file);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(file.string() + ": scenario.vehicle: " + e.what());
-  }
-
-  // The controller side, with the simulator's own keys of [sensors] (bias and seed).
-  control_setup::ControlSetupReading reading;
-  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) reading.laws.push_back(c.name);
-  reading.other_sensor_keys = [&s](io::TomlTable& sensors) {
-    plant::SensorSettings& n = s.sensors;
-    n.acceleration_bias = sensors.number_or("acceleration_bias", n.acceleration_bias);
-    n.position_bias = sensors.number_or("position_bias", n.position_bias);
-    const std::int64_t seed = sensors.integer_or("seed", 1);
-    if (seed < 0) sensors.fail("seed", "must be >= 0");
-    n.seed = static_cast<std::uint64_t>(seed);
-  };
-  const control_setup::ControlSetup control = control_setup::read_control_setup(root, s.document, reading);
-  s.ts = control.ts;
-  s.sensors.set = control.measurements;
-  s.sensors.acceleration_noise = control.acceleration_noise;
-  s.sensors.position_noise = control.position_noise;
-  s.estimation = control.estimation;
-  s.observer = control.observer;
-  s.observer_gain = control.observer_gain;
-  s.observer_design = control.observer_design;
-  s.kalman = control.kalman;
-  control_setup::check_valve_against_period(s.control_setup(), s.vehicle);
-
-  if (auto plant = root.optional_table("plant")) {
-    s.plant.step = positive(*plant, "step", plant->number_or("step", s.plant.step));
-    s.plant.tyre_contact = plant->boolean_or("tyre_contact", s.plant.tyre_contact);
-    s.plant.bump_stops = plant->boolean_or("bump_stops", s.plant.bump_stops);
-    const std::string damper = plant->string_or("damper", "ideal");
-    if (damper == "ideal") {
-      s.damper = DamperKind::ideal;
-    } else if (damper == "er") {
-      s.damper = DamperKind::er;
-    } else {
-      plant->fail("damper", "must be \"ideal\" or \"er\", got \"" + damper + "\"");
-    }
-    const std::string log_rate = plant->string_or("log", "control");
-    if (log_rate == "control") {
-      s.log_rate = LogRate::control;
-    } else if (log_rate == "plant") {
-      s.log_rate = LogRate::plant;
-    } else {
-      plant->fail(
-          "log",
-          "must be \"control\" (a row per control period) or \"plant\" (a row per plant step), got \"" +
-              log_rate + "\"");
-    }
-    if (auto er = plant->optional_table("er_damper")) {
-      damper::ErDamperSettings& e = s.er_damper;
-      e.c0 = er->number_or("c0", e.c0);
-      e.k0 = er->number_or("k0", e.k0);
-      e.fc = er->number_or("fc", e.fc);
-      e.c1 = er->number_or("c1", e.c1);
-      e.k1 = er->number_or("k1", e.k1);
-      e.reference_rate = er->number_or("reference_rate", e.reference_rate);
-      er->finish();
-    }
-    plant->finish();
-  }
-  const double ratio = s.ts / s.plant.step;
-  if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1.0) {
-    throw std::invalid_argument(file.string() + ": control.ts: must be a whole multiple of plant.step");
-  }
-  if (s.steps() < 1 || s.steps() > kMaxControlSteps) {
-    throw std::invalid_argument(file.string() + ": scenario.duration: gives " + std::to_string(s.steps()) +
-                                " control steps of control.ts = " + std::to_string(s.ts) +
-                                " s, must give 1 to " + std::to_string(kMaxControlSteps));
-  }
-  const double plant_steps = static_cast<double>(s.steps()) * std::round(ratio);
-  if (plant_steps > static_cast<double>(kMaxPlantSteps)) {
-    throw std::invalid_argument(
-        file.string() + ": plant.step: " + number_text(s.plant.step) + " s gives " +
-        number_text(plant_steps) + " plant steps over scenario.duration = " + number_text(s.duration_s) +
-        " s, at most " + std::to_string(kMaxPlantSteps) + " (a longer step, or a shorter run)");
-  }
-
-  if (auto preview = root.optional_table("preview")) {
-    RoadPreviewSettings& p = s.preview;
-    p.distance_m = preview->number_or("distance", 0.0);
-    p.noise_m = preview->number_or("noise", p.noise_m);
-    p.delay_s = preview->number_or("delay", p.delay_s);
-    p.spacing_m = preview->number_or("spacing", p.spacing_m);
-    const std::int64_t seed = preview->integer_or("seed", static_cast<std::int64_t>(s.sensors.seed));
-    if (seed < 0) preview->fail("seed", "must be >= 0");
-    p.seed = static_cast<std::uint64_t>(seed);
-    if (!(std::isfinite(p.distance_m) && p.distance_m > 0.0))
-      preview->fail("distance",
-                    "must be a finite number > 0 m (how far ahead of the front axle the sensor sees)");
-    if (!(std::isfinite(p.noise_m) && p.noise_m >= 0.0))
-      preview->fail("noise", "must be a finite number >= 0 m");
-    if (!(std::isfinite(p.delay_s) && p.delay_s >= 0.0))
-      preview->fail("delay", "must be a finite number >= 0 s");
-    if (!(std::isfinite(p.spacing_m) && p.spacing_m > 0.0 && p.spacing_m <= 1.0))
-      preview->fail("spacing", "must lie in (0, 1] m");
-    preview->finish();
-  }
-
+  read_head(root, base, s);
+  read_controller_side(root, s);
+  if (auto plant = root.optional_table("plant")) read_plant(*plant, s);
+  check_steps(s);
+  if (auto preview = root.optional_table("preview")) read_preview(*preview, s);
   if (root.has("road")) {
     const CrgContext car{s.vehicle.wheelbase(),
                          s.vehicle.tf,

@@ -145,28 +145,16 @@ std::vector<std::vector<std::string>> zip_groups(io::TomlTable& sweep) {
   return groups;
 }
 
-}  // namespace
-
-std::vector<std::string> SweepSpec::varied_keys() const {
-  std::vector<std::string> keys;
-  for (const SweepDimension& d : dimensions) keys.insert(keys.end(), d.keys.begin(), d.keys.end());
-  return keys;
-}
-
-SweepSpec load_sweep_spec(const std::filesystem::path& file) {
-  const toml::table document = io::parse_toml_file(file);
-  io::TomlTable root(document, file.string(), "");
-  SweepSpec spec;
-  spec.file = file;
-
-  io::TomlTable sweep = root.table("sweep");
-  spec.name = sweep.string_or("name", file.stem().string());
+/// [sweep]: the name, the scenario files (relative to the sweep file) and the controllers, each one the
+/// catalogue has, none twice.
+void read_sweep_table(io::TomlTable& sweep, SweepSpec& spec) {
+  spec.name = sweep.string_or("name", spec.file.stem().string());
   spec.scenario_labels = sweep.strings("scenarios");
   if (spec.scenario_labels.empty())
     sweep.fail("scenarios", "must be a non-empty list of scenario files (strings)");
   for (const std::string& label : spec.scenario_labels) {
     const std::filesystem::path path = label;
-    spec.scenarios.push_back(path.is_relative() ? file.parent_path() / path : path);
+    spec.scenarios.push_back(path.is_relative() ? spec.file.parent_path() / path : path);
   }
   const std::vector<std::string> controllers = sweep.strings("controllers");
   if (controllers.empty())
@@ -182,43 +170,55 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
       sweep.fail("controllers", "\"" + name + "\" is listed twice");
     spec.controllers.push_back(name);
   }
-  const std::vector<std::vector<std::string>> groups = zip_groups(sweep);
-  sweep.finish();
+}
 
-  // The grid's keys and their values.
+/// The grid's keys (in the file's order) and the values of each.
+struct GridValues {
   std::map<std::string, std::vector<sim::ScenarioOverride>> values;
   std::vector<std::string> order;
-  if (std::optional<io::TomlTable> grid = root.optional_table("grid")) {
-    std::vector<std::pair<std::string, const toml::node*>> leaves;
-    flatten(*grid, "", leaves);
-    for (const auto& [key, node] : leaves) {
-      const toml::array* list = node->as_array();
-      if (list == nullptr) grid->fail(quoted(key), "must be a list of values, e.g. [1, 2, 3]");
-      if (list->empty()) grid->fail(quoted(key), "is an empty list: give at least one value");
-      std::vector<sim::ScenarioOverride> v;
-      for (const toml::node& value : *list) {
-        if (value.is_table())
-          grid->fail(quoted(key), "values must be numbers, strings, booleans or arrays, not tables");
-        v.emplace_back(key, value);
-      }
-      const std::string controller = controller_of(key);
-      if (!controller.empty()) {
-        if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
-          grid->fail(quoted(key), "is a setting of controller \"" + controller +
-                                      "\", which sweep.controllers does not run");
-        if (key.size() <= controllers_prefix.size() + controller.size() + 1)
-          grid->fail(quoted(key), "names the controller's table, not one of its settings");
-      }
-      // "sensors.seed" (one quoted key) and sensors.seed (bare dotted keys) are two TOML keys, one path.
-      if (values.contains(key))
-        grid->fail(quoted(key),
-                   "is given twice (quoted \"a.b\" and bare a.b are the same key): give it once");
-      values.emplace(key, std::move(v));
-      order.push_back(key);
-    }
-  }
+};
 
-  // Zip groups first, then every other key as its own dimension.
+/// [grid]: every leaf a non-empty list of values; a controller's key names a setting of a controller the
+/// sweep runs.
+GridValues read_grid(io::TomlTable& root, const SweepSpec& spec) {
+  GridValues out;
+  std::optional<io::TomlTable> grid = root.optional_table("grid");
+  if (!grid) return out;
+  std::vector<std::pair<std::string, const toml::node*>> leaves;
+  flatten(*grid, "", leaves);
+  for (const auto& [key, node] : leaves) {
+    const toml::array* list = node->as_array();
+    if (list == nullptr) grid->fail(quoted(key), "must be a list of values, e.g. [1, 2, 3]");
+    if (list->empty()) grid->fail(quoted(key), "is an empty list: give at least one value");
+    std::vector<sim::ScenarioOverride> v;
+    for (const toml::node& value : *list) {
+      if (value.is_table())
+        grid->fail(quoted(key), "values must be numbers, strings, booleans or arrays, not tables");
+      v.emplace_back(key, value);
+    }
+    const std::string controller = controller_of(key);
+    if (!controller.empty()) {
+      if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
+        grid->fail(quoted(key),
+                   "is a setting of controller \"" + controller + "\", which sweep.controllers does not run");
+      if (key.size() <= controllers_prefix.size() + controller.size() + 1)
+        grid->fail(quoted(key), "names the controller's table, not one of its settings");
+    }
+    // "sensors.seed" (one quoted key) and sensors.seed (bare dotted keys) are two TOML keys, one path.
+    if (out.values.contains(key))
+      grid->fail(quoted(key), "is given twice (quoted \"a.b\" and bare a.b are the same key): give it once");
+    out.values.emplace(key, std::move(v));
+    out.order.push_back(key);
+  }
+  return out;
+}
+
+/// The sweep's dimensions: each zip group one (its keys' lists of one length, one controller's or all
+/// runs'), then every other key its own, in the grid's order.
+std::vector<SweepDimension> dimensions(io::TomlTable& sweep,
+                                       const std::vector<std::vector<std::string>>& groups,
+                                       const GridValues& grid) {
+  const auto& values = grid.values;
   std::map<std::string, std::size_t> group_of;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const std::string& first = groups[g].front();
@@ -236,8 +236,9 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
       group_of.emplace(key, g);
     }
   }
+  std::vector<SweepDimension> out;
   std::vector<bool> placed(groups.size(), false);
-  for (const std::string& key : order) {
+  for (const std::string& key : grid.order) {
     std::vector<std::string> keys = {key};
     if (const auto g = group_of.find(key); g != group_of.end()) {
       if (placed[g->second]) continue;
@@ -253,11 +254,33 @@ SweepSpec load_sweep_spec(const std::filesystem::path& file) {
       for (const std::string& k : keys) point.push_back(values.at(k)[i]);
       d.points.push_back(std::move(point));
     }
-    spec.dimensions.push_back(std::move(d));
+    out.push_back(std::move(d));
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> SweepSpec::varied_keys() const {
+  std::vector<std::string> keys;
+  for (const SweepDimension& d : dimensions) keys.insert(keys.end(), d.keys.begin(), d.keys.end());
+  return keys;
+}
+
+SweepSpec load_sweep_spec(const std::filesystem::path& file) {
+  const toml::table document = io::parse_toml_file(file);
+  io::TomlTable root(document, file.string(), "");
+  SweepSpec spec;
+  spec.file = file;
+  io::TomlTable sweep = root.table("sweep");
+  read_sweep_table(sweep, spec);
+  const std::vector<std::vector<std::string>> groups = zip_groups(sweep);
+  sweep.finish();
+  const GridValues grid = read_grid(root, spec);
+  spec.dimensions = dimensions(sweep, groups, grid);
   check_run_count(spec, false);  // before the draws
   if (std::optional<io::TomlTable> mc = root.optional_table("monte_carlo")) {
-    add_monte_carlo(*mc, values, spec);
+    add_monte_carlo(*mc, grid.values, spec);
     check_run_count(spec, true);
   }
   root.finish();
