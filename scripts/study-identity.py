@@ -13,6 +13,7 @@ import sys
 
 TIMED_METRICS = ("controller_time_",)
 TIMED_COLUMNS = ("wall_time_s",)
+TIMED_HEADERS = ("[us]", "run time [s]")  # the report's step-time columns and the limit's wall time
 
 
 def load(path):
@@ -39,11 +40,12 @@ def differences(a, b, where, out):
 
 
 def untimed_tables(tables):
-    """The report's tables without the step-time table and without step-time columns ("... [us]")."""
+    """The report's tables without the step-time table and without the columns a clock measures (step times
+    "... [us]", the limit's "run time [s]")."""
     tables.pop("timing", None)
     for t in tables.values():
         if isinstance(t, dict) and "headers" in t:
-            keep = [i for i, h in enumerate(t["headers"]) if "[us]" not in h]
+            keep = [i for i, h in enumerate(t["headers"]) if not any(m in h for m in TIMED_HEADERS)]
             t["headers"] = [t["headers"][i] for i in keep]
             t["rows"] = [[row[i] for i in keep] for row in t["rows"]]
     return tables
