@@ -34,11 +34,13 @@ struct Trajectory {
 struct Setup {
   model::FullCarModel car{io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml")};
   model::DiscreteModel discrete = model::discretise(car, model::kDefaultSamplingPeriod);
-  catalogue::ControllerContext context{&car, &discrete};  // the C interface's: the vehicle's valve lag
-  catalogue::ControllerContext er_context = with_er_damper(context);  // the study's plant: the ER damper
+  realtime_catalogue::ControllerContext context{&car,
+                                                &discrete};  // the C interface's: the vehicle's valve lag
+  realtime_catalogue::ControllerContext er_context =
+      with_er_damper(context);  // the study's plant: the ER damper
   Trajectory trajectory;
 
-  static catalogue::ControllerContext with_er_damper(catalogue::ControllerContext c) {
+  static realtime_catalogue::ControllerContext with_er_damper(realtime_catalogue::ControllerContext c) {
     c.damper = control::damper_prediction("er", c.car->parameters(), model::ErDamperLaw{});
     return c;
   }

@@ -36,7 +36,8 @@ void time_updates(benchmark::State& state, const semiactive::model::FullCarModel
 void observer_update(benchmark::State& state, const std::string& gain_file) {
   using namespace semiactive;
   const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
-  observer::ExtendedObserver obs(car, observer::load_gain(io::data_directory() / "observers" / gain_file));
+  observer::ExtendedObserver obs(car,
+                                 observer_design::load_gain(io::data_directory() / "observers" / gain_file));
   time_updates(state, car, obs);
   state.counters["gains"] = obs.gain_count();
 }

@@ -10,10 +10,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const nlohmann::json document = nlohmann::json::parse(data, data + size, nullptr, false);
   if (document.is_discarded()) return 0;
   try {
-    const semiactive::observer::ObserverGain g = semiactive::observer::gain_from_json(document, "input.json");
+    const semiactive::observer::ObserverGain g =
+        semiactive::observer_design::gain_from_json(document, "input.json");
     if (!g.L.allFinite() || !(g.ts > 0.0)) std::abort();
     const semiactive::observer::ObserverGain again =
-        semiactive::observer::gain_from_json(semiactive::observer::gain_to_json(g), "again");
+        semiactive::observer_design::gain_from_json(semiactive::observer_design::gain_to_json(g), "again");
     if (again.L != g.L || again.filter_gains.size() != g.filter_gains.size()) std::abort();
   } catch (const std::invalid_argument& e) {
     if (std::string(e.what()).rfind("input.json: ", 0) != 0) std::abort();

@@ -12,7 +12,7 @@ namespace semiactive::apps {
 void check_controller_names(const std::vector<std::string>& names, const std::string& option) {
   std::vector<std::string> known;
   std::string list;
-  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
+  for (const realtime_catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
     known.push_back(c.name);
     list += (list.empty() ? "" : ", ") + c.name;
   }

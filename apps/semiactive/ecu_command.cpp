@@ -36,12 +36,12 @@ void run_ecu(const EcuOptions& o) {
   if (o.watchdog_periods < 1) throw std::invalid_argument("--watchdog-periods: must be >= 1");
   if (!(o.idle_exit_s >= 0.0)) throw std::invalid_argument("--idle-exit: must be >= 0 [s]");
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
-  const std::unique_ptr<ecu::ControlUnit> owner = ecu::make_scenario_control_unit(scenario, o.controller);
+  const std::unique_ptr<ecu::ControlUnit> owner = hil::make_scenario_control_unit(scenario, o.controller);
   ecu::ControlUnit& unit = *owner;
   ecu::EcuServerSettings settings;
   settings.watchdog_periods = o.watchdog_periods;
   settings.idle_exit_s = o.idle_exit_s;
-  settings.fingerprint = ecu::scenario_link_fingerprint(scenario, o.controller);
+  settings.fingerprint = hil::scenario_link_fingerprint(scenario, o.controller);
   if (!o.peer.empty())
     settings.peer = ecu::SocketAddress::parse(o.peer.find(':') == std::string::npos ? o.peer + ":0" : o.peer);
   ecu::UdpSocket socket(ecu::SocketAddress::parse(o.listen));

@@ -34,7 +34,7 @@ void run_hil(const HilOptions& o) {
     throw std::invalid_argument("--max-lost: must be a fraction of the periods in [0, 1] (0.01: 1 %)");
   check_output_folder(o.out, "--out");
   const sim::Scenario scenario = sim::load_scenario(o.scenario);
-  ecu::HilSettings settings;
+  hil::HilSettings settings;
   settings.ecu = ecu::SocketAddress::parse(o.ecu);
   settings.lock_step = o.lock_step;
   settings.ts = scenario.ts;
@@ -42,14 +42,14 @@ void run_hil(const HilOptions& o) {
   settings.answer_timeout_s = o.answer_timeout_s;
   settings.cut_link_at_s = o.cut_link_at_s;
   settings.stop_ecu_at_end = !o.keep_ecu;
-  settings.fingerprint = ecu::scenario_link_fingerprint(scenario, o.law_named ? o.controller : "");
+  settings.fingerprint = hil::scenario_link_fingerprint(scenario, o.law_named ? o.controller : "");
   ecu::RealtimeResult realtime;
   if (!o.lock_step && !o.no_realtime) {
     realtime = ecu::enter_realtime(o.priority);
     for (const std::string& w : realtime.warnings) std::cerr << "hil: warning: " << w << '\n';
   }
-  ecu::HilBench bench(settings, model::DampingBounds::of(scenario.vehicle));
-  const ecu::SessionOpening session = bench.open_session(o.answer_timeout_s);
+  hil::HilBench bench(settings, model::DampingBounds::of(scenario.vehicle));
+  const hil::SessionOpening session = bench.open_session(o.answer_timeout_s);
   if (!session.answered)
     throw CommandFailed(
         "hil: the ECU at " + settings.ecu.to_string() + " never answered (no answer to the hello in " +
@@ -70,7 +70,7 @@ void run_hil(const HilOptions& o) {
             << settings.ecu.to_string() << (o.lock_step ? ", lock-step" : ", real time") << '\n';
   const std::filesystem::path out(o.out);
   const RunOutput run = run_and_save(scenario, o.controller, out, options);
-  const ecu::LinkFigures& figures = bench.finish(0.05);
+  const hil::LinkFigures& figures = bench.finish(0.05);
   nlohmann::json hil = figures.to_json();
   hil["mode"] = o.lock_step ? "lock-step" : "real-time";
   hil["ts"] = scenario.ts;

@@ -62,9 +62,9 @@ void run_design(const ObserverDesignOptions& options) {
   const observer::DetectabilityReport report = observer::check_detectability(
       augmented, settings.mu, settings.radius, settings.state_scale, observer::noise_levels(settings));
   std::cout << "Observer design for '" << parameters.name << "', " << report.message << '\n';
-  const observer::ObserverGain gain = observer::design_observer(car, discrete, settings);
+  const observer::ObserverGain gain = observer_design::design_observer(car, discrete, settings);
   // The program's one writer: a device, FIFO or folder is not replaced, a missing folder is not made.
-  metrics::write_file_atomically(options.out, observer::gain_to_json(gain).dump(2) + "\n");
+  metrics::write_file_atomically(options.out, observer_design::gain_to_json(gain).dump(2) + "\n");
 
   double slowest = 0.0;
   for (const auto& z : gain.poles) slowest = std::max(slowest, std::abs(z));

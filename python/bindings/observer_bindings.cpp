@@ -45,7 +45,7 @@ void register_observer(py::module_& m) {
         const model::FullCarModel car(vehicle);
         const model::MeasurementSet set = model::parse_measurement_set(measurements);
         const py::gil_scoped_release release;
-        return json_text(observer::gain_to_json(observer::design_observer(car, ts, set, s)));
+        return json_text(observer_design::gain_to_json(observer_design::design_observer(car, ts, set, s)));
       },
       py::arg("vehicle"), py::arg("ts"), py::arg("measurements"), py::arg("settings"));
 }

@@ -73,7 +73,7 @@ py::dict controller_settings(const std::string& name, const model::FullCarModel&
   const toml::table empty;
   io::TomlTable table(empty, "controllers()", "controllers." + name);
   // The speed is read only by a look-ahead preview, which a default never asks for.
-  const catalogue::ControllerContext context{&car, &discrete, 20.0, 0.0, 0.0};
+  const realtime_catalogue::ControllerContext context{&car, &discrete, 20.0, 0.0, 0.0};
   {
     const std::unique_lock<std::mutex> lock = run::lock_if_not_reentrant(name);
     try {
@@ -175,7 +175,7 @@ void register_simulation(py::module_& m) {
             vehicle ? *vehicle : io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
         const model::DiscreteModel discrete = model::discretise(car, ts);
         py::dict out;
-        for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
+        for (const realtime_catalogue::ControllerInfo& c : catalogue::controller_catalogue()) {
           py::dict law;
           law["description"] = c.description;
           law["settings"] = controller_settings(c.name, car, discrete);

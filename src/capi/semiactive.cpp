@@ -120,7 +120,7 @@ semiactive_status semiactive_create(const char* vehicle_file, const char* settin
     // An ECU estimates: "observer" unless the text says otherwise (and is then told why not).
     control_setup::ControlSetupReading reading;
     reading.estimation = control_setup::Estimation::observer;
-    for (const auto& law : semiactive::catalogue::realtime_controller_catalogue())
+    for (const auto& law : semiactive::realtime_catalogue::realtime_controller_catalogue())
       reading.laws.push_back(law.name);
     control_setup::ControlSetup setup = control_setup::read_control_setup(root, document, reading);
     root.finish();

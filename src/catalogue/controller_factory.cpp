@@ -16,7 +16,7 @@ constexpr std::string_view kOptimalMpc = "optimal-mpc";
 constexpr std::string_view kReplay = "replay";
 
 /// IPOPT is far slower per period than the real-time solvers, and with MUMPS it need not be re-entrant.
-ControllerInfo optimal_mpc_info() {
+realtime_catalogue::ControllerInfo optimal_mpc_info() {
   return {std::string(kOptimalMpc),
           optimal::optimal_mpc_available()
               ? "forces as variables, bilinear dissipativity constraints, IPOPT (slow)"
@@ -26,7 +26,8 @@ ControllerInfo optimal_mpc_info() {
 }
 
 /// optimal-mpc keeps the slides' horizon (IPOPT is far slower per variable than the real-time solvers).
-std::unique_ptr<control::Controller> make_optimal(const ControllerContext& c, io::TomlTable* t) {
+std::unique_ptr<control::Controller> make_optimal(const realtime_catalogue::ControllerContext& c,
+                                                  io::TomlTable* t) {
   optimal::OptimalMpcSettings s;
   s.cost = io::read_mpc_cost_settings(t, c.car->parameters(), "slides");
   if (s.cost.input_blocks != 0 && s.cost.input_blocks < s.cost.horizon) {
@@ -40,7 +41,8 @@ std::unique_ptr<control::Controller> make_optimal(const ControllerContext& c, io
 
 }  // namespace
 
-std::unique_ptr<control::Controller> make_controller(std::string_view name, const ControllerContext& context,
+std::unique_ptr<control::Controller> make_controller(std::string_view name,
+                                                     const realtime_catalogue::ControllerContext& context,
                                                      io::TomlTable* settings) {
   if (name == kOptimalMpc) {
     auto controller = make_optimal(context, settings);
@@ -48,24 +50,26 @@ std::unique_ptr<control::Controller> make_controller(std::string_view name, cons
     return controller;
   }
   if (name == kReplay) return make_replay_law(context, settings);
-  const std::vector<ControllerInfo> realtime = realtime_controller_catalogue();
-  for (const ControllerInfo& law : realtime)
-    if (law.name == name) return make_realtime_controller(name, context, settings);
+  const std::vector<realtime_catalogue::ControllerInfo> realtime =
+      realtime_catalogue::realtime_controller_catalogue();
+  for (const realtime_catalogue::ControllerInfo& law : realtime)
+    if (law.name == name) return realtime_catalogue::make_realtime_controller(name, context, settings);
   std::string known;
-  for (const ControllerInfo& law : controller_catalogue()) known += (known.empty() ? "" : ", ") + law.name;
+  for (const realtime_catalogue::ControllerInfo& law : controller_catalogue())
+    known += (known.empty() ? "" : ", ") + law.name;
   throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + known + ")");
 }
 
-std::vector<ControllerInfo> controller_catalogue() {
-  std::vector<ControllerInfo> list = realtime_controller_catalogue();
+std::vector<realtime_catalogue::ControllerInfo> controller_catalogue() {
+  std::vector<realtime_catalogue::ControllerInfo> list = realtime_catalogue::realtime_controller_catalogue();
   list.push_back(optimal_mpc_info());
   list.push_back(
       {std::string(kReplay), "plays the damping commands of a CSV file ([controllers.replay] file)"});
   return list;
 }
 
-std::optional<ControllerInfo> find_controller(std::string_view name) {
-  for (ControllerInfo& law : controller_catalogue())
+std::optional<realtime_catalogue::ControllerInfo> find_controller(std::string_view name) {
+  for (realtime_catalogue::ControllerInfo& law : controller_catalogue())
     if (law.name == name) return std::move(law);
   return std::nullopt;
 }

@@ -130,7 +130,7 @@ control::DampingCommand ReplayLaw::compute(const control::ControllerInput& input
   return out;
 }
 
-std::unique_ptr<control::Controller> make_replay_law(const ControllerContext& context,
+std::unique_ptr<control::Controller> make_replay_law(const realtime_catalogue::ControllerContext& context,
                                                      io::TomlTable* settings) {
   const char* missing = "controllers.replay.file: the replay law needs the CSV file of its commands";
   if (settings == nullptr) throw std::invalid_argument(missing);

@@ -37,7 +37,7 @@ std::unique_ptr<ecu::ControlUnit> make_control_unit(const ControlSetup& setup,
     return make_online_estimator(setup, car);
   };
   const auto law = [&](const model::FullCarModel& car, const model::DiscreteModel& discrete) {
-    const catalogue::ControllerContext context{&car, &discrete, speed_mps, 0.0, 0.0};
+    const realtime_catalogue::ControllerContext context{&car, &discrete, speed_mps, 0.0, 0.0};
     std::optional<io::TomlTable> settings = setup.controller_settings(controller);
     return make_law(controller, context, settings ? &*settings : nullptr);
   };

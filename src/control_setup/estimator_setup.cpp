@@ -39,9 +39,11 @@ observer::ObserverGain observer_gain(const ControlSetup& setup, const model::Ful
                                 ": control.observer: \"kalman\" has no observer gain; the estimator must be "
                                 "built with make_online_estimator");
   }
-  const observer::GainRequest request{setup.observer_gain, design_settings(setup),
-                                      setup.file.string() + ": control.observer_gain", setup.vehicle_file};
-  return observer::observer_gain_for(request, car, model::discretise(car, setup.ts, setup.measurements));
+  const observer_design::GainRequest request{setup.observer_gain, design_settings(setup),
+                                             setup.file.string() + ": control.observer_gain",
+                                             setup.vehicle_file};
+  return observer_design::observer_gain_for(request, car,
+                                            model::discretise(car, setup.ts, setup.measurements));
 }
 
 std::unique_ptr<observer::StateEstimator> make_online_estimator(const ControlSetup& setup,

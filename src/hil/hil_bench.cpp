@@ -6,7 +6,7 @@
 
 #include "semiactive/metrics/percentiles.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::hil {
 
 namespace {
 constexpr std::uint32_t kNoSequence = std::numeric_limits<std::uint32_t>::max();
@@ -68,7 +68,7 @@ class HilBench::Estimate final : public observer::StateEstimator {
 
 HilBench::HilBench(const HilSettings& settings, const model::DampingBounds& bounds)
     : settings_(settings), bounds_(bounds), socket_([&] {
-        SocketAddress any = settings.ecu;
+        ecu::SocketAddress any = settings.ecu;
         any.raw.sin_addr.s_addr = htonl(INADDR_ANY);
         any.raw.sin_port = 0;
         return any;
@@ -92,25 +92,25 @@ std::unique_ptr<observer::StateEstimator> HilBench::estimator() {
 
 SessionOpening HilBench::open_session(double timeout_s) {
   SessionOpening result;
-  HelloPacket hello;
+  ecu::HelloPacket hello;
   hello.fingerprint = settings_.fingerprint;
-  const std::size_t n = encode(hello, PacketKind::hello, buffer_);
-  std::array<std::byte, kMaxPacketSize> in{};
-  const std::int64_t until = monotonic_ns() + std::llround(timeout_s * 1e9);
-  for (std::int64_t now = monotonic_ns(); now < until; now = monotonic_ns()) {
+  const std::size_t n = encode(hello, ecu::PacketKind::hello, buffer_);
+  std::array<std::byte, ecu::kMaxPacketSize> in{};
+  const std::int64_t until = ecu::monotonic_ns() + std::llround(timeout_s * 1e9);
+  for (std::int64_t now = ecu::monotonic_ns(); now < until; now = ecu::monotonic_ns()) {
     socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
     const std::int64_t resend = std::min(until, now + 100'000'000);
-    SocketAddress from;
-    for (long got; (got = socket_.receive(in, resend, from)) != UdpSocket::kTimedOut;) {
+    ecu::SocketAddress from;
+    for (long got; (got = socket_.receive(in, resend, from)) != ecu::UdpSocket::kTimedOut;) {
       if (got < 0) continue;
       decode(std::span<const std::byte>(in.data(), static_cast<std::size_t>(got)), decoded_);
-      if (decoded_.error != DecodeError::none || decoded_.kind != PacketKind::hello_answer ||
+      if (decoded_.error != ecu::DecodeError::none || decoded_.kind != ecu::PacketKind::hello_answer ||
           !(from == settings_.ecu)) {
         ++figures_.bad_packets;
         continue;
       }
       result.answered = true;
-      result.accepted = (decoded_.hello.flags & hello_flag::accepted) != 0;
+      result.accepted = (decoded_.hello.flags & ecu::hello_flag::accepted) != 0;
       result.ecu = decoded_.hello.fingerprint;
       result.mismatch = describe_mismatch(settings_.fingerprint, result.ecu);
       if (result.mismatch.empty() && !result.accepted) result.mismatch = "the ECU refused the session";
@@ -122,25 +122,25 @@ SessionOpening HilBench::open_session(double timeout_s) {
 
 HilBench::Received HilBench::receive_answer(std::uint32_t sequence, std::int64_t deadline_ns) noexcept {
   for (;;) {
-    SocketAddress from;
+    ecu::SocketAddress from;
     const long n = socket_.receive(buffer_, deadline_ns, from);
-    if (n == UdpSocket::kTimedOut) return Received::timed_out;
-    const std::int64_t now = monotonic_ns();
-    if (n == UdpSocket::kFailed) {
+    if (n == ecu::UdpSocket::kTimedOut) return Received::timed_out;
+    const std::int64_t now = ecu::monotonic_ns();
+    if (n == ecu::UdpSocket::kFailed) {
       if (now >= deadline_ns) return Received::timed_out;
       continue;  // a signal: wait on
     }
     decode(std::span<const std::byte>(buffer_.data(), static_cast<std::size_t>(n)), decoded_);
-    if (decoded_.error == DecodeError::none && decoded_.kind == PacketKind::hello_answer &&
+    if (decoded_.error == ecu::DecodeError::none && decoded_.kind == ecu::PacketKind::hello_answer &&
         from == settings_.ecu)
       continue;  // the answer to a repeated hello of open_session()
-    if (decoded_.error != DecodeError::none || !(from == settings_.ecu) ||
-        decoded_.kind != PacketKind::command) {
+    if (decoded_.error != ecu::DecodeError::none || !(from == settings_.ecu) ||
+        decoded_.kind != ecu::PacketKind::command) {
       ++figures_.bad_packets;
       continue;
     }
-    const CommandPacket& c = decoded_.command;
-    if (c.flags & command_flag::watchdog) {
+    const ecu::CommandPacket& c = decoded_.command;
+    if (c.flags & ecu::command_flag::watchdog) {
       ++figures_.watchdog_packets;
       if (cut_ && figures_.watchdog_reaction_ms < 0.0)
         figures_.watchdog_reaction_ms = static_cast<double>(now - last_send_ns_) * 1e-6;
@@ -156,11 +156,11 @@ HilBench::Received HilBench::receive_answer(std::uint32_t sequence, std::int64_t
                                        1e-3);
       figures_.ecu_compute_us.push_back(static_cast<double>(c.compute_ns) * 1e-3);
       held_.damping = c.damping;
-      held_.fallback = (c.flags & command_flag::fallback) != 0;
+      held_.fallback = (c.flags & ecu::command_flag::fallback) != 0;
       held_.solver_iterations = c.solver_iterations;
       state_ = c.state;
       road_ = c.road;
-      estimate_ok_ = (c.flags & command_flag::estimate_ok) != 0;
+      estimate_ok_ = (c.flags & ecu::command_flag::estimate_ok) != 0;
       return Received::answer;
     }
     if (known && c.sequence < sequence && answered_[c.sequence] == 0) {
@@ -176,12 +176,12 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   const std::uint32_t k = period_++;
   ++figures_.periods;
   const std::int64_t period_ns = std::llround(settings_.ts * 1e9);
-  std::int64_t start = monotonic_ns();
+  std::int64_t start = ecu::monotonic_ns();
   if (!settings_.lock_step) {
     if (k == 0) t0_ns_ = start;
     const std::int64_t due = t0_ns_ + static_cast<std::int64_t>(k) * period_ns;
     if (start < due) {
-      sleep_until(due);
+      ecu::sleep_until(due);
     } else if (start - due > period_ns) {
       ++figures_.bench_overruns;
     }
@@ -191,7 +191,7 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   if (cut_) {
     // Nothing is sent any more: what can still come is the watchdog's nominal command.
     const std::int64_t deadline = settings_.lock_step
-                                      ? monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
+                                      ? ecu::monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
                                       : start + period_ns;
     if (!settings_.lock_step) {
       while (receive_answer(kNoSequence, deadline) != Received::timed_out) {
@@ -204,13 +204,13 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   }
   if (figures_.ecu_silent) return held_;
 
-  MeasurementPacket m;
+  ecu::MeasurementPacket m;
   m.sequence = k;
   m.time = input.time;
   m.y = *input.measurement;
   m.damping_in_force = damping_in_force_;
   m.speed_mps = input.speed_mps;
-  last_send_ns_ = monotonic_ns();
+  last_send_ns_ = ecu::monotonic_ns();
   m.send_clock_ns = static_cast<std::uint64_t>(last_send_ns_);
   sent_ = k + 1;
   socket_.send_to(std::span<const std::byte>(buffer_.data(), encode(m, buffer_)), settings_.ecu);
@@ -231,13 +231,13 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
 }
 
 void HilBench::send_stop() noexcept {
-  const std::size_t n = encode_stop(period_, buffer_);
+  const std::size_t n = ecu::encode_stop(period_, buffer_);
   for (int i = 0; i < 3; ++i) socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
 }
 
 const LinkFigures& HilBench::finish(double linger_s) {
   // The answers the ECU sent before it read the stop are still queued on the socket.
-  const std::int64_t until = monotonic_ns() + std::llround(linger_s * 1e9);
+  const std::int64_t until = ecu::monotonic_ns() + std::llround(linger_s * 1e9);
   while (receive_answer(kNoSequence, until) != Received::timed_out) {
   }
   // Periods after a cut were never sent, so they cannot be lost.
@@ -247,4 +247,4 @@ const LinkFigures& HilBench::finish(double linger_s) {
   return figures_;
 }
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::hil

@@ -5,10 +5,10 @@
 #include "semiactive/catalogue/controller_factory.hpp"
 #include "semiactive/control_setup/control_unit_setup.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::hil {
 
-std::unique_ptr<ControlUnit> make_scenario_control_unit(const sim::Scenario& scenario,
-                                                        std::string_view controller) {
+std::unique_ptr<ecu::ControlUnit> make_scenario_control_unit(const sim::Scenario& scenario,
+                                                             std::string_view controller) {
   const control_setup::ControlSetup setup = scenario.control_setup();
   if (setup.estimation == control_setup::Estimation::observer && scenario.preview.distance_m > 0.0) {
     throw std::invalid_argument(
@@ -20,4 +20,4 @@ std::unique_ptr<ControlUnit> make_scenario_control_unit(const sim::Scenario& sce
                                           catalogue::make_controller);
 }
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::hil

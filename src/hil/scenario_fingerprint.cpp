@@ -5,9 +5,9 @@
 
 #include <toml++/toml.h>
 
-namespace semiactive::ecu {
+namespace semiactive::hil {
 
-LinkFingerprint scenario_link_fingerprint(const sim::Scenario& scenario, std::string_view law) {
+ecu::LinkFingerprint scenario_link_fingerprint(const sim::Scenario& scenario, std::string_view law) {
   std::uint64_t settings = 0;
   if (!law.empty()) {
     std::ostringstream text;
@@ -18,9 +18,9 @@ LinkFingerprint scenario_link_fingerprint(const sim::Scenario& scenario, std::st
     }
     if (table) text << toml::toml_formatter(*table);
     const std::string s = text.str();
-    settings = fnv1a(std::as_bytes(std::span(s.data(), s.size())));
+    settings = ecu::fnv1a(std::as_bytes(std::span(s.data(), s.size())));
   }
-  return make_link_fingerprint(scenario.ts, scenario.sensors.set, scenario.vehicle, law, settings);
+  return ecu::make_link_fingerprint(scenario.ts, scenario.sensors.set, scenario.vehicle, law, settings);
 }
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::hil

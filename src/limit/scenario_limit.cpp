@@ -74,7 +74,7 @@ ScenarioLimitProblem::ScenarioLimitProblem(const sim::Scenario& scenario, Scenar
   if (settings_.refined_starts < 0) throw std::invalid_argument("limit: refined_starts: must be >= 0");
   std::vector<std::string> laws = settings_.start_laws;
   if (laws.empty())
-    for (const catalogue::ControllerInfo& law : catalogue::realtime_controller_catalogue())
+    for (const realtime_catalogue::ControllerInfo& law : realtime_catalogue::realtime_controller_catalogue())
       laws.push_back(law.name);
   laws.erase(std::remove(laws.begin(), laws.end(), "passive"), laws.end());
   laws.insert(laws.begin(), "passive");

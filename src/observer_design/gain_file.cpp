@@ -9,7 +9,10 @@
 
 #include "semiactive/io/json_matrix.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
+
+// The design works on the online observer's model, gains and settings throughout.
+using namespace observer;
 
 namespace {
 
@@ -280,4 +283,4 @@ ObserverGain load_gain(const std::filesystem::path& file) {
   return gain_from_json(j, file.string());
 }
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

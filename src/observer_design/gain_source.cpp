@@ -15,7 +15,10 @@
 #include "semiactive/observer_design/gain_file.hpp"
 #include "semiactive/observer_design/observer_design.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
+
+// The design works on the online observer's model, gains and settings throughout.
+using namespace observer;
 
 namespace {
 
@@ -131,4 +134,4 @@ ObserverGain observer_gain_for(const GainRequest& request, const model::FullCarM
   return gain;
 }
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

@@ -26,7 +26,10 @@ extern "C" {
 
 #include "semiactive/observer_design/observer_design.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
+
+// The design works on the online observer's model, gains and settings throughout.
+using namespace observer;
 
 namespace {
 
@@ -382,4 +385,4 @@ LmiSolution solve_h2_lmi(const ScaledModel&, const DesignSettings&) {
 
 #endif  // SEMIACTIVE_WITH_CSDP
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

@@ -9,7 +9,10 @@
 #include "semiactive/model/discretisation.hpp"
 #include "semiactive/observer/design_analysis.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
+
+// The design works on the online observer's model, gains and settings throughout.
+using namespace observer;
 
 ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings) {
   ScaledModel s;
@@ -257,4 +260,4 @@ ObserverGain design_observer(const model::FullCarModel& car, double ts, model::M
   return design_observer(car, model::discretise(car, ts, set), settings);
 }
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

@@ -7,7 +7,10 @@
 
 #include "semiactive/observer_design/observer_design.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
+
+// The design works on the online observer's model, gains and settings throughout.
+using namespace observer;
 
 GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radius, double q) {
   constexpr int n = kAugmentedStates;
@@ -52,4 +55,4 @@ GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radiu
   return L;
 }
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

@@ -9,7 +9,7 @@
 #include "semiactive/control/lpv_mpc.hpp"
 #include "semiactive/io/mpc_settings_file.hpp"
 
-namespace semiactive::catalogue {
+namespace semiactive::realtime_catalogue {
 
 using control::Controller;
 using control::GroundhookSettings;
@@ -258,4 +258,4 @@ std::vector<ControllerInfo> realtime_controller_catalogue() {
   return list;
 }
 
-}  // namespace semiactive::catalogue
+}  // namespace semiactive::realtime_catalogue

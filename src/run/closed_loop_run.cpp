@@ -9,7 +9,7 @@ namespace semiactive::run {
 
 std::unique_lock<std::mutex> lock_if_not_reentrant(const std::string& controller) {
   static std::mutex serial;
-  const std::optional<catalogue::ControllerInfo> law = catalogue::find_controller(controller);
+  const std::optional<realtime_catalogue::ControllerInfo> law = catalogue::find_controller(controller);
   if (law && law->serialised) return std::unique_lock<std::mutex>(serial);
   return {};
 }

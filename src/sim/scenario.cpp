@@ -228,7 +228,8 @@ void read_head(io::TomlTable& root, const std::filesystem::path& base, Scenario&
 /// with), with the simulator's own keys of [sensors] (bias and seed).
 void read_controller_side(io::TomlTable& root, Scenario& s) {
   control_setup::ControlSetupReading reading;
-  for (const catalogue::ControllerInfo& c : catalogue::controller_catalogue()) reading.laws.push_back(c.name);
+  for (const realtime_catalogue::ControllerInfo& c : catalogue::controller_catalogue())
+    reading.laws.push_back(c.name);
   reading.other_sensor_keys = [&s](io::TomlTable& sensors) {
     plant::SensorSettings& n = s.sensors;
     n.acceleration_bias = sensors.number_or("acceleration_bias", n.acceleration_bias);

@@ -104,7 +104,7 @@ limit::ScenarioLimitSettings limit_settings(const StudyLimit& l) {
 void check_limit(const StudyConfig& config) {
   if (!config.limit) return;
   std::set<std::string> realtime;
-  for (const auto& c : catalogue::realtime_controller_catalogue()) realtime.insert(c.name);
+  for (const auto& c : realtime_catalogue::realtime_controller_catalogue()) realtime.insert(c.name);
   realtime.insert("passive");
   for (const std::string& law : config.limit->starts)
     if (!realtime.contains(law))

@@ -159,12 +159,12 @@ void read_sweep_table(io::TomlTable& sweep, SweepSpec& spec) {
   const std::vector<std::string> controllers = sweep.strings("controllers");
   if (controllers.empty())
     sweep.fail("controllers", "must be a non-empty list of controller names (strings)");
-  const std::vector<catalogue::ControllerInfo> catalogue = catalogue::controller_catalogue();
+  const std::vector<realtime_catalogue::ControllerInfo> catalogue = catalogue::controller_catalogue();
   std::string known;
-  for (const catalogue::ControllerInfo& c : catalogue) known += (known.empty() ? "" : ", ") + c.name;
+  for (const realtime_catalogue::ControllerInfo& c : catalogue) known += (known.empty() ? "" : ", ") + c.name;
   for (const std::string& name : controllers) {
     if (std::none_of(catalogue.begin(), catalogue.end(),
-                     [&](const catalogue::ControllerInfo& i) { return i.name == name; }))
+                     [&](const realtime_catalogue::ControllerInfo& i) { return i.name == name; }))
       sweep.fail("controllers", "unknown controller \"" + name + "\" (known: " + known + ")");
     if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
       sweep.fail("controllers", "\"" + name + "\" is listed twice");

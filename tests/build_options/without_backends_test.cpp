@@ -34,18 +34,18 @@ TEST(WithoutBackends, OptimalMpcSaysItNeedsIpopt) {
 
 TEST(WithoutBackends, LmiDesignSaysItNeedsCsdpAndTheRiccatiDesignWorks) {
   const Sedan s;
-  EXPECT_FALSE(observer::lmi_design_available());
+  EXPECT_FALSE(observer_design::lmi_design_available());
   observer::DesignSettings settings;
   settings.method = observer::DesignMethod::lmi;
   try {
-    (void)observer::design_observer(s.car, s.discrete, settings);
+    (void)observer_design::design_observer(s.car, s.discrete, settings);
     ADD_FAILURE() << "an LMI design was made without CSDP";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(),
                 HasSubstr("the observer's LMI design needs CSDP: semiactive was configured without it"));
   }
   settings.method = observer::DesignMethod::riccati;
-  const observer::ObserverGain gain = observer::design_observer(s.car, s.discrete, settings);
+  const observer::ObserverGain gain = observer_design::design_observer(s.car, s.discrete, settings);
   EXPECT_EQ(gain.method, observer::DesignMethod::riccati);
   EXPECT_LT(gain.disk_distance, gain.radius);  // every pole of the error dynamics inside the design disk
 }

@@ -66,7 +66,8 @@ TEST(OnePeriod, TheSimulatorAndTheCInterfaceCommandTheSameUnderFaults) {
                          0.05, 5e-4}};
   for (const Case& c : cases) {
     const sim::Scenario s = faulty_scenario(c.kind, c.acceleration_noise, c.position_noise);
-    for (const catalogue::ControllerInfo& law : catalogue::realtime_controller_catalogue()) {
+    for (const realtime_catalogue::ControllerInfo& law :
+         realtime_catalogue::realtime_controller_catalogue()) {
       const std::string what =
           law.name + (c.kind == sim::ObserverKind::gain ? ", gain observer" : ", Kalman");
       const metrics::SimulationLog log = sim::run_closed_loop(s, law.name).control;

@@ -14,6 +14,9 @@
 namespace semiactive::catalogue {
 namespace {
 
+using realtime_catalogue::ControllerInfo;
+using realtime_catalogue::make_realtime_controller;
+using realtime_catalogue::realtime_controller_catalogue;
 using ::testing::HasSubstr;
 using testing::ParsedSettings;
 using testing::SedanFixture;

@@ -12,8 +12,8 @@ namespace semiactive::control {
 namespace {
 
 using catalogue::controller_catalogue;
-using catalogue::ControllerInfo;
 using catalogue::make_controller;
+using realtime_catalogue::ControllerInfo;
 using testing::SedanFixture;
 
 /// A state where every corner of the body moves at `body` [m/s] (pure heave) and every wheel at `wheel`.

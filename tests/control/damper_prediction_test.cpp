@@ -287,7 +287,7 @@ TEST(DamperPrediction, ComputeDoesNotAllocateWithTheValveAndTheErLaw) {
   }
 }
 
-std::string factory_error(const std::string& text, const catalogue::ControllerContext& context) {
+std::string factory_error(const std::string& text, const realtime_catalogue::ControllerContext& context) {
   testing::ParsedSettings p(text);
   try {
     catalogue::make_controller("lpv-mpc", context, &p.table);
@@ -308,7 +308,7 @@ TEST(DamperPrediction, DamperModelKeyIsCheckedAndNamed) {
   EXPECT_NE(bad.find("damper_model"), std::string::npos) << bad;
   EXPECT_NE(bad.find("\"lagged\""), std::string::npos) << bad;
   // With the plant's ER damper in the context, the default predicts it.
-  catalogue::ControllerContext with_er = f.context;
+  realtime_catalogue::ControllerContext with_er = f.context;
   with_er.damper = er_damper(0.01);
   auto law = catalogue::make_controller("lpv-mpc", with_er, nullptr);
   const auto* mpc = dynamic_cast<const LpvMpc*>(law.get());

@@ -12,8 +12,8 @@
 namespace semiactive::control {
 namespace {
 
-using catalogue::ControllerContext;
 using catalogue::make_controller;
+using realtime_catalogue::ControllerContext;
 using testing::SedanFixture;
 
 constexpr double kSpeed = 20.0;  // m/s: the rear meets the front's road L / v = 27 periods later

@@ -20,8 +20,8 @@ namespace semiactive::control {
 namespace {
 
 using catalogue::controller_catalogue;
-using catalogue::ControllerInfo;
 using catalogue::make_controller;
+using realtime_catalogue::ControllerInfo;
 using testing::SedanFixture;
 
 void expect_admissible(const DampingCommand& c, const model::DampingBounds& b) {

@@ -14,7 +14,7 @@ namespace semiactive::testing {
 struct SedanFixture {
   model::FullCarModel car{io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml")};
   model::DiscreteModel discrete = model::discretise(car, model::kDefaultSamplingPeriod);
-  catalogue::ControllerContext context{&car, &discrete};
+  realtime_catalogue::ControllerContext context{&car, &discrete};
 
   /// State of the passive car `steps` samples after the left wheels hit a `height` step (roll, heave and
   /// wheel motion, every deflection rate non-zero).

@@ -49,7 +49,7 @@ ControlSetup read_settings_text(const std::string& text) {
   const std::shared_ptr<const toml::table> document = parsed(text);
   io::TomlTable root(*document, "settings text", "");
   ControlSetupReading reading;
-  for (const catalogue::ControllerInfo& law : catalogue::realtime_controller_catalogue())
+  for (const realtime_catalogue::ControllerInfo& law : realtime_catalogue::realtime_controller_catalogue())
     reading.laws.push_back(law.name);
   ControlSetup setup = read_control_setup(root, document, reading);
   root.finish();

@@ -14,6 +14,8 @@
 namespace semiactive::ecu {
 namespace {
 
+using hil::make_scenario_control_unit;
+
 sim::Scenario observer_scenario() {
   sim::Scenario s = sim::load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
   s.estimation = sim::Estimation::observer;

@@ -12,6 +12,8 @@
 namespace semiactive::ecu {
 namespace {
 
+using hil::make_scenario_control_unit;
+
 /// An ECU (skyhook on the slides' car, Kalman filter) served on 127.0.0.1 in a thread, and a car's socket.
 struct Link {
   sim::Scenario scenario = [] {

@@ -27,7 +27,7 @@ observer::ObserverGain design(MeasurementSet set, double mu, double radius, bool
   s.mu = mu;
   s.radius = radius;
   s.damping = robust ? observer::DampingDesign::robust : observer::DampingDesign::nominal;
-  return observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, set, s);
+  return observer_design::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, set, s);
 }
 
 TEST(DampingVertices, AreTheModelAtTheCornerDampings) {
@@ -51,7 +51,7 @@ TEST(DampingVertices, AreTheModelAtTheCornerDampings) {
 // The diagnosis (docs/observer.md): the nominal designs leave damping vertices outside the disk (and,
 // for the faster disks, outside the unit circle); the figures are printed for the record.
 TEST(DampingVertices, NominalDesignIsNotGuaranteedAtTheVertices) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   struct Disk {
     double mu, radius;
   };
@@ -78,12 +78,12 @@ const observer::ObserverGain& robust_slides_gain() {
 }
 
 TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   observer::DesignSettings s = testing::settings_for(MeasurementSet::slides, DesignMethod::lmi);
   s.damping = observer::DampingDesign::robust;
   try {
-    (void)observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, MeasurementSet::slides,
-                                    s);
+    (void)observer_design::design_observer(testing::sedan(), model::kDefaultSamplingPeriod,
+                                           MeasurementSet::slides, s);
     FAIL() << "the robust LMIs became feasible in the default disk: make robust_damping the default";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("infeasible"), std::string::npos) << e.what();
@@ -91,7 +91,7 @@ TEST(DampingVertices, RobustDesignIsInfeasibleInTheDefaultDisk) {
 }
 
 TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();
     ASSERT_TRUE(g.robust_damping()) << g.solver_status;
@@ -111,7 +111,7 @@ TEST(DampingVertices, RobustGainKeepsEveryVertexInsideTheDisk) {
 }
 
 TEST(DampingVertices, RobustGainConvergesWhileTheDampingSwitchesRandomly) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   // slides with lambda 1, three seeds (production with lambda 0.98 not yet: see docs/observer.md).
   for (MeasurementSet set : {MeasurementSet::slides}) {
     const observer::ObserverGain& g = robust_slides_gain();

@@ -60,7 +60,7 @@ double error_ratio(const observer::ObserverGain& gain, int steps) {
 }
 
 TEST(ExtendedObserver, ErrorConvergesFromAWrongInitialStateSlidesConstantRoad) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (DesignMethod method : {DesignMethod::lmi, DesignMethod::riccati}) {
     EXPECT_LT(error_ratio(testing::sedan_gain(MeasurementSet::slides, method), 600), 1e-8)
         << to_string(method);
@@ -68,7 +68,7 @@ TEST(ExtendedObserver, ErrorConvergesFromAWrongInitialStateSlidesConstantRoad) {
 }
 
 TEST(ExtendedObserver, ErrorConvergesFromAWrongInitialStateProductionLeakyRoad) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (DesignMethod method : {DesignMethod::lmi, DesignMethod::riccati}) {
     EXPECT_LT(error_ratio(testing::sedan_gain(MeasurementSet::production, method), 600), 1e-8)
         << to_string(method);

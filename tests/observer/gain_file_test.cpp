@@ -21,7 +21,7 @@ const observer::ObserverGain& gain() {
 
 std::string error_of(const nlohmann::json& j) {
   try {
-    (void)observer::gain_from_json(j, "bad.json");
+    (void)observer_design::gain_from_json(j, "bad.json");
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -31,8 +31,8 @@ std::string error_of(const nlohmann::json& j) {
 TEST(GainFile, RoundTripKeepsTheGainAndItsFigures) {
   const std::filesystem::path file =
       std::filesystem::temp_directory_path() / "semiactive_gain_roundtrip.json";
-  observer::save_gain(gain(), file);
-  const observer::ObserverGain back = observer::load_gain(file);
+  observer_design::save_gain(gain(), file);
+  const observer::ObserverGain back = observer_design::load_gain(file);
   EXPECT_EQ((back.L - gain().L).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(back.set, model::MeasurementSet::production);
   EXPECT_EQ(back.method, observer::DesignMethod::riccati);
@@ -45,7 +45,7 @@ TEST(GainFile, RoundTripKeepsTheGainAndItsFigures) {
 }
 
 TEST(GainFile, EachKindOfBadFileIsRejectedNamingTheField) {
-  const nlohmann::json good = observer::gain_to_json(gain());
+  const nlohmann::json good = observer_design::gain_to_json(gain());
   ASSERT_EQ(error_of(good), "");
 
   nlohmann::json j = good;
@@ -99,7 +99,8 @@ observer::ObserverGain scheduled_for_format() {
 
 TEST(GainFile, ScheduledGainRoundTripsWithItsFilterGainsAndFigures) {
   const observer::ObserverGain g = scheduled_for_format();
-  const observer::ObserverGain back = observer::gain_from_json(observer::gain_to_json(g), "x.json");
+  const observer::ObserverGain back =
+      observer_design::gain_from_json(observer_design::gain_to_json(g), "x.json");
   EXPECT_EQ(back.damping, observer::DampingDesign::scheduled);
   EXPECT_EQ(back.schedule, observer::ScheduleKind::affine);
   ASSERT_EQ(back.filter_gains.size(), 5u);
@@ -113,18 +114,18 @@ TEST(GainFile, ScheduledGainRoundTripsWithItsFilterGainsAndFigures) {
 }
 
 TEST(GainFile, FormatOneFilesStillLoadAsNominalGains) {
-  nlohmann::json j = observer::gain_to_json(gain());
+  nlohmann::json j = observer_design::gain_to_json(gain());
   j["format"] = "semiactive-observer-gain/1";
   j.erase("damping_design");
   j.erase("vertex_radii");
   j.erase("design_seconds");
-  const observer::ObserverGain back = observer::gain_from_json(j, "old.json");
+  const observer::ObserverGain back = observer_design::gain_from_json(j, "old.json");
   EXPECT_EQ(back.damping, observer::DampingDesign::nominal);
   EXPECT_TRUE(back.filter_gains.empty());
 }
 
 TEST(GainFile, BadScheduledFileIsRejectedNamingTheField) {
-  const nlohmann::json good = observer::gain_to_json(scheduled_for_format());
+  const nlohmann::json good = observer_design::gain_to_json(scheduled_for_format());
   ASSERT_EQ(error_of(good), "");
   nlohmann::json j = good;
   j.erase("filter_gains");
@@ -168,7 +169,7 @@ TEST(GainFile, ShippedGainsAreTheDefaultNominalDesign) {
   for (const Shipped& f :
        {Shipped{"sedan_slides_lambda1.json", model::MeasurementSet::slides, 1.0},
         Shipped{"sedan_production_lambda098.json", model::MeasurementSet::production, 0.98}}) {
-    const observer::ObserverGain g = observer::load_gain(io::data_directory() / "observers" / f.file);
+    const observer::ObserverGain g = observer_design::load_gain(io::data_directory() / "observers" / f.file);
     EXPECT_EQ(g.damping, observer::DampingDesign::nominal) << f.file;
     EXPECT_EQ(g.damping, defaults.damping) << f.file;
     EXPECT_EQ(g.method, observer::DesignMethod::lmi) << f.file << ": " << g.solver_status;
@@ -197,7 +198,7 @@ TEST(GainFile, ShippedGainsAreTheDefaultNominalDesign) {
 
 TEST(GainFile, MissingOrMalformedFileIsAClearError) {
   try {
-    (void)observer::load_gain("data/observers/missing.json");
+    (void)observer_design::load_gain("data/observers/missing.json");
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "data/observers/missing.json: file not found");
@@ -205,7 +206,7 @@ TEST(GainFile, MissingOrMalformedFileIsAClearError) {
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "semiactive_gain_broken.json";
   std::ofstream(file) << "{ \"format\": ";
   try {
-    (void)observer::load_gain(file);
+    (void)observer_design::load_gain(file);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();

@@ -65,13 +65,14 @@ TEST(GainSchedule, AffineWeightsAreTheNormalisedDampingOffsets) {
 
 // The SDP's solution satisfies every LMI block at every vertex, recomputed here from P, Y_g, R.
 TEST(GainSchedule, LmiResidualsArePositiveAtEveryVertex) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   const MeasurementSet set = MeasurementSet::slides;
   const observer::DesignSettings s = testing::scheduled_settings(set);
   const observer::AugmentedModel m = augmented(set, s.lambda);
   const std::vector<observer::DampingVertex> vertices = observer::damping_vertices(m, testing::sedan());
-  const observer::ScaledModel scaled = observer::scale_filtered(m, testing::sedan(), vertices, s);
-  const observer::LmiSolution lmi = observer::solve_h2_lmi(scaled, s);
+  const observer_design::ScaledModel scaled =
+      observer_design::scale_filtered(m, testing::sedan(), vertices, s);
+  const observer_design::LmiSolution lmi = observer_design::solve_h2_lmi(scaled, s);
   ASSERT_TRUE(lmi.csdp_code == 0 || lmi.csdp_code == 3) << lmi.status;
   ASSERT_EQ(lmi.Y_gains.size(), 5u);
   constexpr int n = observer::kAugmentedStates;
@@ -94,7 +95,7 @@ TEST(GainSchedule, LmiResidualsArePositiveAtEveryVertex) {
     worst = std::min(worst, e);
   }
   const Eigen::Vector3d eig =
-      observer::lmi_min_eigenvalues(scaled, s.mu, s.radius, lmi.P, lmi.Y_gains, lmi.R);
+      observer_design::lmi_min_eigenvalues(scaled, s.mu, s.radius, lmi.P, lmi.Y_gains, lmi.R);
   for (int k = 0; k < 3; ++k) EXPECT_GT(eig(k), 0.0) << "block kind " << k;
   EXPECT_NEAR(worst, eig(0), 1e-6 * std::max(1.0, std::abs(eig(0))));
   std::cout << "scheduled LMI: " << lmi.variables << " variables, " << lmi.blocks << " blocks, gamma "
@@ -167,7 +168,7 @@ TEST(GainSchedule, EstimateConvergesWhileTheDampingSwitchesRandomlyEveryStep) {
 }
 
 TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   // The same test must be able to fail: the nominal design in the faster disk (0.2, 0.5), whose error
   // matrix is unstable at the c_max vertex (spectral radius 2.86), diverges. (The default nominal gain
   // passes it, see the next test: its worst vertex radius is 0.98 < 1; the divergence seen in closed
@@ -175,8 +176,8 @@ TEST(GainSchedule, TheSwitchingTestFailsForANominalGain) {
   observer::DesignSettings s = testing::settings_for(MeasurementSet::slides, observer::DesignMethod::lmi);
   s.mu = 0.2;
   s.radius = 0.5;
-  const observer::ObserverGain fast =
-      observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod, MeasurementSet::slides, s);
+  const observer::ObserverGain fast = observer_design::design_observer(
+      testing::sedan(), model::kDefaultSamplingPeriod, MeasurementSet::slides, s);
   ASSERT_EQ(fast.damping, observer::DampingDesign::nominal);
   ASSERT_LT(fast.disk_distance, 0.5);  // a good gain at c_nom ...
   EXPECT_GT(fast.vertex_radius, 1.0);  // ... unstable at a damping vertex
@@ -192,7 +193,7 @@ TEST(GainSchedule, TheShippedDefaultNominalGainsConvergeWhileTheDampingSwitches)
   // The default (nominal, disk 0.35/0.6) carries no switching guarantee, but every vertex of its error
   // matrix is Schur stable (worst spectral radius 0.981) and under the same random switching it converges.
   for (const char* file : {"sedan_slides_lambda1.json", "sedan_production_lambda098.json"}) {
-    const observer::ObserverGain g = observer::load_gain(io::data_directory() / "observers" / file);
+    const observer::ObserverGain g = observer_design::load_gain(io::data_directory() / "observers" / file);
     ASSERT_EQ(g.damping, observer::DampingDesign::nominal) << file;
     EXPECT_LT(g.vertex_radius, 1.0) << file;
     for (unsigned seed : {1u, 2u, 3u}) {

@@ -58,8 +58,8 @@ TEST(KalmanObserver, AtConstantNominalDampingConvergesToTheRiccatiDesign) {
 
     observer::DesignSettings design =
         testing::settings_for(MeasurementSet::slides, observer::DesignMethod::riccati);
-    const observer::ScaledModel scaled = observer::scale(kf.model(), design);
-    const observer::GainMatrix L_s = observer::solve_riccati_gain(scaled, 0.0, 1.0, q);
+    const observer_design::ScaledModel scaled = observer_design::scale(kf.model(), design);
+    const observer::GainMatrix L_s = observer_design::solve_riccati_gain(scaled, 0.0, 1.0, q);
     const observer::GainMatrix L = scaled.T.asDiagonal() * L_s * scaled.F.cwiseInverse().asDiagonal();
     const observer::GainMatrix L_kalman = kf.model().A * kf.filter_gain();
     EXPECT_LT((L_kalman - L).norm(), 1e-7 * L.norm()) << "q " << q;

@@ -13,7 +13,7 @@ namespace semiactive {
 namespace {
 
 TEST(ObserverCommand, DesignWritesAUsableGainAndASummary) {
-  if (!observer::lmi_design_available())
+  if (!observer_design::lmi_design_available())
     GTEST_SKIP() << "semiactive was built without CSDP: the LMI design is unavailable";
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / "semiactive_observer_cli_gain.json";
@@ -26,7 +26,7 @@ TEST(ObserverCommand, DesignWritesAUsableGainAndASummary) {
   for (const char* text : {"detectable", "method lmi", "CSDP: success", "gamma", "Lyapunov", "max |z|"}) {
     EXPECT_NE(result.output.find(text), std::string::npos) << text << "\n" << result.output;
   }
-  const observer::ObserverGain gain = observer::load_gain(out);
+  const observer::ObserverGain gain = observer_design::load_gain(out);
   EXPECT_EQ(gain.set, model::MeasurementSet::production);
   EXPECT_DOUBLE_EQ(gain.lambda, 0.98);
   EXPECT_LT(gain.disk_distance, gain.radius);
@@ -54,7 +54,7 @@ TEST(ObserverCommand, RiccatiMethodNeedsNoSdp) {
   const auto result =
       testing::run_cli("observer design --measurements slides --method riccati --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_EQ(observer::load_gain(out).method, observer::DesignMethod::riccati);
+  EXPECT_EQ(observer_design::load_gain(out).method, observer::DesignMethod::riccati);
   std::filesystem::remove(out);
 }
 

@@ -17,15 +17,16 @@ observer::AugmentedModel augmented(MeasurementSet set, double lambda) {
 }
 
 TEST(ObserverDesign, LmiSolutionSatisfiesTheLmisAndPlacesThePoles) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::DesignSettings s = testing::settings_for(set, DesignMethod::lmi);
     const observer::AugmentedModel m = augmented(set, s.lambda);
-    const observer::ScaledModel scaled = observer::scale(m, s);
-    const observer::LmiSolution lmi = observer::solve_h2_lmi(scaled, s);
+    const observer_design::ScaledModel scaled = observer_design::scale(m, s);
+    const observer_design::LmiSolution lmi = observer_design::solve_h2_lmi(scaled, s);
     EXPECT_EQ(lmi.csdp_code, 0) << lmi.status;
     // Recomputed independently of the solver's report: every block positive definite, P > 0.
-    const Eigen::Vector3d eig = observer::lmi_min_eigenvalues(scaled, s.mu, s.radius, lmi.P, lmi.Y, lmi.R);
+    const Eigen::Vector3d eig =
+        observer_design::lmi_min_eigenvalues(scaled, s.mu, s.radius, lmi.P, lmi.Y, lmi.R);
     for (int i = 0; i < 3; ++i) EXPECT_GT(eig(i), 0.0) << "block " << i;
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<observer::AugmentedMatrix>(lmi.P).eigenvalues().minCoeff(), 0.0);
     EXPECT_NEAR(lmi.gamma * lmi.gamma, lmi.R.trace(), 1e-12);
@@ -39,7 +40,7 @@ TEST(ObserverDesign, LmiSolutionSatisfiesTheLmisAndPlacesThePoles) {
 }
 
 TEST(ObserverDesign, BothMethodsStabiliseTheErrorWithinTheH2BoundAndRoughlyAgree) {
-  if (!observer::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
+  if (!observer_design::lmi_design_available()) GTEST_SKIP() << testing::kWithoutCsdp;
   for (MeasurementSet set : {MeasurementSet::slides, MeasurementSet::production}) {
     const observer::ObserverGain& lmi = testing::sedan_gain(set, DesignMethod::lmi);
     const observer::ObserverGain& ric = testing::sedan_gain(set, DesignMethod::riccati);
@@ -112,8 +113,8 @@ TEST(ObserverDesign, UndetectableConfigurationIsRefusedWithTheModes) {
   observer::DesignSettings s = testing::settings_for(MeasurementSet::production, DesignMethod::lmi);
   s.lambda = 1.0;
   try {
-    (void)observer::design_observer(testing::sedan(), model::kDefaultSamplingPeriod,
-                                    MeasurementSet::production, s);
+    (void)observer_design::design_observer(testing::sedan(), model::kDefaultSamplingPeriod,
+                                           MeasurementSet::production, s);
     FAIL() << "expected a refusal";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();

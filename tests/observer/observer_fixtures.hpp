@@ -9,7 +9,7 @@
 
 namespace semiactive::testing {
 
-/// Why a test of the LMI design is skipped in a build without CSDP (observer::lmi_design_available()).
+/// Why a test of the LMI design is skipped in a build without CSDP (observer_design::lmi_design_available()).
 inline constexpr const char* kWithoutCsdp =
     "semiactive was built without CSDP: the LMI design is unavailable";
 
@@ -52,18 +52,18 @@ inline const observer::ObserverGain& scheduled_gain(model::MeasurementSet set) {
   const std::filesystem::path folder = io::data_directory() / "observers";
   if (set == model::MeasurementSet::slides) {
     static const observer::ObserverGain g =
-        observer::load_gain(folder / "sedan_slides_lambda1_scheduled.json");
+        observer_design::load_gain(folder / "sedan_slides_lambda1_scheduled.json");
     return g;
   }
   static const observer::ObserverGain g =
-      observer::load_gain(folder / "sedan_production_lambda098_scheduled.json");
+      observer_design::load_gain(folder / "sedan_production_lambda098_scheduled.json");
   return g;
 }
 
 /// The default designs of the sedan, each made on first use: slides with lambda 1, production with 0.98.
 inline const observer::ObserverGain& sedan_gain(model::MeasurementSet set, observer::DesignMethod method) {
   const auto design = [](model::MeasurementSet s, observer::DesignMethod m) {
-    return observer::design_observer(sedan(), model::kDefaultSamplingPeriod, s, settings_for(s, m));
+    return observer_design::design_observer(sedan(), model::kDefaultSamplingPeriod, s, settings_for(s, m));
   };
   using model::MeasurementSet;
   using observer::DesignMethod;

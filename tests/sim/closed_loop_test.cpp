@@ -131,13 +131,13 @@ TEST(ObserverGainForScenario, IsTheShippedDefaultGainWhenTheSettingsMatchElseADe
   s.observer = ObserverKind::gain;  // the default is the Kalman filter
   const model::FullCarModel car(s.vehicle);
   const observer::ObserverGain shipped =
-      observer::load_gain(io::data_directory() / "observers" / "sedan_slides_lambda1.json");
+      observer_design::load_gain(io::data_directory() / "observers" / "sedan_slides_lambda1.json");
   const observer::ObserverGain g = scenario_observer_gain(s, car);
   EXPECT_EQ(g.damping, observer::DampingDesign::nominal);
   EXPECT_DOUBLE_EQ(g.radius, 0.6);
   EXPECT_EQ((g.L - shipped.L).cwiseAbs().maxCoeff(), 0.0);
-  s.sensors.acceleration_noise = 0.2;       // four times noisier accelerometers: a slower, different gain
-  if (!observer::lmi_design_available()) {  // no shipped gain for these settings, and no design
+  s.sensors.acceleration_noise = 0.2;  // four times noisier accelerometers: a slower, different gain
+  if (!observer_design::lmi_design_available()) {  // no shipped gain for these settings, and no design
     EXPECT_THROW((void)scenario_observer_gain(s, car), std::runtime_error);
     return;
   }

@@ -15,14 +15,15 @@ namespace semiactive::catalogue {
 
 /// Throws std::invalid_argument for an unknown name (listing the known ones) or a bad setting
 /// (naming the file and key). `settings` may be null: every setting takes its default.
-std::unique_ptr<control::Controller> make_controller(std::string_view name, const ControllerContext& context,
+std::unique_ptr<control::Controller> make_controller(std::string_view name,
+                                                     const realtime_catalogue::ControllerContext& context,
                                                      io::TomlTable* settings = nullptr);
 
 /// The names make_controller accepts, with a one-line description each: the real-time laws, then the
 /// offline ones.
-std::vector<ControllerInfo> controller_catalogue();
+std::vector<realtime_catalogue::ControllerInfo> controller_catalogue();
 
 /// The catalogue's entry of the named law; empty for a name it does not have.
-std::optional<ControllerInfo> find_controller(std::string_view name);
+std::optional<realtime_catalogue::ControllerInfo> find_controller(std::string_view name);
 
 }  // namespace semiactive::catalogue

@@ -44,7 +44,7 @@ class ReplayLaw final : public control::Controller {
 
 /// The law of the catalogue: `file` (required; relative to the settings file's folder) from the
 /// [controllers.replay] table.
-std::unique_ptr<control::Controller> make_replay_law(const ControllerContext& context,
+std::unique_ptr<control::Controller> make_replay_law(const realtime_catalogue::ControllerContext& context,
                                                      io::TomlTable* settings);
 
 }  // namespace semiactive::catalogue

@@ -13,9 +13,9 @@
 namespace semiactive::control_setup {
 
 /// A law by name, its context and its settings table (null: defaults); the real-time catalogue's
-/// catalogue::make_realtime_controller, or the catalogue of every law a layer up.
+/// realtime_catalogue::make_realtime_controller, or the catalogue of every law a layer up.
 using LawByName = std::function<std::unique_ptr<control::Controller>(
-    std::string_view name, const catalogue::ControllerContext& context, io::TomlTable* settings)>;
+    std::string_view name, const realtime_catalogue::ControllerContext& context, io::TomlTable* settings)>;
 
 /// The checks of the period a setup's unit runs: each measurement against the car's range; with an
 /// observer, the divergence test with the sensors' noise levels (the observer design's where the sensors
@@ -29,6 +29,6 @@ ecu::PeriodChecks period_checks(const ControlSetup& setup);
 /// observer's design or gain file throws.
 std::unique_ptr<ecu::ControlUnit> make_control_unit(
     const ControlSetup& setup, const model::VehicleParameters& vehicle, std::string_view controller,
-    double speed_mps, const LawByName& make_law = catalogue::make_realtime_controller);
+    double speed_mps, const LawByName& make_law = realtime_catalogue::make_realtime_controller);
 
 }  // namespace semiactive::control_setup

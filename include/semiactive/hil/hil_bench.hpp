@@ -24,10 +24,10 @@
 #include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/observer/state_estimator.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::hil {
 
 struct HilSettings {
-  SocketAddress ecu;
+  ecu::SocketAddress ecu;
   bool lock_step = false;
   double ts = 0.005;  ///< control period [s]
   long periods = 0;   ///< of the run (storage is sized for it)
@@ -40,14 +40,14 @@ struct HilSettings {
   /// watchdog's reaction; negative: never.
   double cut_link_at_s = -1.0;
   /// What the bench runs (link_fingerprint.hpp), sent in the hello that opens the session.
-  LinkFingerprint fingerprint;
+  ecu::LinkFingerprint fingerprint;
 };
 
 /// How the hello that opens a run went.
 struct SessionOpening {
-  bool answered = false;  ///< the ECU answered within the time given
-  bool accepted = false;  ///< the ECU opened the session (its fingerprint agreed with the bench's)
-  LinkFingerprint ecu;    ///< the ECU's fingerprint (when answered)
+  bool answered = false;     ///< the ECU answered within the time given
+  bool accepted = false;     ///< the ECU opened the session (its fingerprint agreed with the bench's)
+  ecu::LinkFingerprint ecu;  ///< the ECU's fingerprint (when answered)
   /// What differs, the bench's configuration "here" and the ECU's "there" (empty: they agree).
   std::string mismatch;
 };
@@ -103,7 +103,7 @@ class HilBench {
 
   HilSettings settings_;
   model::DampingBounds bounds_;
-  UdpSocket socket_;
+  ecu::UdpSocket socket_;
   LinkFigures figures_;
   std::vector<std::uint8_t> answered_;  ///< per period
   control::DampingCommand held_;        ///< the command in force
@@ -114,8 +114,8 @@ class HilBench {
   std::int64_t t0_ns_ = 0, last_send_ns_ = 0;
   std::uint32_t period_ = 0, sent_ = 0;
   bool cut_ = false;
-  DecodedPacket decoded_;
-  std::array<std::byte, kMaxPacketSize> buffer_{};
+  ecu::DecodedPacket decoded_;
+  std::array<std::byte, ecu::kMaxPacketSize> buffer_{};
 };
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::hil

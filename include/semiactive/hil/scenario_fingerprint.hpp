@@ -7,10 +7,10 @@
 #include "semiactive/ecu/link_fingerprint.hpp"
 #include "semiactive/sim/scenario.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::hil {
 
 /// `law` empty: the law is not known (not compared). The settings fingerprint is FNV-1a of the law's
 /// table as TOML text (a scenario without the table: the fingerprint of an empty table, the defaults).
-LinkFingerprint scenario_link_fingerprint(const sim::Scenario& scenario, std::string_view law);
+ecu::LinkFingerprint scenario_link_fingerprint(const sim::Scenario& scenario, std::string_view law);
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::hil

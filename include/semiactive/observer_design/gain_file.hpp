@@ -16,16 +16,16 @@
 
 #include "semiactive/observer/observer_gain.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
 
-nlohmann::json gain_to_json(const ObserverGain& gain);
+nlohmann::json gain_to_json(const observer::ObserverGain& gain);
 /// Throws std::invalid_argument "origin: key: reason" (missing key, wrong type, wrong size, not finite,
 /// out of range).
-ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin = "gain");
+observer::ObserverGain gain_from_json(const nlohmann::json& j, const std::string& origin = "gain");
 
 /// Writes the file (creating its folder); throws std::runtime_error when it cannot.
-void save_gain(const ObserverGain& gain, const std::filesystem::path& file);
+void save_gain(const observer::ObserverGain& gain, const std::filesystem::path& file);
 /// Throws std::runtime_error "file: file not found" / a JSON syntax error, or gain_from_json's errors.
-ObserverGain load_gain(const std::filesystem::path& file);
+observer::ObserverGain load_gain(const std::filesystem::path& file);
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

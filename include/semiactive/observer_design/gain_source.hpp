@@ -11,12 +11,12 @@
 #include "semiactive/observer/design_settings.hpp"
 #include "semiactive/observer/observer_gain.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
 
 /// What a configuration asks of the gain.
 struct GainRequest {
   std::filesystem::path file;          ///< a gain file; empty: the design below
-  DesignSettings design;               ///< the design when no file is given (the sensors' noise in it)
+  observer::DesignSettings design;     ///< the design when no file is given (the sensors' noise in it)
   std::string origin;                  ///< the configuration's file and key, named in errors
   std::filesystem::path vehicle_file;  ///< the car's file, named when a gain file fits other parameters
 };
@@ -25,7 +25,7 @@ struct GainRequest {
 /// vehicle, measurement set, period or damping range, or for other parameters of the same vehicle (its
 /// error poles differ), throws std::invalid_argument "origin: gain file: reason"; load_gain's and
 /// design_observer's errors pass through.
-ObserverGain observer_gain_for(const GainRequest& request, const model::FullCarModel& car,
-                               const model::DiscreteModel& discrete);
+observer::ObserverGain observer_gain_for(const GainRequest& request, const model::FullCarModel& car,
+                                         const model::DiscreteModel& discrete);
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

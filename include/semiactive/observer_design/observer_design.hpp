@@ -21,19 +21,19 @@
 #include "semiactive/observer/detectability.hpp"
 #include "semiactive/observer/observer_gain.hpp"
 
-namespace semiactive::observer {
+namespace semiactive::observer_design {
 
 /// The augmented model in the design's scaled coordinates.
 struct ScaledModel {
-  AugmentedMatrix A;        ///< T^-1 A_obs T
-  AugmentedOutputMatrix C;  ///< F^-1 C_obs T
-  AugmentedVector T;        ///< state scale (18)
-  OutputVector F;           ///< noise levels (8)
+  observer::AugmentedMatrix A;        ///< T^-1 A_obs T
+  observer::AugmentedOutputMatrix C;  ///< F^-1 C_obs T
+  observer::AugmentedVector T;        ///< state scale (18)
+  observer::OutputVector F;           ///< noise levels (8)
   /// Vertex designs (robust, scheduled): the LMIs are written at each vertex i on the pair
   /// (A_vertices[i], C_vertices[i]) with the gain variable Y(i) = sum_g vertex_weights[i][g] Y_g of the
   /// `gains` gain variables (robust: 1 gain, weight 1). Empty: the nominal design at (A, C).
-  std::vector<AugmentedMatrix> A_vertices;
-  std::vector<AugmentedOutputMatrix> C_vertices;
+  std::vector<observer::AugmentedMatrix> A_vertices;
+  std::vector<observer::AugmentedOutputMatrix> C_vertices;
   std::vector<std::vector<double>> vertex_weights;
   int gains = 1;
   /// Vertex designs: the H2 LMIs at every vertex (true), or once at (A, C) with the gain
@@ -41,25 +41,26 @@ struct ScaledModel {
   bool h2_at_vertices = true;
   std::vector<double> nominal_weights;
 };
-ScaledModel scale(const AugmentedModel& model, const DesignSettings& settings);
+ScaledModel scale(const observer::AugmentedModel& model, const observer::DesignSettings& settings);
 /// The robust or scheduled design in the observer's filtered form: the error e[k|k] =
 /// (I - M C(c)) A(c) e[k-1|k-1], so the LMIs are written on the pairs (A(c_i), C(c_i) A(c_i)) at the
 /// vertices (and (A_obs, C_obs A_obs) for the nominal H2 part), with Y = P M_s; gains and weights from
 /// settings.damping and settings.schedule.
-ScaledModel scale_filtered(const AugmentedModel& model, const model::FullCarModel& car,
-                           const std::vector<DampingVertex>& vertices, const DesignSettings& settings);
+ScaledModel scale_filtered(const observer::AugmentedModel& model, const model::FullCarModel& car,
+                           const std::vector<observer::DampingVertex>& vertices,
+                           const observer::DesignSettings& settings);
 
 /// The SDP's solution in scaled coordinates, and the smallest eigenvalue of each LMI block.
 struct LmiSolution {
   int csdp_code = -1;  ///< easy_sdp's return code (0 success, 3 partial success, ...)
   std::string status;  ///< readable
   double primal_objective = 0.0, dual_objective = 0.0;
-  AugmentedMatrix P;  ///< 18 x 18
-  GainMatrix Y;       ///< 18 x 8 (vertex designs: the gain at the nominal weights, or Y_0)
-  Eigen::Matrix<double, kOutputs, kOutputs> R;                ///< 8 x 8
-  GainMatrix L_scaled;                                        ///< P^-1 Y
-  std::vector<GainMatrix> Y_gains;                            ///< every gain variable Y_g (vertex designs)
-  std::vector<GainMatrix> L_gains_scaled;                     ///< P^-1 Y_g
+  observer::AugmentedMatrix P;  ///< 18 x 18
+  observer::GainMatrix Y;       ///< 18 x 8 (vertex designs: the gain at the nominal weights, or Y_0)
+  Eigen::Matrix<double, observer::kOutputs, observer::kOutputs> R;  ///< 8 x 8
+  observer::GainMatrix L_scaled;                                    ///< P^-1 Y
+  std::vector<observer::GainMatrix> Y_gains;                  ///< every gain variable Y_g (vertex designs)
+  std::vector<observer::GainMatrix> L_gains_scaled;           ///< P^-1 Y_g
   int variables = 0, blocks = 0;                              ///< size of the SDP
   double gamma = 0.0;                                         ///< sqrt(trace R)
   Eigen::Vector3d min_eigenvalues = Eigen::Vector3d::Zero();  ///< disk, H2 and R blocks (min over vertices)
@@ -74,23 +75,24 @@ bool lmi_design_available() noexcept;
 /// Solves the LMIs with CSDP (no detectability check: design_observer does that). Throws
 /// std::runtime_error when CSDP cannot be run or semiactive was built without it; a failed solve is
 /// reported in csdp_code/status.
-LmiSolution solve_h2_lmi(const ScaledModel& scaled, const DesignSettings& settings);
+LmiSolution solve_h2_lmi(const ScaledModel& scaled, const observer::DesignSettings& settings);
 
 /// Smallest eigenvalues of the three LMI blocks at (P, Y, R) (positive when the LMIs hold); with
 /// vertices, the disk and H2 blocks are the smallest over the vertices.
 Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
-                                    const AugmentedMatrix& P, const GainMatrix& Y,
-                                    const Eigen::Matrix<double, kOutputs, kOutputs>& R);
+                                    const observer::AugmentedMatrix& P, const observer::GainMatrix& Y,
+                                    const Eigen::Matrix<double, observer::kOutputs, observer::kOutputs>& R);
 /// The same with every gain variable Y_g (vertex designs).
 Eigen::Vector3d lmi_min_eigenvalues(const ScaledModel& scaled, double mu, double radius,
-                                    const AugmentedMatrix& P, const std::vector<GainMatrix>& Y,
-                                    const Eigen::Matrix<double, kOutputs, kOutputs>& R);
+                                    const observer::AugmentedMatrix& P,
+                                    const std::vector<observer::GainMatrix>& Y,
+                                    const Eigen::Matrix<double, observer::kOutputs, observer::kOutputs>& R);
 
 /// The stabilising solution of the filter Riccati equation on the scaled pair
 /// (A_d, C_d) = ((A_s - mu I)/varrho, C_s/varrho) with process noise q I and unit measurement noise,
 /// by the structure-preserving doubling algorithm; returns L_s = A_d X C_d' (C_d X C_d' + I)^-1.
 /// Throws std::runtime_error when the iteration does not converge.
-GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radius, double q);
+observer::GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radius, double q);
 
 /// Builds the augmented model, checks detectability (throws std::invalid_argument with the report's
 /// message when the disk cannot be reached), designs by the chosen method (LMI: nominal, robust or
@@ -103,9 +105,9 @@ GainMatrix solve_riccati_gain(const ScaledModel& scaled, double mu, double radiu
 /// the disk (else std::runtime_error); a nominal gain that leaves a vertex unstable is kept with a
 /// "WARNING: ... vertex" note naming the worst vertex in solver_status. Throws std::runtime_error when a
 /// check fails.
-ObserverGain design_observer(const model::FullCarModel& car, double ts, model::MeasurementSet set,
-                             const DesignSettings& settings);
-ObserverGain design_observer(const model::FullCarModel& car, const model::DiscreteModel& discrete,
-                             const DesignSettings& settings);
+observer::ObserverGain design_observer(const model::FullCarModel& car, double ts, model::MeasurementSet set,
+                                       const observer::DesignSettings& settings);
+observer::ObserverGain design_observer(const model::FullCarModel& car, const model::DiscreteModel& discrete,
+                                       const observer::DesignSettings& settings);
 
-}  // namespace semiactive::observer
+}  // namespace semiactive::observer_design

@@ -13,7 +13,7 @@
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/discretisation.hpp"
 
-namespace semiactive::catalogue {
+namespace semiactive::realtime_catalogue {
 
 /// What a law may use at set-up: the car, its discrete model at the control period, the measurement set.
 /// The law keeps pointers to the car and the discrete model: both must outlive it.
@@ -52,4 +52,4 @@ std::unique_ptr<control::Controller> make_realtime_controller(std::string_view n
 /// The names make_realtime_controller accepts, in the catalogue's order.
 std::vector<ControllerInfo> realtime_controller_catalogue();
 
-}  // namespace semiactive::catalogue
+}  // namespace semiactive::realtime_catalogue
