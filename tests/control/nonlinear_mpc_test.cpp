@@ -210,7 +210,7 @@ TEST(NonlinearMpc, FallsBackToAnAdmissibleCommandOnANonFiniteState) {
   EXPECT_FALSE(mpc.compute({0.0, nullptr, &x, &w}).fallback);
 }
 
-std::string factory_error(const std::string& text, const catalogue::ControllerContext& context) {
+std::string factory_error(const std::string& text, const realtime_catalogue::ControllerContext& context) {
   testing::ParsedSettings p(text);
   try {
     catalogue::make_controller("nmpc", context, &p.table);
