@@ -6,7 +6,7 @@
 
 #include "semiactive/metrics/percentiles.hpp"
 
-namespace semiactive::ecu {
+namespace semiactive::hil {
 
 namespace {
 constexpr std::uint32_t kNoSequence = std::numeric_limits<std::uint32_t>::max();
@@ -92,10 +92,10 @@ std::unique_ptr<observer::StateEstimator> HilBench::estimator() {
 
 SessionOpening HilBench::open_session(double timeout_s) {
   SessionOpening result;
-  HelloPacket hello;
+  ecu::HelloPacket hello;
   hello.fingerprint = settings_.fingerprint;
-  const std::size_t n = encode(hello, PacketKind::hello, buffer_);
-  std::array<std::byte, kMaxPacketSize> in{};
+  const std::size_t n = encode(hello, ecu::PacketKind::hello, buffer_);
+  std::array<std::byte, ecu::kMaxPacketSize> in{};
   const std::int64_t until = ecu_link::monotonic_ns() + std::llround(timeout_s * 1e9);
   for (std::int64_t now = ecu_link::monotonic_ns(); now < until; now = ecu_link::monotonic_ns()) {
     socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
@@ -104,13 +104,13 @@ SessionOpening HilBench::open_session(double timeout_s) {
     for (long got; (got = socket_.receive(in, resend, from)) != ecu_link::UdpSocket::kTimedOut;) {
       if (got < 0) continue;
       decode(std::span<const std::byte>(in.data(), static_cast<std::size_t>(got)), decoded_);
-      if (decoded_.error != DecodeError::none || decoded_.kind != PacketKind::hello_answer ||
+      if (decoded_.error != ecu::DecodeError::none || decoded_.kind != ecu::PacketKind::hello_answer ||
           !(from == settings_.ecu)) {
         ++figures_.bad_packets;
         continue;
       }
       result.answered = true;
-      result.accepted = (decoded_.hello.flags & hello_flag::accepted) != 0;
+      result.accepted = (decoded_.hello.flags & ecu::hello_flag::accepted) != 0;
       result.ecu = decoded_.hello.fingerprint;
       result.mismatch = describe_mismatch(settings_.fingerprint, result.ecu);
       if (result.mismatch.empty() && !result.accepted) result.mismatch = "the ECU refused the session";
@@ -131,16 +131,16 @@ HilBench::Received HilBench::receive_answer(std::uint32_t sequence, std::int64_t
       continue;  // a signal: wait on
     }
     decode(std::span<const std::byte>(buffer_.data(), static_cast<std::size_t>(n)), decoded_);
-    if (decoded_.error == DecodeError::none && decoded_.kind == PacketKind::hello_answer &&
+    if (decoded_.error == ecu::DecodeError::none && decoded_.kind == ecu::PacketKind::hello_answer &&
         from == settings_.ecu)
       continue;  // the answer to a repeated hello of open_session()
-    if (decoded_.error != DecodeError::none || !(from == settings_.ecu) ||
-        decoded_.kind != PacketKind::command) {
+    if (decoded_.error != ecu::DecodeError::none || !(from == settings_.ecu) ||
+        decoded_.kind != ecu::PacketKind::command) {
       ++figures_.bad_packets;
       continue;
     }
-    const CommandPacket& c = decoded_.command;
-    if (c.flags & command_flag::watchdog) {
+    const ecu::CommandPacket& c = decoded_.command;
+    if (c.flags & ecu::command_flag::watchdog) {
       ++figures_.watchdog_packets;
       if (cut_ && figures_.watchdog_reaction_ms < 0.0)
         figures_.watchdog_reaction_ms = static_cast<double>(now - last_send_ns_) * 1e-6;
@@ -156,11 +156,11 @@ HilBench::Received HilBench::receive_answer(std::uint32_t sequence, std::int64_t
                                        1e-3);
       figures_.ecu_compute_us.push_back(static_cast<double>(c.compute_ns) * 1e-3);
       held_.damping = c.damping;
-      held_.fallback = (c.flags & command_flag::fallback) != 0;
+      held_.fallback = (c.flags & ecu::command_flag::fallback) != 0;
       held_.solver_iterations = c.solver_iterations;
       state_ = c.state;
       road_ = c.road;
-      estimate_ok_ = (c.flags & command_flag::estimate_ok) != 0;
+      estimate_ok_ = (c.flags & ecu::command_flag::estimate_ok) != 0;
       return Received::answer;
     }
     if (known && c.sequence < sequence && answered_[c.sequence] == 0) {
@@ -190,9 +190,9 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   if (settings_.cut_link_at_s >= 0.0 && input.time >= settings_.cut_link_at_s) cut_ = true;
   if (cut_) {
     // Nothing is sent any more: what can still come is the watchdog's nominal command.
-    const std::int64_t deadline =
-        settings_.lock_step ? ecu_link::monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
-                            : start + period_ns;
+    const std::int64_t deadline = settings_.lock_step
+                                      ? ecu_link::monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
+                                      : start + period_ns;
     if (!settings_.lock_step) {
       while (receive_answer(kNoSequence, deadline) != Received::timed_out) {
       }
@@ -204,7 +204,7 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   }
   if (figures_.ecu_silent) return held_;
 
-  MeasurementPacket m;
+  ecu::MeasurementPacket m;
   m.sequence = k;
   m.time = input.time;
   m.y = *input.measurement;
@@ -231,7 +231,7 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
 }
 
 void HilBench::send_stop() noexcept {
-  const std::size_t n = encode_stop(period_, buffer_);
+  const std::size_t n = ecu::encode_stop(period_, buffer_);
   for (int i = 0; i < 3; ++i) socket_.send_to(std::span<const std::byte>(buffer_.data(), n), settings_.ecu);
 }
 
@@ -247,4 +247,4 @@ const LinkFigures& HilBench::finish(double linger_s) {
   return figures_;
 }
 
-}  // namespace semiactive::ecu
+}  // namespace semiactive::hil

@@ -24,7 +24,7 @@ using ecu::HelloPacket;
 using ecu::kMaxPacketSize;
 using ecu::LinkFingerprint;
 using ecu::make_link_fingerprint;
-using ecu::make_scenario_control_unit;
+using hil::make_scenario_control_unit;
 using ecu::MeasurementPacket;
 using ecu::PacketKind;
 namespace command_flag = ecu::command_flag;

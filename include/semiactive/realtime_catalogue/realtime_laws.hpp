@@ -13,7 +13,7 @@
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/model/discretisation.hpp"
 
-namespace semiactive::catalogue {
+namespace semiactive::realtime_catalogue {
 
 /// What a law may use at set-up: the car, its discrete model at the control period, the measurement set.
 /// The law keeps pointers to the car and the discrete model: both must outlive it.
@@ -31,10 +31,15 @@ struct ControllerContext {
   std::optional<control::DamperPrediction> damper = std::nullopt;
 };
 
-/// A law's name with a one-line description.
+/// A law's name with a one-line description, and what a caller running many laws must know of it.
 struct ControllerInfo {
   std::string name;
   std::string description;
+  /// The cost of one control period relative to a classic law's (a guide to scheduling many runs:
+  /// the costliest start first).
+  double relative_cost = 1.0;
+  /// The law's solver need not be re-entrant (IPOPT with MUMPS): its runs, in any thread, never overlap.
+  bool serialised = false;
 };
 
 /// Throws std::invalid_argument for a name that is no real-time law (listing them) or a bad setting
@@ -47,4 +52,4 @@ std::unique_ptr<control::Controller> make_realtime_controller(std::string_view n
 /// The names make_realtime_controller accepts, in the catalogue's order.
 std::vector<ControllerInfo> realtime_controller_catalogue();
 
-}  // namespace semiactive::catalogue
+}  // namespace semiactive::realtime_catalogue
