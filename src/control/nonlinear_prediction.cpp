@@ -1,5 +1,8 @@
 #include "semiactive/control/nonlinear_prediction.hpp"
 
+#include "semiactive/model/damper_law_slopes.hpp"
+#include "semiactive/model/period_tangents.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -20,7 +23,6 @@ NonlinearPrediction::NonlinearPrediction(const model::FullCarModel& car, const m
     decay_ = std::exp(-h_ / tau);
     mean_weight_ = tau / h_ * (1.0 - decay_);
   }
-  if (damper.law == DamperForceLaw::er) er_gain_ = damper.er.gain_at_reference();
   const model::CornerValues load = car.parameters().static_tyre_load();
   for (int c = 0; c < model::kCorners; ++c) {
     static_load_(c) = load[c];
@@ -34,18 +36,11 @@ NonlinearPrediction::NonlinearPrediction(const model::FullCarModel& car, const m
 
 void NonlinearPrediction::target(const model::CornerVector& u, model::CornerVector& sigma,
                                  model::CornerVector& slope) const noexcept {
+  const model::ErDamperLaw* er = damper_.law == DamperForceLaw::er ? &damper_.er : nullptr;
   for (int c = 0; c < model::kCorners; ++c) {
-    const double admissible = std::fmin(std::fmax(u(c), bounds_.c_min), bounds_.c_max);
-    // The closed box: a command on a bound moves the valve when it moves inwards (the LQ steps do).
-    const bool inside = u(c) >= bounds_.c_min && u(c) <= bounds_.c_max;
-    if (damper_.law == DamperForceLaw::linear) {
-      sigma(c) = admissible;
-      slope(c) = inside ? 1.0 : 0.0;
-    } else {
-      const double d = (admissible - damper_.er.c0) / er_gain_;
-      sigma(c) = std::fmin(std::fmax(d, 0.0), 1.0);
-      slope(c) = inside && d >= 0.0 && d <= 1.0 ? 1.0 / er_gain_ : 0.0;
-    }
+    const model::ValueAndSlope t = model::valve_target(u(c), bounds_.c_min, bounds_.c_max, er);
+    sigma(c) = t.value;
+    slope(c) = t.slope;
   }
 }
 
@@ -68,27 +63,8 @@ model::StateVector NonlinearPrediction::rate(const model::CornerVector& w, const
                                              ValveJacobian* fs) const noexcept {
   const model::CornerVector z = car_->deflection(x), v = car_->deflection_rate(x);
   model::CornerVector force, dz, dv, ds;
-  if (damper_.law == DamperForceLaw::linear) {
-    force = s.cwiseProduct(v);
-    dz.setZero();
-    dv = s;
-    ds = v;
-  } else {
-    const model::ErDamperLaw& e = damper_.er;
-    for (int c = 0; c < model::kCorners; ++c) {
-      const double th = std::tanh(e.c1 * v(c) + e.k1 * z(c));
-      const double raw = e.c0 * v(c) + e.k0 * z(c) + e.fc * s(c) * th;
-      if (raw * v(c) >= 0.0) {  // the damper cannot push: F = 0 where it would
-        const double sech2 = 1.0 - th * th;
-        force(c) = raw;
-        dz(c) = e.k0 + e.fc * s(c) * e.k1 * sech2;
-        dv(c) = e.c0 + e.fc * s(c) * e.c1 * sech2;
-        ds(c) = e.fc * th;
-      } else {
-        force(c) = dz(c) = dv(c) = ds(c) = 0.0;
-      }
-    }
-  }
+  model::damper_force_slopes(damper_.law == DamperForceLaw::er ? &damper_.er : nullptr, s, z, v, force, dz,
+                             dv, ds);
   if (fx != nullptr) {
     const auto b2 = car_->B2().bottomRows<model::kPositions>();
     *fx = car_->undamped_A().bottomRows<model::kPositions>() +
@@ -116,18 +92,7 @@ void NonlinearPrediction::period(const PredictionState& X, const model::CornerVe
   ValveJacobian Fs;
   CarJacobian* fx = derive ? &Fx : nullptr;
   ValveJacobian* fs = derive ? &Fs : nullptr;
-  if (derive) {
-    G.setZero();
-    G.leftCols<model::kStates>().setIdentity();
-    T.setZero();
-    T.rightCols<model::kCorners>() = slope.asDiagonal();
-    if (lag) {
-      S.setZero();
-      S.middleCols<model::kCorners>(model::kStates).setIdentity();
-    } else {
-      S = T;
-    }
-  }
+  if (derive) model::seed_period_tangents(slope, lag, G, S, T);
   const double h = h_;
   for (int j = 0; j < substeps_; ++j) {
     const double t0 = static_cast<double>(j) / substeps_, t1 = static_cast<double>(j + 1) / substeps_;

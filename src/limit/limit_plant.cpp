@@ -1,5 +1,8 @@
 #include "semiactive/limit/limit_plant.hpp"
 
+#include "semiactive/model/damper_law_slopes.hpp"
+#include "semiactive/model/period_tangents.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -26,10 +29,6 @@ LimitPlant::LimitPlant(const model::FullCarModel& car, const road::WheelRoad& ro
   if (!(damper.bounds.c_max > damper.bounds.c_min))
     throw std::invalid_argument("limit: damper: c_max must exceed c_min");
   blend_ = damper.time_constant > 0.0 ? 1.0 - std::exp(-h_ / damper.time_constant) : 1.0;
-  if (damper.kind == LimitDamper::er) {
-    const damper::ErDamperSettings& e = damper.er;
-    er_gain_ = e.fc * std::tanh(e.c1 * e.reference_rate) / e.reference_rate;
-  }
   const model::CornerValues load = car.parameters().static_tyre_load();
   for (int c = 0; c < model::kCorners; ++c) {
     tyres_[static_cast<std::size_t>(c)] = {car.parameters().axle(c).tyre_stiffness, load[c],
@@ -61,45 +60,18 @@ PeriodState LimitPlant::initial_state() const {
 void LimitPlant::target(const model::CornerVector& u, model::CornerVector& sigma,
                         model::CornerVector& slope) const {
   const model::DampingBounds& b = damper_.bounds;
+  const model::ErDamperLaw* er = damper_.kind == LimitDamper::er ? &damper_.er : nullptr;
   for (int c = 0; c < model::kCorners; ++c) {
-    const double admissible = std::fmin(std::fmax(u(c), b.c_min), b.c_max);
-    // The closed box: a command on a bound moves the damping when it moves inwards (the SCP's steps do).
-    const bool inside = u(c) >= b.c_min && u(c) <= b.c_max;
-    if (damper_.kind == LimitDamper::ideal) {
-      sigma(c) = admissible;
-      slope(c) = inside ? 1.0 : 0.0;
-    } else {
-      const double d = (admissible - damper_.er.c0) / er_gain_;
-      sigma(c) = std::fmin(std::fmax(d, 0.0), 1.0);
-      slope(c) = inside && d >= 0.0 && d <= 1.0 ? 1.0 / er_gain_ : 0.0;
-    }
+    const model::ValueAndSlope t = model::valve_target(u(c), b.c_min, b.c_max, er);
+    sigma(c) = t.value;
+    slope(c) = t.slope;
   }
 }
 
 void LimitPlant::damper_force(const model::CornerVector& z, const model::CornerVector& v,
                               const model::CornerVector& s, model::CornerVector& F, model::CornerVector& dz,
                               model::CornerVector& dv, model::CornerVector& ds) const {
-  if (damper_.kind == LimitDamper::ideal) {
-    F = s.cwiseProduct(v);
-    dz.setZero();
-    dv = s;
-    ds = v;
-    return;
-  }
-  const damper::ErDamperSettings& e = damper_.er;
-  for (int c = 0; c < model::kCorners; ++c) {
-    const double th = std::tanh(e.c1 * v(c) + e.k1 * z(c));
-    const double raw = e.c0 * v(c) + e.k0 * z(c) + e.fc * s(c) * th;
-    if (raw * v(c) >= 0.0) {  // the plant's projection onto the dissipative set: F = 0 where it would push
-      const double sech2 = 1.0 - th * th;
-      F(c) = raw;
-      dz(c) = e.k0 + e.fc * s(c) * e.k1 * sech2;
-      dv(c) = e.c0 + e.fc * s(c) * e.c1 * sech2;
-      ds(c) = e.fc * th;
-    } else {
-      F(c) = dz(c) = dv(c) = ds(c) = 0.0;
-    }
-  }
+  model::damper_force_slopes(damper_.kind == LimitDamper::er ? &damper_.er : nullptr, s, z, v, F, dz, dv, ds);
 }
 
 model::StateVector LimitPlant::rate(const model::CornerVector& w, const model::StateVector& x,
@@ -158,16 +130,7 @@ void LimitPlant::period(double& t, const PeriodState& X, const model::CornerVect
   JacobianS Fs;
   if (derive) {
     jacobian->samples.resize(static_cast<Eigen::Index>(kSampleValues) * steps_, kPeriodVariables);
-    G.setZero();
-    G.leftCols<model::kStates>().setIdentity();
-    T.setZero();
-    T.rightCols<kCommands>() = slope.asDiagonal();
-    if (lag) {
-      S.setZero();
-      S.middleCols<model::kCorners>(model::kStates).setIdentity();
-    } else {
-      S = T;
-    }
+    model::seed_period_tangents(slope, lag, G, S, T);
   }
   const double h = h_;
   for (int j = 0; j < steps_; ++j) {

@@ -84,7 +84,6 @@ class NonlinearPrediction {
   int substeps_;
   double decay_ = 0.0;      ///< exp(-h / tau) of one substep (0 without lag)
   double mean_weight_ = 0;  ///< the weight of s_k in the valve state's mean over a substep
-  double er_gain_ = 0.0;    ///< f_c tanh(c1 v_ref) / v_ref [N s/m per unit duty cycle]
   model::CornerVector static_load_, tyre_stiffness_;
   Eigen::Matrix<double, model::kCorners, model::kStates> deflection_, deflection_rate_;  ///< 4 x 14
 };

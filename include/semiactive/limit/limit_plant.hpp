@@ -103,7 +103,6 @@ class LimitPlant {
   LimitDamperSettings damper_;
   double ts_, h_, blend_;
   int steps_;
-  double er_gain_ = 0.0;  ///< f_c tanh(c1 v_ref) / v_ref [N s/m]
   std::array<plant::TyreContact, model::kCorners> tyres_;
   plant::BumpStop stop_;
   model::CornerVector unsprung_mass_, static_load_;
