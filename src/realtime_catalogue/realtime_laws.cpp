@@ -170,6 +170,33 @@ void add_classic_laws(std::vector<Entry>& e) {
 }
 
 /// The MPC laws; keys and defaults in mpc_settings.hpp and lpv_mpc.hpp.
+/// nmpc from its table: the law by name (nmpc_settings), the table's keys over it.
+std::unique_ptr<Controller> make_nmpc(const ControllerContext& c, io::TomlTable* t) {
+  control::NonlinearMpcSettings s = control::nmpc_settings(c.car->parameters());
+  if (t != nullptr) {
+    s.horizon = static_cast<int>(t->integer_or("horizon", s.horizon));
+    s.substeps = static_cast<int>(t->integer_or("substeps", s.substeps));
+    s.tyre_load_weight = t->number_or("tyre_load_weight", s.tyre_load_weight);
+    s.step_limit = t->number_or("step_limit", s.step_limit);
+    s.newton_steps = static_cast<int>(t->integer_or("newton_steps", s.newton_steps));
+    s.kappa = t->number_or("kappa", s.kappa);
+  }
+  // The road of the period after the last one is read: N + 1 columns of the sensor.
+  const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
+  if (preview == RoadPreviewKind::wheelbase) t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
+  s.preview = preview;
+  s.damper = read_damper_model(t, c);
+  try {
+    control::check(s);
+  } catch (const std::invalid_argument& error) {
+    const std::string what = error.what();
+    const auto colon = what.find(':');
+    if (t != nullptr && colon != std::string::npos) t->fail(what.substr(0, colon), what.substr(colon + 2));
+    throw;
+  }
+  return control::make_nonlinear_mpc(*c.car, c.discrete->ts, s);
+}
+
 void add_mpc_laws(std::vector<Entry>& e) {
   auto lpv_mpc = [](bool accurate) {
     return [accurate](const ControllerContext& c, io::TomlTable* t) {
@@ -226,33 +253,7 @@ void add_mpc_laws(std::vector<Entry>& e) {
                 "nonlinear MPC: one Gauss-Newton step a period (real-time iteration) on the car with its "
                 "damper's lag and force law, FMPC on the stage-wise LQ problem",
                 kNmpcRelativeCost},
-               [](const ControllerContext& c, io::TomlTable* t) {
-                 control::NonlinearMpcSettings s = control::nmpc_settings(c.car->parameters());
-                 if (t != nullptr) {
-                   s.horizon = static_cast<int>(t->integer_or("horizon", s.horizon));
-                   s.substeps = static_cast<int>(t->integer_or("substeps", s.substeps));
-                   s.tyre_load_weight = t->number_or("tyre_load_weight", s.tyre_load_weight);
-                   s.step_limit = t->number_or("step_limit", s.step_limit);
-                   s.newton_steps = static_cast<int>(t->integer_or("newton_steps", s.newton_steps));
-                   s.kappa = t->number_or("kappa", s.kappa);
-                 }
-                 // The road of the period after the last one is read: N + 1 columns of the sensor.
-                 const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
-                 if (preview == RoadPreviewKind::wheelbase)
-                   t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
-                 s.preview = preview;
-                 s.damper = read_damper_model(t, c);
-                 try {
-                   control::check(s);
-                 } catch (const std::invalid_argument& error) {
-                   const std::string what = error.what();
-                   const auto colon = what.find(':');
-                   if (t != nullptr && colon != std::string::npos)
-                     t->fail(what.substr(0, colon), what.substr(colon + 2));
-                   throw;
-                 }
-                 return control::make_nonlinear_mpc(*c.car, c.discrete->ts, s);
-               }});
+               make_nmpc});
   e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost", kMpcRelativeCost},
                [](const ControllerContext& c, io::TomlTable* t) {
                  return make_clipped_mpc(
