@@ -190,9 +190,9 @@ control::DampingCommand HilBench::exchange(const control::ControllerInput& input
   if (settings_.cut_link_at_s >= 0.0 && input.time >= settings_.cut_link_at_s) cut_ = true;
   if (cut_) {
     // Nothing is sent any more: what can still come is the watchdog's nominal command.
-    const std::int64_t deadline = settings_.lock_step
-                                      ? ecu_link::monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
-                                      : start + period_ns;
+    const std::int64_t deadline =
+        settings_.lock_step ? ecu_link::monotonic_ns() + std::llround(settings_.answer_timeout_s * 1e9)
+                            : start + period_ns;
     if (!settings_.lock_step) {
       while (receive_answer(kNoSequence, deadline) != Received::timed_out) {
       }

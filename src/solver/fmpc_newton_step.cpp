@@ -30,8 +30,7 @@ void FmpcWorkspace::choose_newton_step() {
   use_pairs =
       settings.partial_condensing && !has_general && detail::PairedRiccati::pays_off(dims.nx, dims.nu);
   for (std::size_t k = 1; k < N && use_pairs; ++k)
-    if (x_bounded[k] && detail::PairedRiccati::eliminated(static_cast<Index>(k), dims.N))
-      use_pairs = false;
+    if (x_bounded[k] && detail::PairedRiccati::eliminated(static_cast<Index>(k), dims.N)) use_pairs = false;
   if (use_pairs && !pairs_current) {
     paired.pair_stages(pd);
     pairs_current = true;

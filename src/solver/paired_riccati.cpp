@@ -116,7 +116,7 @@ bool PairedRiccati::factor(const Vectors& sx, const Vectors& su, double regulari
 }
 
 void PairedRiccati::solve(const PaddedStageData& d, const Vectors& gx, const Vectors& gu, const Vectors& e,
-                             Vectors& dx, Vectors& du, Vectors& pi) {
+                          Vectors& dx, Vectors& du, Vectors& pi) {
   const Index nx = nx_, nu = nu_, nxp = d.nxp, nup = d.nup;
   // Gradients and defects of the pair stages: with dx_{k+1} = A dx_k + B du_k + e_k (k = 2j), stage k+1
   // adds h = gx_{k+1} + Q_{k+1} e_k to the gradient of dx_{k+1} and S_{k+1} e_k to that of du_{k+1}.

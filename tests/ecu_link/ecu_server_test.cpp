@@ -24,9 +24,9 @@ using ecu::HelloPacket;
 using ecu::kMaxPacketSize;
 using ecu::LinkFingerprint;
 using ecu::make_link_fingerprint;
-using hil::make_scenario_control_unit;
 using ecu::MeasurementPacket;
 using ecu::PacketKind;
+using hil::make_scenario_control_unit;
 namespace command_flag = ecu::command_flag;
 namespace hello_flag = ecu::hello_flag;
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <string>
 #include <limits>
+#include <string>
 
 #include "../support/fresh_folder.hpp"
 #include "../support/write_failure.hpp"

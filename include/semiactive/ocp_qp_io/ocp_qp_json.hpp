@@ -1,6 +1,6 @@
 #pragma once
-/// The exchange format "ocp-qp/1" (JSON) of solver::OcpQp, for replay and for cross-checking solvers. A library
-/// of its own above the solver, so that the real-time core has no JSON (nor file I/O) in its headers:
+/// The exchange format "ocp-qp/1" (JSON) of solver::OcpQp, for replay and for cross-checking solvers. A
+/// library of its own above the solver, so that the real-time core has no JSON (nor file I/O) in its headers:
 ///
 ///   { "format": "ocp-qp/1", "N": 10, "nx": 14, "nu": 4, "x0": [nx],
 ///     "stages": [ N objects: "A" (nx x nx, list of rows), "B" (nx x nu), "b" (nx),
