@@ -91,10 +91,10 @@ double NonlinearMpc::simulate(const std::vector<model::CornerVector>& u, bool li
     const auto Ju = J.rightCols<model::kCorners>();
     qp_.A[i] = derivatives_.A;
     qp_.B[i] = derivatives_.B;
+    // Coefficient-wise products: GCC 12 warns falsely in Eigen's AVX-512 row-major GEMV kernel.
     qp_.Q[i].noalias() = 2.0 * Jx.transpose().lazyProduct(Jx);
     qp_.S[i].noalias() = 2.0 * Ju.transpose().lazyProduct(Jx);
     qp_.R[i].noalias() = 2.0 * Ju.transpose().lazyProduct(Ju);
-    // Coefficient-wise products: GCC 12 warns falsely in Eigen's AVX-512 row-major GEMV kernel.
     qp_.q[i].noalias() = 2.0 * Jx.transpose().lazyProduct(weighted);
     qp_.r[i].noalias() = 2.0 * Ju.transpose().lazyProduct(weighted);
     scale = std::max(scale, qp_.R[i].diagonal().maxCoeff());
