@@ -1,10 +1,10 @@
 #include "semiactive/control/nonlinear_prediction.hpp"
 
-#include "semiactive/model/damper_law_slopes.hpp"
-#include "semiactive/model/period_tangents.hpp"
-
 #include <cmath>
 #include <stdexcept>
+
+#include "semiactive/model/damper_law_slopes.hpp"
+#include "semiactive/model/period_tangents.hpp"
 
 namespace semiactive::control {
 

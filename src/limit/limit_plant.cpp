@@ -1,11 +1,11 @@
 #include "semiactive/limit/limit_plant.hpp"
 
-#include "semiactive/model/damper_law_slopes.hpp"
-#include "semiactive/model/period_tangents.hpp"
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "semiactive/model/damper_law_slopes.hpp"
+#include "semiactive/model/period_tangents.hpp"
 
 namespace semiactive::limit {
 
