@@ -21,6 +21,7 @@ NonlinearPrediction::NonlinearPrediction(const model::FullCarModel& car, const m
     throw std::invalid_argument("nonlinear prediction: c_max must exceed c_min");
   if (tau > 0.0) {
     decay_ = std::exp(-h_ / tau);
+    period_decay_ = std::exp(-ts / tau);
     mean_weight_ = tau / h_ * (1.0 - decay_);
   }
   const model::CornerValues load = car.parameters().static_tyre_load();
@@ -54,8 +55,7 @@ model::CornerVector NonlinearPrediction::advance_valve(const model::CornerVector
                                                        const model::CornerVector& u) const noexcept {
   const model::CornerVector sigma = valve_target(u);
   if (damper_.time_constant == 0.0) return sigma;
-  const double a = std::exp(-ts_ / damper_.time_constant);
-  return sigma + a * (s - sigma);
+  return sigma + period_decay_ * (s - sigma);
 }
 
 model::StateVector NonlinearPrediction::rate(const model::CornerVector& w, const model::StateVector& x,

@@ -82,8 +82,9 @@ class NonlinearPrediction {
   DamperPrediction damper_;
   double ts_, h_;
   int substeps_;
-  double decay_ = 0.0;      ///< exp(-h / tau) of one substep (0 without lag)
-  double mean_weight_ = 0;  ///< the weight of s_k in the valve state's mean over a substep
+  double decay_ = 0.0;         ///< exp(-h / tau) of one substep (0 without lag)
+  double period_decay_ = 0.0;  ///< exp(-Ts / tau) of one control period (0 without lag)
+  double mean_weight_ = 0;     ///< the weight of s_k in the valve state's mean over a substep
   model::CornerVector static_load_, tyre_stiffness_;
   Eigen::Matrix<double, model::kCorners, model::kStates> deflection_, deflection_rate_;  ///< 4 x 14
 };
