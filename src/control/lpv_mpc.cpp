@@ -45,6 +45,7 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       valve_(prediction_.bounds().nominal),
       state_(Eigen::VectorXd::Zero(prediction_.states())),
       road_(RoadSequence::Zero(4, prediction_.horizon())),
+      smoother_(settings_.preview_noise, prediction_.horizon()),
       schedule_(SchedulingSequence::Zero(4, prediction_.horizon())),
       scratch_(Eigen::VectorXd::Zero(prediction_.states())),
       scratch_next_(Eigen::VectorXd::Zero(prediction_.states())),
@@ -62,6 +63,7 @@ std::vector<QpCapture> LpvMpc::make_qp_captures(std::vector<std::int64_t> steps)
 
 void LpvMpc::reset() {
   has_warm_ = false;
+  smoother_.reset();
   qp_solver_->reset();
   step_ = 0;
   history_count_ = 0;
@@ -140,7 +142,9 @@ void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVecto
     case RoadPreviewKind::look_ahead: {
       const RoadPreview* p = input.preview;
       if (p == nullptr || p->periods < n || !p->heights.leftCols(n).allFinite()) return;
-      for (int j = 1; j < n; ++j) road_.col(j) = w + (p->heights.col(j) - p->heights.col(0));
+      smoother_.smooth(*p, n);
+      const auto& h = smoother_.heights();
+      for (int j = 1; j < n; ++j) road_.col(j) = w + (h.col(j) - h.col(0));
       return;
     }
   }

@@ -36,6 +36,8 @@ void check(const NonlinearMpcSettings& s) {
           "must lie in (0, 1] (a fraction of c_max - c_min)");
   require(s.newton_steps >= 1 && s.newton_steps <= 50, "newton_steps", "must lie in [1, 50]");
   require(std::isfinite(s.kappa) && s.kappa > 0.0, "kappa", "must be finite and > 0");
+  require(std::isfinite(s.preview_noise) && s.preview_noise >= 0.0, "preview_noise",
+          "must be finite and >= 0 [m]");
   require(s.preview != RoadPreviewKind::wheelbase, "preview", "must be \"none\" or \"look-ahead\"");
 }
 
@@ -44,10 +46,12 @@ NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const Nonl
       prediction_(car, model::DampingBounds::of(car.parameters()), settings.damper, ts, settings.substeps),
       bounds_(prediction_.bounds()),
       n_(settings.horizon),
+      step_radius_(settings.step_limit * (bounds_.c_max - bounds_.c_min)),
       plan_(static_cast<std::size_t>(settings.horizon)),
       candidate_(static_cast<std::size_t>(settings.horizon)),
       states_(static_cast<std::size_t>(settings.horizon) + 1),
       road_(model::kCorners, settings.horizon + 1),
+      smoother_(settings.preview_noise, settings.horizon + 1),
       qp_(solver::QpDimensions{.N = settings.horizon, .nx = kPredictionStates, .nu = model::kCorners}),
       fmpc_(qp_.dims, fmpc_settings(settings)) {
   const double samples = static_cast<double>(n_);
@@ -64,6 +68,7 @@ NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const Nonl
 void NonlinearMpc::reset() {
   for (model::CornerVector& u : plan_) u = bounds_.nominal;
   valve_ = prediction_.valve_target(bounds_.nominal);
+  smoother_.reset();
   has_plan_ = false;
 }
 
@@ -72,7 +77,9 @@ void NonlinearMpc::predict_road(const ControllerInput& input, const model::Corne
   if (settings_.preview != RoadPreviewKind::look_ahead) return;
   const RoadPreview* p = input.preview;
   if (p == nullptr || p->periods < n_ + 1 || !p->heights.leftCols(n_ + 1).allFinite()) return;
-  for (int j = 1; j <= n_; ++j) road_.col(j) = w + (p->heights.col(j) - p->heights.col(0));
+  smoother_.smooth(*p, n_ + 1);
+  const auto& h = smoother_.heights();
+  for (int j = 1; j <= n_; ++j) road_.col(j) = w + (h.col(j) - h.col(0));
 }
 
 double NonlinearMpc::simulate(const std::vector<model::CornerVector>& u, bool linearise) noexcept {
@@ -98,10 +105,9 @@ double NonlinearMpc::simulate(const std::vector<model::CornerVector>& u, bool li
     qp_.q[i].noalias() = 2.0 * Jx.transpose().lazyProduct(weighted);
     qp_.r[i].noalias() = 2.0 * Ju.transpose().lazyProduct(weighted);
     scale = std::max(scale, qp_.R[i].diagonal().maxCoeff());
-    const double radius = settings_.step_limit * (bounds_.c_max - bounds_.c_min);
     for (int c = 0; c < model::kCorners; ++c) {
-      qp_.lbu[i](c) = std::max(bounds_.c_min - u[i](c), -radius);
-      qp_.ubu[i](c) = std::min(bounds_.c_max - u[i](c), radius);
+      qp_.lbu[i](c) = std::max(bounds_.c_min - u[i](c), -step_radius_);
+      qp_.ubu[i](c) = std::min(bounds_.c_max - u[i](c), step_radius_);
     }
   }
   if (linearise) {

@@ -1,8 +1,10 @@
 #include "semiactive/realtime_catalogue/realtime_laws.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "semiactive/control/classic_laws.hpp"
 #include "semiactive/control/clipped_mpc.hpp"
@@ -62,6 +64,19 @@ RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, 
     t->fail("preview", text);
   }
   return RoadPreviewKind::look_ahead;
+}
+
+/// Key `preview_noise` of a previewing law's table [m]: the sensor's noise its profile is smoothed for,
+/// by default the noise the scenario's [preview] states.
+double read_preview_noise(io::TomlTable* t, const ControllerContext& c) {
+  const double noise = t != nullptr ? t->number_or("preview_noise", c.preview_noise_m) : c.preview_noise_m;
+  if (!(std::isfinite(noise) && noise >= 0.0)) {
+    const std::string reason =
+        "must be a finite number >= 0 (the road sensor's noise [m]), got " + std::to_string(noise);
+    if (t != nullptr) t->fail("preview_noise", reason);
+    throw std::invalid_argument("preview_noise: " + reason);
+  }
+  return noise;
 }
 
 /// Key `damper_model` of an MPC table: the damper the law predicts. "plant" (the default) is the car's own
@@ -185,6 +200,7 @@ std::unique_ptr<Controller> make_nmpc(const ControllerContext& c, io::TomlTable*
   const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
   if (preview == RoadPreviewKind::wheelbase) t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
   s.preview = preview;
+  s.preview_noise = read_preview_noise(t, c);
   s.damper = read_damper_model(t, c);
   try {
     control::check(s);
@@ -226,6 +242,7 @@ void add_mpc_laws(std::vector<Entry>& e) {
                                                    : io::BarrierWeightKeys::both);
       io::QpDumpSettings dump = io::read_qp_dump_settings(t);
       s.preview = read_road_preview(t, c, s.cost.horizon);
+      s.preview_noise = read_preview_noise(t, c);
       s.damper = read_damper_model(t, c);
       check_comfort_weighting(t, c, s.cost);
       try {

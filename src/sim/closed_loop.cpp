@@ -140,8 +140,12 @@ metrics::ClosedLoopLog empty_logs(const Scenario& scenario, const model::FullCar
 std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& scenario, std::string_view name,
                                                               const model::FullCarModel& car,
                                                               const model::DiscreteModel& discrete) {
-  realtime_catalogue::ControllerContext context{&car, &discrete, scenario.speed_mps,
-                                                scenario.preview.distance_m, scenario.preview.delay_s};
+  realtime_catalogue::ControllerContext context{&car,
+                                                &discrete,
+                                                scenario.speed_mps,
+                                                scenario.preview.distance_m,
+                                                scenario.preview.delay_s,
+                                                scenario.preview.noise_m};
   context.damper = control::damper_prediction(scenario.damper == DamperKind::er ? "er" : "lagged",
                                               scenario.vehicle, scenario.er_damper);
   std::optional<io::TomlTable> settings = scenario.controller_settings(name);

@@ -44,6 +44,7 @@
 #include "semiactive/control/mpc_prediction_model.hpp"
 #include "semiactive/control/mpc_qp_solver.hpp"
 #include "semiactive/control/qp_capture.hpp"
+#include "semiactive/control/road_preview_smoother.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 
 namespace semiactive::control {
@@ -69,7 +70,9 @@ struct LpvMpcSettings {
   MpcSolverSettings solver = {};
   LpvMpcMethod method = LpvMpcMethod::condensed;
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< key `preview`
-  DamperPrediction damper = {};                     ///< key `damper_model`
+  /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
+  double preview_noise = 0.0;
+  DamperPrediction damper = {};  ///< key `damper_model`
 };
 
 /// The periods of front-road history kept for the wheelbase preview: L / v up to this many periods
@@ -140,6 +143,7 @@ class LpvMpc final : public Controller {
       model::CornerVector::Zero();  // W_k filter of the predicted acceleration
   Eigen::VectorXd state_;           // prediction state
   RoadSequence road_;
+  RoadPreviewSmoother smoother_;
   SchedulingSequence schedule_;                                // phi over the horizon
   Eigen::VectorXd scratch_, scratch_next_;                     // the plan's states when scheduling along it
   Eigen::Matrix<double, 2, kWheelbaseHistory> front_history_;  // (fl, fr) estimates, ring buffer

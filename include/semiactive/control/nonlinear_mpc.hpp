@@ -24,6 +24,7 @@
 #include "semiactive/control/damper_prediction.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
 #include "semiactive/control/nonlinear_prediction.hpp"
+#include "semiactive/control/road_preview_smoother.hpp"
 #include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
 
@@ -41,7 +42,9 @@ struct NonlinearMpcSettings {
   int newton_steps = 5;  ///< FMPC real-time Newton steps per period, in [1, 50]
   double kappa = 1e-2;   ///< FMPC's barrier weight (its scaled objective units), > 0
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< "none": the road held; "look-ahead": the sensor's
-  DamperPrediction damper;                          ///< the damper the law predicts
+  /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
+  double preview_noise = 0.0;
+  DamperPrediction damper;  ///< the damper the law predicts
 };
 
 /// The settings nmpc has by name (`semiactive simulate --controller nmpc`, the C interface and Python without
@@ -73,10 +76,12 @@ class NonlinearMpc final : public Controller {
   NonlinearPrediction prediction_;
   model::DampingBounds bounds_;
   int n_;
+  double step_radius_;                                 ///< step_limit (c_max - c_min) [N s/m]
   Eigen::Matrix<double, 1, kPeriodResiduals> weight_;  ///< residual weights
   std::vector<model::CornerVector> plan_, candidate_;
   std::vector<PredictionState> states_;
   Eigen::Matrix<double, model::kCorners, Eigen::Dynamic> road_;  ///< 4 x (N + 1)
+  RoadPreviewSmoother smoother_;
   solver::OcpQp qp_;
   solver::FmpcSolver fmpc_;
   PeriodDerivatives derivatives_;

@@ -25,6 +25,9 @@ struct ControllerContext {
   /// delay of its readings [s]. A law that previews the road checks that it reaches far enough.
   double preview_distance_m = 0.0;
   double preview_delay_s = 0.0;
+  /// Its stated noise (standard deviation of a profile point) [m]: what a previewing law smooths for
+  /// unless its table says otherwise (key `preview_noise`).
+  double preview_noise_m = 0.0;
   /// The dampers the car has (a scenario's plant: valve lag and force law). Unknown (the C interface, an
   /// ECU): the vehicle's valve lag on the ideal force law. A law that predicts its damper (`damper_model`,
   /// default "plant") takes this one.
