@@ -156,12 +156,12 @@ BENCHMARK_CAPTURE(step_bench, lpv_mpc_er_wk, "lpv-mpc", "comfort_weighting = \"w
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
 // The nonlinear MPC on the ER damper: one real-time iteration over N stages of 18 states (docs/mpc.md), at
-// its default horizon (60) and others.
+// its default horizon (80) and others.
 BENCHMARK_CAPTURE(step_bench, nmpc_er_N20, "nmpc", "horizon = 20\n", true)
     ->Iterations(2000)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, nmpc_er, "nmpc", "", true)->Iterations(2000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, nmpc_er_N80, "nmpc", "horizon = 80\n", true)
+BENCHMARK_CAPTURE(step_bench, nmpc_er_N60, "nmpc", "horizon = 60\n", true)
     ->Iterations(1000)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, nmpc_er_N40, "nmpc", "horizon = 40\n", true)

@@ -66,10 +66,10 @@ RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, 
   return RoadPreviewKind::look_ahead;
 }
 
-/// Key `preview_noise` of a previewing law's table [m]: the sensor's noise its profile is smoothed for,
-/// by default the noise the scenario's [preview] states.
-double read_preview_noise(io::TomlTable* t, const ControllerContext& c) {
-  const double noise = t != nullptr ? t->number_or("preview_noise", c.preview_noise_m) : c.preview_noise_m;
+/// Key `preview_noise` of a previewing law's table [m]: the sensor's noise its profile is smoothed for
+/// (`fallback` without the key).
+double read_preview_noise(io::TomlTable* t, double fallback) {
+  const double noise = t != nullptr ? t->number_or("preview_noise", fallback) : fallback;
   if (!(std::isfinite(noise) && noise >= 0.0)) {
     const std::string reason =
         "must be a finite number >= 0 (the road sensor's noise [m]), got " + std::to_string(noise);
@@ -200,7 +200,8 @@ std::unique_ptr<Controller> make_nmpc(const ControllerContext& c, io::TomlTable*
   const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
   if (preview == RoadPreviewKind::wheelbase) t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
   s.preview = preview;
-  s.preview_noise = read_preview_noise(t, c);
+  // nmpc smooths the profile for the noise the scenario's sensor states (docs/mpc.md: measured better).
+  s.preview_noise = read_preview_noise(t, c.preview_noise_m);
   s.damper = read_damper_model(t, c);
   try {
     control::check(s);
@@ -242,7 +243,8 @@ void add_mpc_laws(std::vector<Entry>& e) {
                                                    : io::BarrierWeightKeys::both);
       io::QpDumpSettings dump = io::read_qp_dump_settings(t);
       s.preview = read_road_preview(t, c, s.cost.horizon);
-      s.preview_noise = read_preview_noise(t, c);
+      // lpv-mpc reads the profile as it is unless told (smoothing measured no better with its prediction).
+      s.preview_noise = read_preview_noise(t, 0.0);
       s.damper = read_damper_model(t, c);
       check_comfort_weighting(t, c, s.cost);
       try {

@@ -34,13 +34,13 @@ namespace semiactive::control {
 /// the law has by name).
 struct NonlinearMpcSettings {
   explicit NonlinearMpcSettings(const DamperPrediction& predicted) : damper(predicted) {}
-  int horizon = 60;               ///< N [periods], in [2, kMaxHorizon]
+  int horizon = 80;               ///< N [periods], in [2, kMaxHorizon]
   int substeps = 1;               ///< RK4 steps per period of the prediction, in [1, 20]
   double tyre_load_weight = 1.0;  ///< lambda [(m/s^2)^2], >= 0
   /// The largest change of a command of the plan per iteration, as a fraction of c_max - c_min, in (0, 1].
   double step_limit = 0.1;
-  int newton_steps = 5;  ///< FMPC real-time Newton steps per period, in [1, 50]
-  double kappa = 1e-2;   ///< FMPC's barrier weight (its scaled objective units), > 0
+  int newton_steps = 10;  ///< FMPC real-time Newton steps per period, in [1, 50]
+  double kappa = 1e-3;    ///< FMPC's barrier weight (its scaled objective units), > 0
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< "none": the road held; "look-ahead": the sensor's
   /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
   double preview_noise = 0.0;
