@@ -4,7 +4,7 @@
     python3 python/preset_table.py out/tuning/slides-bumps out/tuning/iso-c-50kmh out/tuning/iso-a-100kmh
 
 For each sweep folder (one scenario each): W_k RMS heave acceleration and the scenario's handling index
-(sweep.json) of every classic law at its shipped settings and of lpv-mpc's three presets with each road
+(sweep.json) of every classic law at its shipped settings and of lpv-mpc's presets with each road
 preview, and for each classic law which preset matches or beats it on both (or by how much the best
 preset misses). Markdown on stdout.
 """
@@ -14,9 +14,12 @@ import sys
 from pathlib import Path
 
 CLASSIC = ["passive", "soft", "hard", "skyhook", "groundhook", "add", "sh-add"]
-PRESETS = ["comfort", "balanced", "handling"]
+PRESETS = ["comfort", "balanced", "handling", "grip", "firm"]
 PREVIEWS = ["none", "wheelbase", "look-ahead"]
 SHIPPED_SH_ADD_ALPHA = 10.053096491487338  # rad/s, classic_laws.hpp
+# (roll_weight, tyre_load_weight) of each preset: control/mpc_settings.cpp, tuning_preset().
+SHIPPED_WEIGHTS = {"comfort": (0.1, 0.0), "balanced": (0.1, 0.03), "handling": (5.0, 1.0), "grip": (0.1, 0.03),
+                   "firm": (0.1, 0.03)}
 
 
 def load(folder):
@@ -47,9 +50,12 @@ def main(folders):
             if r["controller"] != "lpv-mpc":
                 continue
             key = (r["controllers.lpv-mpc.tuning"], r["controllers.lpv-mpc.preview"])
-            shipped = {"comfort": (0.01, 0.0), "balanced": (0.01, 0.3), "handling": (1.0, 3.0)}[key[0]]
+            shipped = SHIPPED_WEIGHTS[key[0]]
             if (float(r["controllers.lpv-mpc.roll_weight"]), float(r["controllers.lpv-mpc.tyre_load_weight"])) == shipped:
                 presets.setdefault(key, point(r, handling))
+        if not presets:
+            # A table without the presets would read as if they were not swept: stop instead.
+            raise SystemExit(f"{folder}: no lpv-mpc run at a preset's shipped weights {SHIPPED_WEIGHTS}")
         print(f"### {name} (handling: {handling})\n")
         print(f"| controller | W_k RMS [m/s^2] | {handling} [{unit}] |")
         print("|---|---:|---:|")

@@ -12,10 +12,12 @@ from="${TUNING_FROM:-}"
 scenarios=(slides-bumps iso-c-50kmh iso-a-100kmh)
 if [[ -z "$from" ]]; then
   from="$root/out/tuning"
+  mkdir -p "$from"  # the sweep makes its own folder, not its parents
   for s in "${scenarios[@]}"; do
     rm -rf "$from/$s"
+    echo "tuning: sweep $s" >&2
     "$build/bin/semiactive" sweep --config "$root/data/sweeps/tuning-$s.toml" --out "$from/$s" --jobs 2 --plot \
-      2>/dev/null >/dev/null
+      >/dev/null
   done
   dirs=("${scenarios[@]/#/$from/}")
 else

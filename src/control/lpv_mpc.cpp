@@ -42,7 +42,8 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       prediction_(car, discrete, settings_.cost, settings_.damper),
       qp_solver_(make_mpc_qp_solver(prediction_, formulation_of(settings_.method, prediction_.blocked()),
                                     mode_of(settings_.method), settings_.solver)),
-      valve_(prediction_.bounds().nominal),
+      passive_(model::DampingBounds::of(car.parameters()).nominal),
+      valve_(passive_),
       state_(Eigen::VectorXd::Zero(prediction_.states())),
       road_(RoadSequence::Zero(4, prediction_.horizon())),
       smoother_(settings_.preview_noise, prediction_.horizon()),
@@ -67,12 +68,12 @@ void LpvMpc::reset() {
   qp_solver_->reset();
   step_ = 0;
   history_count_ = 0;
-  valve_ = prediction_.bounds().nominal;
+  valve_ = passive_;
   comfort_filter_.setZero();
 }
 
 DampingCommand LpvMpc::fail(DampingCommand command) noexcept {
-  command.damping = prediction_.bounds().nominal;
+  command.damping = passive_;
   command.fallback = true;
   has_warm_ = false;
   return command;

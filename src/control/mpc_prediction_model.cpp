@@ -72,14 +72,19 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   if (!(std::isfinite(damper.time_constant) && damper.time_constant >= 0.0))
     throw std::invalid_argument("MPC damper model: time_constant must be finite and >= 0 s");
   const MpcCostSettings& s = settings_;
+  if (s.reference_damping >= 0.0)
+    bounds_.nominal.setConstant(bounds_.c_min + s.reference_damping * (bounds_.c_max - bounds_.c_min));
   const int n = s.horizon;
   block_lengths_ = input_block_lengths(n, s.input_blocks == 0 ? n : s.input_blocks);
   lower_ = model::CornerVector::Constant(bounds_.c_min) - bounds_.nominal;
   upper_ = model::CornerVector::Constant(bounds_.c_max) - bounds_.nominal;
   const double range = bounds_.c_max - bounds_.c_min;
   qu_ = model::CornerVector::Constant(s.input_weight / (range * range));
-  linear_damping_ = damper.linear_damping(bounds_);
+  // The car's own damping is the linear part the model's A holds (the ER damper's c0), whatever the
+  // reference: the rest of the force, from the reference on, is the input's.
+  linear_damping_ = damper.linear_damping(model::DampingBounds::of(car.parameters()));
   nominal_offset_ = bounds_.nominal - linear_damping_;
+  has_nominal_force_ = !nominal_offset_.isZero(0.0);
   valve_decay_ = damper.valve_decay(discrete.ts);
   build_prediction(linear_part_car(car, damper), discrete);
   build_condensed();
@@ -376,7 +381,7 @@ void MpcPredictionModel::finish_condensed_gradient(const model::CornerVector& ph
                                                    Eigen::VectorXd& g) const noexcept {
   // V = D (U + U_nom): the held nominal force beyond the linear part adds H0 D U_nom = H0_held (phi o
   // (c_nom - c_lin)) before the row scaling by D.
-  if (damper_.law != DamperForceLaw::linear) g.noalias() += h0_held_ * nominal_force(phi);
+  if (has_nominal_force_) g.noalias() += h0_held_ * nominal_force(phi);
   for (int ib = 0; ib < blocks(); ++ib) g.segment<4>(4 * ib).array() *= phi.array();
 }
 
@@ -402,7 +407,7 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
   for (int p = 0; p < n; ++p) work.nominal.segment<4>(4 * p) = nominal_force(phi.col(p));
   work.gradient.noalias() = fx_period_ * s;
   work.gradient.noalias() += fw_period_ * Eigen::Map<const Eigen::VectorXd>(road.data(), road.size());
-  if (damper_.law != DamperForceLaw::linear) work.gradient.noalias() += h0_period_ * work.nominal;
+  if (has_nominal_force_) work.gradient.noalias() += h0_period_ * work.nominal;
   for (int q = 0; q < n; ++q) {
     const model::CornerVector pq = phi.col(q);
     work.gradient.segment<4>(4 * q).array() *= pq.array();

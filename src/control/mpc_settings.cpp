@@ -34,9 +34,17 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
     s.roll_weight = 5.0;
     s.heave_weight = 0.1;
     s.tyre_load_weight = 1.0;
+  } else if (name == "grip" || name == "firm") {
+    // Balanced's weights about a firmer reference: half-way up the range, or near c_max, with an input
+    // weight that holds the damping there where the prediction sees nothing to gain (the road it cannot
+    // see is held best by a firm damper).
+    s.tyre_load_weight = 0.03;
+    s.reference_damping = name == "grip" ? 0.5 : 0.9;
+    s.input_weight = name == "grip" ? 0.3 : 1.0;
   } else {
-    throw std::invalid_argument("must be \"comfort\", \"balanced\", \"handling\" or \"slides\", got \"" +
-                                std::string(name) + "\"");
+    throw std::invalid_argument(
+        "must be \"comfort\", \"balanced\", \"handling\", \"grip\", \"firm\" or \"slides\", got \"" +
+        std::string(name) + "\"");
   }
   return s;
 }
@@ -54,6 +62,8 @@ void validate(const MpcCostSettings& s) {
               s.travel_max > 0.0,
           "normalisation maxima (> 0)");
   require(s.input_weight > 0.0, "input_weight (> 0)");
+  require(s.reference_damping < 0.0 || (s.reference_damping > 0.0 && s.reference_damping < 1.0),
+          "reference_damping (a fraction of the range in (0, 1), or < 0 for the nominal damping)");
   require(s.max_deflection_rate > 0.0, "max_deflection_rate (> 0)");
 }
 

@@ -102,6 +102,14 @@ control::MpcCostSettings read_mpc_cost_settings(TomlTable* t, const model::Vehic
   s.pitch_max = positive(t, "pitch_max", s.pitch_max);
   s.travel_max = positive(t, "travel_max", s.travel_max);
   s.input_weight = positive(t, "input_weight", s.input_weight);
+  if (t != nullptr && t->has("reference_damping")) {
+    const double f = t->number_or("reference_damping", 0.0);
+    if (!(std::isfinite(f) && f > 0.0 && f < 1.0))
+      reject(
+          t, "reference_damping",
+          "must be a fraction of the damping range in (0, 1) (0: c_min, 1: c_max), got " + std::to_string(f));
+    s.reference_damping = f;
+  }
   s.max_deflection_rate = positive(t, "max_deflection_rate", s.max_deflection_rate);
   return s;
 }

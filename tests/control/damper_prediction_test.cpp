@@ -64,7 +64,12 @@ double cost_by_definition(const model::FullCarModel& car, const DamperPrediction
   e << x0, valve0, filter0;
   double J = 0.0;
   for (int j = 0; j < s.horizon; ++j) {
-    const model::CornerVector dc = U.segment<4>(4 * j), command = bounds.nominal + dc;
+    // The QP's origin: the nominal damping, or the reference the settings name.
+    const model::CornerVector origin =
+        s.reference_damping < 0.0
+            ? bounds.nominal
+            : model::CornerVector::Constant(p.damper.c_min + s.reference_damping * range);
+    const model::CornerVector dc = U.segment<4>(4 * j), command = origin + dc;
     auto force_of = [&](const Extended& y) -> model::CornerVector {
       return phi.cwiseProduct(y.segment<4>(model::kStates) - c_lin);
     };
@@ -139,10 +144,12 @@ MpcCostSettings every_term() {
   return s;
 }
 
-void expect_cost_is_its_definition(const DamperPrediction& damper, ComfortWeighting weighting) {
+void expect_cost_is_its_definition(const DamperPrediction& damper, ComfortWeighting weighting,
+                                   double reference_damping = -1.0) {
   SedanFixture f;
   MpcCostSettings s = every_term();
   s.comfort_weighting = weighting;
+  s.reference_damping = reference_damping;
   const bool wk = weighting == ComfortWeighting::wk;
   const MpcPredictionModel m(f.car, f.discrete, s, damper);
   ASSERT_EQ(m.states(), model::kStates + 4 + (wk ? 4 : 0));
@@ -193,6 +200,13 @@ TEST(DamperPrediction, LaggedValveCostEqualsTheQuadratureOfTheCarWithItsValve) {
 
 TEST(DamperPrediction, ErDamperCostEqualsTheQuadratureOfTheCarWithItsValve) {
   expect_cost_is_its_definition(er_damper(0.015), ComfortWeighting::flat);
+}
+
+TEST(DamperPrediction, AReferenceDampingIsTheOriginOfTheInputsAndOfTheirWeight) {
+  // The commands are the reference plus the QP's inputs, and the input weight pulls them to it: the car
+  // integrated with those commands gives the QP's cost, on both force laws.
+  expect_cost_is_its_definition(lagged(0.01), ComfortWeighting::flat, 0.8);
+  expect_cost_is_its_definition(er_damper(0.015), ComfortWeighting::flat, 0.5);
 }
 
 TEST(DamperPrediction, WkWeightedCostEqualsTheQuadratureOfTheFilteredAcceleration) {
@@ -427,7 +441,7 @@ TEST(TuningPreset, AttitudesAreScaledByTheTravelTheyTakeOnEachCar) {
   big.lf *= 1.2;
   big.lr *= 1.2;
   big.damper.travel_limit *= 2.0;
-  for (const char* name : {"comfort", "balanced", "handling"}) {
+  for (const char* name : {"comfort", "balanced", "handling", "grip", "firm"}) {
     const MpcCostSettings a = tuning_preset(name, f.car.parameters()), b = tuning_preset(name, big);
     const model::VehicleParameters& p = f.car.parameters();
     // A quarter of the travel at the corners: heave, roll about the half track, pitch about half the
@@ -442,6 +456,7 @@ TEST(TuningPreset, AttitudesAreScaledByTheTravelTheyTakeOnEachCar) {
     // The weights themselves are the preset's, the same on every car.
     EXPECT_EQ(a.roll_weight, b.roll_weight);
     EXPECT_EQ(a.tyre_load_weight, b.tyre_load_weight);
+    EXPECT_EQ(a.reference_damping, b.reference_damping);
   }
   // The slides' preset keeps the source study's maxima.
   EXPECT_DOUBLE_EQ(tuning_preset("slides", big).roll_max, testing::slides_cost().roll_max);

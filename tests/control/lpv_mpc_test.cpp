@@ -380,6 +380,9 @@ TEST(MpcFactory, RejectsBadSettingsWithFileAndKey) {
   };
   expect_message("lpv-mpc", "horizon = 0\n", "horizon");
   expect_message("lpv-mpc", "input_weight = 0.0\n", "input_weight");
+  expect_message("lpv-mpc", "reference_damping = 1.0\n", "reference_damping");
+  expect_message("lpv-mpc", "reference_damping = -0.5\n", "reference_damping");
+  expect_message("lpv-mpc", "tuning = \"sport\"\n", "tuning");
   expect_message("lpv-mpc", "roll_max = -1\n", "roll_max");
   expect_message("lpv-mpc", "newton_steps = 0\n", "newton_steps");
   expect_message("lpv-mpc", "kappa = -1\n", "kappa");

@@ -138,7 +138,8 @@ class LpvMpc final : public Controller {
   std::unique_ptr<MpcQpSolver> qp_solver_;  // of prediction_
   MpcSolveReport report_;
   model::CornerVector rho_ = model::CornerVector::Zero();
-  model::CornerVector valve_;  // damping in force [N s/m]
+  model::CornerVector passive_;  // the vehicle's nominal damping: the fallback [N s/m]
+  model::CornerVector valve_;    // damping in force [N s/m]
   model::CornerVector comfort_filter_ =
       model::CornerVector::Zero();  // W_k filter of the predicted acceleration
   Eigen::VectorXd state_;           // prediction state

@@ -180,6 +180,7 @@ class MpcPredictionModel {
   std::vector<int> block_lengths_;
   model::CornerVector lower_, upper_, qu_;
   model::CornerVector linear_damping_, nominal_offset_;  // c_lin; c_nom - c_lin
+  bool has_nominal_force_ = false;                       // c_nom != c_lin: the origin holds a force
   Eigen::MatrixXd ad_, bv_, bw_;                         // discrete prediction
   Eigen::MatrixXd m_;                                    // (states + 8)^2 weighted comfort matrix
   Eigen::MatrixXd mxx_, mvx_, mxw_;                      // states^2, 4 x states, states x 4

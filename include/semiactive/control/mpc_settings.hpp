@@ -63,7 +63,12 @@ struct MpcCostSettings {
   double pitch_max = 0.01;              ///< phi_max [rad], key `pitch_max`
   double travel_max = 0.08;             ///< z_def_max [m], key `travel_max` (default: damper.travel_limit)
   double input_weight = 1e-3;           ///< qu [-], key `input_weight`; > 0 (keeps R > 0 at rho = 0)
-  double max_deflection_rate = 3.0;     ///< |rho| is saturated here [m/s], key `max_deflection_rate`
+  /// The damping the input weight pulls each command towards, and the QP's origin, as a fraction of
+  /// [c_min, c_max] in (0, 1), key `reference_damping`; < 0: the vehicle's nominal (passive) damping. A
+  /// law held near a firm reference keeps the wheels on a road it cannot see coming: the expected tyre load
+  /// of the unseen road falls as the damping rises, which a prediction with the road held does not know.
+  double reference_damping = -1.0;
+  double max_deflection_rate = 3.0;  ///< |rho| is saturated here [m/s], key `max_deflection_rate`
 
  private:
   MpcCostSettings() = default;
@@ -95,7 +100,8 @@ struct MpcSolverSettings {
 };
 
 /// The cost of a tuning preset: "slides" (the source study: horizon 10, no blocking, the weights above),
-/// "comfort", "balanced", "handling" (docs/mpc.md, "Presets"). travel_max is the vehicle's travel limit.
+/// "comfort", "balanced", "handling", "grip", "firm" (docs/mpc.md, "Presets"). travel_max is the vehicle's
+/// travel limit.
 /// @throws std::invalid_argument for an unknown name.
 MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParameters& vehicle);
 
