@@ -46,25 +46,23 @@ none does, how far the nearest preset is on each index (positive: worse than the
 MD
   python3 "$root/python/preset_table.py" "${dirs[@]}"
   cat <<'MD'
-## Why the goals are not all reached
+## Where the goals are not reached
 
-- **Road holding on the ISO roads against the firm laws (hard, Groundhook, Skyhook).** No preset reaches
-  their RMS tyre load: raising lpv-mpc's tyre-load weight moves it along its front towards them, but the
-  front flattens before it gets there, at a better comfort than those laws'. The prediction freezes the
-  deflection rates (the scheduling) over the horizon: at wheel-hop frequency (10-11 Hz) they change sign
-  within 50 ms, so the model's force on the wheel beyond the first periods is wrong. The estimator is not
-  the cause here: the comfort preset on the true state does no better on ISO C (W_k 0.342, tyre load 0.232;
-  `semiactive simulate` on a copy of the study's scenario with `estimation = "true-state"`). A firm damper
-  needs no prediction to hold the wheel.
-- **Comfort on the bumps against Skyhook, ADD and SH-ADD with the wheelbase preview.** These heuristics
-  react at once to the body's velocity or acceleration; the MPC's comfort there is limited by the
-  estimator (the comfort preset on the true state: W_k 0.162 on the bumps, against 0.192 on the Kalman
-  filter's estimates; same command as above) and by the comfort term weighting the acceleration at every
-  frequency, where W_k weights 4-8 Hz most.
-- **The look-ahead preview's comfort gain** is smaller than 10 % for the same reason as the first point:
-  the controller sees the coming road, but the effect of a damping change on the body later in the
-  horizon is predicted with today's deflection rates. Scheduling along the predicted trajectory and a
-  W_k-shaped comfort term are the next steps; neither is built.
+- **The passive car on the ISO roads without preview.** Every classic law is matched or beaten on both
+  indices by a preset on all three scenarios (the firm laws by grip and firm: the reference damping holds
+  the wheels on the road the prediction cannot see), but no preset is both more comfortable than the passive
+  car and holds the road as well on class C and A: grip is nearest (see above). The prediction holds the
+  road over the horizon; the tyre load a random road will cause is not in it. With the look-ahead sensor
+  handling beats passive on class C, and nmpc with the sensor on both roads (docs/mpc.md).
+- **The look-ahead preview's comfort gain** on class C is about 3 % for balanced, not 10 %: the LPV
+  prediction freezes the damper's authority over the horizon, so the road it sees coming is met with the
+  force of now; predicted scheduling and a W_k-weighted comfort term do not change that (docs/mpc.md). The
+  law that predicts the car and its damper exactly, nmpc, gains 21 % W_k over lpv-mpc with a 12 m sensor
+  on class C at a better tyre load.
+- **Comfort without preview.** On the true state the exact prediction does not beat SH-ADD's W_k by 10 % on
+  the ISO roads: what the clairvoyant limit gains there is the road ahead (docs/mpc.md, "What no preview can
+  give"). On the bumps the room is there on the true state and the Kalman filter's late estimate of the
+  bump takes it.
 MD
 } > "$root/docs/tuning.md.partial"
 mv "$root/docs/tuning.md.partial" "$root/docs/tuning.md"
