@@ -18,6 +18,8 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using testing::identify_quadratic;
+using testing::qp_objective;
 using testing::SedanFixture;
 
 DamperPrediction lagged(double tau) {
@@ -108,31 +110,6 @@ double cost_by_definition(const model::FullCarModel& car, const DamperPrediction
          s.travel_weight * (def / s.travel_max).squaredNorm() + s.input_weight * (dc / range).squaredNorm();
   }
   return J;
-}
-
-/// Hessian and gradient at 0 of a quadratic function of n variables from its values (central differences).
-void identify_quadratic(const std::function<double(const VectorXd&)>& f, int n, double h, MatrixXd& H,
-                        VectorXd& g) {
-  H.resize(n, n);
-  g.resize(n);
-  const double f0 = f(VectorXd::Zero(n));
-  VectorXd fi(n);
-  for (int i = 0; i < n; ++i) fi(i) = f(h * VectorXd::Unit(n, i));
-  for (int i = 0; i < n; ++i) {
-    g(i) = (fi(i) - f(-h * VectorXd::Unit(n, i))) / (2 * h);
-    for (int j = 0; j < n; ++j)
-      H(i, j) = (f(h * (VectorXd::Unit(n, i) + VectorXd::Unit(n, j))) - fi(i) - fi(j) + f0) / (h * h);
-  }
-}
-
-double qp_objective(const solver::OcpQp& qp, const VectorXd& U) {
-  solver::OcpQpSolution s(qp.dims);
-  s.x[0] = qp.x0;
-  for (int k = 0; k < qp.dims.N; ++k) {
-    s.u[k] = U.segment(4 * k, 4);
-    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
-  }
-  return solver::objective(qp, s);
 }
 
 MpcCostSettings every_term() {

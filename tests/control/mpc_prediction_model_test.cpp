@@ -14,6 +14,8 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using testing::identify_quadratic;
+using testing::qp_objective;
 
 MpcCostSettings small_case() {
   MpcCostSettings s = testing::slides_cost();
@@ -50,22 +52,6 @@ double cost_by_definition(const model::FullCarModel& car, const model::DiscreteM
   return J;
 }
 
-/// Hessian and gradient at 0 of a quadratic function of n variables, from function values only
-/// (exact for a quadratic up to rounding), steps of size h.
-void identify_quadratic(const std::function<double(const VectorXd&)>& f, int n, double h, MatrixXd& H,
-                        VectorXd& g) {
-  H.resize(n, n);
-  g.resize(n);
-  const double f0 = f(VectorXd::Zero(n));
-  VectorXd fi(n);
-  for (int i = 0; i < n; ++i) fi(i) = f(h * VectorXd::Unit(n, i));
-  for (int i = 0; i < n; ++i) {
-    g(i) = (fi(i) - f(-h * VectorXd::Unit(n, i))) / (2 * h);
-    for (int j = 0; j < n; ++j)
-      H(i, j) = (f(h * (VectorXd::Unit(n, i) + VectorXd::Unit(n, j))) - fi(i) - fi(j) + f0) / (h * h);
-  }
-}
-
 /// The Hessian and gradient of the definition, of the stage-wise QP and of the condensed QP agree to 1e-6.
 void expect_same_quadratic(const MatrixXd& h_def, const VectorXd& g_def, const MatrixXd& h_qp,
                            const VectorXd& g_qp, const MatrixXd& h_cond, const VectorXd& g_cond) {
@@ -76,17 +62,6 @@ void expect_same_quadratic(const MatrixXd& h_def, const VectorXd& g_def, const M
   EXPECT_LT((g_qp - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
   EXPECT_LT((h_cond - h_def).cwiseAbs().maxCoeff(), 1e-6 * hs);
   EXPECT_LT((g_cond - g_def).cwiseAbs().maxCoeff(), 1e-6 * gs);
-}
-
-/// Objective of the OcpQp at U with the states simulated through its own dynamics.
-double qp_objective(const solver::OcpQp& qp, const VectorXd& U) {
-  solver::OcpQpSolution s(qp.dims);
-  s.x[0] = qp.x0;
-  for (int k = 0; k < qp.dims.N; ++k) {
-    s.u[k] = U.segment(4 * k, 4);
-    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
-  }
-  return solver::objective(qp, s);
 }
 
 struct Case {

@@ -2,6 +2,7 @@
 // The sedan, its discrete model at 5 ms and realistic states for the control tests.
 #include <toml++/toml.h>
 
+#include <functional>
 #include <string>
 
 #include "semiactive/catalogue/controller_factory.hpp"
@@ -10,6 +11,8 @@
 #include "semiactive/io/toml_table.hpp"
 #include "semiactive/io/vehicle_file.hpp"
 #include "semiactive/model/discretisation.hpp"
+#include "semiactive/solver/ocp_qp.hpp"
+#include "semiactive/solver/ocp_qp_solution.hpp"
 
 namespace semiactive::testing {
 
@@ -56,5 +59,33 @@ struct ParsedSettings {
   explicit ParsedSettings(const std::string& text)
       : root(toml::parse(text)), table(root, "settings.toml", "controller") {}
 };
+
+/// Hessian and gradient at 0 of a quadratic function of n variables, from function values only
+/// (exact for a quadratic up to rounding), steps of size h.
+inline void identify_quadratic(const std::function<double(const Eigen::VectorXd&)>& f, int n, double h,
+                               Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  H.resize(n, n);
+  g.resize(n);
+  const double f0 = f(Eigen::VectorXd::Zero(n));
+  Eigen::VectorXd fi(n);
+  for (int i = 0; i < n; ++i) fi(i) = f(h * Eigen::VectorXd::Unit(n, i));
+  for (int i = 0; i < n; ++i) {
+    g(i) = (fi(i) - f(-h * Eigen::VectorXd::Unit(n, i))) / (2 * h);
+    for (int j = 0; j < n; ++j)
+      H(i, j) =
+          (f(h * (Eigen::VectorXd::Unit(n, i) + Eigen::VectorXd::Unit(n, j))) - fi(i) - fi(j) + f0) / (h * h);
+  }
+}
+
+/// Objective of the OcpQp at U with the states simulated through its own dynamics.
+inline double qp_objective(const solver::OcpQp& qp, const Eigen::VectorXd& U) {
+  solver::OcpQpSolution s(qp.dims);
+  s.x[0] = qp.x0;
+  for (int k = 0; k < qp.dims.N; ++k) {
+    s.u[k] = U.segment(4 * k, 4);
+    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
+  }
+  return solver::objective(qp, s);
+}
 
 }  // namespace semiactive::testing
