@@ -51,7 +51,8 @@ void read_control(io::TomlTable& control, const std::filesystem::path& base, Est
     const std::filesystem::path gain = control.string("observer_gain");
     s.observer_gain = gain.is_relative() ? base / gain : gain;
   }
-  for (const char* key : {"kalman_road_noise", "kalman_state_noise", "kalman_force_noise"}) {
+  for (const char* key :
+       {"kalman_road_noise", "kalman_state_noise", "kalman_force_noise", "kalman_force_law"}) {
     if (control.has(key) && s.observer != ObserverKind::kalman)
       control.fail(key,
                    "is a setting of observer = \"kalman\", the scenario has observer = \"" + observer + "\"");
@@ -66,6 +67,13 @@ void read_control(io::TomlTable& control, const std::filesystem::path& base, Est
   k.force_noise = control.number_or("kalman_force_noise", k.force_noise);
   if (!(std::isfinite(k.force_noise) && k.force_noise >= 0.0))
     control.fail("kalman_force_noise", "must be >= 0 (N), got " + std::to_string(k.force_noise));
+  const std::string law = control.string_or("kalman_force_law", "plant");
+  if (law != "plant" && law != "linear")
+    control.fail("kalman_force_law",
+                 "must be \"plant\" (the force law of the car's dampers, the ER damper's where it has it) or "
+                 "\"linear\" (F = c z_def_dot), got \"" +
+                     law + "\"");
+  s.kalman_plant_force_law = law == "plant";
   control.finish();
 }
 

@@ -1,5 +1,7 @@
 #include "semiactive/observer/kalman_observer.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "semiactive/observer/design_analysis.hpp"
@@ -38,6 +40,9 @@ KalmanObserver::KalmanObserver(const model::FullCarModel& car, const model::Disc
   C_s_ = F_inv_.asDiagonal() * model_.C * T_.asDiagonal();
   D_s_ = F_inv_.asDiagonal() * model_.D;
   E_s_ = deflection_rate_map(car) * T_.asDiagonal();
+  Z_s_.setZero();
+  Z_s_.leftCols<model::kPositions>() = car.deflection_map();
+  Z_s_ = Z_s_ * T_.asDiagonal();
   c_nom_ = damping_box(car).c_nom;
 
   // Q in scaled units: the car's states state_noise^2, the road (road_noise / its scale)^2, and the
@@ -72,14 +77,32 @@ void KalmanObserver::reset(const model::StateVector& x0, const model::CornerVect
   skipped_ = 0;
 }
 
+model::CornerVector KalmanObserver::modelled_damping(const model::CornerVector& applied,
+                                                     const AugmentedVector& xs) const noexcept {
+  if (!settings_.er_damper) return applied;
+  const model::ErDamperLaw& law = *settings_.er_damper;
+  const model::CornerVector z = Z_s_ * xs, v = E_s_ * xs;
+  model::CornerVector c;
+  for (int i = 0; i < model::kCorners; ++i) {
+    const double duty = std::clamp((applied(i) - law.c0) / law.gain_at_reference(), 0.0, 1.0);
+    // Near v = 0 the secant is the tangent: dF/dv = c0 + d fc c1 / cosh^2(c1 v + k1 z).
+    constexpr double kRestRate = 1e-4;  // m/s
+    if (std::abs(v(i)) > kRestRate) {
+      c(i) = law.force(duty, z(i), v(i)) / v(i);
+    } else {
+      const double t = std::cosh(law.c1 * v(i) + law.k1 * z(i));
+      c(i) = law.c0 + duty * law.fc * law.c1 / (t * t);
+    }
+  }
+  return c;
+}
+
 void KalmanObserver::update(const model::MeasurementVector& y,
                             const model::CornerVector& damping_applied) noexcept {
   const bool input_ok = damping_applied.allFinite();
-  if (input_ok)
-    delta_ = damping_applied - c_nom_;
-  else
-    delta_.setZero();
+  const model::CornerVector applied = input_ok ? damping_applied : c_nom_;
   // The model at the applied damping: u = (c - c_nom) .* rho, rho = E_v xa, so A(c) = A + B diag(delta) E_v.
+  delta_ = modelled_damping(applied, xs_) - c_nom_;
   K_c_.noalias() = delta_.asDiagonal() * E_s_;
 
   if (primed_) {
@@ -100,6 +123,10 @@ void KalmanObserver::update(const model::MeasurementVector& y,
   bool corrected = false;
   if (y.allFinite()) {
     // The accelerometers see the damper force at the sample instant: C(c) with the predicted rate.
+    if (settings_.er_damper) {
+      delta_ = modelled_damping(applied, xs_prior_) - c_nom_;
+      K_c_.noalias() = delta_.asDiagonal() * E_s_;
+    }
     C_c_ = C_s_;
     C_c_.noalias() += D_s_ * K_c_;
     innovation_ = F_inv_.cwiseProduct(y);

@@ -248,6 +248,7 @@ void read_controller_side(io::TomlTable& root, Scenario& s) {
   s.observer_gain = control.observer_gain;
   s.observer_design = control.observer_design;
   s.kalman = control.kalman;
+  s.kalman_plant_force_law = control.kalman_plant_force_law;
   control_setup::check_valve_against_period(s.control_setup(), s.vehicle);
 }
 
@@ -353,6 +354,9 @@ control_setup::ControlSetup Scenario::control_setup() const {
   c.observer_gain = observer_gain;
   c.observer_design = observer_design;
   c.kalman = kalman;
+  c.kalman_plant_force_law = kalman_plant_force_law;
+  // The Kalman filter models the dampers the car has, as a law's damper_model "plant" does.
+  if (damper == DamperKind::er && kalman_plant_force_law) c.kalman.er_damper = er_damper;
   c.document = document;
   return c;
 }

@@ -84,6 +84,36 @@ TEST(ClosedLoop, TheNonlinearMpcWithTheRoadSensorBeatsShAddOnTheBumpsAtNoWorseRo
   EXPECT_LE(nmpc.roll_rms, sh_add.roll_rms);
 }
 
+TEST(ClosedLoop, AKalmanFilterThatModelsTheErDamperEstimatesItsRatesAndLetsLpvMpcBeatShAdd) {
+  // The study's bumps (ER damper, noisy sensors): the filter that models the ER force law (the default,
+  // kalman_force_law = "plant") estimates the deflection rates better than the one that takes F = c v, and
+  // with it lpv-mpc's W_k comfort is within 5 % of its comfort on the true state and 10 % below SH-ADD's,
+  // at a roll no worse.
+  const auto run = [](const char* controller, const char* force_law, const char* estimation) {
+    const Scenario s =
+        load_scenario(io::data_directory() / "study" / "slides-bumps.toml",
+                      {ScenarioOverride("scenario.duration", toml::value<double>(5.5)),
+                       ScenarioOverride("control.estimation", toml::value<std::string>(estimation)),
+                       ScenarioOverride("control.kalman_force_law", toml::value<std::string>(force_law))});
+    return metrics::closed_loop_metrics(run_closed_loop(s, controller), s.vehicle);
+  };
+  const metrics::ClosedLoopMetrics er = run("lpv-mpc", "plant", "observer"),
+                                   linear = run("lpv-mpc", "linear", "observer"),
+                                   truth = run("lpv-mpc", "plant", "true-state"),
+                                   sh_add = run("sh-add", "plant", "observer");
+  EXPECT_LT(er.deflection_rate_error_rms, 0.8 * linear.deflection_rate_error_rms);
+  EXPECT_LT(er.heave_acceleration_wk_rms, 1.05 * truth.heave_acceleration_wk_rms);
+  EXPECT_LT(er.heave_acceleration_wk_rms, 0.9 * sh_add.heave_acceleration_wk_rms);
+  EXPECT_LE(er.roll_rms, sh_add.roll_rms);
+  EXPECT_LT(er.heave_acceleration_wk_rms, linear.heave_acceleration_wk_rms);
+  try {
+    run("lpv-mpc", "cubic", "observer");
+    ADD_FAILURE() << "kalman_force_law = \"cubic\" accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kalman_force_law"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ClosedLoop, EnergyBalanceHoldsOverTheRun) {
   const metrics::SimulationLog log = run_closed_loop(slides(), "skyhook").plant;
   const std::size_t last = log.rows() - 1;

@@ -53,6 +53,9 @@ struct ControlSetup {
   /// observer = "kalman": road_noise, state_noise and force_noise from [control] (the road model and the
   /// sensor noise come from the rest of the setup: kalman_settings()).
   observer::KalmanSettings kalman;
+  /// Key `kalman_force_law`: "plant" (default; the filter models the force law of the dampers the car has,
+  /// the ER damper's where a scenario's plant has it: KalmanSettings::er_damper) or "linear" (F = c v).
+  bool kalman_plant_force_law = true;
   /// The parsed file, for the laws' own [controllers.<name>] tables (null: every law takes its defaults).
   std::shared_ptr<const toml::table> document;
 

@@ -8,7 +8,10 @@
 ///             xa[k|k] = xa[k|k-1] + K (y[k] - C(c) xa[k|k-1])
 ///             P[k|k]  = (I - K C(c)) P[k|k-1] (I - K C(c))' + K R K'    (Joseph form: symmetric, PSD)
 /// Q: the road's changes, the damper force error and small model errors, R: the sensor noise
-/// (kalman_settings.hpp). Its stability under arbitrary switching of c rests on the uniform
+/// (kalman_settings.hpp). With the ER damper's force law (KalmanSettings::er_damper) c is each damper's
+/// secant damping F(d, z, v) / v: at the last estimate's deflection and rate in the prediction, at the
+/// predicted ones in the correction (an extended filter's evaluation of the force law, the model linear in
+/// the state about it). Its stability under arbitrary switching of c rests on the uniform
 /// observability of (A(c), C(c)) and the uniform controllability of (A(c), Q^1/2) over the damping box,
 /// not on a common Lyapunov matrix.
 /// Everything is computed in scaled coordinates xs = T^-1 xa, ys = F^-1 y (T the state scale, F the
@@ -92,6 +95,11 @@ class KalmanObserver {
   OutputVector innovation_;
   model::StateVector x_;
   model::CornerVector w_, delta_;
+  Eigen::Matrix<double, model::kCorners, kAugmentedStates> Z_s_;  ///< deflections of xs (the ER law)
+  /// The damping the filter models for each damper: `applied` itself, or with the ER law its secant
+  /// damping at the deflection and rate of the scaled state xs.
+  model::CornerVector modelled_damping(const model::CornerVector& applied,
+                                       const AugmentedVector& xs) const noexcept;
   bool primed_ = false;
   bool ok_ = true;
   long skipped_ = 0;

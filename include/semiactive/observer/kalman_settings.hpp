@@ -8,6 +8,9 @@
 ///             remaining model error with standard deviation state_noise x its typical magnitude
 ///             (default_state_scale())
 ///   sensors   standard deviations noise_accel (m/s^2) and noise_position (m), as in DesignSettings.
+#include <optional>
+
+#include "semiactive/model/er_damper_law.hpp"
 #include "semiactive/observer/augmented_model.hpp"
 #include "semiactive/observer/design_settings.hpp"
 
@@ -24,6 +27,11 @@ struct KalmanSettings {
   /// Standard deviation of each damper's force about c z_def_dot over one step [N] (>= 0): the part of
   /// the model a real (nonlinear, lagging) damper gets most wrong.
   double force_noise = 0.0;
+  /// The force law of the car's dampers, when it is the ER damper's (model/er_damper_law.hpp): the filter
+  /// then models each damper by its secant damping F(d, z, v) / v at the estimated deflection and rate,
+  /// the duty cycle d that of the damping applied (its equivalent damping at the reference rate). None:
+  /// F = c v with the damping applied.
+  std::optional<model::ErDamperLaw> er_damper = std::nullopt;
   double noise_accel = 0.05;     ///< sigma of each body accelerometer [m/s^2]
   double noise_position = 5e-4;  ///< sigma of each position sensor [m]
   /// Prior standard deviation at reset, as a multiple of each state's typical magnitude [-].

@@ -77,6 +77,9 @@ struct Scenario {
   /// observer = "kalman": road_noise, state_noise and force_noise from [control]; the road model (lambda) and
   /// the sensor noise are the scenario's (control_setup::kalman_settings).
   observer::KalmanSettings kalman;
+  /// [control] kalman_force_law = "plant" (default): the filter models the plant's ER damper where it has
+  /// one.
+  bool kalman_plant_force_law = true;
   plant::PlantSettings plant;
   DamperKind damper = DamperKind::ideal;
   LogRate log_rate = LogRate::control;  ///< [plant] log
