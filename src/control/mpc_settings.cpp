@@ -39,8 +39,8 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
     // weight that holds the damping there where the prediction sees nothing to gain (the road it cannot
     // see is held best by a firm damper).
     s.tyre_load_weight = 0.03;
-    s.reference_damping = name == "grip" ? 0.5 : 0.9;
-    s.input_weight = name == "grip" ? 0.3 : 1.0;
+    s.reference_damping = name == "grip" ? 0.5 : 0.85;
+    s.input_weight = name == "grip" ? 0.5 : 1.0;
   } else {
     throw std::invalid_argument(
         "must be \"comfort\", \"balanced\", \"handling\", \"grip\", \"firm\" or \"slides\", got \"" +

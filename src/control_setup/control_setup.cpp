@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "semiactive/control_setup/physical_ranges.hpp"
@@ -74,6 +75,7 @@ void read_control(io::TomlTable& control, const std::filesystem::path& base, Est
                  "\"linear\" (F = c z_def_dot), got \"" +
                      law + "\"");
   s.kalman_plant_force_law = law == "plant";
+  if (auto er = control.optional_table("er_damper")) s.er_damper = read_er_damper_law(*er);
   control.finish();
 }
 
@@ -112,6 +114,29 @@ void check_controller_tables(io::TomlTable controllers, const std::vector<std::s
 }
 
 }  // namespace
+
+model::ErDamperLaw read_er_damper_law(io::TomlTable& t, const model::ErDamperLaw& defaults) {
+  model::ErDamperLaw e = defaults;
+  const auto read = [&t](const char* key, double fallback, bool strictly_positive, bool signed_value) {
+    const double v = t.number_or(key, fallback);
+    const bool ok = std::isfinite(v) && (signed_value || (strictly_positive ? v > 0.0 : v >= 0.0));
+    if (!ok)
+      t.fail(key, std::string("must be a finite number") +
+                      (signed_value        ? ""
+                       : strictly_positive ? " > 0"
+                                           : " >= 0") +
+                      ", got " + std::to_string(v));
+    return v;
+  };
+  e.c0 = read("c0", e.c0, false, false);
+  e.k0 = read("k0", e.k0, false, false);
+  e.fc = read("fc", e.fc, false, false);
+  e.c1 = read("c1", e.c1, true, false);
+  e.k1 = read("k1", e.k1, false, true);
+  e.reference_rate = read("reference_rate", e.reference_rate, true, false);
+  t.finish();
+  return e;
+}
 
 std::optional<io::TomlTable> controller_settings(const std::shared_ptr<const toml::table>& document,
                                                  const std::filesystem::path& file,

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "semiactive/control/damper_prediction.hpp"
 #include "semiactive/control_setup/estimator_setup.hpp"
 #include "semiactive/control_setup/physical_ranges.hpp"
 
@@ -37,7 +38,9 @@ std::unique_ptr<ecu::ControlUnit> make_control_unit(const ControlSetup& setup,
     return make_online_estimator(setup, car);
   };
   const auto law = [&](const model::FullCarModel& car, const model::DiscreteModel& discrete) {
-    const realtime_catalogue::ControllerContext context{&car, &discrete, speed_mps, 0.0, 0.0};
+    realtime_catalogue::ControllerContext context{&car, &discrete, speed_mps, 0.0, 0.0};
+    // The dampers the settings say the car has: a law's damper_model "plant" predicts them.
+    if (setup.er_damper) context.damper = control::damper_prediction("er", vehicle, *setup.er_damper);
     std::optional<io::TomlTable> settings = setup.controller_settings(controller);
     return make_law(controller, context, settings ? &*settings : nullptr);
   };

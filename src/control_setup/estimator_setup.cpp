@@ -30,6 +30,8 @@ observer::KalmanSettings kalman_settings(const ControlSetup& setup) {
       setup.acceleration_noise > 0.0 ? setup.acceleration_noise : setup.observer_design.noise_accel;
   settings.noise_position =
       setup.position_noise > 0.0 ? setup.position_noise : setup.observer_design.noise_position;
+  // The filter models the dampers the car has unless told to take F = c v.
+  if (setup.kalman_plant_force_law) settings.er_damper = setup.er_damper;
   return settings;
 }
 

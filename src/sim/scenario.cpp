@@ -249,6 +249,10 @@ void read_controller_side(io::TomlTable& root, Scenario& s) {
   s.observer_design = control.observer_design;
   s.kalman = control.kalman;
   s.kalman_plant_force_law = control.kalman_plant_force_law;
+  if (control.er_damper)
+    throw std::invalid_argument(s.file.string() +
+                                ": control.er_damper: a scenario's dampers are its plant's: [plant] damper = "
+                                "\"er\" and [plant.er_damper]");
   control_setup::check_valve_against_period(s.control_setup(), s.vehicle);
 }
 
@@ -275,16 +279,8 @@ void read_plant(io::TomlTable& plant, Scenario& s) {
                "must be \"control\" (a row per control period) or \"plant\" (a row per plant step), got \"" +
                    log_rate + "\"");
   }
-  if (auto er = plant.optional_table("er_damper")) {
-    damper::ErDamperSettings& e = s.er_damper;
-    e.c0 = er->number_or("c0", e.c0);
-    e.k0 = er->number_or("k0", e.k0);
-    e.fc = er->number_or("fc", e.fc);
-    e.c1 = er->number_or("c1", e.c1);
-    e.k1 = er->number_or("k1", e.k1);
-    e.reference_rate = er->number_or("reference_rate", e.reference_rate);
-    er->finish();
-  }
+  if (auto er = plant.optional_table("er_damper"))
+    s.er_damper = control_setup::read_er_damper_law(*er, s.er_damper);
   plant.finish();
 }
 
@@ -355,8 +351,8 @@ control_setup::ControlSetup Scenario::control_setup() const {
   c.observer_design = observer_design;
   c.kalman = kalman;
   c.kalman_plant_force_law = kalman_plant_force_law;
-  // The Kalman filter models the dampers the car has, as a law's damper_model "plant" does.
-  if (damper == DamperKind::er && kalman_plant_force_law) c.kalman.er_damper = er_damper;
+  // The controller side knows the dampers the car has, as an ECU's settings say them.
+  if (damper == DamperKind::er) c.er_damper = er_damper;
   c.document = document;
   return c;
 }

@@ -31,8 +31,10 @@ sim::Fault fault(sim::FaultKind kind, double start, double end, int sensor) {
 /// The slides' bumps, 3 s, estimated from the measurements, with a fault of each kind the check and the
 /// divergence test see: spikes of 500 m/s^2 (beyond the car's range), a wheel sensor drifting 1 m/s (beyond
 /// it after 0.3 s), every sensor lost, a stuck accelerometer, a smaller drift the estimator sees.
-sim::Scenario faulty_scenario(sim::ObserverKind kind, double acceleration_noise, double position_noise) {
+sim::Scenario faulty_scenario(sim::ObserverKind kind, double acceleration_noise, double position_noise,
+                              bool er_damper) {
   sim::Scenario s = sim::load_scenario(io::data_directory() / "scenarios" / "slides-bumps.toml");
+  if (er_damper) s.damper = sim::DamperKind::er;
   s.duration_s = 3.0;
   s.estimation = sim::Estimation::observer;
   s.observer = kind;
@@ -56,20 +58,30 @@ TEST(OnePeriod, TheSimulatorAndTheCInterfaceCommandTheSameUnderFaults) {
     sim::ObserverKind kind;
     const char* text;
     double acceleration_noise, position_noise;
+    bool er_damper;
   };
-  // The gain observer with the design's noise (the shipped gain), the Kalman filter on noisy sensors.
-  const Case cases[] = {{sim::ObserverKind::gain,
-                         "[control]\nts = 0.005\nmeasurements = \"slides\"\nobserver = \"gain\"\n", 0.0, 0.0},
-                        {sim::ObserverKind::kalman,
-                         "[control]\nts = 0.005\nmeasurements = \"slides\"\nobserver = \"kalman\"\n"
-                         "[sensors]\nacceleration_noise = 0.05\nposition_noise = 0.0005\n",
-                         0.05, 5e-4}};
+  // The gain observer with the design's noise (the shipped gain), the Kalman filter on noisy sensors, and
+  // the ER damper in the car, which the ECU's settings name: its filter and its laws model it as the
+  // simulator's do.
+  const Case cases[] = {
+      {sim::ObserverKind::gain, "[control]\nts = 0.005\nmeasurements = \"slides\"\nobserver = \"gain\"\n",
+       0.0, 0.0, false},
+      {sim::ObserverKind::kalman,
+       "[control]\nts = 0.005\nmeasurements = \"slides\"\nobserver = \"kalman\"\n"
+       "[sensors]\nacceleration_noise = 0.05\nposition_noise = 0.0005\n",
+       0.05, 5e-4, false},
+      {sim::ObserverKind::kalman,
+       "[control]\nts = 0.005\nmeasurements = \"slides\"\nobserver = \"kalman\"\n"
+       "[control.er_damper]\n"
+       "[sensors]\nacceleration_noise = 0.05\nposition_noise = 0.0005\n",
+       0.05, 5e-4, true}};
   for (const Case& c : cases) {
-    const sim::Scenario s = faulty_scenario(c.kind, c.acceleration_noise, c.position_noise);
+    const sim::Scenario s = faulty_scenario(c.kind, c.acceleration_noise, c.position_noise, c.er_damper);
     for (const realtime_catalogue::ControllerInfo& law :
          realtime_catalogue::realtime_controller_catalogue()) {
-      const std::string what =
-          law.name + (c.kind == sim::ObserverKind::gain ? ", gain observer" : ", Kalman");
+      const std::string what = law.name +
+                               (c.kind == sim::ObserverKind::gain ? ", gain observer" : ", Kalman") +
+                               (c.er_damper ? ", ER damper" : "");
       const metrics::SimulationLog log = sim::run_closed_loop(s, law.name).control;
       semiactive_controller* unit = nullptr;
       ASSERT_EQ(semiactive_create(vehicle.c_str(), c.text, law.name.c_str(), &unit), SEMIACTIVE_OK)

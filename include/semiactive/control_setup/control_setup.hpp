@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "semiactive/io/toml_table.hpp"
+#include "semiactive/model/er_damper_law.hpp"
 #include "semiactive/model/full_car_model.hpp"
 #include "semiactive/observer/design_settings.hpp"
 #include "semiactive/observer/kalman_settings.hpp"
@@ -54,14 +55,23 @@ struct ControlSetup {
   /// sensor noise come from the rest of the setup: kalman_settings()).
   observer::KalmanSettings kalman;
   /// Key `kalman_force_law`: "plant" (default; the filter models the force law of the dampers the car has,
-  /// the ER damper's where a scenario's plant has it: KalmanSettings::er_damper) or "linear" (F = c v).
+  /// er_damper below, KalmanSettings::er_damper) or "linear" (F = c v).
   bool kalman_plant_force_law = true;
+  /// The car's dampers when they are ER dampers: [control.er_damper] c0, k0, fc, c1, k1, reference_rate
+  /// (an ECU's settings, the C interface's text; a scenario takes its plant's, [plant] damper = "er").
+  /// The Kalman filter and a law's damper_model "plant" model them. None: dampers of the linear law.
+  std::optional<model::ErDamperLaw> er_damper = std::nullopt;
   /// The parsed file, for the laws' own [controllers.<name>] tables (null: every law takes its defaults).
   std::shared_ptr<const toml::table> document;
 
   /// The [controllers.<name>] table if the setup has one (strict reader), else nullopt.
   std::optional<io::TomlTable> controller_settings(std::string_view controller) const;
 };
+
+/// The coefficients of an ER damper's force law from `table` (c0, k0, fc, c1, k1, reference_rate over
+/// `defaults`), each checked (finite; c0, k0, fc >= 0; c1, reference_rate > 0; k1 any), an error naming the
+/// table's file and key.
+model::ErDamperLaw read_er_damper_law(io::TomlTable& table, const model::ErDamperLaw& defaults = {});
 
 /// The [controllers.<name>] table of `document` (read from `file`) if it has one, else nullopt.
 std::optional<io::TomlTable> controller_settings(const std::shared_ptr<const toml::table>& document,
