@@ -150,17 +150,6 @@ const StagewiseMpcQpSolver& stagewise_solver(const LpvMpc& mpc) {
   return dynamic_cast<const StagewiseMpcQpSolver&>(mpc.qp_solver());
 }
 
-/// Objective of a plan U (4N) in the stage-wise QP, states simulated through its dynamics.
-double plan_objective(const solver::OcpQp& qp, const Eigen::VectorXd& U) {
-  solver::OcpQpSolution s(qp.dims);
-  s.x[0] = qp.x0;
-  for (int k = 0; k < qp.dims.N; ++k) {
-    s.u[k] = U.segment(4 * k, 4);
-    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
-  }
-  return solver::objective(qp, s);
-}
-
 TEST(LpvMpc, WarmStartChangesTheResultByNoMoreThanTheTolerance) {
   SedanFixture f;
   LpvMpcSettings s = testing::slides_lpv_mpc();
@@ -216,12 +205,12 @@ TEST(LpvMpc, RealTimeModeIsNearTheExactOptimumAlongATrajectory) {
     // c rho is ~0 whatever c), so the commands themselves may differ without any cost to speak of.
     const solver::OcpQp qp = last_qp(ex, x);
     EXPECT_TRUE(qp.B[0].isApprox(stagewise_solver(ex).qp().B[0]));
-    const double optimum = plan_objective(qp, ex.plan());
+    const double optimum = testing::qp_objective(qp, ex.plan());
     const double scale = std::fabs(optimum) + 1e-3;
-    worst_rt = std::max(worst_rt, (plan_objective(qp, rt.plan()) - optimum) / scale);
-    mean_rt += (plan_objective(qp, rt.plan()) - optimum) / scale / 99.0;
-    worst_sw = std::max(worst_sw, (plan_objective(qp, sw.plan()) - optimum) / scale);
-    EXPECT_GE(plan_objective(qp, rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
+    worst_rt = std::max(worst_rt, (testing::qp_objective(qp, rt.plan()) - optimum) / scale);
+    mean_rt += (testing::qp_objective(qp, rt.plan()) - optimum) / scale / 99.0;
+    worst_sw = std::max(worst_sw, (testing::qp_objective(qp, sw.plan()) - optimum) / scale);
+    EXPECT_GE(testing::qp_objective(qp, rt.plan()) - optimum, -1e-6 * scale);  // exact is optimal
   }
   // Measured (the defaults: kappa 1e-4, at most 10 Newton steps, early stop at 1 % of the gap, integrated
   // cost): mean 0.41 %, worst 11 % at the very first steps of the transient, where the optimal cost is
@@ -247,8 +236,9 @@ TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
     const model::StateVector x = f.passive_state_after_step(k, 0.03);
     condensed.compute({0.0, nullptr, &x, &w});
     fmpc.compute({0.0, nullptr, &x, &w});
-    const double optimum = plan_objective(last_qp(fmpc, x), fmpc.plan());
-    EXPECT_NEAR(plan_objective(last_qp(fmpc, x), condensed.plan()), optimum, 1e-6 * std::fabs(optimum) + 1e-9)
+    const double optimum = testing::qp_objective(last_qp(fmpc, x), fmpc.plan());
+    EXPECT_NEAR(testing::qp_objective(last_qp(fmpc, x), condensed.plan()), optimum,
+                1e-6 * std::fabs(optimum) + 1e-9)
         << k;
     // and the forces of the first move agree (the damping itself is free where rho ~ 0)
     const model::CornerVector rho = condensed.scheduling();
