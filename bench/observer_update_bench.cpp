@@ -42,11 +42,14 @@ void observer_update(benchmark::State& state, const std::string& gain_file) {
   state.counters["gains"] = obs.gain_count();
 }
 
-void kalman_update(benchmark::State& state, semiactive::model::MeasurementSet set, double lambda) {
+void kalman_update(benchmark::State& state, semiactive::model::MeasurementSet set, double lambda,
+                   bool er_damper = false) {
   using namespace semiactive;
   const model::FullCarModel car(io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml"));
   observer::KalmanSettings settings;
   settings.lambda = lambda;
+  // The filter that models the ER damper's force law (its secant damping at the estimate).
+  if (er_damper) settings.er_damper = model::ErDamperLaw{};
   observer::KalmanObserver kf(car, model::kDefaultSamplingPeriod, set, settings);
   time_updates(state, car, kf);
 }
@@ -58,5 +61,6 @@ BENCHMARK_CAPTURE(observer_update, production_scheduled,
                   std::string("sedan_production_lambda098_scheduled.json"));
 BENCHMARK_CAPTURE(kalman_update, slides_kalman, semiactive::model::MeasurementSet::slides, 1.0);
 BENCHMARK_CAPTURE(kalman_update, production_kalman, semiactive::model::MeasurementSet::production, 0.98);
+BENCHMARK_CAPTURE(kalman_update, slides_kalman_er, semiactive::model::MeasurementSet::slides, 1.0, true);
 
 }  // namespace
