@@ -371,6 +371,7 @@ TEST(MpcFactory, RejectsBadSettingsWithFileAndKey) {
   expect_message("lpv-mpc", "horizon = 0\n", "horizon");
   expect_message("lpv-mpc", "input_weight = 0.0\n", "input_weight");
   expect_message("lpv-mpc", "reference_damping = 1.0\n", "reference_damping");
+  expect_message("lpv-mpc", "preview_noise = -0.001\n", "preview_noise");
   expect_message("lpv-mpc", "reference_damping = -0.5\n", "reference_damping");
   expect_message("lpv-mpc", "tuning = \"sport\"\n", "tuning");
   expect_message("lpv-mpc", "roll_max = -1\n", "roll_max");

@@ -229,6 +229,7 @@ TEST(NonlinearMpc, SettingsAreCheckedAndNamed) {
       {"step_limit = 1.5", "step_limit"},
       {"newton_steps = 0", "newton_steps"},
       {"kappa = 0.0", "kappa"},
+      {"preview_noise = -0.001", "preview_noise"},
       {"preview = \"wheelbase\"", "preview"},
       {"damper_model = \"er\"", "damper_model"},
       {"horizons = 10", "horizons"}};

@@ -111,6 +111,24 @@ TEST(ControlSetup, ASettingsTextRefusesWhatOnlyASimulatorReads) {
   EXPECT_EQ(error_of("[sensors]\nacceleration_noise = 0.1\n"), "no error");
 }
 
+TEST(ControlSetup, TheCarsErDampersAreReadAndEachCoefficientChecked) {
+  // [control.er_damper]: the ER force law the filter and the laws model, over the law's defaults.
+  const ControlSetup er = read_settings_text("[control]\n[control.er_damper]\nfc = 520.0\nk1 = -2.0\n");
+  ASSERT_TRUE(er.er_damper.has_value());
+  EXPECT_EQ(er.er_damper->fc, 520.0);
+  EXPECT_EQ(er.er_damper->k1, -2.0);
+  EXPECT_EQ(er.er_damper->c1, model::ErDamperLaw{}.c1);
+  EXPECT_TRUE(er.kalman_plant_force_law);
+  EXPECT_FALSE(read_settings_text("[control]\nts = 0.005\n").er_damper.has_value());
+  EXPECT_THAT(error_of("[control.er_damper]\nc1 = 0.0\n"),
+              HasSubstr("settings text: control.er_damper.c1: must be a finite number > 0"));
+  EXPECT_THAT(error_of("[control.er_damper]\nfc = -1.0\n"), HasSubstr("control.er_damper.fc: must be"));
+  EXPECT_THAT(error_of("[control.er_damper]\ncl = 1.0\n"), HasSubstr("control.er_damper.cl"));
+  EXPECT_THAT(error_of("[control]\nkalman_force_law = \"cubic\"\n"), HasSubstr("control.kalman_force_law"));
+  EXPECT_THAT(error_of("[control]\nobserver = \"gain\"\nkalman_force_law = \"linear\"\n"),
+              HasSubstr("control.kalman_force_law: is a setting of observer = \"kalman\""));
+}
+
 TEST(ControlSetup, AControllerTableMustNameALawOfTheReader) {
   // The settings text knows the real-time laws: a table of the offline optimal-mpc is no law of it.
   EXPECT_THAT(error_of("[controllers.optimal-mpc]\nhorizon = 10\n"),
