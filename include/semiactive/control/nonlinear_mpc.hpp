@@ -39,8 +39,8 @@ struct NonlinearMpcSettings {
   double tyre_load_weight = 1.0;  ///< lambda [(m/s^2)^2], >= 0
   /// The largest change of a command of the plan per iteration, as a fraction of c_max - c_min, in (0, 1].
   double step_limit = 0.1;
-  int newton_steps = 10;  ///< FMPC real-time Newton steps per period, in [1, 50]
-  double kappa = 1e-3;    ///< FMPC's barrier weight (its scaled objective units), > 0
+  int newton_steps = 5;  ///< FMPC real-time Newton steps per period, in [1, 50]
+  double kappa = 1e-3;   ///< FMPC's barrier weight (its scaled objective units), > 0
   RoadPreviewKind preview = RoadPreviewKind::none;  ///< "none": the road held; "look-ahead": the sensor's
   /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
   double preview_noise = 0.0;
