@@ -120,10 +120,10 @@ const char* semiactive_last_error(void);
 void semiactive_default_config(semiactive_config* config);
 
 /** From a vehicle file and a settings text in the scenario format (docs/realtime.md): the tables
- *  [control] (ts, measurements, estimation = "observer", observer, observer_gain, kalman_*; [control.er_damper]
- *  c0, k0, fc, c1, k1, reference_rate when the car's dampers are ER dampers: the filter and the laws model
- *  their force law), [observer],
- *  [sensors] (the noise levels the estimator assumes) and [controllers.<controller>], and the key
+ *  [control] (ts, measurements, estimation = "observer", observer, observer_gain, kalman_*;
+ *  [control.er_damper] c0, k0, fc, c1, k1, reference_rate when the car's dampers are ER dampers: the filter
+ *  and the laws model their force law), [observer], [sensors] (the noise levels the estimator assumes) and
+ *  [controllers.<controller>], and the key
  *  speed_kmh (the vehicle speed at the start; absent: unknown); NULL or "": defaults. Any other table or
  *  key (a simulator's [plant], [[road]], a sensor's bias) is an error naming it. The laws are the real-time
  *  ones (optimal-mpc, solved by IPOPT offline, is not among them). *out is NULL on failure. */
