@@ -63,6 +63,13 @@ std::optional<CrgProblem> find_problem(const CrgData& d) {
   const std::size_t rows = d.rows();
   if (rows < 2) return whole("needs at least two cross sections, got " + std::to_string(rows));
   if (!std::isfinite(d.u_end())) return whole("the reference line's end u is not finite");
+  // Every cross section at its own u: the increment must not vanish in the rounding of u_start (a file
+  // written from these data could not be read back).
+  const double sections = (d.u_end() - d.u_start) / d.u_increment;
+  if (!(std::fabs(sections - static_cast<double>(rows - 1)) <= 1e-6 * static_cast<double>(rows - 1)))
+    return whole("REFERENCE_LINE_INCREMENT = " + std::to_string(d.u_increment) +
+                 " m is below the resolution of u at REFERENCE_LINE_START_U = " + std::to_string(d.u_start) +
+                 " m: the cross sections' u cannot be told apart");
   if (auto p = check_channel(d.heading, rows, 1, CrgProblem::Column::heading, "the heading")) return p;
   if (auto p = check_channel(d.slope, rows, 1, CrgProblem::Column::slope, "the slope")) return p;
   if (auto p = check_channel(d.banking, rows, 0, CrgProblem::Column::banking, "the banking")) return p;

@@ -122,6 +122,19 @@ TEST(CrgSurface, RefusesNaNBetweenValidHeightsAndRowsWithoutAny) {
   EXPECT_THROW(CrgSurface{d}, std::invalid_argument);
 }
 
+TEST(CrgSurface, RefusesCrossSectionsThatRoundingMakesOne) {
+  // An increment below the resolution of a double at u_start: the cross sections would share their u (and
+  // a file written from them would not read back, as the fuzzer found).
+  const CrgData d = grid(1.1e47, 1.0, 8, {-1.0, 0.0, 1.0}, [](double, double) { return 0.0; });
+  try {
+    CrgSurface{d};
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("below the resolution of u"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(CrgSurface{grid(1.1e6, 1.0, 8, {-1.0, 0.0, 1.0}, [](double, double) { return 0.0; })});
+}
+
 TEST(CrgSurface, BorderModesSayWhatLiesBeyondTheLongSections) {
   CrgData d = grid(0.0, 1.0, 2, {-1.0, 0.0, 1.0}, [](double, double v) { return v * v; });
   d.options.border_offset_v = 0.01;
