@@ -72,6 +72,9 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   if (!(std::isfinite(damper.time_constant) && damper.time_constant >= 0.0))
     throw std::invalid_argument("MPC damper model: time_constant must be finite and >= 0 s");
   const MpcCostSettings& s = settings_;
+  // The car's own damping is the linear part the model's A holds (the ER damper's c0), whatever the
+  // reference: the rest of the force, from the reference on, is the input's.
+  linear_damping_ = damper.linear_damping(bounds_);
   if (s.reference_damping >= 0.0)
     bounds_.nominal.setConstant(bounds_.c_min + s.reference_damping * (bounds_.c_max - bounds_.c_min));
   const int n = s.horizon;
@@ -80,9 +83,6 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   upper_ = model::CornerVector::Constant(bounds_.c_max) - bounds_.nominal;
   const double range = bounds_.c_max - bounds_.c_min;
   qu_ = model::CornerVector::Constant(s.input_weight / (range * range));
-  // The car's own damping is the linear part the model's A holds (the ER damper's c0), whatever the
-  // reference: the rest of the force, from the reference on, is the input's.
-  linear_damping_ = damper.linear_damping(model::DampingBounds::of(car.parameters()));
   nominal_offset_ = bounds_.nominal - linear_damping_;
   has_nominal_force_ = !nominal_offset_.isZero(0.0);
   valve_decay_ = damper.valve_decay(discrete.ts);

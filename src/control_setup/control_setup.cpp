@@ -116,24 +116,23 @@ void check_controller_tables(io::TomlTable controllers, const std::vector<std::s
 }  // namespace
 
 model::ErDamperLaw read_er_damper_law(io::TomlTable& t, const model::ErDamperLaw& defaults) {
-  model::ErDamperLaw e = defaults;
-  const auto read = [&t](const char* key, double fallback, bool strictly_positive, bool signed_value) {
+  enum class Bound { any, non_negative, positive };
+  const auto read = [&t](const char* key, double fallback, Bound bound) {
     const double v = t.number_or(key, fallback);
-    const bool ok = std::isfinite(v) && (signed_value || (strictly_positive ? v > 0.0 : v >= 0.0));
-    if (!ok)
-      t.fail(key, std::string("must be a finite number") +
-                      (signed_value        ? ""
-                       : strictly_positive ? " > 0"
-                                           : " >= 0") +
-                      ", got " + std::to_string(v));
+    const bool inside = bound == Bound::any || (bound == Bound::positive ? v > 0.0 : v >= 0.0);
+    if (!(std::isfinite(v) && inside)) {
+      const char* range = bound == Bound::any ? "" : bound == Bound::positive ? " > 0" : " >= 0";
+      t.fail(key, std::string("must be a finite number") + range + ", got " + std::to_string(v));
+    }
     return v;
   };
-  e.c0 = read("c0", e.c0, false, false);
-  e.k0 = read("k0", e.k0, false, false);
-  e.fc = read("fc", e.fc, false, false);
-  e.c1 = read("c1", e.c1, true, false);
-  e.k1 = read("k1", e.k1, false, true);
-  e.reference_rate = read("reference_rate", e.reference_rate, true, false);
+  model::ErDamperLaw e = defaults;
+  e.c0 = read("c0", e.c0, Bound::non_negative);
+  e.k0 = read("k0", e.k0, Bound::non_negative);
+  e.fc = read("fc", e.fc, Bound::non_negative);
+  e.c1 = read("c1", e.c1, Bound::positive);
+  e.k1 = read("k1", e.k1, Bound::any);
+  e.reference_rate = read("reference_rate", e.reference_rate, Bound::positive);
   t.finish();
   return e;
 }

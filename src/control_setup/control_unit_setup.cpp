@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "semiactive/control/damper_prediction.hpp"
 #include "semiactive/control_setup/estimator_setup.hpp"
 #include "semiactive/control_setup/physical_ranges.hpp"
 
@@ -19,6 +18,11 @@ ecu::PeriodChecks period_checks(const ControlSetup& setup) {
   noise << accel, accel, accel, accel, position, position, position, position;
   if (setup.estimation == Estimation::observer) return ecu::PeriodChecks::observer(noise);
   return ecu::PeriodChecks{};
+}
+
+control::DamperPrediction plant_dampers(const ControlSetup& setup, const model::VehicleParameters& vehicle) {
+  return setup.er_damper ? control::damper_prediction("er", vehicle, *setup.er_damper)
+                         : control::damper_prediction("lagged", vehicle, model::ErDamperLaw{});
 }
 
 std::unique_ptr<ecu::ControlUnit> make_control_unit(const ControlSetup& setup,
@@ -39,8 +43,7 @@ std::unique_ptr<ecu::ControlUnit> make_control_unit(const ControlSetup& setup,
   };
   const auto law = [&](const model::FullCarModel& car, const model::DiscreteModel& discrete) {
     realtime_catalogue::ControllerContext context{&car, &discrete, speed_mps, 0.0, 0.0};
-    // The dampers the settings say the car has: a law's damper_model "plant" predicts them.
-    if (setup.er_damper) context.damper = control::damper_prediction("er", vehicle, *setup.er_damper);
+    context.damper = plant_dampers(setup, vehicle);
     std::optional<io::TomlTable> settings = setup.controller_settings(controller);
     return make_law(controller, context, settings ? &*settings : nullptr);
   };

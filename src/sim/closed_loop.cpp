@@ -146,8 +146,7 @@ std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& sc
                                                 scenario.preview.distance_m,
                                                 scenario.preview.delay_s,
                                                 scenario.preview.noise_m};
-  context.damper = control::damper_prediction(scenario.damper == DamperKind::er ? "er" : "lagged",
-                                              scenario.vehicle, scenario.er_damper);
+  context.damper = control_setup::plant_dampers(scenario.control_setup(), scenario.vehicle);
   std::optional<io::TomlTable> settings = scenario.controller_settings(name);
   return catalogue::make_controller(name, context, settings ? &*settings : nullptr);
 }

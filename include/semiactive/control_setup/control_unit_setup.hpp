@@ -5,6 +5,7 @@
 #include <memory>
 #include <string_view>
 
+#include "semiactive/control/damper_prediction.hpp"
 #include "semiactive/control_setup/control_setup.hpp"
 #include "semiactive/ecu/control_unit.hpp"
 #include "semiactive/model/vehicle_parameters.hpp"
@@ -21,6 +22,11 @@ using LawByName = std::function<std::unique_ptr<control::Controller>(
 /// observer, the divergence test with the sensors' noise levels (the observer design's where the sensors
 /// are ideal). The simulator's loop and the C interface run the same.
 ecu::PeriodChecks period_checks(const ControlSetup& setup);
+
+/// The dampers the car has as a law's damper_model "plant" predicts them: the ER damper of the setup's
+/// er_damper, else the vehicle's valve lag on the linear force law. The simulator's laws and the ECU's take
+/// the same.
+control::DamperPrediction plant_dampers(const ControlSetup& setup, const model::VehicleParameters& vehicle);
 
 /// The unit for `vehicle` with the setup's estimator (make_online_estimator) and the law `controller`
 /// built by `make_law`, told the speed `speed_mps` [m/s] at the start (0: unknown). Throws
