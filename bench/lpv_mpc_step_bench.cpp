@@ -39,6 +39,7 @@ struct Setup {
   realtime_catalogue::ControllerContext er_context =
       with_er_damper(context);  // the study's plant: the ER damper
   Trajectory trajectory;
+  double speed_mps = 0.0;  // the slides' run: laws with the wheelbase preview read it
 
   static realtime_catalogue::ControllerContext with_er_damper(realtime_catalogue::ControllerContext c) {
     c.damper = control::damper_prediction("er", c.car->parameters(), model::ErDamperLaw{});
@@ -47,6 +48,7 @@ struct Setup {
 
   Setup() {
     const road::SlidesScenarioRoad scenario = road::slides_scenario_road();
+    speed_mps = scenario.speed_mps;
     const road::WheelRoad wheels(road::make_road_profile(scenario.segments), scenario.speed_mps,
                                  car.parameters().wheelbase(), scenario.front_axle_start_m);
     auto law = catalogue::make_controller("lpv-mpc", context);
@@ -95,7 +97,7 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
       k = 0;
       law->reset();
     }
-    const control::ControllerInput in{0.0, &y, &s.trajectory.x[k], &s.trajectory.w[k]};
+    const control::ControllerInput in{0.0, &y, &s.trajectory.x[k], &s.trajectory.w[k], s.speed_mps};
     timespec c0{}, c1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto t0 = std::chrono::steady_clock::now();

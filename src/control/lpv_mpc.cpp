@@ -6,23 +6,6 @@
 
 namespace semiactive::control {
 
-namespace {
-
-// Linear interpolation in a ring buffer of columns: the value `back` periods before the newest one.
-template <typename Ring>
-Eigen::Vector2d ring_at(const Ring& ring, std::int64_t count, double back) noexcept {
-  const double b = std::fmin(std::fmax(back, 0.0), static_cast<double>(count - 1));
-  const auto i0 = static_cast<std::int64_t>(std::floor(b));
-  const std::int64_t i1 = std::min<std::int64_t>(i0 + 1, count - 1);
-  const double f = b - static_cast<double>(i0);
-  auto column = [&](std::int64_t back_index) {
-    return ring.col(static_cast<Eigen::Index>((count - 1 - back_index) % ring.cols()));
-  };
-  return (1.0 - f) * column(i0) + f * column(i1);
-}
-
-}  // namespace
-
 LpvMpcSettings lpv_mpc_settings(const model::VehicleParameters& vehicle, std::string_view tuning) {
   return {.cost = tuning_preset(tuning, vehicle),
           .damper = damper_prediction("lagged", vehicle, model::ErDamperLaw{})};
@@ -50,7 +33,7 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       schedule_(SchedulingSequence::Zero(4, prediction_.horizon())),
       scratch_(Eigen::VectorXd::Zero(prediction_.states())),
       scratch_next_(Eigen::VectorXd::Zero(prediction_.states())),
-      front_history_(Eigen::Matrix<double, 2, kWheelbaseHistory>::Zero()) {}
+      wheelbase_preview_(car.parameters().wheelbase(), discrete.ts) {}
 
 std::vector<QpCapture> LpvMpc::make_qp_captures(std::vector<std::int64_t> steps) const {
   std::sort(steps.begin(), steps.end());
@@ -67,7 +50,7 @@ void LpvMpc::reset() {
   smoother_.reset();
   qp_solver_->reset();
   step_ = 0;
-  history_count_ = 0;
+  wheelbase_preview_.reset();
   valve_ = passive_;
   comfort_filter_.setZero();
 }
@@ -122,24 +105,10 @@ void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVecto
   switch (settings_.preview) {
     case RoadPreviewKind::none:
       return;
-    case RoadPreviewKind::wheelbase: {
-      front_history_.col(static_cast<Eigen::Index>(history_count_ % kWheelbaseHistory)) = w.head<2>();
-      ++history_count_;
-      const double v = input.speed_mps;
-      if (!(std::isfinite(v) && v > 0.0)) return;
-      // The rear wheels reach the road the front ones are on now after L / v: delay in periods.
-      const double delay = prediction_.car().parameters().wheelbase() / (v * prediction_.discrete().ts);
-      // Not driven far enough yet, or slower than the history reaches.
-      if (delay >= static_cast<double>(std::min<std::int64_t>(history_count_, kWheelbaseHistory - 1))) return;
-      const Eigen::Vector2d at_rear_now = ring_at(front_history_, history_count_, delay);
-      for (int j = 1; j < n; ++j) {
-        const double back = delay - j;  // periods before now when the front was where the rear is at j
-        const Eigen::Vector2d front_then =
-            back > 0.0 ? ring_at(front_history_, history_count_, back) : w.head<2>();
-        road_.col(j).tail<2>() = w.tail<2>() + (front_then - at_rear_now);
-      }
+    case RoadPreviewKind::wheelbase:
+      wheelbase_preview_.push(w);
+      wheelbase_preview_.predict(input.speed_mps, w, road_);
       return;
-    }
     case RoadPreviewKind::look_ahead: {
       const RoadPreview* p = input.preview;
       if (p == nullptr || p->periods < n || !p->heights.leftCols(n).allFinite()) return;

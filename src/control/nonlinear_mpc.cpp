@@ -38,7 +38,6 @@ void check(const NonlinearMpcSettings& s) {
   require(std::isfinite(s.kappa) && s.kappa > 0.0, "kappa", "must be finite and > 0");
   require(std::isfinite(s.preview_noise) && s.preview_noise >= 0.0, "preview_noise",
           "must be finite and >= 0 [m]");
-  require(s.preview != RoadPreviewKind::wheelbase, "preview", "must be \"none\" or \"look-ahead\"");
 }
 
 NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const NonlinearMpcSettings& settings)
@@ -52,6 +51,7 @@ NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const Nonl
       states_(static_cast<std::size_t>(settings.horizon) + 1),
       road_(model::kCorners, settings.horizon + 1),
       smoother_(settings.preview_noise, settings.horizon + 1),
+      wheelbase_preview_(car.parameters().wheelbase(), ts),
       qp_(solver::QpDimensions{.N = settings.horizon, .nx = kPredictionStates, .nu = model::kCorners}),
       fmpc_(qp_.dims, fmpc_settings(settings)) {
   const double samples = static_cast<double>(n_);
@@ -69,11 +69,17 @@ void NonlinearMpc::reset() {
   for (model::CornerVector& u : plan_) u = bounds_.nominal;
   valve_ = prediction_.valve_target(bounds_.nominal);
   smoother_.reset();
+  wheelbase_preview_.reset();
   has_plan_ = false;
 }
 
 void NonlinearMpc::predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept {
   road_.colwise() = w;
+  if (settings_.preview == RoadPreviewKind::wheelbase) {
+    wheelbase_preview_.push(w);
+    wheelbase_preview_.predict(input.speed_mps, w, road_);
+    return;
+  }
   if (settings_.preview != RoadPreviewKind::look_ahead) return;
   const RoadPreview* p = input.preview;
   if (p == nullptr || p->periods < n_ + 1 || !p->heights.leftCols(n_ + 1).allFinite()) return;

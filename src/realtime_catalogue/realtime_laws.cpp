@@ -42,9 +42,12 @@ constexpr double kNmpcRelativeCost = 500.0;
 
 using Factory = std::function<std::unique_ptr<Controller>(const ControllerContext&, io::TomlTable*)>;
 
-/// Key `preview` of an lpv-mpc table; a look-ahead preview must reach over the horizon at the run's speed.
-RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, int horizon) {
-  const std::string kind = t != nullptr ? t->string_or("preview", "none") : "none";
+/// Key `preview` of an MPC's table (`fallback` without the key); a look-ahead preview must reach over the
+/// horizon at the run's speed.
+RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, int horizon,
+                                  RoadPreviewKind fallback) {
+  if (t == nullptr || !t->has("preview")) return fallback;
+  const std::string kind = t->string_or("preview", "none");
   if (kind == "none") return RoadPreviewKind::none;
   if (kind == "wheelbase") return RoadPreviewKind::wheelbase;
   if (kind != "look-ahead")
@@ -197,9 +200,7 @@ std::unique_ptr<Controller> make_nmpc(const ControllerContext& c, io::TomlTable*
     s.kappa = t->number_or("kappa", s.kappa);
   }
   // The road of the period after the last one is read: N + 1 columns of the sensor.
-  const RoadPreviewKind preview = read_road_preview(t, c, s.horizon + 1);
-  if (preview == RoadPreviewKind::wheelbase) t->fail("preview", "nmpc takes \"none\" or \"look-ahead\"");
-  s.preview = preview;
+  s.preview = read_road_preview(t, c, s.horizon + 1, s.preview);
   // nmpc smooths the profile for the noise the scenario's sensor states (docs/mpc.md: measured better).
   s.preview_noise = read_preview_noise(t, c.preview_noise_m);
   s.damper = read_damper_model(t, c);
@@ -242,7 +243,7 @@ void add_mpc_laws(std::vector<Entry>& e) {
              : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
                                                    : io::BarrierWeightKeys::both);
       io::QpDumpSettings dump = io::read_qp_dump_settings(t);
-      s.preview = read_road_preview(t, c, s.cost.horizon);
+      s.preview = read_road_preview(t, c, s.cost.horizon, s.preview);
       // lpv-mpc reads the profile as it is unless told (smoothing measured no better with its prediction).
       s.preview_noise = read_preview_noise(t, 0.0);
       s.damper = read_damper_model(t, c);

@@ -1,5 +1,6 @@
-// The road over the horizon of lpv-mpc: held, the wheelbase preview from the front wheels' history,
-// and the look-ahead sensor; and the set-up checks of the preview settings.
+// The road over the horizon of lpv-mpc: the look-ahead sensor's (the wheelbase preview:
+// wheelbase_preview_test.cpp), no allocation with either preview, and the set-up checks of the preview
+// settings.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,42 +19,8 @@ using testing::SedanFixture;
 
 constexpr double kSpeed = 20.0;  // m/s: the rear meets the front's road L / v = 27 periods later
 
-/// Front road estimate of a bump under the left track, as a function of the period k.
 model::CornerVector front_road(int k) {
-  const double z = 0.03 * std::exp(-std::pow((k - 60) / 8.0, 2));
-  return model::CornerVector(z, 0.2 * z, 0.001, 0.001);  // the rear wheels' estimate has an offset
-}
-
-TEST(LpvMpcPreview, WheelbasePreviewGivesTheRearWheelsTheFrontsHistory) {
-  SedanFixture f;
-  LpvMpcSettings s = testing::slides_lpv_mpc();
-  s.cost.horizon = 40;
-  s.cost.input_blocks = 8;
-  s.preview = RoadPreviewKind::wheelbase;
-  LpvMpc mpc(f.car, f.discrete, s);
-  const model::StateVector x = f.passive_state_after_step(30);
-  const double delay = f.car.parameters().wheelbase() / (kSpeed * f.discrete.ts);
-  for (int k = 0; k < 70; ++k) {
-    const model::CornerVector w = front_road(k);
-    ControllerInput in{k * f.discrete.ts, nullptr, &x, &w, kSpeed, nullptr};
-    const DampingCommand c = mpc.compute(in);
-    ASSERT_FALSE(c.fallback);
-    const RoadSequence& r = mpc.road_sequence();
-    ASSERT_TRUE(r.col(0).isApprox(w));  // now: the estimate itself
-    ASSERT_TRUE(r.topRows<2>().isApprox(w.head<2>().replicate(1, s.cost.horizon)));  // the front held
-    if (k < delay + 1) continue;
-    // Rear at j: the front's road of (delay - j) periods ago, moved to the rear's estimated level.
-    auto front_at = [&](double periods_ago) -> Eigen::Vector2d {
-      const double kk = k - periods_ago;
-      const auto i = static_cast<int>(std::floor(kk));
-      return (1.0 - (kk - i)) * front_road(i).head<2>() + (kk - i) * front_road(i + 1).head<2>();
-    };
-    for (int j = 1; j < s.cost.horizon; ++j) {
-      const Eigen::Vector2d expected =
-          w.tail<2>() + (j < delay ? front_at(delay - j) : Eigen::Vector2d(w.head<2>())) - front_at(delay);
-      ASSERT_LT((r.col(j).tail<2>() - expected).cwiseAbs().maxCoeff(), 1e-12) << k << " " << j;
-    }
-  }
+  return testing::bump_front_road(k);
 }
 
 TEST(LpvMpcPreview, LookAheadPreviewAddsTheSensorsChangesToTheEstimate) {

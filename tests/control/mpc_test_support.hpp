@@ -2,6 +2,7 @@
 // The sedan, its discrete model at 5 ms and realistic states for the control tests.
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -42,6 +43,13 @@ inline const model::VehicleParameters& sedan_parameters() {
   return p;
 }
 /// The slides' cost on the sedan (horizon 10, one move per period), asked for by name.
+/// A front road estimate with a bump under the left track at period 60, the rear wheels' estimate with an
+/// offset, as a function of the period k [m]: for the road previews.
+inline model::CornerVector bump_front_road(int k) {
+  const double z = 0.03 * std::exp(-std::pow((k - 60) / 8.0, 2));
+  return model::CornerVector(z, 0.2 * z, 0.001, 0.001);
+}
+
 inline control::MpcCostSettings slides_cost() {
   return control::tuning_preset("slides", sedan_parameters());
 }

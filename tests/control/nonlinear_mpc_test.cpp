@@ -230,7 +230,7 @@ TEST(NonlinearMpc, SettingsAreCheckedAndNamed) {
       {"newton_steps = 0", "newton_steps"},
       {"kappa = 0.0", "kappa"},
       {"preview_noise = -0.001", "preview_noise"},
-      {"preview = \"wheelbase\"", "preview"},
+      {"preview = \"ahead\"", "preview"},
       {"damper_model = \"er\"", "damper_model"},
       {"horizons = 10", "horizons"}};
   for (const auto& [text, key] : cases) {

@@ -45,6 +45,7 @@
 #include "semiactive/control/mpc_qp_solver.hpp"
 #include "semiactive/control/qp_capture.hpp"
 #include "semiactive/control/road_preview_smoother.hpp"
+#include "semiactive/control/wheelbase_preview.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 
 namespace semiactive::control {
@@ -74,10 +75,6 @@ struct LpvMpcSettings {
   double preview_noise = 0.0;
   DamperPrediction damper = {};  ///< key `damper_model`
 };
-
-/// The periods of front-road history kept for the wheelbase preview: L / v up to this many periods
-/// (5.12 s at Ts = 5 ms: down to about 0.5 m/s for a 2.7 m wheelbase).
-inline constexpr int kWheelbaseHistory = 1024;
 
 /// The settings lpv-mpc has by name (`semiactive simulate --controller lpv-mpc`, the C interface and Python
 /// without a table): the cost of the preset `tuning` (kRealtimeMpcTuning unless named), the solver's
@@ -145,10 +142,9 @@ class LpvMpc final : public Controller {
   Eigen::VectorXd state_;           // prediction state
   RoadSequence road_;
   RoadPreviewSmoother smoother_;
-  SchedulingSequence schedule_;                                // phi over the horizon
-  Eigen::VectorXd scratch_, scratch_next_;                     // the plan's states when scheduling along it
-  Eigen::Matrix<double, 2, kWheelbaseHistory> front_history_;  // (fl, fr) estimates, ring buffer
-  std::int64_t history_count_ = 0;                             // estimates pushed since reset()
+  SchedulingSequence schedule_;             // phi over the horizon
+  Eigen::VectorXd scratch_, scratch_next_;  // the plan's states when scheduling along it
+  WheelbasePreview wheelbase_preview_;
   bool has_warm_ = false;
   std::int64_t step_ = 0;
   std::span<QpCapture> captures_;  // the recorder's buffers (record_into)

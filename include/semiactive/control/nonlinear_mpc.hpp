@@ -25,6 +25,7 @@
 #include "semiactive/control/lpv_mpc.hpp"
 #include "semiactive/control/nonlinear_prediction.hpp"
 #include "semiactive/control/road_preview_smoother.hpp"
+#include "semiactive/control/wheelbase_preview.hpp"
 #include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
 
@@ -41,15 +42,17 @@ struct NonlinearMpcSettings {
   double step_limit = 0.1;
   int newton_steps = 5;  ///< FMPC real-time Newton steps per period, in [1, 50]
   double kappa = 1e-3;   ///< FMPC's barrier weight (its scaled objective units), > 0
-  RoadPreviewKind preview = RoadPreviewKind::none;  ///< "none": the road held; "look-ahead": the sensor's
+  /// "wheelbase" (default: no sensor, the speed from the input): the rear wheels' road from the front's
+  /// history; "none": the road held; "look-ahead": the sensor's.
+  RoadPreviewKind preview = RoadPreviewKind::wheelbase;
   /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
   double preview_noise = 0.0;
   DamperPrediction damper;  ///< the damper the law predicts
 };
 
 /// The settings nmpc has by name (`semiactive simulate --controller nmpc`, the C interface and Python without
-/// a table): the defaults above and the car's own valve lag on the linear force law (damper_model "lagged"; a
-/// scenario's law predicts its plant's damper instead).
+/// a table): the defaults above (the wheelbase preview) and the car's own valve lag on the linear force law
+/// (damper_model "lagged"; a scenario's law predicts its plant's damper instead).
 NonlinearMpcSettings nmpc_settings(const model::VehicleParameters& vehicle);
 
 /// Throws std::invalid_argument naming the setting ("horizon: must ...").
@@ -65,6 +68,10 @@ class NonlinearMpc final : public Controller {
   const NonlinearMpcSettings& settings() const noexcept { return settings_; }
   /// The plan of the last period: N commands [N s/m].
   const std::vector<model::CornerVector>& plan() const noexcept { return plan_; }
+  /// The road of the last compute() over the horizon, 4 x (N + 1) [m] (column k at t + k Ts).
+  const Eigen::Matrix<double, model::kCorners, Eigen::Dynamic>& road_sequence() const noexcept {
+    return road_;
+  }
 
  private:
   /// Simulates the plan `u` from X_0 over the road; writes the trajectory and returns J; the derivatives
@@ -82,6 +89,7 @@ class NonlinearMpc final : public Controller {
   std::vector<PredictionState> states_;
   Eigen::Matrix<double, model::kCorners, Eigen::Dynamic> road_;  ///< 4 x (N + 1)
   RoadPreviewSmoother smoother_;
+  WheelbasePreview wheelbase_preview_;
   solver::OcpQp qp_;
   solver::FmpcSolver fmpc_;
   PeriodDerivatives derivatives_;
