@@ -175,9 +175,12 @@ void MpcPredictionModel::build_condensed() {
   for (int j = 0; j < settings_.horizon; ++j) fw_held_ += fw_.middleCols(4 * j, 4);
   h0_held_ = Eigen::MatrixXd::Zero(nv, 4);
   for (int b = 0; b < blocks(); ++b) h0_held_ += h0_.middleCols(4 * b, 4);
-  if (settings_.scheduling == MpcScheduling::predicted)
+  if (settings_.scheduling == MpcScheduling::predicted) {
     condense_over(std::vector<int>(static_cast<std::size_t>(settings_.horizon), 1), h0_period_, fx_period_,
                   fw_period_);
+    fw_period_held_ = Eigen::MatrixXd::Zero(4 * settings_.horizon, 4);
+    for (int j = 0; j < settings_.horizon; ++j) fw_period_held_ += fw_period_.middleCols(4 * j, 4);
+  }
 }
 
 void MpcPredictionModel::condense_over(const std::vector<int>& lengths, Eigen::MatrixXd& h0,
@@ -402,31 +405,37 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
   }
   // Per period p the forces v_p = diag(phi_p) (u_b(p) + c_nom - c_lin): with Dp = blockdiag(diag phi_p) and
   // E the expansion of the block moves to periods, H = E' Dp H0p Dp E + 2 Qu_b and
-  // g = E' Dp (Fxp s + Fwp W + H0p Dp U_nom).
+  // g = E' Dp (Fxp s + Fwp W + H0p Dp U_nom). One pass over H0p (4N x 4N) gives T = H0p Dp E (4N x 4B);
+  // then H = E' Dp T and H0p Dp U_nom = T (1_B kron (c_nom - c_lin)).
   const int n = settings_.horizon, nb = blocks();
-  for (int p = 0; p < n; ++p) work.nominal.segment<4>(4 * p) = nominal_force(phi.col(p));
-  work.gradient.noalias() = fx_period_ * s;
-  work.gradient.noalias() += fw_period_ * Eigen::Map<const Eigen::VectorXd>(road.data(), road.size());
-  if (has_nominal_force_) work.gradient.noalias() += h0_period_ * work.nominal;
-  for (int q = 0; q < n; ++q) {
-    const model::CornerVector pq = phi.col(q);
-    work.gradient.segment<4>(4 * q).array() *= pq.array();
-    for (int c = 0; c < 4; ++c) work.scaled.col(4 * q + c) = pq(c) * h0_period_.col(4 * q + c);
+  work.t.setZero();
+  for (int b = 0, q = 0; b < nb; ++b) {
+    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, ++q)
+      for (int c = 0; c < 4; ++c) work.t.col(4 * b + c) += phi(c, q) * h0_period_.col(4 * q + c);
   }
-  for (int p = 0; p < n; ++p) work.scaled.middleRows<4>(4 * p).array().colwise() *= phi.col(p).array();
-  // Sum the periods of each block: rows, then columns.
-  g.setZero();
-  work.rows.setZero();
-  for (int b = 0, p = 0; b < nb; ++b) {
-    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, ++p) {
-      g.segment<4>(4 * b) += work.gradient.segment<4>(4 * p);
-      work.rows.middleRows<4>(4 * b) += work.scaled.middleRows<4>(4 * p);
+  // The road: its value now held over the horizon (fw_period_held_), and its changes where it has any.
+  const model::CornerVector w0 = road.col(0);
+  work.gradient.noalias() = fx_period_ * s;
+  work.gradient.noalias() += fw_period_held_ * w0;
+  for (int q = 1; q < n; ++q) {
+    for (int c = 0; c < 4; ++c) {
+      const double change = road(c, q) - w0(c);
+      if (change != 0.0) work.gradient += change * fw_period_.col(4 * q + c);
     }
   }
+  if (has_nominal_force_) {
+    for (int b = 0; b < nb; ++b) work.block_offset.segment<4>(4 * b) = nominal_offset_;
+    work.gradient.noalias() += work.t * work.block_offset;
+  }
+  // Sum the periods of each block, each row scaled by its phi.
+  g.setZero();
   H.setZero();
   for (int b = 0, p = 0; b < nb; ++b) {
-    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, ++p)
-      H.middleCols<4>(4 * b) += work.rows.middleCols<4>(4 * p);
+    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, ++p) {
+      const model::CornerVector pp = phi.col(p);
+      g.segment<4>(4 * b) += pp.cwiseProduct(work.gradient.segment<4>(4 * p));
+      H.middleRows<4>(4 * b) += pp.asDiagonal() * work.t.middleRows<4>(4 * p);
+    }
     for (int c = 0; c < 4; ++c)
       H(4 * b + c, 4 * b + c) += 2.0 * block_lengths_[static_cast<std::size_t>(b)] * qu_(c);
   }
@@ -436,10 +445,9 @@ MpcPredictionModel::CondenseWorkspace MpcPredictionModel::make_condense_workspac
   const int n = settings_.horizon;
   const bool predicted = settings_.scheduling == MpcScheduling::predicted;
   CondenseWorkspace w;
-  w.scaled = Eigen::MatrixXd::Zero(predicted ? 4 * n : 0, predicted ? 4 * n : 0);
-  w.rows = Eigen::MatrixXd::Zero(predicted ? variables() : 0, predicted ? 4 * n : 0);
+  w.t = Eigen::MatrixXd::Zero(predicted ? 4 * n : 0, predicted ? variables() : 0);
   w.gradient = Eigen::VectorXd::Zero(predicted ? 4 * n : 0);
-  w.nominal = Eigen::VectorXd::Zero(predicted ? 4 * n : 0);
+  w.block_offset = Eigen::VectorXd::Zero(predicted ? variables() : 0);
   return w;
 }
 

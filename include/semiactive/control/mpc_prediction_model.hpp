@@ -143,8 +143,9 @@ class MpcPredictionModel {
                 Eigen::VectorXd& g) const noexcept;
   /// Buffers of the condensed form under a schedule that moves over the horizon.
   struct CondenseWorkspace {
-    Eigen::MatrixXd scaled, rows;       // 4N x 4N, 4B x 4N
-    Eigen::VectorXd gradient, nominal;  // 4N
+    Eigen::MatrixXd t;             // H0p Dp E: 4N x 4B
+    Eigen::VectorXd gradient;      // per period: 4N
+    Eigen::VectorXd block_offset;  // c_nom - c_lin per block: 4B
   };
   CondenseWorkspace make_condense_workspace() const;
   /// The condensed QP under the schedule phi (4 x N): frozen scheduling reads its first column only. No
@@ -188,6 +189,7 @@ class MpcPredictionModel {
   Eigen::MatrixXd p_;                                  // 7 x states
   Eigen::MatrixXd h0_, fx_, fw_, fw_held_, h0_held_;   // condensed, phi-free; *_held_: summed blocks
   Eigen::MatrixXd h0_period_, fx_period_, fw_period_;  // the same per period (predicted scheduling)
+  Eigen::MatrixXd fw_period_held_;                     // fw_period_ on a road held over the horizon: 4N x 4
 };
 
 /// Lengths of B blocks covering N periods: the first one period long, the others growing geometrically
