@@ -140,18 +140,20 @@ void step_bench(benchmark::State& state, const char* name, const char* settings 
 
 }  // namespace
 
-// The default: the "balanced" preset (horizon 40 periods = 0.2 s in 10 input blocks, integrated cost,
-// kappa 1e-4, at most 10 Newton steps), predicting the car's damper: the valve's lag (18 states), and on
-// the ER damper its force law too.
+// The default: the "balanced" preset (horizon 60 periods = 0.3 s in 16 input blocks, the schedule along the
+// last plan, integrated cost, kappa 1e-4, at most 10 Newton steps) with the wheelbase preview, predicting
+// the car's damper: the valve's lag (18 states), and on the ER damper its force law too.
 BENCHMARK_CAPTURE(step_bench, lpv_mpc, "lpv-mpc")->Iterations(14000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_er, "lpv-mpc", "", true)
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-// The slides' damper (the command in force at once, 14 states), and the schedule along the last plan.
+// The slides' damper (the command in force at once, 14 states), and the schedule frozen over 40 periods in
+// 10 blocks (the former default).
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_ideal_damper, "lpv-mpc", "damper_model = \"ideal\"\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_er_predicted, "lpv-mpc", "scheduling = \"predicted\"\n", true)
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_er_frozen, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 40\ninput_blocks = 10\n", true)
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_er_wk, "lpv-mpc", "comfort_weighting = \"wk\"\n", true)
@@ -169,28 +171,35 @@ BENCHMARK_CAPTURE(step_bench, nmpc_er_N60, "nmpc", "horizon = 60\n", true)
 BENCHMARK_CAPTURE(step_bench, nmpc_er_N40, "nmpc", "horizon = 40\n", true)
     ->Iterations(2000)
     ->Unit(benchmark::kMicrosecond);
-// The horizon against the step time (docs/mpc.md, "Horizon"): condensed, 10 blocks unless N is smaller.
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N10, "lpv-mpc", "horizon = 10\n")
+// The horizon against the step time (docs/mpc.md, "Horizon"): condensed, the schedule frozen, 10 blocks
+// unless N is smaller.
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N10, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 10\ninput_blocks = 10\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N20_B10, "lpv-mpc", "horizon = 20\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N20_B10, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 20\ninput_blocks = 10\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N50_B10, "lpv-mpc", "horizon = 50\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N50_B10, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 50\ninput_blocks = 10\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N200_B10, "lpv-mpc", "horizon = 200\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N200_B10, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 200\ninput_blocks = 10\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_B20, "lpv-mpc", "horizon = 100\ninput_blocks = 20\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_B20, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 100\ninput_blocks = 20\n")
     ->Iterations(14000)
     ->Unit(benchmark::kMicrosecond);
 // Without blocking at N = 100: 400 condensed variables, or FMPC's Riccati over 100 stages.
-BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_unblocked, "lpv-mpc", "horizon = 100\ninput_blocks = 0\n")
+BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_unblocked, "lpv-mpc",
+                  "scheduling = \"frozen\"\nhorizon = 100\ninput_blocks = 0\n")
     ->Iterations(1400)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(step_bench, lpv_mpc_N100_stagewise, "lpv-mpc",
-                  "horizon = 100\ninput_blocks = 0\nformulation = \"stagewise\"\n")
+                  "scheduling = \"frozen\"\nhorizon = 100\ninput_blocks = 0\nformulation = \"stagewise\"\n")
     ->Iterations(1400)
     ->Unit(benchmark::kMicrosecond);
 // The slides' controller (horizon 10, no blocking), condensed and stage-wise (FMPC real-time mode).

@@ -2,9 +2,19 @@
 
 namespace semiactive::control {
 
+namespace {
+
+// The closed-form optimum of one QP: the authority frozen over the horizon, whatever the preset schedules.
+MpcCostSettings frozen(MpcCostSettings cost) {
+  cost.scheduling = MpcScheduling::frozen;
+  return cost;
+}
+
+}  // namespace
+
 ClippedMpc::ClippedMpc(const model::FullCarModel& car, const model::DiscreteModel& discrete,
                        const MpcCostSettings& cost)
-    : prediction_(car, discrete, cost),
+    : prediction_(car, discrete, frozen(cost)),
       state_(Eigen::VectorXd::Zero(prediction_.states())),
       h_(Eigen::MatrixXd::Zero(prediction_.variables(), prediction_.variables())),
       g_(Eigen::VectorXd::Zero(prediction_.variables())),

@@ -26,18 +26,26 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
   s.input_blocks = 10;
   s.roll_weight = 0.1;
   s.heave_weight = 0.01;
-  if (name == "comfort") {
-    s.tyre_load_weight = 0.0;
-  } else if (name == "balanced") {
-    s.tyre_load_weight = 0.03;
+  if (name == "comfort" || name == "balanced") {
+    // The schedule along the plan over 0.3 s (60 periods in 16 blocks: the rear wheels' road the front
+    // ones met, at 50 km/h 0.2 s, lies inside it), about a reference a fifth up the damping range (softer
+    // than most cars' nominal) with an input weight that holds the damping there where the prediction sees
+    // nothing to gain, and a light roll weight: measured best on the study's scenarios (docs/mpc.md).
+    s.horizon = 60;
+    s.input_blocks = 16;
+    s.scheduling = MpcScheduling::predicted;
+    s.roll_weight = 0.003;
+    s.reference_damping = 0.2;
+    s.input_weight = 0.01;
+    s.tyre_load_weight = name == "comfort" ? 0.0 : 0.01;
   } else if (name == "handling") {
     s.roll_weight = 5.0;
     s.heave_weight = 0.1;
     s.tyre_load_weight = 1.0;
   } else if (name == "grip" || name == "firm") {
-    // Balanced's weights about a firmer reference: half-way up the range, or near c_max, with an input
-    // weight that holds the damping there where the prediction sees nothing to gain (the road it cannot
-    // see is held best by a firm damper).
+    // A firmer reference: half-way up the range, or near c_max, with an input weight that holds the
+    // damping there where the prediction sees nothing to gain (the road it cannot see is held best by a
+    // firm damper).
     s.tyre_load_weight = 0.03;
     s.reference_damping = name == "grip" ? 0.5 : 0.85;
     s.input_weight = name == "grip" ? 0.5 : 1.0;

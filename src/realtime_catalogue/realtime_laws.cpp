@@ -274,12 +274,17 @@ void add_mpc_laws(std::vector<Entry>& e) {
                 "damper's lag and force law, FMPC on the stage-wise LQ problem",
                 kNmpcRelativeCost},
                make_nmpc});
-  e.push_back({{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost", kMpcRelativeCost},
-               [](const ControllerContext& c, io::TomlTable* t) {
-                 return make_clipped_mpc(
-                     *c.car, *c.discrete,
-                     io::read_mpc_cost_settings(t, c.car->parameters(), control::kRealtimeMpcTuning));
-               }});
+  e.push_back(
+      {{"clipped-mpc", "analytical clipped MPC (Giorgetti 2006) on the LPV cost", kMpcRelativeCost},
+       [](const ControllerContext& c, io::TomlTable* t) {
+         const control::MpcCostSettings cost =
+             io::read_mpc_cost_settings(t, c.car->parameters(), control::kRealtimeMpcTuning);
+         // ClippedMpc freezes the authority over the horizon whatever the preset schedules; a table
+         // that asks for the schedule along the plan is told so.
+         if (t != nullptr && t->has("scheduling") && cost.scheduling != control::MpcScheduling::frozen)
+           t->fail("scheduling", "clipped-mpc solves the frozen form in closed form: \"frozen\" only");
+         return make_clipped_mpc(*c.car, *c.discrete, cost);
+       }});
 }
 
 const std::vector<Entry>& registry() {

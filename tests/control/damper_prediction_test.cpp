@@ -239,17 +239,19 @@ TEST(DamperPrediction, LpvMpcKnowsTheDampingItsValveGives) {
   s.damper = lagged(0.01);
   LpvMpc mpc(f.car, f.discrete, s);
   const model::CornerVector w = f.step_road(0.03);
-  model::CornerVector valve = mpc.prediction().bounds().nominal;
+  // The valve starts at the car's nominal damping, which is also the linear law's c_lin (the preset's
+  // reference damping is the QP's origin, not the damping in force).
+  const model::CornerVector c_lin = model::DampingBounds::of(f.car.parameters()).nominal;
+  model::CornerVector valve = c_lin;
   const double a = std::exp(-f.discrete.ts / 0.01);
   for (int k = 1; k < 40; ++k) {
     const model::StateVector x = f.passive_state_after_step(k, 0.03);
     const DampingCommand c = mpc.compute({0.0, nullptr, &x, &w});
     ASSERT_FALSE(c.fallback);
     // The prediction started from the damping in force, f = phi (c - c_lin), before this command.
-    EXPECT_TRUE(
-        mpc.prediction_state()
-            .segment<4>(model::kStates)
-            .isApprox(mpc.scheduling().cwiseProduct(valve - mpc.prediction().bounds().nominal), 1e-12));
+    EXPECT_TRUE(mpc.prediction_state()
+                    .segment<4>(model::kStates)
+                    .isApprox(mpc.scheduling().cwiseProduct(valve - c_lin), 1e-12));
     valve = a * valve + (1.0 - a) * c.damping;
     EXPECT_TRUE(mpc.damping_in_force().isApprox(valve, 1e-12));
   }
@@ -393,6 +395,10 @@ TEST(PredictedScheduling, ScheduleFollowsTheTrajectoryOfTheShiftedPlan) {
   for (int blk = 0; blk < m.blocks(); ++blk)
     for (int l = 0; l < m.block_lengths()[static_cast<std::size_t>(blk)]; ++l)
       moves.push_back(plan.segment<4>(4 * blk));
+  // A move is the damping beyond the QP's origin (the preset's reference); the force beyond the linear
+  // law's part (c_lin: the car's nominal damping) is phi (origin + move - c_lin).
+  const model::CornerVector offset =
+      m.bounds().nominal - model::DampingBounds::of(f.car.parameters()).nominal;
   VectorXd state = s0;
   for (int j = 0; j < s.horizon; ++j) {
     model::CornerVector expected;
@@ -400,7 +406,8 @@ TEST(PredictedScheduling, ScheduleFollowsTheTrajectoryOfTheShiftedPlan) {
     EXPECT_TRUE(phi.col(j).isApprox(expected, 1e-12)) << j;
     const model::CornerVector move =
         moves[std::min<std::size_t>(static_cast<std::size_t>(j + 1), moves.size() - 1)];
-    state = m.state_transition() * state + m.force_input() * expected.cwiseProduct(move) + m.road_input() * w;
+    state = m.state_transition() * state + m.force_input() * expected.cwiseProduct(move + offset) +
+            m.road_input() * w;
   }
 }
 

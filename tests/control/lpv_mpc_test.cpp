@@ -383,6 +383,7 @@ TEST(MpcFactory, RejectsBadSettingsWithFileAndKey) {
   expect_message("lpv-mpc", "no_such_key = 1\n", "no_such_key");
   expect_message("lpv-mpc", "formulation = \"dense\"\n", "formulation");
   expect_message("clipped-mpc", "heave_acceleration_max = 0\n", "heave_acceleration_max");
+  expect_message("clipped-mpc", "scheduling = \"predicted\"\n", "scheduling");
   expect_message("lpv-mpc-exact", "tolerance = 0\n", "tolerance");
   expect_message("optimal-mpc", "max_iterations = 0\n", "max_iterations");
   expect_message("optimal-mpc", "reference_deflection_rate = -0.1\n", "reference_deflection_rate");

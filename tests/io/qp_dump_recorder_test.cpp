@@ -32,10 +32,11 @@ std::string dump_table(const std::string& steps, const fs::path& dir) {
   return "dump_steps = " + steps + "\ndump_dir = \"" + dir.string() + "\"\n";
 }
 
-/// The stage-wise QP lpv-mpc solved in its last compute() at the state x.
-solver::OcpQp last_qp(const control::LpvMpc& mpc, const model::StateVector& x) {
+/// The stage-wise QP lpv-mpc solved in its last compute(): from its prediction state (the car's 14 states
+/// and the valve's force), over its road and its schedule.
+solver::OcpQp last_qp(const control::LpvMpc& mpc) {
   solver::OcpQp qp = mpc.prediction().make_qp();
-  mpc.prediction().update(qp, x, mpc.road_sequence(), mpc.scheduling());
+  mpc.prediction().update(qp, mpc.prediction_state(), mpc.road_sequence(), mpc.schedule());
   return qp;
 }
 
@@ -58,13 +59,14 @@ TEST(QpDumpRecorder, WritesTheSolvedQpsAsOcpQpFilesWhenAsked) {
   for (int k = 0; k < 8; ++k) {
     const model::StateVector x = f.passive_state_after_step(10 + k, 0.03);
     law->compute({0.0, nullptr, &x, &w});
-    if (k == 5) at5 = last_qp(recorder.law(), x);
+    if (k == 5) at5 = last_qp(recorder.law());
   }
   EXPECT_FALSE(fs::exists(dir));  // nothing written in compute(), not even the folder
   recorder.write();
   ASSERT_TRUE(fs::exists(dir / "lpv-mpc-step-000002.json"));
   ASSERT_TRUE(fs::exists(dir / "lpv-mpc-step-000002.solution.json"));
   const solver::OcpQp back = ocp_qp_io::read_ocp_qp(dir / "lpv-mpc-step-000005.json");
+  ASSERT_EQ(back.x0.size(), at5.x0.size());
   EXPECT_TRUE(back.x0.isApprox(at5.x0));
   for (int k = 0; k < at5.dims.N; ++k) {
     EXPECT_TRUE(back.B[k].isApprox(at5.B[k]));

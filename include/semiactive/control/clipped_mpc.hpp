@@ -2,7 +2,8 @@
 /// `clipped-mpc`: the analytical clipped MPC (Giorgetti et al. 2006) on the LPV cost of
 /// mpc_prediction_model.hpp: the unconstrained minimiser of the same QP in closed form,
 ///   U* = -H(rho)^{-1} g(rho, x, w)   (condensed, 4N variables, Cholesky),
-/// then its first move clipped to the box: c = clamp(c_nom + delta_c*_0, c_min, c_max).
+/// then its first move clipped to the box: c = clamp(c_nom + delta_c*_0, c_min, c_max). The authority is
+/// frozen over the horizon (the cost's `scheduling` is not read) and the road held at its estimate.
 /// Real-time law: no allocation, no exception. Fallback (nominal, fallback = true) on NaN/Inf in the
 /// estimate or a failed factorisation.
 #include <memory>

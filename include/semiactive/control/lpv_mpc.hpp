@@ -70,7 +70,7 @@ struct LpvMpcSettings {
   MpcCostSettings cost;
   MpcSolverSettings solver = {};
   LpvMpcMethod method = LpvMpcMethod::condensed;
-  RoadPreviewKind preview = RoadPreviewKind::none;  ///< key `preview`
+  RoadPreviewKind preview = RoadPreviewKind::wheelbase;  ///< key `preview`
   /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
   double preview_noise = 0.0;
   DamperPrediction damper = {};  ///< key `damper_model`
@@ -78,7 +78,8 @@ struct LpvMpcSettings {
 
 /// The settings lpv-mpc has by name (`semiactive simulate --controller lpv-mpc`, the C interface and Python
 /// without a table): the cost of the preset `tuning` (kRealtimeMpcTuning unless named), the solver's
-/// defaults, the condensed formulation, no preview, and the car's own valve lag as the damper prediction
+/// defaults, the condensed formulation, the wheelbase preview (the speed from the input: the road held
+/// without one), and the car's own valve lag as the damper prediction
 /// (damper_model "lagged"; a scenario's law predicts its plant's damper instead).
 LpvMpcSettings lpv_mpc_settings(const model::VehicleParameters& vehicle,
                                 std::string_view tuning = kRealtimeMpcTuning);
