@@ -19,21 +19,18 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
   s.heave_max = quarter;
   s.roll_max = quarter / (0.5 * (vehicle.tf + vehicle.tr));
   s.pitch_max = quarter / (0.5 * vehicle.wheelbase());
-  // A horizon of 40 periods (0.2 s) in 10 input blocks, as cheap to solve as the slides' 10 periods, and
-  // the integrated comfort term; the presets differ in the road-holding and attitude weights
-  // (docs/tuning.md).
-  s.horizon = 40;
-  s.input_blocks = 10;
+  // A horizon of 60 periods (0.3 s: the rear wheels' road the front ones met lies inside it, 0.2 s at
+  // 50 km/h) in 16 input blocks, scheduled along the last plan, and the integrated comfort term; the
+  // presets differ in the road-holding and attitude weights and the reference damping (docs/tuning.md).
+  s.horizon = 60;
+  s.input_blocks = 16;
+  s.scheduling = MpcScheduling::predicted;
   s.roll_weight = 0.1;
   s.heave_weight = 0.01;
   if (name == "comfort" || name == "balanced") {
-    // The schedule along the plan over 0.3 s (60 periods in 16 blocks: the rear wheels' road the front
-    // ones met, at 50 km/h 0.2 s, lies inside it), about a reference a fifth up the damping range (softer
-    // than most cars' nominal) with an input weight that holds the damping there where the prediction sees
-    // nothing to gain, and a light roll weight: measured best on the study's scenarios (docs/mpc.md).
-    s.horizon = 60;
-    s.input_blocks = 16;
-    s.scheduling = MpcScheduling::predicted;
+    // About a reference a fifth up the damping range (softer than most cars' nominal) with an input weight
+    // that holds the damping there where the prediction sees nothing to gain, and a light roll weight:
+    // measured best on the study's scenarios (docs/mpc.md).
     s.roll_weight = 0.003;
     s.reference_damping = 0.2;
     s.input_weight = 0.01;
