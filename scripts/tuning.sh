@@ -48,21 +48,20 @@ MD
   cat <<'MD'
 ## Where the goals are not reached
 
-- **The passive car on the ISO roads without preview.** Every classic law is matched or beaten on both
-  indices by a preset on all three scenarios (the firm laws by grip and firm: the reference damping holds
-  the wheels on the road the prediction cannot see), but no preset is both more comfortable than the passive
-  car and holds the road as well on class C and A: grip is nearest (see above). The prediction holds the
-  road over the horizon; the tyre load a random road will cause is not in it. With the look-ahead sensor
-  handling beats passive on class C, and nmpc with the sensor on both roads (docs/mpc.md).
-- **The look-ahead preview's comfort gain** on class C is about 3 % for balanced, not 10 %: the LPV
-  prediction freezes the damper's authority over the horizon, so the road it sees coming is met with the
-  force of now; predicted scheduling and a W_k-weighted comfort term do not change that (docs/mpc.md). The
-  law that predicts the car and its damper exactly, nmpc, gains 21 % W_k over lpv-mpc with a 12 m sensor
-  on class C at a better tyre load.
-- **Comfort without preview.** On the true state the exact prediction does not beat SH-ADD's W_k by 10 % on
-  the ISO roads: what the clairvoyant limit gains there is the road ahead (docs/mpc.md, "What no preview can
-  give"). On the bumps the room is there on the true state and the Kalman filter's late estimate of the
-  bump takes it.
+- **The passive car on the ISO roads without a sensor.** With the default preview (wheelbase) every classic
+  law is matched or beaten on both indices by a preset on all three scenarios (the firm laws by handling,
+  grip and firm), but no preset is both more comfortable than the passive car and holds the road as well on
+  class C and A (see above): the tyre load a random road will cause ahead of the front wheels is not in the
+  prediction. With the look-ahead sensor handling and grip beat passive on class C and handling on class A.
+  With the road held (preview none) Skyhook is not matched on the bumps and class C, nor SH-ADD on class A,
+  by less than 3.2 % on one index.
+- **The look-ahead preview's comfort gain** on class C is 8.8 % for balanced at a 5 % lower tyre load, not
+  10 %: the LPV prediction meets the road it sees coming with the authority of the last plan's trajectory,
+  not the car's exact response. The law that predicts the car and its damper exactly, nmpc, gains 11 % W_k
+  over lpv-mpc with a 12 m sensor on class C at a better tyre load (docs/mpc.md).
+- **Comfort without a sensor** is what the default reaches: W_k 15.4 / 10.7 / 15.2 % below SH-ADD's at a
+  roll or tyre load no worse; what the clairvoyant limit gains beyond is the front wheels' road ahead
+  (docs/mpc.md, "What no sensor can give").
 MD
 } > "$root/docs/tuning.md.partial"
 mv "$root/docs/tuning.md.partial" "$root/docs/tuning.md"

@@ -10,9 +10,9 @@ model::CornerVector DamperPrediction::linear_damping(const model::DampingBounds&
   return law == DamperForceLaw::er ? model::CornerVector::Constant(er.c0) : bounds.nominal;
 }
 
-double DamperPrediction::authority(double z, double v) const noexcept {
+double DamperPrediction::authority(double z, double v, double gain_at_reference) const noexcept {
   if (law == DamperForceLaw::linear) return v;
-  const double phi = er.fc * std::tanh(er.c1 * v + er.k1 * z) / er.gain_at_reference();
+  const double phi = er.fc * std::tanh(er.c1 * v + er.k1 * z) / gain_at_reference;
   return phi * v >= 0.0 ? phi : 0.0;  // the valve cannot push: no authority against the rate
 }
 

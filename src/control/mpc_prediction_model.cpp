@@ -86,6 +86,7 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   nominal_offset_ = bounds_.nominal - linear_damping_;
   has_nominal_force_ = !nominal_offset_.isZero(0.0);
   valve_decay_ = damper.valve_decay(discrete.ts);
+  if (damper.law == DamperForceLaw::er) er_gain_ = damper.er.gain_at_reference();
   build_prediction(linear_part_car(car, damper), discrete);
   build_condensed();
 }
@@ -239,7 +240,8 @@ bool MpcPredictionModel::scheduling(const model::StateVector& x, model::CornerVe
     return true;
   }
   const model::CornerVector deflection = car_->deflection(x);
-  for (int c = 0; c < 4; ++c) phi(c) = damper_.authority(deflection(c), std::fmin(std::fmax(rate(c), -m), m));
+  for (int c = 0; c < 4; ++c)
+    phi(c) = damper_.authority(deflection(c), std::fmin(std::fmax(rate(c), -m), m), er_gain_);
   return true;
 }
 

@@ -20,10 +20,10 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
   s.roll_max = quarter / (0.5 * (vehicle.tf + vehicle.tr));
   s.pitch_max = quarter / (0.5 * vehicle.wheelbase());
   // A horizon of 60 periods (0.3 s: the rear wheels' road the front ones met lies inside it, 0.2 s at
-  // 50 km/h) in 16 input blocks, scheduled along the last plan, and the integrated comfort term; the
+  // 50 km/h) in 6 input blocks, scheduled along the last plan, and the integrated comfort term; the
   // presets differ in the road-holding and attitude weights and the reference damping (docs/tuning.md).
   s.horizon = 60;
-  s.input_blocks = 16;
+  s.input_blocks = 6;
   s.scheduling = MpcScheduling::predicted;
   s.roll_weight = 0.1;
   s.heave_weight = 0.01;

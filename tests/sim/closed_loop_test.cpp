@@ -330,7 +330,11 @@ TEST(ClosedLoopMetrics, PlantRateComfortIntegratesBothSidesOfEveryJump) {
   // the one-sided sample's, flat and W_k weighted. Measured on the slides' bumps: integrated 0.00-0.06 %
   // from the reference, one-sided 0.5-2.0 % (sh-add -2.0 %); W_k 0.00-0.06 % against 0.8-1.5 %.
   // (With a valve's lag the 1 ms plant itself differs from the 0.1 ms one by 0.3-0.5 %: it holds the
-  // lagging damping over each of its steps, a matter of the plant's step, not of the metric.)
+  // lagging damping over each of its steps, a matter of the plant's step, not of the metric.) A law whose
+  // commands barely jump (lpv-mpc about its reference: the one-sided sample 0.11 % off, the integrated
+  // metric 0.013 %, the 1 ms plant's own difference from the 0.1 ms one) leaves too little for the
+  // comparison: it is made where the one-sided sample is 0.3 % off or more (the switching laws always);
+  // the metric's own accuracy is checked for every law.
   Scenario s = slides();
   s.duration_s = 5.5;
   s.vehicle.damper.time_constant = 0.0;
@@ -347,13 +351,19 @@ TEST(ClosedLoopMetrics, PlantRateComfortIntegratesBothSidesOfEveryJump) {
     EXPECT_NEAR(m.heave_acceleration_wk_rms, fine.heave_acceleration_wk_rms,
                 1e-3 * fine.heave_acceleration_wk_rms)
         << law;
+    EXPECT_NEAR(m.heave_acceleration_peak, fine.heave_acceleration_peak, 1e-3 * fine.heave_acceleration_peak)
+        << law;
+    const bool jumps =
+        std::fabs(one_side_rms - fine.heave_acceleration_rms) > 3e-3 * fine.heave_acceleration_rms;
+    if (std::string(law) == "sh-add" || std::string(law) == "skyhook") {
+      EXPECT_TRUE(jumps) << law;
+    }
+    if (!jumps) continue;
     EXPECT_LT(std::fabs(m.heave_acceleration_rms - fine.heave_acceleration_rms),
               0.1 * std::fabs(one_side_rms - fine.heave_acceleration_rms))
         << law;
     EXPECT_LT(std::fabs(m.heave_acceleration_wk_rms - fine.heave_acceleration_wk_rms),
               0.1 * std::fabs(one_side_wk - fine.heave_acceleration_wk_rms))
-        << law;
-    EXPECT_NEAR(m.heave_acceleration_peak, fine.heave_acceleration_peak, 1e-3 * fine.heave_acceleration_peak)
         << law;
   }
 }

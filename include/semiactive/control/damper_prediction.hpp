@@ -36,7 +36,10 @@ struct DamperPrediction {
   /// The spring the force law adds in parallel to each suspension spring [N/m] (the ER damper's k0).
   double added_stiffness() const noexcept { return law == DamperForceLaw::er ? er.k0 : 0.0; }
   /// phi of one corner at deflection z [m] and rate v [m/s]: the force per unit damping [m/s].
-  double authority(double z, double v) const noexcept;
+  double authority(double z, double v) const noexcept { return authority(z, v, er.gain_at_reference()); }
+  /// The same with the ER law's gain at its reference rate given (er.gain_at_reference(), computed once by
+  /// a caller that schedules many corners and periods).
+  double authority(double z, double v, double gain_at_reference) const noexcept;
   /// a = exp(-ts / tau) of the valve over one period (0 without lag).
   double valve_decay(double ts) const noexcept;
 };

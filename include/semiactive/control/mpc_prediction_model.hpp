@@ -178,6 +178,7 @@ class MpcPredictionModel {
   int states_ = model::kStates;
   int force_state_ = model::kStates, filter_state_ = model::kStates;  // first index of f and of the filter
   double valve_decay_ = 0.0;                                          // a = exp(-Ts / tau)
+  double er_gain_ = 1.0;  // the ER law's gain at its reference rate (its authority's divisor)
   std::vector<int> block_lengths_;
   model::CornerVector lower_, upper_, qu_;
   model::CornerVector linear_damping_, nominal_offset_;  // c_lin; c_nom - c_lin
