@@ -48,17 +48,17 @@ MD
   cat <<'MD'
 ## Where the goals are not reached
 
-- **The passive car on the ISO roads without a sensor.** With the default preview (wheelbase) every classic
-  law is matched or beaten on both indices by a preset on all three scenarios (the firm laws by handling,
-  grip and firm), but no preset is both more comfortable than the passive car and holds the road as well on
-  class C and A (see above): the tyre load a random road will cause ahead of the front wheels is not in the
-  prediction. With the look-ahead sensor handling and grip beat passive on class C and handling on class A.
-  With the road held (preview none) Skyhook is not matched on the bumps and class C, nor SH-ADD on class A,
-  by less than 3.2 % on one index.
-- **The look-ahead preview's comfort gain** on class C is 8.8 % for balanced at a 5 % lower tyre load, not
-  10 %: the LPV prediction meets the road it sees coming with the authority of the last plan's trajectory,
-  not the car's exact response. The law that predicts the car and its damper exactly, nmpc, gains 11 % W_k
-  over lpv-mpc with a 12 m sensor on class C at a better tyre load (docs/mpc.md).
+- **The passive car on class C without a sensor.** With the default preview (wheelbase) every classic law
+  is matched or beaten on both indices by a preset on all three scenarios (the firm laws by handling, grip
+  and firm), and on class A the passive car too (by handling), but no preset is both more comfortable than
+  the passive car and holds the road as well on class C (see above): the tyre load a random road will cause
+  ahead of the front wheels is not in the prediction. With the look-ahead sensor handling and grip beat
+  passive there. With the road held (preview none) hard and Skyhook on class C are missed by 0.0 / 0.2 % on
+  the tyre load.
+- **The look-ahead preview's comfort gain** on class C is 8.6 % for balanced at a 5.6 % lower tyre load,
+  not 10 %: the LPV prediction meets the road it sees coming with the authority of the last plan's
+  trajectory, not the car's exact response. The law that predicts the car and its damper exactly, nmpc,
+  gains 11 % W_k over lpv-mpc with a 12 m sensor on class C at a better tyre load (docs/mpc.md).
 - **Comfort without a sensor** is what the default reaches: W_k 15.4 / 10.7 / 15.2 % below SH-ADD's at a
   roll or tyre load no worse; what the clairvoyant limit gains beyond is the front wheels' road ahead
   (docs/mpc.md, "What no sensor can give").
