@@ -77,9 +77,11 @@ DampingCommand LpvMpc::compute(const ControllerInput& input) noexcept {
 DampingCommand LpvMpc::solve(const ControllerInput& input) noexcept {
   DampingCommand command;
   const std::int64_t step = step_++;
+  const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
+  // The front road's history keeps one column a period, a period whose estimate fails included.
+  if (settings_.preview == RoadPreviewKind::wheelbase) wheelbase_preview_.push(w);
   if (input.state == nullptr) return fail(command);
   const model::StateVector& x = *input.state;
-  const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
   if (!w.allFinite() || !prediction_.scheduling(x, rho_)) return fail(command);
   prediction_.prediction_state(x, valve_, comfort_filter_, rho_, state_);
   predict_road(input, w);
@@ -106,7 +108,6 @@ void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVecto
     case RoadPreviewKind::none:
       return;
     case RoadPreviewKind::wheelbase:
-      wheelbase_preview_.push(w);
       wheelbase_preview_.predict(input.speed_mps, w, road_);
       return;
     case RoadPreviewKind::look_ahead: {

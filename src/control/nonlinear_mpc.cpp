@@ -76,7 +76,6 @@ void NonlinearMpc::reset() {
 void NonlinearMpc::predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept {
   road_.colwise() = w;
   if (settings_.preview == RoadPreviewKind::wheelbase) {
-    wheelbase_preview_.push(w);
     wheelbase_preview_.predict(input.speed_mps, w, road_);
     return;
   }
@@ -132,6 +131,8 @@ DampingCommand NonlinearMpc::compute(const ControllerInput& input) noexcept {
     std::rotate(plan_.begin(), plan_.begin() + 1, plan_.end());
     plan_.back() = plan_[plan_.size() - 2];
   }
+  // The front road's history keeps one column a period, a period whose estimate fails included.
+  if (settings_.preview == RoadPreviewKind::wheelbase) wheelbase_preview_.push(w);
   const bool finite_input = input.state != nullptr && input.state->allFinite() && w.allFinite();
   bool ok = finite_input;
   if (ok) {

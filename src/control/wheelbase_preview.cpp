@@ -18,7 +18,12 @@ WheelbasePreview::WheelbasePreview(double wheelbase_m, double ts)
 }
 
 void WheelbasePreview::push(const model::CornerVector& w) noexcept {
-  front_.col(static_cast<Eigen::Index>(count_ % kWheelbaseHistory)) = w.head<2>();
+  Eigen::Vector2d front = w.head<2>();
+  if (!front.allFinite())
+    front = count_ > 0
+                ? Eigen::Vector2d(front_.col(static_cast<Eigen::Index>((count_ - 1) % kWheelbaseHistory)))
+                : Eigen::Vector2d::Zero();
+  front_.col(static_cast<Eigen::Index>(count_ % kWheelbaseHistory)) = front;
   ++count_;
 }
 

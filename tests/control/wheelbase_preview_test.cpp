@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include "../support/allocation_counter.hpp"
@@ -78,6 +79,40 @@ TEST(WheelbasePreview, TheRearWheelsGetTheFrontsHistory) {
   EXPECT_FALSE(preview.predict(kSpeed, front_road(0), road));
 }
 
+TEST(WheelbasePreview, AFaultyEstimateKeepsTheHistorysTimeBase) {
+  // One column a period: a period whose estimate is not finite holds the last finite one, so the road of
+  // L / v ago is still read at the right period (a skipped column would shift every later prediction).
+  SedanFixture f;
+  const double wheelbase = f.car.parameters().wheelbase();
+  WheelbasePreview preview(wheelbase, f.discrete.ts);
+  const double delay = wheelbase / (kSpeed * f.discrete.ts);
+  constexpr int kFault = 50;
+  RoadColumns road(4, 41);
+  for (int k = 0; k < 90; ++k) {
+    model::CornerVector w = front_road(k);
+    if (k == kFault) w(0) = std::nan("");
+    road.colwise() = w;
+    preview.push(w);
+    if (k == kFault || !preview.predict(kSpeed, w, road)) continue;
+    // Independently: the front's road of `back` periods ago, the faulty period holding the one before.
+    auto front_then = [&](double back) -> Eigen::Vector2d {
+      const double kk = k - back;
+      const auto i = static_cast<int>(std::floor(kk));
+      auto at = [](int period) -> Eigen::Vector2d {
+        return front_road(period == kFault ? kFault - 1 : period).head<2>();
+      };
+      return (1.0 - (kk - i)) * at(i) + (kk - i) * at(i + 1);
+    };
+    for (Eigen::Index j = 1; j < road.cols(); ++j) {
+      const double jd = static_cast<double>(j);
+      const Eigen::Vector2d expected = w.tail<2>() +
+                                       (jd < delay ? front_then(delay - jd) : Eigen::Vector2d(w.head<2>())) -
+                                       front_then(delay);
+      ASSERT_LT((road.col(j).tail<2>() - expected).cwiseAbs().maxCoeff(), 1e-12) << k << " " << j;
+    }
+  }
+}
+
 TEST(WheelbasePreview, RefusesAWheelbaseOrPeriodThatIsNotPositive) {
   EXPECT_THROW(WheelbasePreview(0.0, 0.005), std::invalid_argument);
   EXPECT_THROW(WheelbasePreview(std::nan(""), 0.005), std::invalid_argument);
@@ -85,18 +120,22 @@ TEST(WheelbasePreview, RefusesAWheelbaseOrPeriodThatIsNotPositive) {
   EXPECT_THROW(WheelbasePreview(2.7, std::numeric_limits<double>::infinity()), std::invalid_argument);
 }
 
-/// Drives a law with the front road above at kSpeed, and checks the road it predicts with each period.
+/// Drives a law with the front road above at kSpeed, and checks the road it predicts with each period; the
+/// state estimate fails at one period (the law falls back) and the history keeps its time base through it.
 void check_law(const SedanFixture& f, Controller& law, const std::function<RoadColumns()>& road_sequence) {
   const model::StateVector x = f.passive_state_after_step(30);
+  model::StateVector faulty = x;
+  faulty(3) = std::nan("");
+  constexpr int kFault = 45;
   const double delay = f.car.parameters().wheelbase() / (kSpeed * f.discrete.ts);
   for (int k = 0; k < 80; ++k) {
     const model::CornerVector w = front_road(k);
-    const ControllerInput in{k * f.discrete.ts, nullptr, &x, &w, kSpeed, nullptr};
+    const ControllerInput in{k * f.discrete.ts, nullptr, k == kFault ? &faulty : &x, &w, kSpeed, nullptr};
     const testing::AllocationCounter counter;
     const DampingCommand c = law.compute(in);
     ASSERT_EQ(counter.allocations(), 0u) << k;
-    ASSERT_FALSE(c.fallback) << k;
-    if (k + 1 > delay) expect_rear_follows_the_front(road_sequence(), k, delay);
+    ASSERT_EQ(c.fallback, k == kFault) << k;
+    if (k != kFault && k + 1 > delay) expect_rear_follows_the_front(road_sequence(), k, delay);
   }
 }
 

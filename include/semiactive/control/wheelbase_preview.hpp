@@ -27,7 +27,9 @@ class WheelbasePreview {
 
   /// Forgets the history (a new run).
   void reset() noexcept { count_ = 0; }
-  /// Records the front wheels' road estimate of this period (rows fl, fr of `w` [m]).
+  /// Records the front wheels' road estimate of this period (rows fl, fr of `w` [m]); called once every
+  /// period, so that the history keeps its time base: an estimate that is not finite (a fault) is recorded
+  /// as the last finite one (0 before any).
   void push(const model::CornerVector& w) noexcept;
   /// Writes the rear rows (rl, rr) of columns 1.. of `road` (4 x columns, column j at t + j Ts), column 0
   /// being this period's estimate `w` (pushed already); the front rows are left as they are. Leaves `road`
