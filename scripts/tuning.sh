@@ -38,7 +38,7 @@ ISO 2631-1 W_k RMS heave acceleration and handling the RMS roll on the bumps, th
 the static load on the ISO roads, both from every plant step (1 kHz). The fronts are the study report's
 \`fronts\` figure.
 
-The goal: every classic law matched or beaten on both comfort and handling by one of the three presets, the
+The goal: every classic law matched or beaten on both comfort and handling by one of the presets, the
 default (balanced) dominated by none, and the look-ahead preview 10 % lower W_k than none on ISO C at no
 worse tyre load. Below, for each preview, which presets match or beat each law on both indices, or, where
 none does, how far the nearest preset is on each index (positive: worse than the law).
