@@ -42,7 +42,6 @@ inline const model::VehicleParameters& sedan_parameters() {
       io::load_vehicle(io::data_directory() / "vehicles" / "sedan.toml");
   return p;
 }
-/// The slides' cost on the sedan (horizon 10, one move per period), asked for by name.
 /// A front road estimate with a bump under the left track at period 60, the rear wheels' estimate with an
 /// offset, as a function of the period k [m]: for the road previews.
 inline model::CornerVector bump_front_road(int k) {
@@ -50,6 +49,7 @@ inline model::CornerVector bump_front_road(int k) {
   return model::CornerVector(z, 0.2 * z, 0.001, 0.001);
 }
 
+/// The slides' cost on the sedan (horizon 10, one move per period), asked for by name.
 inline control::MpcCostSettings slides_cost() {
   return control::tuning_preset("slides", sedan_parameters());
 }
