@@ -85,6 +85,7 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   qu_ = model::CornerVector::Constant(s.input_weight / (range * range));
   nominal_offset_ = bounds_.nominal - linear_damping_;
   has_nominal_force_ = !nominal_offset_.isZero(0.0);
+  block_offset_ = nominal_offset_.replicate(static_cast<Eigen::Index>(block_lengths_.size()), 1);
   valve_decay_ = damper.valve_decay(discrete.ts);
   if (damper.law == DamperForceLaw::er) er_gain_ = damper.er.gain_at_reference();
   build_prediction(linear_part_car(car, damper), discrete);
@@ -425,10 +426,7 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
       if (change != 0.0) work.gradient += change * fw_period_.col(4 * q + c);
     }
   }
-  if (has_nominal_force_) {
-    for (int b = 0; b < nb; ++b) work.block_offset.segment<4>(4 * b) = nominal_offset_;
-    work.gradient.noalias() += work.t * work.block_offset;
-  }
+  if (has_nominal_force_) work.gradient.noalias() += work.t * block_offset_;
   // Sum the periods of each block, each row scaled by its phi.
   g.setZero();
   H.setZero();
@@ -449,7 +447,6 @@ MpcPredictionModel::CondenseWorkspace MpcPredictionModel::make_condense_workspac
   CondenseWorkspace w;
   w.t = Eigen::MatrixXd::Zero(predicted ? 4 * n : 0, predicted ? variables() : 0);
   w.gradient = Eigen::VectorXd::Zero(predicted ? 4 * n : 0);
-  w.block_offset = Eigen::VectorXd::Zero(predicted ? variables() : 0);
   return w;
 }
 

@@ -143,9 +143,8 @@ class MpcPredictionModel {
                 Eigen::VectorXd& g) const noexcept;
   /// Buffers of the condensed form under a schedule that moves over the horizon.
   struct CondenseWorkspace {
-    Eigen::MatrixXd t;             // H0p Dp E: 4N x 4B
-    Eigen::VectorXd gradient;      // per period: 4N
-    Eigen::VectorXd block_offset;  // c_nom - c_lin per block: 4B
+    Eigen::MatrixXd t;         // H0p Dp E: 4N x 4B
+    Eigen::VectorXd gradient;  // per period: 4N
   };
   CondenseWorkspace make_condense_workspace() const;
   /// The condensed QP under the schedule phi (4 x N): frozen scheduling reads its first column only. No
@@ -182,6 +181,7 @@ class MpcPredictionModel {
   std::vector<int> block_lengths_;
   model::CornerVector lower_, upper_, qu_;
   model::CornerVector linear_damping_, nominal_offset_;  // c_lin; c_nom - c_lin
+  Eigen::VectorXd block_offset_;                         // c_nom - c_lin per block: 4B
   bool has_nominal_force_ = false;                       // c_nom != c_lin: the origin holds a force
   Eigen::MatrixXd ad_, bv_, bw_;                         // discrete prediction
   Eigen::MatrixXd m_;                                    // (states + 8)^2 weighted comfort matrix
