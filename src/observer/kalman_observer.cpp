@@ -43,6 +43,7 @@ KalmanObserver::KalmanObserver(const model::FullCarModel& car, const model::Disc
   Z_s_.setZero();
   Z_s_.leftCols<model::kPositions>() = car.deflection_map();
   Z_s_ = Z_s_ * T_.asDiagonal();
+  if (settings_.er_damper) er_gain_ = settings_.er_damper->gain_at_reference();
   c_nom_ = damping_box(car).c_nom;
 
   // Q in scaled units: the car's states state_noise^2, the road (road_noise / its scale)^2, and the
@@ -84,7 +85,7 @@ model::CornerVector KalmanObserver::modelled_damping(const model::CornerVector& 
   const model::CornerVector z = Z_s_ * xs, v = E_s_ * xs;
   model::CornerVector c;
   for (int i = 0; i < model::kCorners; ++i) {
-    const double duty = std::clamp((applied(i) - law.c0) / law.gain_at_reference(), 0.0, 1.0);
+    const double duty = std::clamp((applied(i) - law.c0) / er_gain_, 0.0, 1.0);
     // Near v = 0 the secant is the tangent: dF/dv = c0 + d fc c1 / cosh^2(c1 v + k1 z).
     constexpr double kRestRate = 1e-4;  // m/s
     if (std::abs(v(i)) > kRestRate) {

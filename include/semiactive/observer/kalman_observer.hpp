@@ -96,6 +96,7 @@ class KalmanObserver {
   model::StateVector x_;
   model::CornerVector w_, delta_;
   Eigen::Matrix<double, model::kCorners, kAugmentedStates> Z_s_;  ///< deflections of xs (the ER law)
+  double er_gain_ = 1.0;  ///< the ER law's gain at its reference rate (its damping-to-duty-cycle divisor)
   /// The damping the filter models for each damper: `applied` itself, or with the ER law its secant
   /// damping at the deflection and rate of the scaled state xs.
   model::CornerVector modelled_damping(const model::CornerVector& applied,
