@@ -29,11 +29,11 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       valve_(passive_),
       state_(Eigen::VectorXd::Zero(prediction_.states())),
       road_(RoadSequence::Zero(4, prediction_.horizon())),
-      smoother_(settings_.preview_noise, prediction_.horizon()),
+      road_over_horizon_(settings_.preview, settings_.preview_noise, prediction_.horizon(),
+                         car.parameters().wheelbase(), discrete.ts),
       schedule_(SchedulingSequence::Zero(4, prediction_.horizon())),
       scratch_(Eigen::VectorXd::Zero(prediction_.states())),
-      scratch_next_(Eigen::VectorXd::Zero(prediction_.states())),
-      wheelbase_preview_(car.parameters().wheelbase(), discrete.ts) {}
+      scratch_next_(Eigen::VectorXd::Zero(prediction_.states())) {}
 
 std::vector<QpCapture> LpvMpc::make_qp_captures(std::vector<std::int64_t> steps) const {
   std::sort(steps.begin(), steps.end());
@@ -47,10 +47,9 @@ std::vector<QpCapture> LpvMpc::make_qp_captures(std::vector<std::int64_t> steps)
 
 void LpvMpc::reset() {
   has_warm_ = false;
-  smoother_.reset();
+  road_over_horizon_.reset();
   qp_solver_->reset();
   step_ = 0;
-  wheelbase_preview_.reset();
   valve_ = passive_;
   comfort_filter_.setZero();
 }
@@ -79,12 +78,12 @@ DampingCommand LpvMpc::solve(const ControllerInput& input) noexcept {
   const std::int64_t step = step_++;
   const model::CornerVector w = input.road != nullptr ? *input.road : model::CornerVector::Zero();
   // The front road's history keeps one column a period, a period whose estimate fails included.
-  if (settings_.preview == RoadPreviewKind::wheelbase) wheelbase_preview_.push(w);
+  road_over_horizon_.record(w);
   if (input.state == nullptr) return fail(command);
   const model::StateVector& x = *input.state;
   if (!w.allFinite() || !prediction_.scheduling(x, rho_)) return fail(command);
   prediction_.prediction_state(x, valve_, comfort_filter_, rho_, state_);
-  predict_road(input, w);
+  road_over_horizon_.predict(input, w, road_);
   if (prediction_.settings().scheduling == MpcScheduling::predicted && has_warm_) {
     prediction_.schedule_along_plan(state_, qp_solver_->plan(), road_, schedule_, scratch_, scratch_next_);
   } else {
@@ -99,26 +98,6 @@ DampingCommand LpvMpc::solve(const ControllerInput& input) noexcept {
   has_warm_ = true;
   capture(step);
   return command;
-}
-
-void LpvMpc::predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept {
-  road_.colwise() = w;
-  const int n = prediction_.horizon();
-  switch (settings_.preview) {
-    case RoadPreviewKind::none:
-      return;
-    case RoadPreviewKind::wheelbase:
-      wheelbase_preview_.predict(input.speed_mps, w, road_);
-      return;
-    case RoadPreviewKind::look_ahead: {
-      const RoadPreview* p = input.preview;
-      if (p == nullptr || p->periods < n || !p->heights.leftCols(n).allFinite()) return;
-      smoother_.smooth(*p, n);
-      const auto& h = smoother_.heights();
-      for (int j = 1; j < n; ++j) road_.col(j) = w + (h.col(j) - h.col(0));
-      return;
-    }
-  }
 }
 
 void LpvMpc::capture(std::int64_t step) noexcept {

@@ -50,8 +50,8 @@ NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const Nonl
       candidate_(static_cast<std::size_t>(settings.horizon)),
       states_(static_cast<std::size_t>(settings.horizon) + 1),
       road_(model::kCorners, settings.horizon + 1),
-      smoother_(settings.preview_noise, settings.horizon + 1),
-      wheelbase_preview_(car.parameters().wheelbase(), ts),
+      road_over_horizon_(settings.preview, settings.preview_noise, settings.horizon + 1,
+                         car.parameters().wheelbase(), ts),
       qp_(solver::QpDimensions{.N = settings.horizon, .nx = kPredictionStates, .nu = model::kCorners}),
       fmpc_(qp_.dims, fmpc_settings(settings)) {
   const double samples = static_cast<double>(n_);
@@ -68,23 +68,8 @@ NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const Nonl
 void NonlinearMpc::reset() {
   for (model::CornerVector& u : plan_) u = bounds_.nominal;
   valve_ = prediction_.valve_target(bounds_.nominal);
-  smoother_.reset();
-  wheelbase_preview_.reset();
+  road_over_horizon_.reset();
   has_plan_ = false;
-}
-
-void NonlinearMpc::predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept {
-  road_.colwise() = w;
-  if (settings_.preview == RoadPreviewKind::wheelbase) {
-    wheelbase_preview_.predict(input.speed_mps, w, road_);
-    return;
-  }
-  if (settings_.preview != RoadPreviewKind::look_ahead) return;
-  const RoadPreview* p = input.preview;
-  if (p == nullptr || p->periods < n_ + 1 || !p->heights.leftCols(n_ + 1).allFinite()) return;
-  smoother_.smooth(*p, n_ + 1);
-  const auto& h = smoother_.heights();
-  for (int j = 1; j <= n_; ++j) road_.col(j) = w + (h.col(j) - h.col(0));
 }
 
 double NonlinearMpc::simulate(const std::vector<model::CornerVector>& u, bool linearise) noexcept {
@@ -132,13 +117,13 @@ DampingCommand NonlinearMpc::compute(const ControllerInput& input) noexcept {
     plan_.back() = plan_[plan_.size() - 2];
   }
   // The front road's history keeps one column a period, a period whose estimate fails included.
-  if (settings_.preview == RoadPreviewKind::wheelbase) wheelbase_preview_.push(w);
+  road_over_horizon_.record(w);
   const bool finite_input = input.state != nullptr && input.state->allFinite() && w.allFinite();
   bool ok = finite_input;
   if (ok) {
     states_[0].head<model::kStates>() = *input.state;
     states_[0].tail<model::kCorners>() = valve_;
-    predict_road(input, w);
+    road_over_horizon_.predict(input, w, road_);
     const double shifted = simulate(plan_, true);
     const solver::FmpcInfo info = fmpc_.solve(qp_);
     out.solver_iterations = info.iterations;

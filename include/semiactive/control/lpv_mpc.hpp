@@ -44,14 +44,10 @@
 #include "semiactive/control/mpc_prediction_model.hpp"
 #include "semiactive/control/mpc_qp_solver.hpp"
 #include "semiactive/control/qp_capture.hpp"
-#include "semiactive/control/road_preview_smoother.hpp"
-#include "semiactive/control/wheelbase_preview.hpp"
+#include "semiactive/control/road_over_horizon.hpp"
 #include "semiactive/solver/ocp_qp.hpp"
 
 namespace semiactive::control {
-
-/// Where the road over the horizon comes from (key `preview`).
-enum class RoadPreviewKind { none, wheelbase, look_ahead };
 
 /// How the QP is solved: the law's name and, for lpv-mpc, key `formulation`.
 enum class LpvMpcMethod {
@@ -128,7 +124,6 @@ class LpvMpc final : public Controller {
  private:
   DampingCommand solve(const ControllerInput& input) noexcept;
   DampingCommand fail(DampingCommand command) noexcept;
-  void predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept;
   void capture(std::int64_t step) noexcept;
 
   LpvMpcSettings settings_;
@@ -142,10 +137,9 @@ class LpvMpc final : public Controller {
       model::CornerVector::Zero();  // W_k filter of the predicted acceleration
   Eigen::VectorXd state_;           // prediction state
   RoadSequence road_;
-  RoadPreviewSmoother smoother_;
+  RoadOverHorizon road_over_horizon_;       // fills road_
   SchedulingSequence schedule_;             // phi over the horizon
   Eigen::VectorXd scratch_, scratch_next_;  // the plan's states when scheduling along it
-  WheelbasePreview wheelbase_preview_;
   bool has_warm_ = false;
   std::int64_t step_ = 0;
   std::span<QpCapture> captures_;  // the recorder's buffers (record_into)

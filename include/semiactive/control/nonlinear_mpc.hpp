@@ -24,8 +24,7 @@
 #include "semiactive/control/damper_prediction.hpp"
 #include "semiactive/control/lpv_mpc.hpp"
 #include "semiactive/control/nonlinear_prediction.hpp"
-#include "semiactive/control/road_preview_smoother.hpp"
-#include "semiactive/control/wheelbase_preview.hpp"
+#include "semiactive/control/road_over_horizon.hpp"
 #include "semiactive/model/damping_bounds.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
 
@@ -77,7 +76,6 @@ class NonlinearMpc final : public Controller {
   /// Simulates the plan `u` from X_0 over the road; writes the trajectory and returns J; the derivatives
   /// into the LQ problem when `linearise`.
   double simulate(const std::vector<model::CornerVector>& u, bool linearise) noexcept;
-  void predict_road(const ControllerInput& input, const model::CornerVector& w) noexcept;
 
   NonlinearMpcSettings settings_;
   NonlinearPrediction prediction_;
@@ -88,8 +86,7 @@ class NonlinearMpc final : public Controller {
   std::vector<model::CornerVector> plan_, candidate_;
   std::vector<PredictionState> states_;
   Eigen::Matrix<double, model::kCorners, Eigen::Dynamic> road_;  ///< 4 x (N + 1)
-  RoadPreviewSmoother smoother_;
-  WheelbasePreview wheelbase_preview_;
+  RoadOverHorizon road_over_horizon_;                            // fills road_
   solver::OcpQp qp_;
   solver::FmpcSolver fmpc_;
   PeriodDerivatives derivatives_;
