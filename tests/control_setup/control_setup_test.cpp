@@ -123,6 +123,9 @@ TEST(ControlSetup, TheCarsErDampersAreReadAndEachCoefficientChecked) {
   EXPECT_THAT(error_of("[control.er_damper]\nc1 = 0.0\n"),
               HasSubstr("settings text: control.er_damper.c1: must be a finite number > 0"));
   EXPECT_THAT(error_of("[control.er_damper]\nfc = -1.0\n"), HasSubstr("control.er_damper.fc: must be"));
+  // No yield force: the damping-to-duty-cycle map would divide by zero (the plant's damper refuses it too).
+  EXPECT_THAT(error_of("[control.er_damper]\nfc = 0.0\n"),
+              HasSubstr("control.er_damper.fc: must be a finite number > 0"));
   EXPECT_THAT(error_of("[control.er_damper]\ncl = 1.0\n"), HasSubstr("control.er_damper.cl"));
   EXPECT_THAT(error_of("[control]\nkalman_force_law = \"cubic\"\n"), HasSubstr("control.kalman_force_law"));
   EXPECT_THAT(error_of("[control]\nobserver = \"gain\"\nkalman_force_law = \"linear\"\n"),

@@ -69,7 +69,7 @@ struct ControlSetup {
 };
 
 /// The coefficients of an ER damper's force law from `table` (c0, k0, fc, c1, k1, reference_rate over
-/// `defaults`), each checked (finite; c0, k0, fc >= 0; c1, reference_rate > 0; k1 any), an error naming the
+/// `defaults`), each checked (finite; c0, k0 >= 0; fc, c1, reference_rate > 0; k1 any), an error naming the
 /// table's file and key.
 model::ErDamperLaw read_er_damper_law(io::TomlTable& table, const model::ErDamperLaw& defaults = {});
 
