@@ -62,7 +62,8 @@ RoadPreviewKind read_road_preview(io::TomlTable* t, const ControllerContext& c, 
     std::snprintf(
         text, sizeof text,
         "\"look-ahead\" with horizon %d at %.3g m/s needs the sensor to see %.3g m ahead of the front "
-        "axle (v ((N - 1) Ts + delay)); [preview] distance is %.3g m",
+        "axle (v ((N - 1) Ts + delay)); its columns reach %.3g m ([preview] distance, less half a "
+        "period's travel with resampling = \"mean\")",
         horizon, c.speed_mps, needed, c.preview_distance_m);
     t->fail("preview", text);
   }

@@ -140,12 +140,13 @@ metrics::ClosedLoopLog empty_logs(const Scenario& scenario, const model::FullCar
 std::unique_ptr<control::Controller> make_scenario_controller(const Scenario& scenario, std::string_view name,
                                                               const model::FullCarModel& car,
                                                               const model::DiscreteModel& discrete) {
-  realtime_catalogue::ControllerContext context{&car,
-                                                &discrete,
-                                                scenario.speed_mps,
-                                                scenario.preview.distance_m,
-                                                scenario.preview.delay_s,
-                                                scenario.preview.noise_m};
+  realtime_catalogue::ControllerContext context{
+      &car,
+      &discrete,
+      scenario.speed_mps,
+      column_reach_m(scenario.preview, scenario.speed_mps, scenario.ts),
+      scenario.preview.delay_s,
+      scenario.preview.noise_m};
   context.damper = control_setup::plant_dampers(scenario.control_setup(), scenario.vehicle);
   std::optional<io::TomlTable> settings = scenario.controller_settings(name);
   return catalogue::make_controller(name, context, settings ? &*settings : nullptr);

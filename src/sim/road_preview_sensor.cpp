@@ -1,5 +1,6 @@
 #include "semiactive/sim/road_preview_sensor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,6 +31,10 @@ void require(bool ok, const char* key, const std::string& reason) {
 
 }  // namespace
 
+double column_reach_m(const RoadPreviewSettings& settings, double speed_mps, double ts) noexcept {
+  return settings.distance_m - (settings.resampling == PreviewResampling::mean ? 0.5 * speed_mps * ts : 0.0);
+}
+
 RoadPreviewSensor::RoadPreviewSensor(const road::WheelRoad& road, const RoadPreviewSettings& settings,
                                      double ts, int periods)
     : road_(&road), s_(settings), ts_(ts), periods_(periods) {
@@ -39,11 +44,12 @@ RoadPreviewSensor::RoadPreviewSensor(const road::WheelRoad& road, const RoadPrev
           "must be a finite number >= 0 m, got " + std::to_string(s_.noise_m));
   require(std::isfinite(s_.delay_s) && s_.delay_s >= 0.0, "delay",
           "must be a finite number >= 0 s, got " + std::to_string(s_.delay_s));
-  require(std::isfinite(s_.spacing_m) && s_.spacing_m > 0.0 && s_.spacing_m <= 1.0, "spacing",
-          "must lie in (0, 1] m, got " + std::to_string(s_.spacing_m));
+  require(std::isfinite(s_.spacing_m) && s_.spacing_m >= kMinPreviewSpacing && s_.spacing_m <= 1.0, "spacing",
+          "must lie in [0.001, 1] m, got " + std::to_string(s_.spacing_m));
   if (!(ts > 0.0) || periods < 1) throw std::invalid_argument("road preview: ts > 0 and periods >= 1 needed");
   const double v = road.speed_mps();
-  const double ahead = s_.distance_m - v * s_.delay_s;  // of the front axle, already measured
+  half_travel_m_ = s_.resampling == PreviewResampling::mean ? 0.5 * v * ts : 0.0;
+  const double ahead = column_reach_m(s_, v, ts) - v * s_.delay_s;  // of the front axle, already measured
   if (v <= 0.0) {
     reach_ = periods_;
   } else {
@@ -53,14 +59,33 @@ RoadPreviewSensor::RoadPreviewSensor(const road::WheelRoad& road, const RoadPrev
   }
 }
 
-double RoadPreviewSensor::profile_height(int corner, double x) const noexcept {
-  const double h = road_->corner_height(corner, x);
-  if (s_.noise_m == 0.0) return h;
+double RoadPreviewSensor::profile_noise(int corner, double x) const noexcept {
+  if (s_.noise_m == 0.0) return 0.0;
   const double p = x / s_.spacing_m;
   const auto i = static_cast<std::int64_t>(std::floor(p));
   const double f = p - static_cast<double>(i);
   const int t = corner % 2;  // the noise of a track: left (fl, rl) 0, right (fr, rr) 1
-  return h + s_.noise_m * ((1.0 - f) * point_noise(s_.seed, t, i) + f * point_noise(s_.seed, t, i + 1));
+  return s_.noise_m * ((1.0 - f) * point_noise(s_.seed, t, i) + f * point_noise(s_.seed, t, i + 1));
+}
+
+double RoadPreviewSensor::column_height(int corner, double x) const noexcept {
+  if (!(half_travel_m_ > 0.0)) return road_->corner_height(corner, x) + profile_noise(corner, x);
+  // Piece by piece between the window's ends and the profile points inside it: the trapezoid rule for
+  // the noise (linear between points: exact) and Simpson's for the road.
+  const double a = x - half_travel_m_, b = x + half_travel_m_;
+  double left = a, left_noise = profile_noise(corner, a), left_road = road_->corner_height(corner, a);
+  double area = 0.0;
+  for (auto i = static_cast<std::int64_t>(std::floor(a / s_.spacing_m)) + 1;; ++i) {
+    const double node = std::min(static_cast<double>(i) * s_.spacing_m, b), width = node - left;
+    const double noise = profile_noise(corner, node), road = road_->corner_height(corner, node);
+    area += 0.5 * (left_noise + noise) * width +
+            (left_road + 4.0 * road_->corner_height(corner, 0.5 * (left + node)) + road) * width / 6.0;
+    if (node >= b) break;
+    left = node;
+    left_noise = noise;
+    left_road = road;
+  }
+  return area / (b - a);
 }
 
 void RoadPreviewSensor::measure(double time_s, control::RoadPreview& out) const {
@@ -69,8 +94,8 @@ void RoadPreviewSensor::measure(double time_s, control::RoadPreview& out) const 
                rear = front - road_->wheelbase_m();
   for (int j = 0; j < reach_; ++j) {
     const double travel = v * ts_ * j;
-    for (int c = 0; c < 2; ++c) out.heights(c, j) = profile_height(c, front + travel);
-    for (int c = 2; c < 4; ++c) out.heights(c, j) = profile_height(c, rear + travel);
+    for (int c = 0; c < 2; ++c) out.heights(c, j) = column_height(c, front + travel);
+    for (int c = 2; c < 4; ++c) out.heights(c, j) = column_height(c, rear + travel);
   }
   for (int j = reach_; j < periods_; ++j)
     out.heights.col(j).setConstant(std::numeric_limits<double>::quiet_NaN());

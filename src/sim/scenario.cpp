@@ -312,6 +312,19 @@ void read_preview(io::TomlTable& preview, Scenario& s) {
   p.noise_m = preview.number_or("noise", p.noise_m);
   p.delay_s = preview.number_or("delay", p.delay_s);
   p.spacing_m = preview.number_or("spacing", p.spacing_m);
+  if (preview.has("resampling")) {
+    const std::string r = preview.string_or("resampling", "mean");
+    if (r == "mean") {
+      p.resampling = PreviewResampling::mean;
+    } else if (r == "point") {
+      p.resampling = PreviewResampling::point;
+    } else {
+      preview.fail("resampling",
+                   "must be \"mean\" (a column is the profile's mean over the period's travel) or \"point\" "
+                   "(the profile at the column's point), got \"" +
+                       r + "\"");
+    }
+  }
   const std::int64_t seed = preview.integer_or("seed", static_cast<std::int64_t>(s.sensors.seed));
   if (seed < 0) preview.fail("seed", "must be >= 0");
   p.seed = static_cast<std::uint64_t>(seed);
@@ -322,8 +335,8 @@ void read_preview(io::TomlTable& preview, Scenario& s) {
     preview.fail("noise", "must be a finite number >= 0 m");
   if (!(std::isfinite(p.delay_s) && p.delay_s >= 0.0))
     preview.fail("delay", "must be a finite number >= 0 s");
-  if (!(std::isfinite(p.spacing_m) && p.spacing_m > 0.0 && p.spacing_m <= 1.0))
-    preview.fail("spacing", "must lie in (0, 1] m");
+  if (!(std::isfinite(p.spacing_m) && p.spacing_m >= kMinPreviewSpacing && p.spacing_m <= 1.0))
+    preview.fail("spacing", "must lie in [0.001, 1] m (a profile point every millimetre at most)");
   preview.finish();
 }
 

@@ -141,6 +141,11 @@ TEST(Scenario, RejectsWhatWouldSlipThroughNamingTheRightKey) {
        "fault[0].start: a payload is the plant's car for the whole run"},
       {"\\[sensors\\]", "[[fault]]\ntype = \"delay\"\nperiods = 2\n[sensors]",
        "fault[0].periods: unknown key"},
+      // The look-ahead sensor's profile.
+      {"\\[sensors\\]", "[preview]\ndistance = 10.0\nresampling = \"cubic\"\n[sensors]",
+       "preview.resampling: must be \"mean\""},
+      {"\\[sensors\\]", "[preview]\ndistance = 10.0\nspacing = 1e-6\n[sensors]",
+       "preview.spacing: must lie in [0.001, 1] m"},
   };
   for (const Case& c : cases) {
     const std::string message = load_error(c.pattern, c.replacement);

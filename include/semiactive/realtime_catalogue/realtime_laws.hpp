@@ -21,8 +21,9 @@ struct ControllerContext {
   const model::FullCarModel* car = nullptr;
   const model::DiscreteModel* discrete = nullptr;  ///< at Ts, with the configuration's measurement set
   double speed_mps = 0.0;                          ///< the vehicle speed [m/s] (0: unknown)
-  /// The look-ahead road sensor of the car: distance ahead of the front axle [m] (0: none) and the
-  /// delay of its readings [s]. A law that previews the road checks that it reaches far enough.
+  /// The look-ahead road sensor of the car: how far ahead of the front axle its columns reach [m] (0: none;
+  /// sim/road_preview_sensor.hpp) and the delay of its readings [s]. A law that previews the road checks
+  /// that it reaches far enough.
   double preview_distance_m = 0.0;
   double preview_delay_s = 0.0;
   /// Its stated noise (standard deviation of a profile point) [m]: what a previewing law smooths for
