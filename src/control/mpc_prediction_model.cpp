@@ -87,6 +87,10 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   has_nominal_force_ = !nominal_offset_.isZero(0.0);
   block_offset_ = nominal_offset_.replicate(static_cast<Eigen::Index>(block_lengths_.size()), 1);
   valve_decay_ = damper.valve_decay(discrete.ts);
+  // Under a moving schedule the valve's lag acts on the damping, not on the force (f = phi c changes sign
+  // with the rate at once): the state holds the lagged damping, the car the period's mean of it.
+  moving_valve_ = s.scheduling == MpcScheduling::predicted && damper.time_constant > 0.0;
+  if (moving_valve_) valve_mean_ = damper.time_constant / discrete.ts * (1.0 - valve_decay_);
   if (damper.law == DamperForceLaw::er) er_gain_ = damper.er.gain_at_reference();
   build_prediction(linear_part_car(car, damper), discrete);
   build_condensed();
@@ -99,16 +103,67 @@ void MpcPredictionModel::build_prediction(const model::FullCarModel& car,
   force_state_ = model::kStates;
   filter_state_ = force_state_ + (lag ? 4 : 0);
   states_ = filter_state_ + (wk ? 4 : 0);
-  const int ns = states_, nz = ns + 8;  // z = [s; v; w]
+  const int ns = states_;
+  period_model(car, discrete, lag, ad_, bv_, bw_, m_);
+  mxx_ = m_.topLeftCorner(ns, ns);
+  mvx_ = m_.block(ns, 0, 4, ns);
+  mxw_ = m_.block(0, ns + 4, ns, 4);
+  mvv_ = m_.block<4, 4>(ns, ns);
+  mvw_ = m_.block<4, 4>(ns, ns + 4);
+  if (moving_valve_) {
+    // The car without the valve's states, in the same layout (zero rows and columns at the valve's slot):
+    // the car's response to the held force of each period, v = phi (lag mean of the damping).
+    Eigen::MatrixXd a, bv, bw, m;
+    period_model(car, discrete, false, a, bv, bw, m);
+    const int nc = static_cast<int>(a.rows());
+    std::vector<int> index(static_cast<std::size_t>(nc + 8));
+    for (int i = 0; i < nc + 8; ++i)
+      index[static_cast<std::size_t>(i)] = i < model::kStates ? i
+                                           : i < nc           ? filter_state_ + (i - model::kStates)
+                                                              : ns + (i - nc);
+    ad_m_ = Eigen::MatrixXd::Zero(ns, ns);
+    bv_m_ = Eigen::MatrixXd::Zero(ns, 4);
+    bw_m_ = Eigen::MatrixXd::Zero(ns, 4);
+    m_m_ = Eigen::MatrixXd::Zero(ns + 8, ns + 8);
+    for (int i = 0; i < nc; ++i) {
+      const int r = index[static_cast<std::size_t>(i)];
+      for (int j = 0; j < nc; ++j) ad_m_(r, index[static_cast<std::size_t>(j)]) = a(i, j);
+      bv_m_.row(r) = bv.row(i);
+      bw_m_.row(r) = bw.row(i);
+    }
+    for (int i = 0; i < nc + 8; ++i)
+      for (int j = 0; j < nc + 8; ++j)
+        m_m_(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(j)]) = m(i, j);
+    mxx_m_ = m_m_.topLeftCorner(ns, ns);
+    mvx_m_ = m_m_.block(ns, 0, 4, ns);
+    mxw_m_ = m_m_.block(0, ns + 4, ns, 4);
+    mvv_m_ = m_m_.block<4, 4>(ns, ns);
+    mvw_m_ = m_m_.block<4, 4>(ns, ns + 4);
+  }
+  p_ = Eigen::MatrixXd::Zero(kPositionRows, ns);
+  p_(0, model::state::roll) = std::sqrt(s.roll_weight) / s.roll_max;
+  p_(1, model::state::heave) = std::sqrt(s.heave_weight) / s.heave_max;
+  p_(2, model::state::pitch) = std::sqrt(s.pitch_weight) / s.pitch_max;
+  p_.block<4, model::kPositions>(3, 0) = std::sqrt(s.travel_weight) / s.travel_max * car.deflection_map();
+  position_hessian_ = 2.0 * p_.transpose() * p_;
+}
+
+void MpcPredictionModel::period_model(const model::FullCarModel& car, const model::DiscreteModel& discrete,
+                                      bool lag, Eigen::MatrixXd& ad, Eigen::MatrixXd& bv, Eigen::MatrixXd& bw,
+                                      Eigen::MatrixXd& m) const {
+  const MpcCostSettings& s = settings_;
+  const bool wk = s.comfort_weighting == ComfortWeighting::wk;
+  const int force = model::kStates, filter = force + (lag ? 4 : 0), ns = filter + (wk ? 4 : 0);
+  const int nz = ns + 8;  // z = [s; v; w]
   // Continuous generator of s with the held inputs [v; w]: without lag v acts on the car at once; with it
   // the valve's force f follows v, f_dot = (v - f) / tau.
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(ns, ns), held = Eigen::MatrixXd::Zero(ns, 8);
   a.topLeftCorner<model::kStates, model::kStates>() = car.A();
   held.block<model::kStates, 4>(0, 4) = car.B1();
   if (lag) {
-    a.block<model::kStates, 4>(0, force_state_) = car.B2();
-    a.block<4, 4>(force_state_, force_state_) = -Eigen::Matrix4d::Identity() / damper_.time_constant;
-    held.block<4, 4>(force_state_, 0) = Eigen::Matrix4d::Identity() / damper_.time_constant;
+    a.block<model::kStates, 4>(0, force) = car.B2();
+    a.block<4, 4>(force, force) = -Eigen::Matrix4d::Identity() / damper_.time_constant;
+    held.block<4, 4>(force, 0) = Eigen::Matrix4d::Identity() / damper_.time_constant;
   } else {
     held.block<model::kStates, 4>(0, 0) = car.B2();
   }
@@ -117,35 +172,34 @@ void MpcPredictionModel::build_prediction(const model::FullCarModel& car,
   const int acc = z.row("heave_acceleration");
   Eigen::RowVectorXd h = Eigen::RowVectorXd::Zero(nz);
   h.head<model::kStates>() = z.C.row(acc);
-  h.segment<4>(lag ? force_state_ : ns) = z.D2.row(acc);
+  h.segment<4>(lag ? force : ns) = z.D2.row(acc);
   h.tail<4>() = z.D1.row(acc);
   if (wk) {
     // The W_k shaping filter driven by the acceleration; the comfort term is its output.
     const model::WkStateSpace f = model::wk_shaping_filter();
-    a.block(filter_state_, 0, 4, ns) = f.b * h.head(ns);
-    a.block<4, 4>(filter_state_, filter_state_) = f.A;
-    held.middleRows<4>(filter_state_) = f.b * h.tail<8>();
+    a.block(filter, 0, 4, ns) = f.b * h.head(ns);
+    a.block<4, 4>(filter, filter) = f.A;
+    held.middleRows<4>(filter) = f.b * h.tail<8>();
     h.setZero();
-    h.segment<4>(filter_state_) = f.c;
+    h.segment<4>(filter) = f.c;
   }
   if (!lag && !wk && damper_.law == DamperForceLaw::linear) {
-    ad_ = discrete.Ad;  // the caller's discretisation of the same car
-    bv_ = discrete.B2d;
-    bw_ = discrete.B1d;
+    ad = discrete.Ad;  // the caller's discretisation of the same car
+    bv = discrete.B2d;
+    bw = discrete.B1d;
   } else {
     Eigen::MatrixXd bd;
-    model::zero_order_hold(a, held, discrete.ts, ad_, bd);
-    bv_ = bd.leftCols(4);
-    bw_ = bd.rightCols(4);
+    model::zero_order_hold(a, held, discrete.ts, ad, bd);
+    bv = bd.leftCols(4);
+    bw = bd.rightCols(4);
   }
-
   const double wa = s.heave_acceleration_weight / (s.heave_acceleration_max * s.heave_acceleration_max);
   auto period_weight = [&](const Eigen::RowVectorXd& row) -> Eigen::MatrixXd {
     if (s.acceleration_cost == AccelerationCost::integrated)
       return model::period_mean_square(a, held, row, discrete.ts);
     return row.transpose() * row;
   };
-  m_ = wa * period_weight(h);
+  m = wa * period_weight(h);
   // Road holding: the dynamic tyre load kt (z_r - z_us) of each corner over its static load.
   if (s.tyre_load_weight > 0.0) {
     const model::CornerValues load = car.parameters().static_tyre_load();
@@ -154,39 +208,33 @@ void MpcPredictionModel::build_prediction(const model::FullCarModel& car,
       Eigen::RowVectorXd tyre = Eigen::RowVectorXd::Zero(nz);
       tyre(model::state::wheel_fl + c) = -kt;
       tyre(ns + 4 + c) = kt;
-      m_ += s.tyre_load_weight * period_weight(tyre);
+      m += s.tyre_load_weight * period_weight(tyre);
     }
   }
-  mxx_ = m_.topLeftCorner(ns, ns);
-  mvx_ = m_.block(ns, 0, 4, ns);
-  mxw_ = m_.block(0, ns + 4, ns, 4);
-  mvv_ = m_.block<4, 4>(ns, ns);
-  mvw_ = m_.block<4, 4>(ns, ns + 4);
-
-  p_ = Eigen::MatrixXd::Zero(kPositionRows, ns);
-  p_(0, model::state::roll) = std::sqrt(s.roll_weight) / s.roll_max;
-  p_(1, model::state::heave) = std::sqrt(s.heave_weight) / s.heave_max;
-  p_(2, model::state::pitch) = std::sqrt(s.pitch_weight) / s.pitch_max;
-  p_.block<4, model::kPositions>(3, 0) = std::sqrt(s.travel_weight) / s.travel_max * car.deflection_map();
 }
 
 void MpcPredictionModel::build_condensed() {
-  condense_over(block_lengths_, h0_, fx_, fw_);
+  condense_over(block_lengths_, ad_, bv_, bw_, m_, h0_, fx_, fw_);
   const int nv = variables();
   fw_held_ = Eigen::MatrixXd::Zero(nv, 4);
   for (int j = 0; j < settings_.horizon; ++j) fw_held_ += fw_.middleCols(4 * j, 4);
   h0_held_ = Eigen::MatrixXd::Zero(nv, 4);
   for (int b = 0; b < blocks(); ++b) h0_held_ += h0_.middleCols(4 * b, 4);
   if (settings_.scheduling == MpcScheduling::predicted) {
-    condense_over(std::vector<int>(static_cast<std::size_t>(settings_.horizon), 1), h0_period_, fx_period_,
-                  fw_period_);
+    const std::vector<int> periods(static_cast<std::size_t>(settings_.horizon), 1);
+    if (moving_valve_)
+      condense_over(periods, ad_m_, bv_m_, bw_m_, m_m_, h0_period_, fx_period_, fw_period_);
+    else
+      condense_over(periods, ad_, bv_, bw_, m_, h0_period_, fx_period_, fw_period_);
     fw_period_held_ = Eigen::MatrixXd::Zero(4 * settings_.horizon, 4);
     for (int j = 0; j < settings_.horizon; ++j) fw_period_held_ += fw_period_.middleCols(4 * j, 4);
   }
 }
 
-void MpcPredictionModel::condense_over(const std::vector<int>& lengths, Eigen::MatrixXd& h0,
-                                       Eigen::MatrixXd& fx, Eigen::MatrixXd& fw) const {
+void MpcPredictionModel::condense_over(const std::vector<int>& lengths, const Eigen::MatrixXd& ad,
+                                       const Eigen::MatrixXd& bv, const Eigen::MatrixXd& bw,
+                                       const Eigen::MatrixXd& m, Eigen::MatrixXd& h0, Eigen::MatrixXd& fx,
+                                       Eigen::MatrixXd& fw) const {
   // Condensed, phi-free: over the horizon z_j = [s_j; v_j; w_j] = Zx s0 + Zv V + Zw W, with V the moves'
   // forces (v_j = diag(phi) u_b(j) over the blocks of `lengths`) and W the road sequence, and the positions
   // P s_{j+1}. Then J = V' (sum Zv' M Zv) V + 2 V' sum Zv' M (Zx s0 + Zw W) + const. M is used as it is,
@@ -212,15 +260,15 @@ void MpcPredictionModel::condense_over(const std::vector<int>& lengths, Eigen::M
     zw.setZero();
     zw.topRows(ns) = xw;
     zw.block(ns + 4, 4 * j, 4, 4).setIdentity();
-    const Eigen::MatrixXd mzv = m_ * zv;
+    const Eigen::MatrixXd mzv = m * zv;
     h0 += 2.0 * zv.transpose() * mzv;
     fx += 2.0 * mzv.transpose() * zx;
     fw += 2.0 * mzv.transpose() * zw;
-    xx = ad_ * xx;
-    xv = ad_ * xv;
-    xv.middleCols(4 * block, 4) += bv_;
-    xw = ad_ * xw;
-    xw.middleCols(4 * j, 4) += bw_;
+    xx = ad * xx;
+    xv = ad * xv;
+    xv.middleCols(4 * block, 4) += bv;
+    xw = ad * xw;
+    xw.middleCols(4 * j, 4) += bw;
     const Eigen::MatrixXd pxv = pp * xv;
     h0 += 2.0 * xv.transpose() * pxv;
     fx += 2.0 * pxv.transpose() * xx;
@@ -252,7 +300,9 @@ void MpcPredictionModel::prediction_state(const model::StateVector& x,
                                           const model::CornerVector& phi,
                                           Eigen::Ref<Eigen::VectorXd> s) const noexcept {
   s.head<model::kStates>() = x;
-  if (filter_state_ > force_state_)
+  if (moving_valve_)
+    s.segment<4>(force_state_) = damping_in_force - linear_damping_;
+  else if (filter_state_ > force_state_)
     s.segment<4>(force_state_) = phi.cwiseProduct(damping_in_force - linear_damping_);
   if (states_ > filter_state_) s.tail<4>() = comfort_filter;
 }
@@ -262,6 +312,13 @@ void MpcPredictionModel::advance_comfort_filter(State s, const model::CornerVect
                                                 const model::CornerVector& w,
                                                 model::CornerVector& comfort_filter) const noexcept {
   if (states_ == filter_state_) return;
+  if (moving_valve_) {
+    const model::CornerVector v = held_force(phi, s.segment<4>(force_state_), delta_c);
+    comfort_filter.noalias() = ad_m_.bottomRows<4>() * s;
+    comfort_filter.noalias() += bv_m_.bottomRows<4>() * v;
+    comfort_filter.noalias() += bw_m_.bottomRows<4>() * w;
+    return;
+  }
   const model::CornerVector v = phi.cwiseProduct(delta_c + nominal_offset_);
   comfort_filter.noalias() = ad_.bottomRows<4>() * s;
   comfort_filter.noalias() += bv_.bottomRows<4>() * v;
@@ -290,10 +347,20 @@ void MpcPredictionModel::schedule_along_plan(State s0, const Eigen::VectorXd& pl
     scheduling(x, pj);
     phi.col(j) = pj;
     if (j + 1 == n) break;
-    const model::CornerVector v = pj.cwiseProduct(plan.segment<4>(4 * block) + nominal_offset_);
-    next.noalias() = ad_ * s;
-    next.noalias() += bv_ * v;
-    next.noalias() += bw_ * road.col(j);
+    if (moving_valve_) {
+      const model::CornerVector damping = s.segment<4>(force_state_);
+      const model::CornerVector move = plan.segment<4>(4 * block);
+      next.noalias() = ad_m_ * s;
+      next.noalias() += bv_m_ * held_force(pj, damping, move);
+      next.noalias() += bw_m_ * road.col(j);
+      next.segment<4>(force_state_) =
+          valve_decay_ * damping + (1.0 - valve_decay_) * (move + nominal_offset_);
+    } else {
+      const model::CornerVector v = pj.cwiseProduct(plan.segment<4>(4 * block) + nominal_offset_);
+      next.noalias() = ad_ * s;
+      next.noalias() += bv_ * v;
+      next.noalias() += bw_ * road.col(j);
+    }
     s.swap(next);
   }
 }
@@ -302,7 +369,7 @@ solver::OcpQp MpcPredictionModel::make_qp() const {
   const int n = settings_.horizon;
   solver::OcpQp qp(solver::QpDimensions{n, states_, 4});
   const Eigen::MatrixXd qa = 2.0 * mxx_;
-  const Eigen::MatrixXd qp_pos = 2.0 * p_.transpose() * p_;
+  const Eigen::MatrixXd& qp_pos = position_hessian_;
   for (int k = 0; k < n; ++k) {
     qp.A[k] = ad_;
     qp.Q[k] = k == 0 ? qa : Eigen::MatrixXd(qa + qp_pos);
@@ -343,6 +410,10 @@ void MpcPredictionModel::update(solver::OcpQp& qp, State s, const RoadSequence& 
 void MpcPredictionModel::update(solver::OcpQp& qp, State s, const RoadSequence& road,
                                 const SchedulingSequence& phi) const noexcept {
   qp.x0 = s;
+  if (moving_valve_) {
+    update_moving_valve(qp, road, phi);
+    return;
+  }
   for (int k = 0; k < settings_.horizon; ++k) {
     const model::CornerVector pk = phi.col(k);
     qp.B[k].noalias() = bv_ * pk.asDiagonal();
@@ -350,6 +421,51 @@ void MpcPredictionModel::update(solver::OcpQp& qp, State s, const RoadSequence& 
     qp.S[k].noalias() = 2.0 * pk.asDiagonal() * mvx_;
     fill_road_terms(qp, k, road.col(k), pk, nominal_force(pk), mxw_, mvx_, mvw_, mvv_, bw_, bv_);
   }
+}
+
+void MpcPredictionModel::update_moving_valve(solver::OcpQp& qp, const RoadSequence& road,
+                                             const SchedulingSequence& phi) const noexcept {
+  // Stage k in (s, delta_c), s = [x; d; filter] with d the lagged damping beyond c_lin: the car sees the
+  // held force v = Pd d + Pu delta_c + v0 (Pd = beta diag(phi), Pu = (1 - beta) diag(phi), v0 = Pu
+  // (c_nom - c_lin)) and d+ = a d + (1 - a) (delta_c + c_nom - c_lin). The stage cost is
+  // [s; v; w]' M [s; v; w] with M the car's (zero at d), the positions' from the second stage on.
+  const double a = valve_decay_, beta = valve_mean_;
+  const int d = force_state_, n = settings_.horizon;
+  for (int k = 0; k < n; ++k) {
+    const model::CornerVector pk = phi.col(k), pd = beta * pk, pu = (1.0 - beta) * pk;
+    const model::CornerVector v0 = pu.cwiseProduct(nominal_offset_);
+    const model::CornerVector w = road.col(k);
+    Eigen::MatrixXd& A = qp.A[k];
+    A = ad_m_;
+    A.middleCols<4>(d).noalias() = bv_m_ * pd.asDiagonal();
+    A.block<4, 4>(d, d) = a * CornerMatrix::Identity();
+    qp.B[k].noalias() = bv_m_ * pu.asDiagonal();
+    qp.B[k].middleRows<4>(d) = (1.0 - a) * CornerMatrix::Identity();
+    qp.b[k].noalias() = bw_m_ * w;
+    qp.b[k].noalias() += bv_m_ * v0;
+    qp.b[k].segment<4>(d) = (1.0 - a) * nominal_offset_;
+    // Q = 2 (Mxx + E Pd Mvx + Mvx' Pd E' + E Pd Mvv Pd E'), E the valve's columns.
+    Eigen::MatrixXd& Q = qp.Q[k];
+    Q = 2.0 * mxx_m_;
+    Q.middleRows<4>(d) += 2.0 * pd.asDiagonal() * mvx_m_;
+    Q.middleCols<4>(d) += (2.0 * pd.asDiagonal() * mvx_m_).transpose();
+    Q.block<4, 4>(d, d) += 2.0 * pd.asDiagonal() * mvv_m_ * pd.asDiagonal();
+    if (k > 0) Q += position_hessian_;
+    qp.S[k].noalias() = 2.0 * pu.asDiagonal() * mvx_m_;
+    qp.S[k].middleCols<4>(d) += 2.0 * pu.asDiagonal() * mvv_m_ * pd.asDiagonal();
+    qp.R[k] = 2.0 * pu.asDiagonal() * mvv_m_ * pu.asDiagonal() + 2.0 * CornerMatrix(qu_.asDiagonal());
+    const model::CornerVector vw = mvw_m_ * w + mvv_m_ * v0;
+    qp.q[k].noalias() = 2.0 * mxw_m_ * w;
+    qp.q[k].noalias() += 2.0 * mvx_m_.transpose() * v0;
+    qp.q[k].segment<4>(d) += 2.0 * pd.cwiseProduct(vw);
+    qp.r[k] = 2.0 * pu.cwiseProduct(vw);
+  }
+}
+
+model::CornerVector MpcPredictionModel::held_force(const model::CornerVector& phi,
+                                                   const model::CornerVector& damping,
+                                                   const model::CornerVector& delta_c) const noexcept {
+  return phi.cwiseProduct(valve_mean_ * damping + (1.0 - valve_mean_) * (delta_c + nominal_offset_));
 }
 
 void MpcPredictionModel::update(solver::OcpQp& qp, State s, const model::CornerVector& w,
@@ -406,16 +522,17 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
     condense(s, road, model::CornerVector(phi.col(0)), H, g);
     return;
   }
-  // Per period p the forces v_p = diag(phi_p) (u_b(p) + c_nom - c_lin): with Dp = blockdiag(diag phi_p) and
-  // E the expansion of the block moves to periods, H = E' Dp H0p Dp E + 2 Qu_b and
-  // g = E' Dp (Fxp s + Fwp W + H0p Dp U_nom). One pass over H0p (4N x 4N) gives T = H0p Dp E (4N x 4B);
-  // then H = E' Dp T and H0p Dp U_nom = T (1_B kron (c_nom - c_lin)).
+  // Per period p the forces v_p = diag(phi_p) d_p, d_p the damping beyond c_lin the car sees over the
+  // period: u_b(p) + c_nom - c_lin, or with a lagging valve its mean over the period, d = K U + d_free
+  // (K: each block's step through the lag, 1 - beta a^m in the block, m periods from its start, beta
+  // (1 - a^L) a^m after it; d_free,p = c_nom - c_lin + beta a^p (d_0 - c_nom + c_lin)). With
+  // Dp = blockdiag(diag phi_p): H = K' Dp H0p Dp K + 2 Qu_b and g = K' Dp (Fxp s + Fwp W + H0p Dp d_free).
+  // One backward pass over H0p's columns gives T = H0p Dp K (4N x 4B): a block's column is the sum of its
+  // periods' phi-scaled columns less beta (G_start - G_end), G_q = sum_{p >= q} a^(p - q) phi_p H0p_p;
+  // without lag (beta = 0) K is the expansion E. The rows of H and g come from T and the gradient the same
+  // way.
   const int n = settings_.horizon, nb = blocks();
-  work.t.setZero();
-  for (int b = 0, q = 0; b < nb; ++b) {
-    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, ++q)
-      for (int c = 0; c < 4; ++c) work.t.col(4 * b + c) += phi(c, q) * h0_period_.col(4 * q + c);
-  }
+  const double a = valve_decay_, beta = valve_mean_;
   // The road: its value now held over the horizon (fw_period_held_), and its changes where it has any.
   const model::CornerVector w0 = road.col(0);
   work.gradient.noalias() = fx_period_ * s;
@@ -426,18 +543,57 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
       if (change != 0.0) work.gradient += change * fw_period_.col(4 * q + c);
     }
   }
-  if (has_nominal_force_) work.gradient.noalias() += work.t * block_offset_;
-  // Sum the periods of each block, each row scaled by its phi.
+  work.t.setZero();
+  if (moving_valve_) work.tail.setZero();
+  for (int b = nb - 1, p = n - 1; b >= 0; --b) {
+    if (moving_valve_) work.tail_end = work.tail;
+    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, --p) {
+      for (int c = 0; c < 4; ++c) {
+        const double f = phi(c, p);
+        work.t.col(4 * b + c) += f * h0_period_.col(4 * p + c);
+        if (moving_valve_) {
+          work.tail.col(c) *= a;
+          work.tail.col(c) += f * h0_period_.col(4 * p + c);
+        }
+      }
+    }
+    for (int c = 0; c < 4; ++c) {
+      // H0p Dp d_free, its constant part: c_nom - c_lin times the block's sum.
+      if (has_nominal_force_ || moving_valve_) work.gradient += nominal_offset_(c) * work.t.col(4 * b + c);
+      if (moving_valve_) work.t.col(4 * b + c) -= beta * (work.tail.col(c) - work.tail_end.col(c));
+    }
+  }
+  if (moving_valve_) {
+    // ... and the valve's damping now decaying towards it: beta (d_0 - c_nom + c_lin) G_0.
+    for (int c = 0; c < 4; ++c)
+      work.gradient += beta * (s(force_state_ + c) - nominal_offset_(c)) * work.tail.col(c);
+  }
+  // The rows: each block's periods, each row scaled by its phi, less beta times the geometric rows'.
   g.setZero();
   H.setZero();
-  for (int b = 0, p = 0; b < nb; ++b) {
-    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, ++p) {
-      const model::CornerVector pp = phi.col(p);
-      g.segment<4>(4 * b) += pp.cwiseProduct(work.gradient.segment<4>(4 * p));
-      H.middleRows<4>(4 * b) += pp.asDiagonal() * work.t.middleRows<4>(4 * p);
+  work.row_tail.setZero();
+  model::CornerVector gradient_tail = model::CornerVector::Zero();
+  for (int b = nb - 1, p = n - 1; b >= 0; --b) {
+    work.row_end = work.row_tail;
+    const model::CornerVector gradient_end = gradient_tail;
+    for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, --p) {
+      for (int c = 0; c < 4; ++c) {
+        const double f = phi(c, p);
+        H.row(4 * b + c) += f * work.t.row(4 * p + c);
+        g(4 * b + c) += f * work.gradient(4 * p + c);
+        if (moving_valve_) {
+          work.row_tail.row(c) = a * work.row_tail.row(c) + f * work.t.row(4 * p + c);
+          gradient_tail(c) = a * gradient_tail(c) + f * work.gradient(4 * p + c);
+        }
+      }
     }
-    for (int c = 0; c < 4; ++c)
+    for (int c = 0; c < 4; ++c) {
+      if (moving_valve_) {
+        H.row(4 * b + c) -= beta * (work.row_tail.row(c) - work.row_end.row(c));
+        g(4 * b + c) -= beta * (gradient_tail(c) - gradient_end(c));
+      }
       H(4 * b + c, 4 * b + c) += 2.0 * block_lengths_[static_cast<std::size_t>(b)] * qu_(c);
+    }
   }
 }
 
@@ -447,6 +603,11 @@ MpcPredictionModel::CondenseWorkspace MpcPredictionModel::make_condense_workspac
   CondenseWorkspace w;
   w.t = Eigen::MatrixXd::Zero(predicted ? 4 * n : 0, predicted ? variables() : 0);
   w.gradient = Eigen::VectorXd::Zero(predicted ? 4 * n : 0);
+  const int valve = moving_valve_ ? 1 : 0;
+  w.tail = Eigen::MatrixXd::Zero(valve * 4 * n, 4 * valve);
+  w.tail_end = w.tail;
+  w.row_tail = Eigen::MatrixXd::Zero(predicted ? 4 : 0, predicted ? variables() : 0);
+  w.row_end = w.row_tail;
   return w;
 }
 

@@ -45,6 +45,7 @@ MpcSolveReport StagewiseMpcQpSolver::solve(MpcPredictionModel::State x, const Ro
   prediction_.update(qp_, x, road, rho);
   solver::MatrixChanges scheduled = solver::MatrixChanges::none();
   scheduled.B = scheduled.S = scheduled.R = true;
+  scheduled.A = scheduled.Q = prediction_.moving_valve();
   info_ = warm && mode_ == solver::SolveMode::real_time ? solver_.solve(qp_, warm_, scheduled)
                                                         : solver_.solve(qp_, scheduled);
   MpcSolveReport report{info_.status, info_.iterations, info_.duality_gap};

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "../support/allocation_counter.hpp"
 #include "mpc_test_support.hpp"
@@ -248,10 +250,10 @@ TEST(DamperPrediction, LpvMpcKnowsTheDampingItsValveGives) {
     const model::StateVector x = f.passive_state_after_step(k, 0.03);
     const DampingCommand c = mpc.compute({0.0, nullptr, &x, &w});
     ASSERT_FALSE(c.fallback);
-    // The prediction started from the damping in force, f = phi (c - c_lin), before this command.
-    EXPECT_TRUE(mpc.prediction_state()
-                    .segment<4>(model::kStates)
-                    .isApprox(mpc.scheduling().cwiseProduct(valve - c_lin), 1e-12));
+    // The prediction started from the damping in force before this command: under the preset's moving
+    // schedule the damping itself beyond c_lin (frozen: its force f = phi (c - c_lin)).
+    ASSERT_TRUE(mpc.prediction().moving_valve());
+    EXPECT_TRUE(mpc.prediction_state().segment<4>(model::kStates).isApprox(valve - c_lin, 1e-12));
     valve = a * valve + (1.0 - a) * c.damping;
     EXPECT_TRUE(mpc.damping_in_force().isApprox(valve, 1e-12));
   }
@@ -364,12 +366,103 @@ TEST(PredictedScheduling, CondensedQpUnderAMovingScheduleIsTheStagewiseQp) {
   const MpcPredictionModel mp(f.car, f.discrete, moving, er_damper(0.01));
   SchedulingSequence held = phi.col(2).replicate(1, s.horizon);
   MatrixXd hf(n, n), hp(n, n);
-  VectorXd gf(n), gp(n);
+  VectorXd gf(n), gp(n), sf(m.states()), sp(m.states());
+  const model::CornerVector valve(900.0, 2500.0, 1500.0, 3100.0);
+  mf.prediction_state(x, valve, model::CornerVector::Zero(), held.col(0), sf);
+  mp.prediction_state(x, valve, model::CornerVector::Zero(), held.col(0), sp);
   MpcPredictionModel::CondenseWorkspace wf = mf.make_condense_workspace(), wp = mp.make_condense_workspace();
-  mf.condense(s0, road, held, hf, gf, wf);
-  mp.condense(s0, road, held, hp, gp, wp);
-  EXPECT_LT((hf - hp).cwiseAbs().maxCoeff(), 1e-9 * hf.cwiseAbs().maxCoeff());
-  EXPECT_LT((gf - gp).cwiseAbs().maxCoeff(), 1e-9 * gf.cwiseAbs().maxCoeff());
+  mf.condense(sf, road, held, hf, gf, wf);
+  mp.condense(sp, road, held, hp, gp, wp);
+  // The frozen form lags the force (exact while phi holds), the moving one the damping with the car
+  // seeing each period's mean of it: the same within that approximation.
+  EXPECT_LT((hf - hp).cwiseAbs().maxCoeff(), 0.03 * hf.cwiseAbs().maxCoeff());
+  EXPECT_LT((gf - gp).cwiseAbs().maxCoeff(), 0.03 * gf.cwiseAbs().maxCoeff());
+}
+
+TEST(PredictedScheduling, TheValveLagsTheDampingWhoseForceTurnsWithTheRate) {
+  // Against the car integrated finely (RK4, 200 steps a period) with the force phi_k d(t) of each period,
+  // d_dot = (u_k + c_nom - c_lin - d) / tau: the moving schedule's prediction (the stage-wise QP's A_k,
+  // B_k, b_k) follows it where the frozen form's lag on the force, f_dot = (phi_k (u_k + ...) - f) / tau,
+  // does not: at each sign change of phi the real force turns at once.
+  SedanFixture f;
+  MpcCostSettings s = tuning_preset("balanced", f.car.parameters());
+  s.horizon = 12;
+  s.input_blocks = 0;
+  s.scheduling = MpcScheduling::predicted;
+  const double tau = 0.01;
+  const MpcPredictionModel m(f.car, f.discrete, s, lagged(tau));
+  MpcCostSettings frozen_settings = s;
+  frozen_settings.scheduling = MpcScheduling::frozen;
+  const MpcPredictionModel frozen(f.car, f.discrete, frozen_settings, lagged(tau));
+  const int n = s.horizon;
+  SchedulingSequence phi(4, n);
+  RoadSequence road(4, n);
+  VectorXd moves(4 * n);
+  for (int k = 0; k < n; ++k) {
+    phi.col(k) = 0.3 * model::CornerVector(std::cos(0.9 * k), -std::cos(1.1 * k), std::sin(0.8 * k + 0.4),
+                                           std::cos(1.3 * k + 1.0));
+    road.col(k) = f.step_road(0.01 * (1.0 + 0.1 * k));
+    moves.segment<4>(4 * k) = model::CornerVector(800.0, -600.0, 1200.0, -300.0) * std::sin(0.5 * k + 0.3);
+  }
+  const model::StateVector x0 = f.passive_state_after_step(25);
+  const model::CornerVector valve(2200.0, 1400.0, 2600.0, 1800.0);
+  const model::CornerVector c_lin = model::DampingBounds::of(f.car.parameters()).nominal;
+  const model::CornerVector offset = m.bounds().nominal - c_lin;
+  // The reference: the car's A (damping c_lin) and B2 with the force phi_k d(t).
+  const model::FullCarModel& car = m.car();
+  model::StateVector x = x0;
+  model::CornerVector d = valve - c_lin;
+  constexpr int kSub = 200;
+  const double h = f.discrete.ts / kSub;
+  std::vector<model::StateVector> truth;
+  for (int k = 0; k < n; ++k) {
+    const model::CornerVector target = moves.segment<4>(4 * k) + offset, p = phi.col(k), w = road.col(k);
+    auto rhs = [&](const model::StateVector& xs, const model::CornerVector& ds, model::StateVector& dx,
+                   model::CornerVector& dd) {
+      dx = car.A() * xs + car.B2() * p.cwiseProduct(ds) + car.B1() * w;
+      dd = (target - ds) / tau;
+    };
+    for (int i = 0; i < kSub; ++i) {
+      model::StateVector k1, k2, k3, k4;
+      model::CornerVector l1, l2, l3, l4;
+      rhs(x, d, k1, l1);
+      rhs(x + 0.5 * h * k1, d + 0.5 * h * l1, k2, l2);
+      rhs(x + 0.5 * h * k2, d + 0.5 * h * l2, k3, l3);
+      rhs(x + h * k3, d + h * l3, k4, l4);
+      x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      d += h / 6.0 * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+    }
+    truth.push_back(x);
+  }
+  auto worst_error = [&](const MpcPredictionModel& model, bool per_period_phi) {
+    VectorXd s0(model.states());
+    model.prediction_state(x0, valve, model::CornerVector::Zero(), phi.col(0), s0);
+    solver::OcpQp qp = model.make_qp();
+    if (per_period_phi) {
+      model.update(qp, s0, road, phi);
+    } else {  // the frozen form with each period's phi, one period at a time
+      qp.x0 = s0;
+    }
+    VectorXd state = s0;
+    double worst = 0.0, scale = 0.0;
+    for (int k = 0; k < n; ++k) {
+      if (!per_period_phi) {
+        // The force-lag prediction with the authority of period k: A and the force input v = phi_k (u + off).
+        state = model.state_transition() * state +
+                model.force_input() * phi.col(k).cwiseProduct(moves.segment<4>(4 * k) + offset) +
+                model.road_input() * road.col(k);
+      } else {
+        state = qp.A[k] * state + qp.B[k] * moves.segment<4>(4 * k) + qp.b[k];
+      }
+      const model::StateVector error = state.head<model::kStates>() - truth[static_cast<std::size_t>(k)];
+      worst = std::max(worst, error.cwiseAbs().maxCoeff());
+      scale = std::max(scale, (truth[static_cast<std::size_t>(k)] - x0).cwiseAbs().maxCoeff());
+    }
+    return worst / scale;
+  };
+  const double moving = worst_error(m, true), force_lag = worst_error(frozen, false);
+  EXPECT_LT(moving, 0.005) << force_lag;  // measured 0.0014 against 0.11
+  EXPECT_GT(force_lag, 20.0 * moving);
 }
 
 TEST(PredictedScheduling, ScheduleFollowsTheTrajectoryOfTheShiftedPlan) {
@@ -390,15 +483,15 @@ TEST(PredictedScheduling, ScheduleFollowsTheTrajectoryOfTheShiftedPlan) {
   VectorXd a(m.states()), b(m.states());
   m.schedule_along_plan(s0, plan, road, phi, a, b);
   EXPECT_TRUE(phi.col(0).isApprox(phi0));
-  // Independently: the shifted plan per period, the prediction stepped through its matrices.
+  // Independently: the shifted plan per period, the prediction stepped through the stage-wise QP's
+  // matrices under the schedule found (the valve's lag on the damping, moving_valve()).
+  ASSERT_TRUE(m.moving_valve());
+  solver::OcpQp qp = m.make_qp();
+  m.update(qp, s0, road, phi);
   std::vector<model::CornerVector> moves;
   for (int blk = 0; blk < m.blocks(); ++blk)
     for (int l = 0; l < m.block_lengths()[static_cast<std::size_t>(blk)]; ++l)
       moves.push_back(plan.segment<4>(4 * blk));
-  // A move is the damping beyond the QP's origin (the preset's reference); the force beyond the linear
-  // law's part (c_lin: the car's nominal damping) is phi (origin + move - c_lin).
-  const model::CornerVector offset =
-      m.bounds().nominal - model::DampingBounds::of(f.car.parameters()).nominal;
   VectorXd state = s0;
   for (int j = 0; j < s.horizon; ++j) {
     model::CornerVector expected;
@@ -406,8 +499,8 @@ TEST(PredictedScheduling, ScheduleFollowsTheTrajectoryOfTheShiftedPlan) {
     EXPECT_TRUE(phi.col(j).isApprox(expected, 1e-12)) << j;
     const model::CornerVector move =
         moves[std::min<std::size_t>(static_cast<std::size_t>(j + 1), moves.size() - 1)];
-    state = m.state_transition() * state + m.force_input() * expected.cwiseProduct(move + offset) +
-            m.road_input() * w;
+    state = qp.A[static_cast<std::size_t>(j)] * state + qp.B[static_cast<std::size_t>(j)] * move +
+            qp.b[static_cast<std::size_t>(j)];
   }
 }
 

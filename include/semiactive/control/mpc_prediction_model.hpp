@@ -11,10 +11,18 @@
 ///
 ///   x[j+1] = Ad x[j] + B1d w_j + B2d v_j,   j = 0..N-1,   c_min - c_nom <= delta_c[j] <= c_max - c_nom;
 ///
-/// with a valve of time constant tau the damping in force lags the command, and so does its force beyond
-/// the linear part, f = diag(phi) (c - c_lin): f_dot = (v - f) / tau. The prediction state is then
-/// [x; f] (18), discretised exactly with the car (f[0] from the valve's damping now), and the comfort term
-/// sees the force the valve gives, not the one commanded.
+/// with a valve of time constant tau the damping in force lags the command. With phi frozen over the horizon
+/// so does its force beyond the linear part, f = diag(phi) (c - c_lin): f_dot = (v - f) / tau. The
+/// prediction state is then [x; f] (18), discretised exactly with the car (f[0] from the valve's damping
+/// now), and the comfort term sees the force the valve gives, not the one commanded.
+///
+/// Under a schedule that moves over the horizon (scheduling = "predicted") phi changes sign with the
+/// deflection rate, and the force turns with it at once: what lags is the damping, not the force
+/// (moving_valve()). The valve's slot of the state then holds the lagged damping beyond c_lin, d, with
+/// d[j+1] = a d[j] + (1 - a) (delta_c[j] + c_nom - c_lin), a = exp(-Ts / tau), and the car over period j
+/// sees the held force diag(phi_j) (beta d[j] + (1 - beta) (delta_c[j] + c_nom - c_lin)), the period's mean
+/// of the lagged damping (beta = tau / Ts (1 - a)). Against the car integrated with the force phi_j d(t)
+/// this is within 0.2 % where the lag on the force is 11 % off (damper_prediction_test).
 ///
 /// Input blocking: with `input_blocks` B < N the N moves are B blocks of held moves, the first block one
 /// period long and the later ones growing geometrically (block_lengths()), so a horizon that sees the
@@ -74,6 +82,9 @@ class MpcPredictionModel {
   const MpcCostSettings& settings() const noexcept { return settings_; }
   const DamperPrediction& damper() const noexcept { return damper_; }
   const model::DampingBounds& bounds() const noexcept { return bounds_; }
+  /// A moving schedule with a lagging valve: the prediction state's valve slot holds the lagged damping
+  /// beyond c_lin, and the stage-wise QP's A and Q change with the schedule.
+  bool moving_valve() const noexcept { return moving_valve_; }
   const model::FullCarModel& car() const noexcept { return *car_; }
   const model::DiscreteModel& discrete() const noexcept { return discrete_; }
   /// Box of delta_c per corner [N s/m]: c_min - c_nom and c_max - c_nom.
@@ -143,8 +154,10 @@ class MpcPredictionModel {
                 Eigen::VectorXd& g) const noexcept;
   /// Buffers of the condensed form under a schedule that moves over the horizon.
   struct CondenseWorkspace {
-    Eigen::MatrixXd t;         // H0p Dp E: 4N x 4B
-    Eigen::VectorXd gradient;  // per period: 4N
+    Eigen::MatrixXd t;                  // H0p Dp K: 4N x 4B
+    Eigen::VectorXd gradient;           // per period: 4N
+    Eigen::MatrixXd tail, tail_end;     // the valve's geometric sums of H0p's columns: 4N x 4 (or empty)
+    Eigen::MatrixXd row_tail, row_end;  // the same of T's rows: 4 x 4B
   };
   CondenseWorkspace make_condense_workspace() const;
   /// The condensed QP under the schedule phi (4 x N): frozen scheduling reads its first column only. No
@@ -160,8 +173,20 @@ class MpcPredictionModel {
  private:
   void build_prediction(const model::FullCarModel& linear_car, const model::DiscreteModel& discrete);
   void build_condensed();
-  void condense_over(const std::vector<int>& lengths, Eigen::MatrixXd& h0, Eigen::MatrixXd& fx,
-                     Eigen::MatrixXd& fw) const;
+  /// The discrete car over a period (s+ = ad s + bv v + bw w) and its weighted period matrix on [s; v; w],
+  /// with the valve's force states (lag) or without them.
+  void period_model(const model::FullCarModel& car, const model::DiscreteModel& discrete, bool lag,
+                    Eigen::MatrixXd& ad, Eigen::MatrixXd& bv, Eigen::MatrixXd& bw, Eigen::MatrixXd& m) const;
+  void condense_over(const std::vector<int>& lengths, const Eigen::MatrixXd& ad, const Eigen::MatrixXd& bv,
+                     const Eigen::MatrixXd& bw, const Eigen::MatrixXd& m, Eigen::MatrixXd& h0,
+                     Eigen::MatrixXd& fx, Eigen::MatrixXd& fw) const;
+  /// The stage-wise QP under a moving schedule with the valve's lag on the damping.
+  void update_moving_valve(solver::OcpQp& qp, const RoadSequence& road,
+                           const SchedulingSequence& phi) const noexcept;
+  /// The held force of a period beyond the linear part, from the lagged damping d beyond c_lin at its
+  /// start and the move: phi (beta d + (1 - beta) (delta_c + c_nom - c_lin)).
+  model::CornerVector held_force(const model::CornerVector& phi, const model::CornerVector& damping,
+                                 const model::CornerVector& delta_c) const noexcept;
   void finish_condensed_hessian(const model::CornerVector& phi, Eigen::MatrixXd& H) const noexcept;
   void finish_condensed_gradient(const model::CornerVector& phi, Eigen::VectorXd& g) const noexcept;
   /// The held force beyond the linear part at delta_c = 0: diag(phi) (c_nom - c_lin).
@@ -177,7 +202,9 @@ class MpcPredictionModel {
   int states_ = model::kStates;
   int force_state_ = model::kStates, filter_state_ = model::kStates;  // first index of f and of the filter
   double valve_decay_ = 0.0;                                          // a = exp(-Ts / tau)
-  double er_gain_ = 1.0;  // the ER law's gain at its reference rate (its authority's divisor)
+  bool moving_valve_ = false;  // predicted scheduling with a lagging valve: the state holds its damping
+  double valve_mean_ = 0.0;    // beta = tau / Ts (1 - a): the period's mean of a unit decay (moving_valve_)
+  double er_gain_ = 1.0;       // the ER law's gain at its reference rate (its authority's divisor)
   std::vector<int> block_lengths_;
   model::CornerVector lower_, upper_, qu_;
   model::CornerVector linear_damping_, nominal_offset_;  // c_lin; c_nom - c_lin
@@ -188,9 +215,13 @@ class MpcPredictionModel {
   Eigen::MatrixXd mxx_, mvx_, mxw_;                      // states^2, 4 x states, states x 4
   CornerMatrix mvv_, mvw_;
   Eigen::MatrixXd p_;                                  // 7 x states
+  Eigen::MatrixXd position_hessian_;                   // 2 p' p: states x states
   Eigen::MatrixXd h0_, fx_, fw_, fw_held_, h0_held_;   // condensed, phi-free; *_held_: summed blocks
   Eigen::MatrixXd h0_period_, fx_period_, fw_period_;  // the same per period (predicted scheduling)
   Eigen::MatrixXd fw_period_held_;                     // fw_period_ on a road held over the horizon: 4N x 4
+  // moving_valve_: the car without the valve's states in the same layout (zero at the valve's slot).
+  Eigen::MatrixXd ad_m_, bv_m_, bw_m_, m_m_, mxx_m_, mvx_m_, mxw_m_;
+  CornerMatrix mvv_m_, mvw_m_;
 };
 
 /// Lengths of B blocks covering N periods: the first one period long, the others growing geometrically
