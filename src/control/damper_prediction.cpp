@@ -12,7 +12,10 @@ model::CornerVector DamperPrediction::linear_damping(const model::DampingBounds&
 
 double DamperPrediction::authority(double z, double v, double gain_at_reference) const noexcept {
   if (law == DamperForceLaw::linear) return v;
-  const double phi = er.fc * std::tanh(er.c1 * v + er.k1 * z) / gain_at_reference;
+  // tanh through one exp (about half of std::tanh's time here, within 1e-16 absolute), clamped where
+  // exp(2 x) would overflow.
+  const double x = std::fmin(std::fmax(er.c1 * v + er.k1 * z, -20.0), 20.0);
+  const double phi = er.fc * (1.0 - 2.0 / (std::exp(2.0 * x) + 1.0)) / gain_at_reference;
   return phi * v >= 0.0 ? phi : 0.0;  // the valve cannot push: no authority against the rate
 }
 

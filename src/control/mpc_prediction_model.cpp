@@ -537,11 +537,13 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
   const model::CornerVector w0 = road.col(0);
   work.gradient.noalias() = fx_period_ * s;
   work.gradient.noalias() += fw_period_held_ * w0;
-  for (int q = 1; q < n; ++q) {
-    for (int c = 0; c < 4; ++c) {
-      const double change = road(c, q) - w0(c);
-      if (change != 0.0) work.gradient += change * fw_period_.col(4 * q + c);
-    }
+  // Per corner with any: its columns of Fwp (every fourth) times its changes over the horizon.
+  work.road_change = (road.colwise() - w0).transpose();
+  for (int c = 0; c < 4; ++c) {
+    if (work.road_change.col(c).isZero(0.0)) continue;
+    const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> corner(
+        fw_period_.data() + 4 * n * c, 4 * n, n, Eigen::OuterStride<>(16 * n));
+    work.gradient.noalias() += corner * work.road_change.col(c);
   }
   work.t.setZero();
   if (moving_valve_) work.tail.setZero();
@@ -550,10 +552,18 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
     for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, --p) {
       for (int c = 0; c < 4; ++c) {
         const double f = phi(c, p);
-        work.t.col(4 * b + c) += f * h0_period_.col(4 * p + c);
+        const double* column = h0_period_.col(4 * p + c).data();
+        double* sum = work.t.col(4 * b + c).data();
         if (moving_valve_) {
-          work.tail.col(c) *= a;
-          work.tail.col(c) += f * h0_period_.col(4 * p + c);
+          // Both sums in one read of the column.
+          double* tail = work.tail.col(c).data();
+          for (int i = 0; i < 4 * n; ++i) {
+            const double v = f * column[i];
+            sum[i] += v;
+            tail[i] = a * tail[i] + v;
+          }
+        } else {
+          for (int i = 0; i < 4 * n; ++i) sum[i] += f * column[i];
         }
       }
     }
@@ -568,7 +578,9 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
     for (int c = 0; c < 4; ++c)
       work.gradient += beta * (s(force_state_ + c) - nominal_offset_(c)) * work.tail.col(c);
   }
-  // The rows: each block's periods, each row scaled by its phi, less beta times the geometric rows'.
+  // The rows: each block's periods, each row scaled by its phi, less beta times the geometric rows'. T's rows
+  // are read as the columns of its transpose, and H (symmetric) is written by columns.
+  work.t_rows = work.t.transpose();
   g.setZero();
   H.setZero();
   work.row_tail.setZero();
@@ -579,17 +591,17 @@ void MpcPredictionModel::condense(State s, const RoadSequence& road, const Sched
     for (int l = 0; l < block_lengths_[static_cast<std::size_t>(b)]; ++l, --p) {
       for (int c = 0; c < 4; ++c) {
         const double f = phi(c, p);
-        H.row(4 * b + c) += f * work.t.row(4 * p + c);
+        H.col(4 * b + c) += f * work.t_rows.col(4 * p + c);
         g(4 * b + c) += f * work.gradient(4 * p + c);
         if (moving_valve_) {
-          work.row_tail.row(c) = a * work.row_tail.row(c) + f * work.t.row(4 * p + c);
+          work.row_tail.col(c) = a * work.row_tail.col(c) + f * work.t_rows.col(4 * p + c);
           gradient_tail(c) = a * gradient_tail(c) + f * work.gradient(4 * p + c);
         }
       }
     }
     for (int c = 0; c < 4; ++c) {
       if (moving_valve_) {
-        H.row(4 * b + c) -= beta * (work.row_tail.row(c) - work.row_end.row(c));
+        H.col(4 * b + c) -= beta * (work.row_tail.col(c) - work.row_end.col(c));
         g(4 * b + c) -= beta * (gradient_tail(c) - gradient_end(c));
       }
       H(4 * b + c, 4 * b + c) += 2.0 * block_lengths_[static_cast<std::size_t>(b)] * qu_(c);
@@ -606,7 +618,9 @@ MpcPredictionModel::CondenseWorkspace MpcPredictionModel::make_condense_workspac
   const int valve = moving_valve_ ? 1 : 0;
   w.tail = Eigen::MatrixXd::Zero(valve * 4 * n, 4 * valve);
   w.tail_end = w.tail;
-  w.row_tail = Eigen::MatrixXd::Zero(predicted ? 4 : 0, predicted ? variables() : 0);
+  w.road_change = Eigen::MatrixXd::Zero(predicted ? n : 0, predicted ? 4 : 0);
+  w.t_rows = Eigen::MatrixXd::Zero(predicted ? variables() : 0, predicted ? 4 * n : 0);
+  w.row_tail = Eigen::MatrixXd::Zero(predicted ? variables() : 0, predicted ? 4 : 0);
   w.row_end = w.row_tail;
   return w;
 }

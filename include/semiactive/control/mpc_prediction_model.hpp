@@ -156,8 +156,10 @@ class MpcPredictionModel {
   struct CondenseWorkspace {
     Eigen::MatrixXd t;                  // H0p Dp K: 4N x 4B
     Eigen::VectorXd gradient;           // per period: 4N
+    Eigen::MatrixXd road_change;        // the road's change from its value now: N x 4
     Eigen::MatrixXd tail, tail_end;     // the valve's geometric sums of H0p's columns: 4N x 4 (or empty)
-    Eigen::MatrixXd row_tail, row_end;  // the same of T's rows: 4 x 4B
+    Eigen::MatrixXd t_rows;             // T': 4B x 4N
+    Eigen::MatrixXd row_tail, row_end;  // the same of T's rows: 4B x 4
   };
   CondenseWorkspace make_condense_workspace() const;
   /// The condensed QP under the schedule phi (4 x N): frozen scheduling reads its first column only. No
