@@ -28,13 +28,13 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
   s.roll_weight = 0.1;
   s.heave_weight = 0.01;
   if (name == "comfort" || name == "balanced") {
-    // About a reference a fifth up the damping range (softer than most cars' nominal) with an input weight
-    // that holds the damping there where the prediction sees nothing to gain, and a light roll weight:
-    // measured best on the study's scenarios (docs/mpc.md).
-    s.roll_weight = 0.003;
+    // About a reference a fifth up the damping range (softer than most cars' nominal) with a light input
+    // weight that holds the damping there where the prediction sees nothing to gain, and a light roll
+    // weight: measured best on the study's scenarios and road seeds (docs/mpc.md).
+    s.roll_weight = 0.01;
     s.reference_damping = 0.2;
-    s.input_weight = 0.01;
-    s.tyre_load_weight = name == "comfort" ? 0.0 : 0.01;
+    s.input_weight = 0.003;
+    s.tyre_load_weight = name == "comfort" ? 0.0 : 0.03;
   } else if (name == "handling") {
     s.roll_weight = 5.0;
     s.heave_weight = 0.1;
