@@ -245,8 +245,9 @@ void add_mpc_laws(std::vector<Entry>& e) {
                                                    : io::BarrierWeightKeys::both);
       io::QpDumpSettings dump = io::read_qp_dump_settings(t);
       s.preview = read_road_preview(t, c, s.cost.horizon, s.preview);
-      // lpv-mpc reads the profile as it is unless told (smoothing measured no better with its prediction).
-      s.preview_noise = read_preview_noise(t, 0.0);
+      // The profile smoothed for the sensor's stated noise, as nmpc's (class A: 58.3 % of the gap to the
+      // limit against 56.5 % read as it is, docs/mpc.md).
+      s.preview_noise = read_preview_noise(t, c.preview_noise_m);
       s.damper = read_damper_model(t, c);
       check_comfort_weighting(t, c, s.cost);
       try {
