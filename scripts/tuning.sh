@@ -49,19 +49,17 @@ MD
 ## Where the goals are not reached
 
 - **The passive car on class C without a sensor.** With the default preview (wheelbase) every classic law
-  is matched or beaten on both indices by a preset on all three scenarios (the firm laws by handling, grip
-  and firm), and on class A the passive car too (by handling), but no preset is both more comfortable than
-  the passive car and holds the road as well on class C (see above): the tyre load a random road will cause
-  ahead of the front wheels is not in the prediction. With the look-ahead sensor handling and grip beat
-  passive there. With the road held (preview none) hard and Skyhook on class C are missed by 0.0 / 0.2 % on
-  the tyre load.
-- **The look-ahead preview's comfort gain** on class C is 8.6 % for balanced at a 5.6 % lower tyre load,
-  not 10 %: the LPV prediction meets the road it sees coming with the authority of the last plan's
-  trajectory, not the car's exact response. The law that predicts the car and its damper exactly, nmpc,
-  gains 11 % W_k over lpv-mpc with a 12 m sensor on class C at a better tyre load (docs/mpc.md).
-- **Comfort without a sensor** is what the default reaches: W_k 15.4 / 10.7 / 15.2 % below SH-ADD's at a
-  roll or tyre load no worse; what the clairvoyant limit gains beyond is the front wheels' road ahead
-  (docs/mpc.md, "What no sensor can give").
+  is matched or beaten on both indices by a preset on all three scenarios (Skyhook by handling), and on
+  class A the passive car too (by handling), but no preset is both more comfortable than the passive car and
+  holds the road as well on class C: the tyre load a random road will cause ahead of the front wheels is not
+  in the prediction. With the look-ahead sensor handling and grip beat passive there.
+- **With the road held** (preview none) Skyhook on the bumps is missed (the nearest, handling: W_k +1.9 %,
+  roll -13.1 %) and SH-ADD on class A (balanced: W_k -20.0 % at a tyre load +2.1 %): the wheelbase preview,
+  the default, is what holds the rear wheels.
+
+Reached: the look-ahead preview's comfort gain on class C, balanced W_k -12.4 % at a tyre load 8.2 % lower
+than without preview; balanced dominated by no law on any scenario; without a sensor W_k 17.5 / 14.5 / 20.2 %
+below SH-ADD's (bumps / ISO C / ISO A) at a roll or tyre load lower than SH-ADD's (docs/headline.md).
 MD
 } > "$root/docs/tuning.md.partial"
 mv "$root/docs/tuning.md.partial" "$root/docs/tuning.md"
