@@ -85,7 +85,6 @@ MpcPredictionModel::MpcPredictionModel(const model::FullCarModel& car, const mod
   qu_ = model::CornerVector::Constant(s.input_weight / (range * range));
   nominal_offset_ = bounds_.nominal - linear_damping_;
   has_nominal_force_ = !nominal_offset_.isZero(0.0);
-  block_offset_ = nominal_offset_.replicate(static_cast<Eigen::Index>(block_lengths_.size()), 1);
   valve_decay_ = damper.valve_decay(discrete.ts);
   // Under a moving schedule the valve's lag acts on the damping, not on the force (f = phi c changes sign
   // with the rate at once): the state holds the lagged damping, the car the period's mean of it.

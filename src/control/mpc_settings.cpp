@@ -36,9 +36,10 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
     s.input_weight = 0.003;
     s.tyre_load_weight = name == "comfort" ? 0.0 : 0.03;
   } else if (name == "handling") {
-    s.roll_weight = 5.0;
+    s.roll_weight = 2.0;
     s.heave_weight = 0.1;
     s.tyre_load_weight = 1.0;
+    s.input_weight = 0.01;
   } else if (name == "grip" || name == "firm") {
     // A firmer reference: half-way up the range, or near c_max, with an input weight that holds the
     // damping there where the prediction sees nothing to gain (the road it cannot see is held best by a

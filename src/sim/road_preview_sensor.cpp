@@ -69,7 +69,8 @@ double RoadPreviewSensor::profile_noise(int corner, double x) const noexcept {
 }
 
 double RoadPreviewSensor::column_height(int corner, double x) const noexcept {
-  if (!(half_travel_m_ > 0.0)) return road_->corner_height(corner, x) + profile_noise(corner, x);
+  if (!(half_travel_m_ > 0.0) || !std::isfinite(x))
+    return road_->corner_height(corner, x) + profile_noise(corner, x);
   // Piece by piece between the window's ends and the profile points inside it: the trapezoid rule for
   // the noise (linear between points: exact) and Simpson's for the road.
   const double a = x - half_travel_m_, b = x + half_travel_m_;

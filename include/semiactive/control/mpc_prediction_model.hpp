@@ -60,8 +60,8 @@ using SchedulingSequence = Eigen::Matrix<double, 4, Eigen::Dynamic>;
 class MpcPredictionModel {
  public:
   using CornerMatrix = Eigen::Matrix<double, 4, 4>;  ///< 4 x 4
-  /// The prediction state s: the car's x (14), the valve's force f (4) when it lags, the W_k filter's
-  /// state (4) when the comfort term is W_k-weighted.
+  /// The prediction state s: the car's x (14), the valve's force f (4) when it lags (its damping beyond
+  /// c_lin under moving_valve()), the W_k filter's state (4) when the comfort term is W_k-weighted.
   using State = Eigen::Ref<const Eigen::VectorXd>;
 
   /// Validates the settings (std::invalid_argument). Allocates. `damper` is the damper the law predicts
@@ -92,7 +92,8 @@ class MpcPredictionModel {
   const model::CornerVector& upper() const noexcept { return upper_; }
   /// Qu diagonal (4) [1 / (N s/m)^2], per period.
   const model::CornerVector& input_weight() const noexcept { return qu_; }
-  /// The discrete prediction: s+ = Ad s + Bv v + Bw w (states() x states(), x 4, x 4).
+  /// The discrete prediction: s+ = Ad s + Bv v + Bw w (states() x states(), x 4, x 4), of the frozen form
+  /// (the valve's force in s); under moving_valve() the stage-wise QP's A_j, B_j, b_j from update().
   const Eigen::MatrixXd& state_transition() const noexcept { return ad_; }
   const Eigen::MatrixXd& force_input() const noexcept { return bv_; }
   const Eigen::MatrixXd& road_input() const noexcept { return bw_; }
@@ -210,7 +211,6 @@ class MpcPredictionModel {
   std::vector<int> block_lengths_;
   model::CornerVector lower_, upper_, qu_;
   model::CornerVector linear_damping_, nominal_offset_;  // c_lin; c_nom - c_lin
-  Eigen::VectorXd block_offset_;                         // c_nom - c_lin per block: 4B
   bool has_nominal_force_ = false;                       // c_nom != c_lin: the origin holds a force
   Eigen::MatrixXd ad_, bv_, bw_;                         // discrete prediction
   Eigen::MatrixXd m_;                                    // (states + 8)^2 weighted comfort matrix
