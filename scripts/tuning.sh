@@ -48,18 +48,17 @@ MD
   cat <<'MD'
 ## Where the goals are not reached
 
-- **The passive car on class C without a sensor.** With the default preview (wheelbase) every classic law
-  is matched or beaten on both indices by a preset on all three scenarios (Skyhook by handling), and on
-  class A the passive car too (by handling), but no preset is both more comfortable than the passive car and
-  holds the road as well on class C: the tyre load a random road will cause ahead of the front wheels is not
-  in the prediction. With the look-ahead sensor handling and grip beat passive there.
-- **With the road held** (preview none) Skyhook on the bumps is missed (the nearest, handling: W_k +1.9 %,
-  roll -13.1 %) and SH-ADD on class A (balanced: W_k -20.0 % at a tyre load +2.1 %): the wheelbase preview,
-  the default, is what holds the rear wheels.
+- **Without any preview** (`preview = "none"`, the road held): Skyhook on the bumps is missed (the nearest,
+  handling: W_k +4.3 %, roll -12.3 %), SH-ADD on class A (balanced: W_k -20.0 % at a tyre load +2.1 %) and
+  the passive car on both ISO roads (class C grip: W_k +0.8 %, tyre load -8.4 %; class A handling: W_k
+  -11.5 %, tyre load +7.2 %). The wheelbase preview, the default, is what holds the rear wheels: with it
+  every classic law and the passive car are matched or beaten on both indices on all three scenarios
+  (Skyhook on the bumps and the passive car on the ISO roads by handling).
 
 Reached: the look-ahead preview's comfort gain on class C, balanced W_k -12.4 % at a tyre load 8.2 % lower
-than without preview; balanced dominated by no law on any scenario; without a sensor W_k 17.5 / 14.5 / 20.2 %
-below SH-ADD's (bumps / ISO C / ISO A) at a roll or tyre load lower than SH-ADD's (docs/headline.md).
+than without preview; balanced dominated by no law on any scenario; with the default preview W_k 17.5 /
+14.5 / 20.2 % below SH-ADD's (bumps / ISO C / ISO A) at a roll or tyre load lower than SH-ADD's
+(docs/headline.md).
 MD
 } > "$root/docs/tuning.md.partial"
 mv "$root/docs/tuning.md.partial" "$root/docs/tuning.md"
