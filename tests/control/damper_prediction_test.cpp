@@ -438,11 +438,7 @@ TEST(PredictedScheduling, TheValveLagsTheDampingWhoseForceTurnsWithTheRate) {
     VectorXd s0(model.states());
     model.prediction_state(x0, valve, model::CornerVector::Zero(), phi.col(0), s0);
     solver::OcpQp qp = model.make_qp();
-    if (per_period_phi) {
-      model.update(qp, s0, road, phi);
-    } else {  // the frozen form with each period's phi, one period at a time
-      qp.x0 = s0;
-    }
+    if (per_period_phi) model.update(qp, s0, road, phi);
     VectorXd state = s0;
     double worst = 0.0, scale = 0.0;
     for (int k = 0; k < n; ++k) {
