@@ -352,8 +352,9 @@ void MpcPredictionModel::schedule_along_plan(State s0, const Eigen::VectorXd& pl
       next.noalias() = ad_m_ * s;
       next.noalias() += bv_m_ * held_force(pj, damping, move);
       next.noalias() += bw_m_ * road.col(j);
-      next.segment<4>(force_state_) =
-          valve_decay_ * damping + (1.0 - valve_decay_) * (move + nominal_offset_);
+      model::CornerVector lagged = damping;  // beyond c_lin, as its command move + c_nom - c_lin
+      advance_valve(lagged, move + nominal_offset_);
+      next.segment<4>(force_state_) = lagged;
     } else {
       const model::CornerVector v = pj.cwiseProduct(plan.segment<4>(4 * block) + nominal_offset_);
       next.noalias() = ad_ * s;

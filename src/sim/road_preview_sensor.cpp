@@ -29,10 +29,15 @@ void require(bool ok, const char* key, const std::string& reason) {
   if (!ok) throw std::invalid_argument(std::string("preview.") + key + ": " + reason);
 }
 
+/// Half the window a column averages over [m]: half a period's travel with the mean resampling, else 0.
+double half_travel_m(const RoadPreviewSettings& settings, double speed_mps, double ts) noexcept {
+  return settings.resampling == PreviewResampling::mean ? 0.5 * speed_mps * ts : 0.0;
+}
+
 }  // namespace
 
 double column_reach_m(const RoadPreviewSettings& settings, double speed_mps, double ts) noexcept {
-  return settings.distance_m - (settings.resampling == PreviewResampling::mean ? 0.5 * speed_mps * ts : 0.0);
+  return settings.distance_m - half_travel_m(settings, speed_mps, ts);
 }
 
 RoadPreviewSensor::RoadPreviewSensor(const road::WheelRoad& road, const RoadPreviewSettings& settings,
@@ -48,7 +53,7 @@ RoadPreviewSensor::RoadPreviewSensor(const road::WheelRoad& road, const RoadPrev
           "must lie in [0.001, 1] m, got " + std::to_string(s_.spacing_m));
   if (!(ts > 0.0) || periods < 1) throw std::invalid_argument("road preview: ts > 0 and periods >= 1 needed");
   const double v = road.speed_mps();
-  half_travel_m_ = s_.resampling == PreviewResampling::mean ? 0.5 * v * ts : 0.0;
+  half_travel_m_ = half_travel_m(s_, v, ts);
   const double ahead = column_reach_m(s_, v, ts) - v * s_.delay_s;  // of the front axle, already measured
   if (v <= 0.0) {
     reach_ = periods_;

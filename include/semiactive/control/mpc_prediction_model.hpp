@@ -136,7 +136,8 @@ class MpcPredictionModel {
   /// plan is a feasible, not an optimal, point.
   solver::OcpQp make_qp() const;
   /// Overwrites the step-dependent parts of qp (x0, B, b, S, R, q, r) for the prediction state s. No
-  /// allocation.
+  /// allocation. This and the next one are the frozen form (phi held, the valve's force in s): under
+  /// moving_valve() the schedule's update() below is the law's QP.
   void update(solver::OcpQp& qp, State s, const RoadSequence& road,
               const model::CornerVector& phi) const noexcept;
   /// The same with the road held at w over the horizon.
@@ -147,7 +148,8 @@ class MpcPredictionModel {
               const SchedulingSequence& phi) const noexcept;
 
   /// Condensed form of the same QP in the block moves U (4B): J(U) = 1/2 U'HU + g'U + const.
-  /// H (4B x 4B) and g (4B) must be sized already; road is 4 x N. No allocation.
+  /// H (4B x 4B) and g (4B) must be sized already; road is 4 x N. No allocation. The frozen form, as the
+  /// update() with one phi (under moving_valve() the schedule's condense() below is the law's QP).
   void condense(State s, const RoadSequence& road, const model::CornerVector& phi, Eigen::MatrixXd& H,
                 Eigen::VectorXd& g) const noexcept;
   /// The same with the road held at w over the horizon.
