@@ -27,6 +27,15 @@ CondensedBarrierSolver::CondensedBarrierSolver(const Eigen::VectorXd& lb, const 
   hdz_.setZero(n);
 }
 
+bool CondensedBarrierSolver::set_bounds(const Eigen::VectorXd& lb, const Eigen::VectorXd& ub) noexcept {
+  if (lb.size() != size() || ub.size() != size() || !lb.allFinite() || !ub.allFinite() ||
+      !((ub - lb).minCoeff() > 0.0))
+    return false;
+  lb_ = lb;
+  width_ = ub - lb;
+  return true;
+}
+
 namespace {
 
 // Halvings of the step in the line search: bounded work per Newton step. 2^-20 of a step that cannot

@@ -43,6 +43,10 @@ CondensedMpcQpSolver::CondensedMpcQpSolver(const MpcPredictionModel& prediction,
       lower_(repeat(prediction.lower(), prediction.blocks())),
       upper_(repeat(prediction.upper(), prediction.blocks())),
       gradient_(Eigen::VectorXd::Zero(prediction.variables())),
+      active_lower_(lower_),
+      active_upper_(upper_),
+      step_radius_(settings.step_limit * (prediction.bounds().c_max - prediction.bounds().c_min)),
+      trust_region_(settings.step_limit < 1.0),
       work_(prediction.make_condense_workspace()) {}
 
 void CondensedMpcQpSolver::shift_plan() noexcept {
@@ -65,6 +69,16 @@ MpcSolveReport CondensedMpcQpSolver::solve(MpcPredictionModel::State x, const Ro
     shift_plan();
   else
     u_.setZero();  // nominal damping (inside the box: c_min < c_nom < c_max)
+  if (trust_region_) {
+    // Each move within the radius of the shifted plan (which lies inside the box: the boxes meet).
+    active_lower_ = lower_.cwiseMax((u_.array() - step_radius_).matrix());
+    active_upper_ = upper_.cwiseMin((u_.array() + step_radius_).matrix());
+    if (!barrier_.set_bounds(active_lower_, active_upper_)) {
+      report_ = MpcSolveReport{};
+      report_.status = solver::SolverStatus::numerical_failure;
+      return report_;
+    }
+  }
   MpcSolveReport report;
   if (mode_ == solver::SolveMode::real_time) {
     barrier_info_ = barrier_.solve(h_, g_, u_);
@@ -98,8 +112,8 @@ bool CondensedMpcQpSolver::kkt_conditions_hold() noexcept {
   gradient_ += g_;
   double gap = 0.0;
   for (Eigen::Index i = 0; i < u_.size(); ++i)
-    gap += std::fmax(gradient_(i), 0.0) * (u_(i) - lower_(i)) +
-           std::fmax(-gradient_(i), 0.0) * (upper_(i) - u_(i));
+    gap += std::fmax(gradient_(i), 0.0) * (u_(i) - active_lower_(i)) +
+           std::fmax(-gradient_(i), 0.0) * (active_upper_(i) - u_(i));
   certified_gap_ = gap;
   relative_gap_ =
       gap == 0.0 ? 0.0 : gap / std::fmax(std::fmax(std::abs(objective), std::abs(u_.dot(gradient_))), 1e-300);
@@ -118,6 +132,8 @@ void CondensedMpcQpSolver::stagewise_form(MpcPredictionModel::State x, const Roa
     if (left == 0) left = lengths[static_cast<std::size_t>(++b)];
     --left;
     solution.u[k] = u_.segment<4>(4 * b);
+    qp.lbu[k] = active_lower_.segment<4>(4 * b);
+    qp.ubu[k] = active_upper_.segment<4>(4 * b);
     solution.x[k + 1].noalias() = qp.A[k] * solution.x[k];
     solution.x[k + 1].noalias() += qp.B[k] * solution.u[k];
     solution.x[k + 1] += qp.b[k];

@@ -30,7 +30,7 @@ LpvMpc::LpvMpc(const model::FullCarModel& car, const model::DiscreteModel& discr
       state_(Eigen::VectorXd::Zero(prediction_.states())),
       road_(RoadSequence::Zero(4, prediction_.horizon())),
       road_over_horizon_(settings_.preview, settings_.preview_noise, prediction_.horizon(),
-                         car.parameters().wheelbase(), discrete.ts),
+                         car.parameters().wheelbase(), discrete.ts, settings_.preview_offset_time),
       schedule_(SchedulingSequence::Zero(4, prediction_.horizon())),
       scratch_(Eigen::VectorXd::Zero(prediction_.states())),
       scratch_next_(Eigen::VectorXd::Zero(prediction_.states())) {}

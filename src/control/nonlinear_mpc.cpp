@@ -38,6 +38,8 @@ void check(const NonlinearMpcSettings& s) {
   require(std::isfinite(s.kappa) && s.kappa > 0.0, "kappa", "must be finite and > 0");
   require(std::isfinite(s.preview_noise) && s.preview_noise >= 0.0, "preview_noise",
           "must be finite and >= 0 [m]");
+  require(std::isfinite(s.preview_offset_time) && s.preview_offset_time >= 0.0, "preview_offset_time",
+          "must be finite and >= 0 [s]");
 }
 
 NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const NonlinearMpcSettings& settings)
@@ -51,7 +53,7 @@ NonlinearMpc::NonlinearMpc(const model::FullCarModel& car, double ts, const Nonl
       states_(static_cast<std::size_t>(settings.horizon) + 1),
       road_(model::kCorners, settings.horizon + 1),
       road_over_horizon_(settings.preview, settings.preview_noise, settings.horizon + 1,
-                         car.parameters().wheelbase(), ts),
+                         car.parameters().wheelbase(), ts, settings.preview_offset_time),
       qp_(solver::QpDimensions{.N = settings.horizon, .nx = kPredictionStates, .nu = model::kCorners}),
       fmpc_(qp_.dims, fmpc_settings(settings)) {
   const double samples = static_cast<double>(n_);

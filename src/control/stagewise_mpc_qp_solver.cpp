@@ -34,7 +34,9 @@ StagewiseMpcQpSolver::StagewiseMpcQpSolver(const MpcPredictionModel& prediction,
       qp_(prediction.make_qp()),
       solver_(qp_.dims, fmpc_settings(mode, settings)),
       warm_(qp_.dims),
-      u_(Eigen::VectorXd::Zero(prediction.variables())) {}
+      u_(Eigen::VectorXd::Zero(prediction.variables())),
+      step_radius_(settings.step_limit * (prediction.bounds().c_max - prediction.bounds().c_min)),
+      trust_region_(settings.step_limit < 1.0) {}
 
 MpcSolveReport StagewiseMpcQpSolver::solve(MpcPredictionModel::State x, const RoadSequence& road,
                                            const SchedulingSequence& rho, bool warm) noexcept {
@@ -43,6 +45,15 @@ MpcSolveReport StagewiseMpcQpSolver::solve(MpcPredictionModel::State x, const Ro
     return MpcSolveReport{};  // invalid_data: a schedule, road or state of the wrong size
   }
   prediction_.update(qp_, x, road, rho);
+  if (trust_region_) {
+    // Each move within the radius of the last plan shifted (of nominal damping cold), inside the box.
+    for (int k = 0; k < prediction_.horizon(); ++k) {
+      model::CornerVector centre = model::CornerVector::Zero();
+      if (warm) centre = warm_.u[k].head<4>();
+      qp_.lbu[k] = prediction_.lower().cwiseMax((centre.array() - step_radius_).matrix());
+      qp_.ubu[k] = prediction_.upper().cwiseMin((centre.array() + step_radius_).matrix());
+    }
+  }
   solver::MatrixChanges scheduled = solver::MatrixChanges::none();
   scheduled.B = scheduled.S = scheduled.R = true;
   scheduled.A = scheduled.Q = prediction_.moving_valve();

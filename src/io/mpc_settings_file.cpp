@@ -114,14 +114,20 @@ control::MpcCostSettings read_mpc_cost_settings(TomlTable* t, const model::Vehic
   return s;
 }
 
-control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t, BarrierWeightKeys barrier) {
-  control::MpcSolverSettings s;
+control::MpcSolverSettings read_mpc_solver_settings(TomlTable* t, BarrierWeightKeys barrier,
+                                                    const control::MpcSolverSettings& defaults) {
+  control::MpcSolverSettings s = defaults;
   if (barrier != BarrierWeightKeys::stagewise) s.relative_kappa = positive(t, "kappa", s.relative_kappa);
   if (barrier != BarrierWeightKeys::condensed)
     s.stagewise_kappa = positive(t, "stagewise_kappa", s.stagewise_kappa);
   s.newton_steps = integer_in(t, "newton_steps", s.newton_steps, 1, 100);
   s.gap_fraction = non_negative(t, "gap_fraction", s.gap_fraction);
   s.tolerance = positive(t, "tolerance", s.tolerance);
+  s.step_limit = positive(t, "step_limit", s.step_limit);
+  if (s.step_limit > 1.0)
+    reject(
+        t, "step_limit",
+        "must lie in (0, 1] (a fraction of c_max - c_min per period), got " + std::to_string(s.step_limit));
   return s;
 }
 

@@ -83,6 +83,20 @@ double read_preview_noise(io::TomlTable* t, double fallback) {
   return noise;
 }
 
+/// Key `preview_offset_time` of a previewing law's table [s]: the time constant of the look-ahead profile's
+/// level (control/road_over_horizon.hpp).
+double read_preview_offset_time(io::TomlTable* t, double fallback) {
+  const double time = t != nullptr ? t->number_or("preview_offset_time", fallback) : fallback;
+  if (!(std::isfinite(time) && time >= 0.0)) {
+    const std::string reason =
+        "must be a finite number >= 0 (the time constant of the previewed road's level [s]), got " +
+        std::to_string(time);
+    if (t != nullptr) t->fail("preview_offset_time", reason);
+    throw std::invalid_argument("preview_offset_time: " + reason);
+  }
+  return time;
+}
+
 /// Key `damper_model` of an MPC table: the damper the law predicts. "plant" (the default) is the car's own
 /// (ControllerContext::damper); "er" needs the car to have the ER damper, whose coefficients only a
 /// scenario's plant gives.
@@ -204,6 +218,7 @@ std::unique_ptr<Controller> make_nmpc(const ControllerContext& c, io::TomlTable*
   s.preview = read_road_preview(t, c, s.horizon + 1, s.preview);
   // nmpc smooths the profile for the noise the scenario's sensor states (docs/mpc.md: measured better).
   s.preview_noise = read_preview_noise(t, c.preview_noise_m);
+  s.preview_offset_time = read_preview_offset_time(t, s.preview_offset_time);
   s.damper = read_damper_model(t, c);
   try {
     control::check(s);
@@ -239,15 +254,19 @@ void add_mpc_laws(std::vector<Entry>& e) {
                   "is FMPC's barrier weight of formulation = \"stagewise\"; the condensed formulation "
                   "takes kappa");
       }
-      s.solver = io::read_mpc_solver_settings(
-          t, s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
-             : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
-                                                   : io::BarrierWeightKeys::both);
-      io::QpDumpSettings dump = io::read_qp_dump_settings(t);
       s.preview = read_road_preview(t, c, s.cost.horizon, s.preview);
+      s.solver.step_limit = control::default_step_limit(s.preview);
+      s.solver = io::read_mpc_solver_settings(
+          t,
+          s.method == LpvMpcMethod::condensed   ? io::BarrierWeightKeys::condensed
+          : s.method == LpvMpcMethod::stagewise ? io::BarrierWeightKeys::stagewise
+                                                : io::BarrierWeightKeys::both,
+          s.solver);
+      io::QpDumpSettings dump = io::read_qp_dump_settings(t);
       // The profile smoothed for the sensor's stated noise, as nmpc's (class A: 58.3 % of the gap to the
       // limit against 56.5 % read as it is, docs/mpc.md).
       s.preview_noise = read_preview_noise(t, c.preview_noise_m);
+      s.preview_offset_time = read_preview_offset_time(t, s.preview_offset_time);
       s.damper = read_damper_model(t, c);
       check_comfort_weighting(t, c, s.cost);
       try {

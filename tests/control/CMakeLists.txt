@@ -9,3 +9,4 @@ semiactive_add_test(mpc_qp_solver_test SOURCES mpc_qp_solver_test.cpp LIBS ${con
 semiactive_add_test(nonlinear_mpc_test SOURCES nonlinear_mpc_test.cpp LIBS ${control_libs})
 semiactive_add_test(wheelbase_preview_test SOURCES wheelbase_preview_test.cpp LIBS ${control_libs})
 semiactive_add_test(road_preview_smoother_test SOURCES road_preview_smoother_test.cpp LIBS ${control_libs})
+semiactive_add_test(road_over_horizon_test SOURCES road_over_horizon_test.cpp LIBS ${control_libs})

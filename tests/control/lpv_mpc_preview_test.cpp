@@ -100,5 +100,35 @@ TEST(LpvMpcPreview, FactoryChecksTheSensorReachesOverTheHorizon) {
   EXPECT_NE(what.find("acceleration_cost"), std::string::npos) << what;
 }
 
+TEST(LpvMpcPreview, TheTrustRegionIsOnWithTheSensorAndItsKeyChecked) {
+  SedanFixture f;
+  ControllerContext c = f.context;
+  c.speed_mps = kSpeed;
+  c.preview_distance_m = 12.0;
+  auto law = [&](const std::string& text) {
+    testing::ParsedSettings t(text);
+    return make_controller("lpv-mpc", c, &t.table);
+  };
+  auto step_limit = [&](const std::string& text) {
+    const auto controller = law(text);
+    return dynamic_cast<const LpvMpc&>(*controller).settings().solver.step_limit;
+  };
+  EXPECT_EQ(step_limit("preview = \"look-ahead\"\n"), kLookAheadStepLimit);
+  EXPECT_EQ(step_limit("preview = \"wheelbase\"\n"), 1.0);
+  EXPECT_EQ(step_limit(""), 1.0);
+  EXPECT_EQ(step_limit("preview = \"look-ahead\"\nstep_limit = 1.0\n"), 1.0);
+  EXPECT_EQ(step_limit("step_limit = 0.25\n"), 0.25);
+  for (const char* bad : {"step_limit = 0.0\n", "step_limit = 1.5\n", "step_limit = nan\n"}) {
+    try {
+      law(bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("settings.toml"), std::string::npos) << what;
+      EXPECT_NE(what.find("step_limit"), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace semiactive::control

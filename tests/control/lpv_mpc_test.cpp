@@ -249,11 +249,12 @@ TEST(LpvMpc, CondensedBarrierSolverMatchesFmpcOnTheSameQp) {
 
 TEST(LpvMpc, ComputeDoesNotAllocate) {
   SedanFixture f;
-  for (int mode = 0; mode < 3; ++mode) {
+  for (int mode = 0; mode < 6; ++mode) {
     LpvMpcSettings s = testing::slides_lpv_mpc();
-    s.method = mode == 0   ? LpvMpcMethod::condensed
-               : mode == 1 ? LpvMpcMethod::accurate
-                           : LpvMpcMethod::stagewise;
+    s.method = mode % 3 == 0   ? LpvMpcMethod::condensed
+               : mode % 3 == 1 ? LpvMpcMethod::accurate
+                               : LpvMpcMethod::stagewise;
+    if (mode >= 3) s.solver.step_limit = 0.2;  // the trust region's boxes, set every solve
     LpvMpc mpc(f.car, f.discrete, s);
     const model::CornerVector w = f.step_road(0.03);
     std::vector<model::StateVector> xs;

@@ -153,6 +153,83 @@ TEST(MpcQpSolver, CondensedAccurateSolvedIsTheBoxQpsOptimum) {
   RecordProperty("with_active_bounds", with_active_bounds);
 }
 
+TEST(MpcQpSolver, TheTrustRegionHoldsEachMoveNearTheShiftedPlanInBothForms) {
+  // step_limit 0.1: every move of a solve within a tenth of the damping range of the last plan shifted
+  // (of nominal damping cold), in both formulations and modes, along 60 periods of a passive run.
+  SedanFixture f;
+  const MpcPredictionModel prediction(f.car, f.discrete, testing::slides_cost());
+  const int n = prediction.horizon();
+  MpcSolverSettings settings;
+  settings.step_limit = 0.1;
+  const double radius = 0.1 * (prediction.bounds().c_max - prediction.bounds().c_min);
+  for (solver::SolveMode mode : {solver::SolveMode::accurate, solver::SolveMode::real_time}) {
+    for (MpcFormulation form : {MpcFormulation::condensed, MpcFormulation::stagewise}) {
+      const auto qp_solver = make_mpc_qp_solver(prediction, form, mode, settings);
+      Eigen::VectorXd shifted = Eigen::VectorXd::Zero(prediction.variables());
+      int at_the_region = 0;
+      for (int k = 0; k < 60; ++k) {
+        const model::StateVector x = f.passive_state_after_step(20 + k, 0.05);
+        model::CornerVector rho;
+        ASSERT_TRUE(prediction.scheduling(x, rho));
+        const MpcSolveReport r = qp_solver->solve(x, held(f.step_road(0.05), n), rho.replicate(1, n), k > 0);
+        ASSERT_TRUE(solver::usable_as_command(r.status)) << k;
+        const Eigen::VectorXd& plan = qp_solver->plan();
+        for (Eigen::Index i = 0; i < plan.size(); ++i) {
+          const double step = std::abs(plan(i) - shifted(i));
+          ASSERT_LE(step, radius * (1.0 + 1e-7)) << k << " " << i;
+          ASSERT_GE(plan(i), prediction.lower()(i % 4) - 1e-9) << k << " " << i;
+          ASSERT_LE(plan(i), prediction.upper()(i % 4) + 1e-9) << k << " " << i;
+          if (step > (1.0 - 1e-3) * radius) ++at_the_region;
+        }
+        // The next solve's centre: this plan shifted by a period, the last move held.
+        shifted.head(4 * (n - 1)) = plan.tail(4 * (n - 1));
+        shifted.tail<4>() = plan.tail<4>();
+      }
+      RecordProperty(std::string(form == MpcFormulation::condensed ? "condensed" : "stagewise") +
+                         (mode == solver::SolveMode::accurate ? "_accurate" : "_real_time"),
+                     at_the_region);
+      // Measured: 1106 to 1112 of the 2400 moves at the edge solved accurately, 149 to 316 in real time.
+      EXPECT_GE(at_the_region, 50) << "the region seldom bound: the test would not see it";
+    }
+  }
+}
+
+TEST(MpcQpSolver, BothFormsFindTheSameOptimumInTheTrustRegion) {
+  // Cold (the region about nominal damping), solved accurately: the condensed barrier path and FMPC's
+  // primal-dual method on the stage-wise QP, two methods on one QP, agree within their gaps.
+  SedanFixture f;
+  const MpcPredictionModel prediction(f.car, f.discrete, testing::slides_cost());
+  const int n = prediction.horizon();
+  MpcSolverSettings settings;
+  settings.step_limit = 0.1;
+  settings.tolerance = 1e-10;
+  const auto condensed =
+      make_mpc_qp_solver(prediction, MpcFormulation::condensed, solver::SolveMode::accurate, settings);
+  const auto stagewise =
+      make_mpc_qp_solver(prediction, MpcFormulation::stagewise, solver::SolveMode::accurate, settings);
+  Eigen::MatrixXd H(prediction.variables(), prediction.variables());
+  Eigen::VectorXd g(prediction.variables());
+  int compared = 0;
+  for (int k = 0; k < 60; k += 3) {
+    const model::StateVector x = f.passive_state_after_step(20 + k, 0.05);
+    const RoadSequence road = held(f.step_road(0.05), n);
+    model::CornerVector rho;
+    ASSERT_TRUE(prediction.scheduling(x, rho));
+    const MpcSolveReport rc = condensed->solve(x, road, rho.replicate(1, n), false);
+    const MpcSolveReport rs = stagewise->solve(x, road, rho.replicate(1, n), false);
+    ASSERT_TRUE(solver::usable_as_command(rc.status) && solver::usable_as_command(rs.status)) << k;
+    if (rc.status != solver::SolverStatus::solved || rs.status != solver::SolverStatus::solved) continue;
+    ++compared;
+    prediction.condense(x, road, rho, H, g);
+    const double jc = condensed_objective(H, g, condensed->plan());
+    const double js = condensed_objective(H, g, stagewise->plan());
+    EXPECT_NEAR(jc, js, rc.duality_gap + rs.duality_gap + 1e-9 * std::fabs(jc)) << k;
+    EXPECT_LE(condensed->plan().cwiseAbs().maxCoeff(),
+              0.1 * (prediction.bounds().c_max - prediction.bounds().c_min) * (1.0 + 1e-9));
+  }
+  EXPECT_GE(compared, 15);
+}
+
 TEST(MpcQpSolver, ANonFiniteProblemIsNeverUsableAsACommand) {
   SedanFixture f;
   const MpcPredictionModel prediction(f.car, f.discrete, testing::slides_cost());

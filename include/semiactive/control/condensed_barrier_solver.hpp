@@ -53,6 +53,10 @@ class CondensedBarrierSolver {
   CondensedBarrierInfo solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd& u,
                              double relative_kappa) noexcept;
 
+  /// Replaces the box by lb < ub (finite, the constructor's size): a trust region that moves with the
+  /// plan. Returns false, the box unchanged, when they are not. No allocation.
+  bool set_bounds(const Eigen::VectorXd& lb, const Eigen::VectorXd& ub) noexcept;
+
   const CondensedBarrierSettings& settings() const noexcept { return s_; }
   Eigen::Index size() const noexcept { return lb_.size(); }
 

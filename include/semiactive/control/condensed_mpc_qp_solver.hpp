@@ -5,6 +5,8 @@
 ///     `gap_fraction` of the barrier's gap; warm started from the last plan, where a one-period block
 ///     takes the next block's move and a longer block, which the next period still mostly covers,
 ///     keeps its own. Status approximate.
+///   - with `step_limit` < 1 (both modes) the box of each solve is the damping range met with the trust
+///     region of radius step_limit (c_max - c_min) about that shifted plan (about nominal damping cold).
 ///   - accurate: the barrier path, relative_kappa divided by 10 from 1e-2 down to 1e-10, each barrier problem
 ///     solved to convergence from the last one's minimiser. Status solved when the plan is certified
 ///     optimal to `tolerance`: with the multipliers read off the gradient (lam_l = max(grad J, 0),
@@ -51,6 +53,9 @@ class CondensedMpcQpSolver final : public MpcQpSolver {
   CondensedBarrierInfo barrier_info_;
   Eigen::MatrixXd h_;
   Eigen::VectorXd g_, u_, lower_, upper_, gradient_;
+  Eigen::VectorXd active_lower_, active_upper_;  // the box of the last solve: the trust region's, or the box
+  double step_radius_;                           // step_limit (c_max - c_min) [N s/m]
+  bool trust_region_;                            // step_limit < 1
   MpcPredictionModel::CondenseWorkspace work_;
   MpcSolveReport report_;
   double certified_gap_ = 0.0, relative_gap_ = 0.0;

@@ -69,8 +69,21 @@ struct LpvMpcSettings {
   RoadPreviewKind preview = RoadPreviewKind::wheelbase;  ///< key `preview`
   /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
   double preview_noise = 0.0;
+  /// The time constant of the look-ahead profile's level [s] (control/road_over_horizon.hpp), >= 0: the
+  /// road under the wheels is the sensor's faster than that, the estimator's slower.
+  double preview_offset_time = kPreviewOffsetTime;
   DamperPrediction damper = {};  ///< key `damper_model`
 };
+
+/// lpv-mpc's trust region by its preview (MpcSolverSettings::step_limit): half the damping range a period
+/// with the look-ahead sensor, whose plan knows the road it meets (the region keeps the estimate's noise
+/// out of the commands: the study's class A road 67.4 % of the gap to the limit at passive's road holding
+/// against 66.3 %, class C 76.3 against 75.5 %); none without it, where a bump the plan did not see needs
+/// the whole range at once (the bumps' W_k 5.6 % higher with the region, docs/mpc.md).
+inline constexpr double kLookAheadStepLimit = 0.5;
+constexpr double default_step_limit(RoadPreviewKind preview) noexcept {
+  return preview == RoadPreviewKind::look_ahead ? kLookAheadStepLimit : 1.0;
+}
 
 /// The settings lpv-mpc has by name (`semiactive simulate --controller lpv-mpc`, the C interface and Python
 /// without a table): the cost of the preset `tuning` (kRealtimeMpcTuning unless named), the solver's

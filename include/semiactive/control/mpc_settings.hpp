@@ -97,6 +97,12 @@ struct MpcSolverSettings {
   /// `newton_steps` unless converged to rounding level.
   double gap_fraction = 1e-2;
   double tolerance = 1e-8;  ///< lpv-mpc-exact: FMPC accurate mode's tolerance (scaled), key `tolerance`
+  /// Trust region of the plan, key `step_limit`, in (0, 1]: each move of a solve lies within step_limit
+  /// (c_max - c_min) of the same move of the last plan shifted by a period (of nominal damping after a
+  /// cold start), as nmpc's. The plan then moves a bounded amount a period, so the estimate's noise does
+  /// not toss the commands from one bound to the other; 1: no limit inside the damping range. lpv-mpc's
+  /// default depends on its preview (default_step_limit(), lpv_mpc.hpp).
+  double step_limit = 1.0;
 };
 
 /// The cost of a tuning preset: "slides" (the source study: horizon 10, no blocking, the weights above),

@@ -46,6 +46,8 @@ struct NonlinearMpcSettings {
   RoadPreviewKind preview = RoadPreviewKind::wheelbase;
   /// The sensor's noise the look-ahead profile is smoothed for [m] (control/road_preview_smoother.hpp), >= 0.
   double preview_noise = 0.0;
+  /// The time constant of the look-ahead profile's level [s] (control/road_over_horizon.hpp), >= 0.
+  double preview_offset_time = kPreviewOffsetTime;
   DamperPrediction damper;  ///< the damper the law predicts
 };
 

@@ -6,7 +6,10 @@
 ///   - accurate: FMPC's primal-dual interior point to `tolerance`, from a cold start (warm-starting it
 ///     with the shifted duals ends at the iteration limit).
 /// The status is FMPC's. The scheduling rewrites B, S and R (and the vectors) every period, and the
-/// solver is told so (solver::MatrixChanges); A and Q are those of make_qp().
+/// solver is told so (solver::MatrixChanges); A and Q are those of make_qp() (but under a moving valve).
+/// With `step_limit` < 1 each stage's box is the damping range met with the trust region about the
+/// last solution's move shifted by a period (about nominal damping cold; the accurate mode's solver starts
+/// cold, its trust region is the same).
 #include "semiactive/control/mpc_qp_solver.hpp"
 #include "semiactive/solver/fmpc_solver.hpp"
 
@@ -40,6 +43,8 @@ class StagewiseMpcQpSolver final : public MpcQpSolver {
   solver::OcpQpSolution warm_;
   solver::FmpcInfo info_;
   Eigen::VectorXd u_;
+  double step_radius_;  // step_limit (c_max - c_min) [N s/m]
+  bool trust_region_;   // step_limit < 1: the stages' boxes follow the shifted plan
 };
 
 }  // namespace semiactive::control

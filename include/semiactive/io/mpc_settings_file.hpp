@@ -19,10 +19,12 @@ control::MpcCostSettings read_mpc_cost_settings(TomlTable* table, const model::V
 /// both (a law that runs neither barrier method in real time, or both).
 enum class BarrierWeightKeys { condensed, stagewise, both };
 
-/// Keys `kappa` and/or `stagewise_kappa` (as `barrier`), `newton_steps`, `gap_fraction`, `tolerance`
-/// (null table: defaults). A key of the other barrier weight is not read (the caller refuses it).
+/// Keys `kappa` and/or `stagewise_kappa` (as `barrier`), `newton_steps`, `gap_fraction`, `tolerance`,
+/// `step_limit` over `defaults` (null table: the defaults). A key of the other barrier weight is not read
+/// (the caller refuses it).
 control::MpcSolverSettings read_mpc_solver_settings(TomlTable* table,
-                                                    BarrierWeightKeys barrier = BarrierWeightKeys::both);
+                                                    BarrierWeightKeys barrier = BarrierWeightKeys::both,
+                                                    const control::MpcSolverSettings& defaults = {});
 /// Keys `dump_steps`, `dump_dir` (null table: no dump).
 QpDumpSettings read_qp_dump_settings(TomlTable* table);
 
