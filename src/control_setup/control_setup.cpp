@@ -131,7 +131,7 @@ model::ErDamperLaw read_er_damper_law(io::TomlTable& t, const model::ErDamperLaw
   e.k0 = read("k0", e.k0, Bound::non_negative);
   e.fc = read("fc", e.fc, Bound::positive);  // the damping-to-duty-cycle map divides by it
   e.c1 = read("c1", e.c1, Bound::positive);
-  e.k1 = read("k1", e.k1, Bound::any);
+  e.k1 = read("k1", e.k1, Bound::non_negative);  // as the plant's damper (damper/er_damper.hpp)
   e.reference_rate = read("reference_rate", e.reference_rate, Bound::positive);
   t.finish();
   return e;

@@ -194,6 +194,23 @@ TEST(MpcQpSolver, TheTrustRegionHoldsEachMoveNearTheShiftedPlanInBothForms) {
   }
 }
 
+TEST(MpcQpSolver, RefusesATrustRegionOutsideTheRange) {
+  SedanFixture f;
+  const MpcPredictionModel prediction(f.car, f.discrete, testing::slides_cost());
+  for (double bad : {0.0, -0.1, 1.5, std::nan("")}) {
+    MpcSolverSettings settings;
+    settings.step_limit = bad;
+    for (MpcFormulation form : {MpcFormulation::condensed, MpcFormulation::stagewise}) {
+      try {
+        make_mpc_qp_solver(prediction, form, solver::SolveMode::real_time, settings);
+        ADD_FAILURE() << bad;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("step_limit"), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
 TEST(MpcQpSolver, BothFormsFindTheSameOptimumInTheTrustRegion) {
   // Cold (the region about nominal damping), solved accurately: the condensed barrier path and FMPC's
   // primal-dual method on the stage-wise QP, two methods on one QP, agree within their gaps.

@@ -113,16 +113,19 @@ TEST(ControlSetup, ASettingsTextRefusesWhatOnlyASimulatorReads) {
 
 TEST(ControlSetup, TheCarsErDampersAreReadAndEachCoefficientChecked) {
   // [control.er_damper]: the ER force law the filter and the laws model, over the law's defaults.
-  const ControlSetup er = read_settings_text("[control]\n[control.er_damper]\nfc = 520.0\nk1 = -2.0\n");
+  const ControlSetup er = read_settings_text("[control]\n[control.er_damper]\nfc = 520.0\nk1 = 2.0\n");
   ASSERT_TRUE(er.er_damper.has_value());
   EXPECT_EQ(er.er_damper->fc, 520.0);
-  EXPECT_EQ(er.er_damper->k1, -2.0);
+  EXPECT_EQ(er.er_damper->k1, 2.0);
   EXPECT_EQ(er.er_damper->c1, model::ErDamperLaw{}.c1);
   EXPECT_TRUE(er.kalman_plant_force_law);
   EXPECT_FALSE(read_settings_text("[control]\nts = 0.005\n").er_damper.has_value());
   EXPECT_THAT(error_of("[control.er_damper]\nc1 = 0.0\n"),
               HasSubstr("settings text: control.er_damper.c1: must be a finite number > 0"));
   EXPECT_THAT(error_of("[control.er_damper]\nfc = -1.0\n"), HasSubstr("control.er_damper.fc: must be"));
+  // A law's model of the damper takes what the plant's damper takes: no negative deflection gain.
+  EXPECT_THAT(error_of("[control.er_damper]\nk1 = -2.0\n"),
+              HasSubstr("settings text: control.er_damper.k1: must be a finite number >= 0"));
   // No yield force: the damping-to-duty-cycle map would divide by zero (the plant's damper refuses it too).
   EXPECT_THAT(error_of("[control.er_damper]\nfc = 0.0\n"),
               HasSubstr("control.er_damper.fc: must be a finite number > 0"));

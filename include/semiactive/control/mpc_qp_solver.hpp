@@ -67,7 +67,8 @@ class MpcQpSolver {
 
 /// The solver of `prediction`'s QP in that formulation and mode; `prediction` must outlive it.
 /// Allocates everything the solves need. Throws std::invalid_argument for the stage-wise formulation of
-/// a blocked prediction (one move per period) or a setting out of range.
+/// a blocked prediction (one move per period) or a setting out of range ("step_limit: ..." for a trust
+/// region outside (0, 1]).
 std::unique_ptr<MpcQpSolver> make_mpc_qp_solver(const MpcPredictionModel& prediction,
                                                 MpcFormulation formulation, solver::SolveMode mode,
                                                 const MpcSolverSettings& settings);
