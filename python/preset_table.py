@@ -18,7 +18,7 @@ PRESETS = ["comfort", "balanced", "handling", "grip", "firm"]
 PREVIEWS = ["none", "wheelbase", "look-ahead"]
 SHIPPED_SH_ADD_ALPHA = 10.053096491487338  # rad/s, classic_laws.hpp
 # (roll_weight, tyre_load_weight) of each preset: control/mpc_settings.cpp, tuning_preset().
-SHIPPED_WEIGHTS = {"comfort": (0.01, 0.0), "balanced": (0.01, 0.03), "handling": (2.0, 1.0), "grip": (0.1, 0.03),
+SHIPPED_WEIGHTS = {"comfort": (0.01, 0.0), "balanced": (0.01, 0.1), "handling": (2.0, 1.0), "grip": (0.1, 0.03),
                    "firm": (0.1, 0.03)}
 
 

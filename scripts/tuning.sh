@@ -49,15 +49,16 @@ MD
 ## Where the goals are not reached
 
 - **Without any preview** (`preview = "none"`, the road held): Skyhook on the bumps is missed (the nearest,
-  handling: W_k +4.3 %, roll -12.3 %), SH-ADD on class A (balanced: W_k -20.0 % at a tyre load +2.1 %) and
-  the passive car on both ISO roads (class C grip: W_k +0.8 %, tyre load -8.4 %; class A handling: W_k
-  -11.5 %, tyre load +7.2 %). The wheelbase preview, the default, is what holds the rear wheels: with it
-  every classic law and the passive car are matched or beaten on both indices on all three scenarios
-  (Skyhook on the bumps and the passive car on the ISO roads by handling).
+  handling: W_k +4.3 %, roll -12.3 %) and the passive car on both ISO roads (class C grip: W_k +0.8 %, tyre
+  load -8.4 %; class A handling: W_k -11.5 %, tyre load +7.2 %). The wheelbase preview, the default, is what
+  holds the rear wheels: with it every classic law and the passive car are matched or beaten on both indices
+  on all three scenarios (Skyhook on the bumps and the passive car on class A by handling, on class C by
+  balanced too).
 
-Reached: the look-ahead preview's comfort gain on class C, balanced W_k -12.4 % at a tyre load 8.2 % lower
-than without preview; balanced dominated by no law on any scenario; with the default preview W_k 17.5 /
-14.5 / 20.2 % below SH-ADD's (bumps / ISO C / ISO A) at a roll or tyre load lower than SH-ADD's
+Reached: the look-ahead preview's comfort gain on class C, balanced W_k -14.6 % at a tyre load 13.2 % lower
+than without preview; balanced dominated by no law on any scenario (with its road-holding weight of 0.1 it
+now also beats SH-ADD on class A without preview, which it missed at 0.03); with the default preview W_k
+15.8 / 11.8 / 15.4 % below SH-ADD's (bumps / ISO C / ISO A) at a roll or tyre load lower than SH-ADD's
 (docs/headline.md).
 MD
 } > "$root/docs/tuning.md.partial"
