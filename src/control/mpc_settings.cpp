@@ -31,9 +31,9 @@ MpcCostSettings tuning_preset(std::string_view name, const model::VehicleParamet
     // About a reference a fifth up the damping range (softer than most cars' nominal) with a light input
     // weight that holds the damping there where the prediction sees nothing to gain, and a light roll
     // weight: measured best on the study's scenarios and road seeds (docs/mpc.md). balanced's road-holding
-    // weight is the lightest that holds the wheels better than SH-ADD on the sedan, a compact and an SUV
-    // with their own valves on both ISO roads (the SUV needs it: 0.03 left its tyre load 2-4 % above
-    // SH-ADD's; docs/mpc.md, "Presets").
+    // weight is the lightest that holds the wheels of the sedan, a compact and an SUV with their own valves
+    // as well as SH-ADD does or better on both ISO roads (the SUV's class C within 0.3 %; at 0.03 its tyre
+    // load was 2-4 % above SH-ADD's: docs/mpc.md, "Presets").
     s.roll_weight = 0.01;
     s.reference_damping = 0.2;
     s.input_weight = 0.003;
