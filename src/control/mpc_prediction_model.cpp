@@ -12,6 +12,8 @@ namespace semiactive::control {
 
 namespace {
 constexpr int kPositionRows = 7;
+/// The largest prediction state: the car's, the valve's four and the W_k filter's four.
+constexpr int kMaxPredictionStates = model::kStates + 8;
 }  // namespace
 
 std::vector<int> input_block_lengths(int horizon, int blocks) {
@@ -445,10 +447,13 @@ void MpcPredictionModel::update_moving_valve(solver::OcpQp& qp, const RoadSequen
     qp.b[k].noalias() += bv_m_ * v0;
     qp.b[k].segment<4>(d) = (1.0 - a) * nominal_offset_;
     // Q = 2 (Mxx + E Pd Mvx + Mvx' Pd E' + E Pd Mvv Pd E'), E the valve's columns.
+    // 2 Pd Mvx once, in a buffer on the stack (the prediction state has at most kMaxPredictionStates).
+    const Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxPredictionStates> pd_mvx =
+        2.0 * pd.asDiagonal() * mvx_m_;
     Eigen::MatrixXd& Q = qp.Q[k];
     Q = 2.0 * mxx_m_;
-    Q.middleRows<4>(d) += 2.0 * pd.asDiagonal() * mvx_m_;
-    Q.middleCols<4>(d) += (2.0 * pd.asDiagonal() * mvx_m_).transpose();
+    Q.middleRows<4>(d) += pd_mvx;
+    Q.middleCols<4>(d) += pd_mvx.transpose();
     Q.block<4, 4>(d, d) += 2.0 * pd.asDiagonal() * mvv_m_ * pd.asDiagonal();
     if (k > 0) Q += position_hessian_;
     qp.S[k].noalias() = 2.0 * pu.asDiagonal() * mvx_m_;
